@@ -1,0 +1,667 @@
+"""Compiled kernels of the water model: everything numba compiles lives here, nothing else does.
+
+Every function takes only arrays, floats and ints. They are kept in one module on purpose: numba's
+on-disk cache (``cache=True``) keys a function on its own source file only, so a kernel that called
+a kernel in another module would keep running a stale copy after that module was edited.
+
+Contents
+--------
+* the generalised van der Corput sequence (Glimm's sampling numbers);
+* Toro's exact Riemann solver for the 1-D shallow-water equations with a passively advected
+  tangential velocity: ``star_state_kernel``, ``sample_star_kernel``, ``sample_kernel``,
+  ``max_wave_speed_kernel``;
+* the apparent accelerations felt by the water in the ship-fixed frame (``forcing_fields``);
+* the 1-D Glimm random-choice time loop (``advance_glimm1d``) with its well-balanced treatment of
+  the forcing and the conservative volume correction;
+* the loads of the water on the ship (``pressure_loads``, ``momentum_loads``).
+
+Status codes returned by ``advance_glimm1d`` are listed in ``STATUS_MESSAGES`` of ``glimm1d.py``.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+# Indices of the motion table columns (one row per time).
+MOTION_TIME, MOTION_ROLL, MOTION_RATE, MOTION_ACC, MOTION_SWAY_ACC, MOTION_HEAVE_ACC = range(6)
+
+# Indices of the term-weight vector (1.0 = term on, 0.0 = off).
+TERM_HEEL_GRAVITY = 0        # g sin(phi) along the deck, g cos(phi) normal (off: g normal, none along)
+TERM_TRANSLATION = 1         # sway/heave acceleration of G: -a_Oy along, +a_Oz normal
+TERM_ROLL_ACC_TANGENTIAL = 2  # +roll_acc * z along the deck
+TERM_ROLL_ACC_NORMAL = 3     # +roll_acc * y normal to the deck (the variation of G across the tank)
+TERM_CENTRIPETAL = 4         # +rate^2 * y along, -rate^2 * z normal
+TERM_CORIOLIS = 5            # +2 rate v normal (the 2 rate w along the deck is zero in shallow water)
+N_TERMS = 6
+
+BOUNDARY_WALL = 0
+BOUNDARY_OPEN = 1
+
+STATUS_OK = 0
+STATUS_NONPOSITIVE_NORMAL_GRAVITY = 1
+STATUS_NONFINITE_STATE = 2
+STATUS_STEP_LIMIT = 3
+
+
+# --------------------------------------------------------------------------------------------
+# Sampling sequence
+# --------------------------------------------------------------------------------------------
+@njit(cache=True)
+def van_der_corput_kernel(n, k1, k2):
+    """Generalised van der Corput number: the base-k1 digits of n, each multiplied by k2 mod k1,
+    mirrored about the radix point. (k1, k2) = (5, 3) gives 0.6, 0.2, 0.8, 0.4, 0.12, ..."""
+    # Integer numerator and denominator, one division at the end: the result is the correctly
+    # rounded rational (0.6, not 0.6000000000000001) for n < k1**27.
+    numerator = 0
+    denominator = 1
+    while n > 0:
+        digit = n % k1
+        numerator = numerator * k1 + (k2 * digit) % k1
+        denominator *= k1
+        n //= k1
+    return numerator / denominator
+
+
+# --------------------------------------------------------------------------------------------
+# Exact Riemann solver (Toro 2001, "Shock-capturing methods for free-surface shallow flows", ch. 5)
+# --------------------------------------------------------------------------------------------
+# Newton stops once its last correction is below this fraction of the depth. The iteration
+# converges quadratically and monotonically (f is increasing and concave), so the error left after
+# a correction of relative size 1e-8 is of order 1e-16: machine precision without a wasted step.
+_NEWTON_RELATIVE_STEP = 1e-8
+_NEWTON_MAX_ITERATIONS = 60
+
+
+@njit(cache=True)
+def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gravity):
+    """Exact star-region depth and velocity of the shallow-water Riemann problem.
+
+    Dry cases return depth 0 and, as velocity, the speed of the wet/dry front (dry left or right),
+    the mid-speed of the dry gap (dry middle), or 0 (both dry). No argument checking: the Python
+    entry point ``sloshing.riemann.star_state`` checks.
+    """
+    hl = depth_left
+    hr = depth_right
+    ul = velocity_left
+    ur = velocity_right
+    if hl <= 0.0 and hr <= 0.0:
+        return 0.0, 0.0
+    if hl <= 0.0:
+        return 0.0, ur - 2.0 * math.sqrt(gravity * hr)
+    if hr <= 0.0:
+        return 0.0, ul + 2.0 * math.sqrt(gravity * hl)
+    if hl == hr and ul == ur:
+        return hl, ul
+    al = math.sqrt(gravity * hl)
+    ar = math.sqrt(gravity * hr)
+    du = ur - ul
+    if du >= 2.0 * (al + ar):
+        # Depth positivity fails: two rarefactions with a dry bed between them.
+        return 0.0, 0.5 * ((ul + 2.0 * al) + (ur - 2.0 * ar))
+    # Two-rarefaction depth: exact when it lies below both data depths, and an upper bound on the
+    # true star depth otherwise (the shock branch of f_K lies above the rarefaction branch).
+    a_tr = 0.5 * (al + ar) - 0.25 * du
+    h_tr = a_tr * a_tr / gravity
+    h_min = hl if hl < hr else hr
+    if h_tr <= h_min:
+        return h_tr, 0.5 * (ul + ur) + al - ar
+    # At least one shock: the root lies in (h_min, h_tr]. Start from Toro's two-shock estimate.
+    gl = math.sqrt(0.5 * gravity * (h_tr + hl) / (h_tr * hl))
+    gr = math.sqrt(0.5 * gravity * (h_tr + hr) / (h_tr * hr))
+    h = (gl * hl + gr * hr - du) / (gl + gr)
+    lower = h_min
+    upper = h_tr
+    if not (h > lower and h <= upper):
+        h = 0.5 * (lower + upper)
+    fl = 0.0
+    fr = 0.0
+    for _ in range(_NEWTON_MAX_ITERATIONS):
+        # f_L, f_R and their derivatives at h; the rarefaction branches share sqrt(g h).
+        if h <= hl or h <= hr:
+            a = math.sqrt(gravity * h)
+        else:
+            a = 0.0
+        if h <= hl:
+            fl = 2.0 * (a - al)
+            dfl = gravity / a
+        else:
+            gk = math.sqrt(0.5 * gravity * (h + hl) / (h * hl))
+            fl = (h - hl) * gk
+            dfl = gk - gravity * (h - hl) / (4.0 * h * h * gk)
+        if h <= hr:
+            fr = 2.0 * (a - ar)
+            dfr = gravity / a
+        else:
+            gk = math.sqrt(0.5 * gravity * (h + hr) / (h * hr))
+            fr = (h - hr) * gk
+            dfr = gk - gravity * (h - hr) / (4.0 * h * h * gk)
+        residual = fl + fr + du
+        if residual > 0.0:
+            upper = h
+        else:
+            lower = h
+        step = residual / (dfl + dfr)
+        h_new = h - step
+        if not (h_new > lower and h_new < upper):
+            # Safeguard: keep the bracket (never needed for a concave f from inside it).
+            h_new = 0.5 * (lower + upper)
+            step = h - h_new
+        h = h_new
+        if abs(step) <= _NEWTON_RELATIVE_STEP * h:
+            break
+    # Velocity from the final depth (one more evaluation, so u* is consistent with h*).
+    if h <= hl:
+        fl = 2.0 * (math.sqrt(gravity * h) - al)
+    else:
+        fl = (h - hl) * math.sqrt(0.5 * gravity * (h + hl) / (h * hl))
+    if h <= hr:
+        fr = 2.0 * (math.sqrt(gravity * h) - ar)
+    else:
+        fr = (h - hr) * math.sqrt(0.5 * gravity * (h + hr) / (h * hr))
+    return h, 0.5 * (ul + ur) + 0.5 * (fr - fl)
+
+
+@njit(cache=True)
+def sample_star_kernel(hl, ul, vl, hr, ur, vr, h_star, u_star, xi, gravity):
+    """State (depth, normal velocity, tangential velocity) at x/t = xi of the Riemann problem whose
+    star state (from ``star_state_kernel``) is given. The tangential velocity is carried passively:
+    the left value left of the contact (x/t = u*), the right value right of it. Dry points return
+    zero velocities."""
+    if hl <= 0.0 and hr <= 0.0:
+        return 0.0, 0.0, 0.0
+    if hl == hr and ul == ur and vl == vr:
+        return hl, ul, vl
+    if hr <= 0.0:
+        al = math.sqrt(gravity * hl)
+        if xi <= ul - al:
+            return hl, ul, vl
+        if xi < ul + 2.0 * al:
+            a = (ul + 2.0 * al - xi) / 3.0
+            return a * a / gravity, (ul + 2.0 * al + 2.0 * xi) / 3.0, vl
+        return 0.0, 0.0, 0.0
+    if hl <= 0.0:
+        ar = math.sqrt(gravity * hr)
+        if xi >= ur + ar:
+            return hr, ur, vr
+        if xi > ur - 2.0 * ar:
+            a = (-ur + 2.0 * ar + xi) / 3.0
+            return a * a / gravity, (ur - 2.0 * ar + 2.0 * xi) / 3.0, vr
+        return 0.0, 0.0, 0.0
+    al = math.sqrt(gravity * hl)
+    ar = math.sqrt(gravity * hr)
+    if h_star <= 0.0:
+        # Dry middle: a left and a right rarefaction, each ending at a dry front.
+        if xi <= ul - al:
+            return hl, ul, vl
+        if xi < ul + 2.0 * al:
+            a = (ul + 2.0 * al - xi) / 3.0
+            return a * a / gravity, (ul + 2.0 * al + 2.0 * xi) / 3.0, vl
+        if xi >= ur + ar:
+            return hr, ur, vr
+        if xi > ur - 2.0 * ar:
+            a = (-ur + 2.0 * ar + xi) / 3.0
+            return a * a / gravity, (ur - 2.0 * ar + 2.0 * xi) / 3.0, vr
+        return 0.0, 0.0, 0.0
+    if xi <= u_star:
+        if h_star > hl:
+            shock_speed = ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl
+            if xi <= shock_speed:
+                return hl, ul, vl
+            return h_star, u_star, vl
+        if xi <= ul - al:
+            return hl, ul, vl
+        a_star = math.sqrt(gravity * h_star)
+        if xi >= u_star - a_star:
+            return h_star, u_star, vl
+        a = (ul + 2.0 * al - xi) / 3.0
+        return a * a / gravity, (ul + 2.0 * al + 2.0 * xi) / 3.0, vl
+    if h_star > hr:
+        shock_speed = ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr
+        if xi >= shock_speed:
+            return hr, ur, vr
+        return h_star, u_star, vr
+    if xi >= ur + ar:
+        return hr, ur, vr
+    a_star = math.sqrt(gravity * h_star)
+    if xi <= u_star + a_star:
+        return h_star, u_star, vr
+    a = (-ur + 2.0 * ar + xi) / 3.0
+    return a * a / gravity, (ur - 2.0 * ar + 2.0 * xi) / 3.0, vr
+
+
+@njit(cache=True)
+def sample_kernel(hl, ul, vl, hr, ur, vr, xi, gravity):
+    """Exact self-similar solution at x/t = xi: (depth, normal velocity, tangential velocity)."""
+    h_star, u_star = star_state_kernel(hl, ul, hr, ur, gravity)
+    return sample_star_kernel(hl, ul, vl, hr, ur, vr, h_star, u_star, xi, gravity)
+
+
+@njit(cache=True)
+def max_wave_speed_kernel(hl, ul, hr, ur, h_star, u_star, gravity):
+    """Largest |x/t| reached by any wave of the Riemann problem (shock, rarefaction head or tail,
+    dry front). Used for the time step, so it is exact rather than estimated."""
+    if hl <= 0.0 and hr <= 0.0:
+        return 0.0
+    if hr <= 0.0:
+        al = math.sqrt(gravity * hl)
+        return max(abs(ul - al), abs(ul + 2.0 * al))
+    if hl <= 0.0:
+        ar = math.sqrt(gravity * hr)
+        return max(abs(ur + ar), abs(ur - 2.0 * ar))
+    al = math.sqrt(gravity * hl)
+    ar = math.sqrt(gravity * hr)
+    if h_star <= 0.0:
+        return max(max(abs(ul - al), abs(ul + 2.0 * al)), max(abs(ur + ar), abs(ur - 2.0 * ar)))
+    if h_star > hl:
+        left = abs(ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl)
+    else:
+        left = max(abs(ul - al), abs(u_star - math.sqrt(gravity * h_star)))
+    if h_star > hr:
+        right = abs(ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr)
+    else:
+        right = max(abs(ur + ar), abs(u_star + math.sqrt(gravity * h_star)))
+    return max(left, right)
+
+
+@njit(cache=True)
+def sample_many_kernel(hl, ul, hr, ur, xi, gravity, depth_out, velocity_out):
+    """Exact solutions for arrays of Riemann problems (one xi each); throughput and plotting."""
+    for i in range(xi.shape[0]):
+        h_star, u_star = star_state_kernel(hl[i], ul[i], hr[i], ur[i], gravity)
+        h, u, _ = sample_star_kernel(hl[i], ul[i], 0.0, hr[i], ur[i], 0.0, h_star, u_star,
+                                     xi[i], gravity)
+        depth_out[i] = h
+        velocity_out[i] = u
+
+
+# --------------------------------------------------------------------------------------------
+# Apparent accelerations in the ship-fixed frame (DESIGN.md section 3)
+# --------------------------------------------------------------------------------------------
+@njit(cache=True)
+def interpolate_motion(table, time, row_hint):
+    """Linear interpolation of the motion table at ``time``; returns (roll, rate, acc, sway_acc,
+    heave_acc, row) where row is a hint for the next call. Constant outside the table."""
+    n_rows = table.shape[0]
+    if n_rows == 1 or time <= table[0, MOTION_TIME]:
+        return (table[0, 1], table[0, 2], table[0, 3], table[0, 4], table[0, 5], 0)
+    if time >= table[n_rows - 1, MOTION_TIME]:
+        r = n_rows - 1
+        return (table[r, 1], table[r, 2], table[r, 3], table[r, 4], table[r, 5], r)
+    row = row_hint
+    if row < 0 or row >= n_rows - 1 or table[row, MOTION_TIME] > time:
+        row = 0
+    while table[row + 1, MOTION_TIME] < time:
+        row += 1
+    t0 = table[row, MOTION_TIME]
+    t1 = table[row + 1, MOTION_TIME]
+    w = (time - t0) / (t1 - t0)
+    return ((1.0 - w) * table[row, 1] + w * table[row + 1, 1],
+            (1.0 - w) * table[row, 2] + w * table[row + 1, 2],
+            (1.0 - w) * table[row, 3] + w * table[row + 1, 3],
+            (1.0 - w) * table[row, 4] + w * table[row + 1, 4],
+            (1.0 - w) * table[row, 5] + w * table[row + 1, 5],
+            row)
+
+
+@njit(cache=True)
+def apparent_acceleration(y, z, v, roll, rate, acc, sway_acc, heave_acc, gravity, weights):
+    """Apparent acceleration felt by water at ship-frame point (y, z) moving at v along the deck.
+
+    Returns (along, normal): ``along`` is f_y (positive toward +y), ``normal`` is G, the effective
+    gravity pressing the water onto the deck (positive toward the deck). With
+    a_Oy = Ydd cos(phi) + Zdd sin(phi) and a_Oz = -Ydd sin(phi) + Zdd cos(phi):
+        f_y = -g sin(phi) - a_Oy + phi_dd z + phi_d^2 y
+        G   =  g cos(phi) + a_Oz + phi_dd y - phi_d^2 z + 2 phi_d v
+    each term scaled by its weight (TERM_* indices).
+    """
+    s = math.sin(roll)
+    c = math.cos(roll)
+    a_oy = sway_acc * c + heave_acc * s
+    a_oz = -sway_acc * s + heave_acc * c
+    w_heel = weights[TERM_HEEL_GRAVITY]
+    along = (-w_heel * gravity * s
+             - weights[TERM_TRANSLATION] * a_oy
+             + weights[TERM_ROLL_ACC_TANGENTIAL] * acc * z
+             + weights[TERM_CENTRIPETAL] * rate * rate * y)
+    normal = (gravity * (w_heel * c + (1.0 - w_heel))
+              + weights[TERM_TRANSLATION] * a_oz
+              + weights[TERM_ROLL_ACC_NORMAL] * acc * y
+              - weights[TERM_CENTRIPETAL] * rate * rate * z
+              + weights[TERM_CORIOLIS] * 2.0 * rate * v)
+    return along, normal
+
+
+@njit(cache=True)
+def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, heave_acc,
+                   gravity, weights, along_out, normal_out):
+    """Cell values of f_y and G, evaluated at each column's mid-depth z = floor_z + h/2 (the
+    exact depth average of the terms linear in z). Returns False if G <= 0 anywhere."""
+    ok = True
+    for i in range(depth.shape[0]):
+        along, normal = apparent_acceleration(cell_y[i], floor_z + 0.5 * depth[i], velocity[i],
+                                              roll, rate, acc, sway_acc, heave_acc, gravity,
+                                              weights)
+        along_out[i] = along
+        normal_out[i] = normal
+        if not normal > 0.0:
+            ok = False
+    return ok
+
+
+# --------------------------------------------------------------------------------------------
+# 1-D Glimm scheme, non-staggered (Toro 2001, section 7.3), well balanced
+# --------------------------------------------------------------------------------------------
+# The equations are dh/dt + d(hv)/dy = 0 and d(hv)/dt + d(hv^2 + G h^2/2)/dy = h f_y with G(y)
+# and f_y(y) from ``forcing_fields``. At rest they balance when d(G h^2/2)/dy = h f_y, i.e. when
+#     s = h sqrt(G)   satisfies   ds/dy = f_y / sqrt(G) =: q.
+# Each cell i is advanced in its own frame: the neighbour j is replaced by the state that is in
+# equilibrium with it at cell i (s_j shifted by the trapezoidal integral of q from y_j to y_i,
+# divided by sqrt(G_i), with its discharge h v kept), and the Riemann problem is solved with
+# gravity G_i. An equilibrium then
+# gives identical left and right states, the Riemann problem is trivial, and the sample returns the
+# cell's own state: the scheme is well balanced, wet or partly dry, for every steady combination of
+# forcing terms. Out of equilibrium the jump seen by the Riemann problem is the departure from
+# equilibrium, so the forcing acts through the exact wave dynamics rather than a split source step.
+# A dry neighbour is dry ground: it is a wall for a wet cell whose surface lies below that ground,
+# and otherwise (the water reaches over it) a dry bed the water may run onto.
+
+
+@njit(cache=True)
+def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_minus_y_j):
+    """State of neighbour j as seen from cell i's frame; a reflected state if j acts as a wall."""
+    shift = y_i_minus_y_j * 0.5 * (q_i + q_j)
+    if h_j <= 0.0:
+        if h_i > 0.0 and shift >= h_i * root_g_i:
+            return h_i, -u_i
+        return 0.0, 0.0
+    s = h_j * root_g_j + shift
+    if s <= 0.0:
+        return 0.0, 0.0
+    h = s / root_g_i
+    # The discharge h u, not the velocity, is carried over: the mass flux through the face is
+    # then the same whichever cell's frame solves it, and mass is conserved to first order in the
+    # frame shift. (Keeping u instead makes the two frames disagree by (shift) * u per face, which
+    # summed over the tank does not vanish with the cell size: at resonance, where the forcing and
+    # the flow are in phase, it pumped half the volume into the tank in ten roll periods.)
+    u = h_j * u_j / h
+    if h < h_j:
+        # Up a step the carried flow cannot exceed the critical (Froude 1) speed on the step,
+        # unless it arrived faster than that.
+        limit = max(abs(u_j), math.sqrt(root_g_i * root_g_i * h))
+        if u > limit:
+            u = limit
+        elif u < -limit:
+            u = -limit
+    return h, u
+
+
+@njit(cache=True)
+def _face_problem(depth, velocity, root_g, ratio, i, left_face, cell_width, boundary):
+    """Riemann data (hl, ul, hr, ur) on the left or right face of cell i, in cell i's frame."""
+    n = depth.shape[0]
+    h_i = depth[i]
+    u_i = velocity[i]
+    j = i - 1 if left_face else i + 1
+    if 0 <= j < n:
+        hn, un = _neighbour_in_frame(depth[j], velocity[j], root_g[j], ratio[j], h_i, u_i,
+                                     root_g[i], ratio[i],
+                                     cell_width if left_face else -cell_width)
+    elif boundary == BOUNDARY_WALL:
+        hn, un = h_i, -u_i
+    else:
+        hn, un = h_i, u_i
+    if left_face:
+        return hn, un, h_i, u_i
+    return h_i, u_i, hn, un
+
+
+@njit(cache=True)
+def volume_of(depth, cell_width):
+    total = 0.0
+    for i in range(depth.shape[0]):
+        total += depth[i]
+    return total * cell_width
+
+
+@njit(cache=True)
+def correct_volume(depth, velocity, cell_width, target_volume):
+    """Restore the volume by a uniform change of level over the wet cells (a level change keeps a
+    surface that is in equilibrium in equilibrium). Returns the volume added (m^3 per m)."""
+    added = 0.0
+    for _ in range(4):
+        deficit = target_volume - volume_of(depth, cell_width)
+        if deficit == 0.0:
+            break
+        n_wet = 0
+        for i in range(depth.shape[0]):
+            if depth[i] > 0.0:
+                n_wet += 1
+        if n_wet == 0:
+            break
+        level_change = deficit / (n_wet * cell_width)
+        for i in range(depth.shape[0]):
+            if depth[i] > 0.0:
+                new_depth = depth[i] + level_change
+                if new_depth <= 0.0:
+                    added -= depth[i] * cell_width
+                    depth[i] = 0.0
+                    velocity[i] = 0.0
+                else:
+                    added += level_change * cell_width
+                    depth[i] = new_depth
+        if abs(deficit) <= 1e-15 * abs(target_volume):
+            break
+    return added
+
+
+@njit(cache=True)
+def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
+                    weights, motion_table, boundary, sequence_index, k1, k2, dry_depth,
+                    target_volume, volume_correction, max_steps, diagnostics):
+    """Advance the tank from t_start to t_end in place.
+
+    One van der Corput number per step, shared by all cells; theta < 1/2 samples the Riemann
+    problem on a cell's left face at x/t = theta dy/dt, otherwise the right face at
+    (theta - 1) dy/dt. The time step makes the fastest wave of the problems solved in the step
+    cross at most ``cfl`` (< 1/2) of a cell, so no sample sees two problems' waves.
+
+    ``diagnostics`` (float64[6]) is updated: [0] steps taken, [1] volume added by the correction,
+    [2] largest Courant number used, [3] time reached, [4] last time step, [5] status.
+    Returns (status, next sequence index).
+    """
+    n = depth.shape[0]
+    along = np.empty(n)
+    normal = np.empty(n)
+    root_g = np.empty(n)
+    ratio = np.empty(n)
+    left_h = np.empty(n)
+    left_u = np.empty(n)
+    right_h = np.empty(n)
+    right_u = np.empty(n)
+    star_h = np.empty(n)
+    star_u = np.empty(n)
+    status = STATUS_OK
+    t = t_start
+    dt_guess = diagnostics[4]
+    if not dt_guess > 0.0:
+        # First call: a time step from the cell wave speeds, only to place the first forcing time.
+        fastest = 0.0
+        for i in range(n):
+            speed = abs(velocity[i]) + 2.0 * math.sqrt(gravity * max(depth[i], 0.0))
+            if speed > fastest:
+                fastest = speed
+        dt_guess = cfl * cell_width / fastest if fastest > 0.0 else 0.0
+    row = 0
+    steps = 0
+    added_volume = 0.0
+    max_courant = diagnostics[2]
+    while t < t_end:
+        if steps >= max_steps:
+            status = STATUS_STEP_LIMIT
+            break
+        remaining = t_end - t
+        t_mid = t + 0.5 * (dt_guess if 0.0 < dt_guess < remaining else remaining)
+        roll, rate, acc, sway_acc, heave_acc, row = interpolate_motion(motion_table, t_mid, row)
+        if not forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc,
+                              heave_acc, gravity, weights, along, normal):
+            status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
+            break
+        for i in range(n):
+            root_g[i] = math.sqrt(normal[i])
+            ratio[i] = along[i] / root_g[i]
+        theta = van_der_corput_kernel(sequence_index, k1, k2)
+        use_left_face = theta < 0.5
+        # Both faces of every cell are solved, so the time step is the same whichever face theta
+        # picks: a step that depended on theta would bias the mean wave speeds (a shock moves one
+        # cell with probability S dt / dy, so dt must not be correlated with the draw).
+        fastest = 0.0
+        for i in range(n):
+            h_i = depth[i]
+            u_i = velocity[i]
+            for face in range(2):
+                hl, ul, hr, ur = _face_problem(depth, velocity, root_g, ratio, i, face == 0,
+                                               cell_width, boundary)
+                hs, us = star_state_kernel(hl, ul, hr, ur, normal[i])
+                speed = max_wave_speed_kernel(hl, ul, hr, ur, hs, us, normal[i])
+                if speed > fastest:
+                    fastest = speed
+                if (face == 0) == use_left_face:
+                    left_h[i] = hl
+                    left_u[i] = ul
+                    right_h[i] = hr
+                    right_u[i] = ur
+                    star_h[i] = hs
+                    star_u[i] = us
+        if fastest > 0.0:
+            dt = cfl * cell_width / fastest
+        else:
+            dt = remaining
+        if dt >= remaining:
+            dt = remaining
+        courant = fastest * dt / cell_width
+        if courant > max_courant:
+            max_courant = courant
+        xi = (theta if use_left_face else theta - 1.0) * cell_width / dt
+        finite = True
+        for i in range(n):
+            h, u, _ = sample_star_kernel(left_h[i], left_u[i], 0.0, right_h[i], right_u[i], 0.0,
+                                         star_h[i], star_u[i], xi, normal[i])
+            if h < dry_depth:
+                h = 0.0
+                u = 0.0
+            if not (math.isfinite(h) and math.isfinite(u)):
+                finite = False
+            depth[i] = h
+            velocity[i] = u
+        if not finite:
+            status = STATUS_NONFINITE_STATE
+            break
+        if volume_correction:
+            added_volume += correct_volume(depth, velocity, cell_width, target_volume)
+        sequence_index += 1
+        steps += 1
+        dt_guess = dt
+        t = t_end if dt == remaining else t + dt
+    diagnostics[0] += steps
+    diagnostics[1] += added_volume
+    diagnostics[2] = max_courant
+    diagnostics[3] = t
+    diagnostics[4] = dt_guess
+    diagnostics[5] = status
+    return status, sequence_index
+
+
+# --------------------------------------------------------------------------------------------
+# Loads of the water on the ship
+# --------------------------------------------------------------------------------------------
+@njit(cache=True)
+def _wall_depth(h_cell, root_g_cell, q_cell, distance, normal_wall):
+    """Depth at a wall half a cell from the boundary cell centre, by hydrostatic extrapolation
+    (s = h sqrt(G) grows at q = f_y / sqrt(G)): at a wall v = 0 and Dv/Dt = 0, so the local
+    pressure gradient there is the hydrostatic one."""
+    if h_cell <= 0.0:
+        return 0.0
+    s = h_cell * root_g_cell + distance * q_cell
+    if s <= 0.0:
+        return 0.0
+    return s / math.sqrt(normal_wall)
+
+
+@njit(cache=True)
+def pressure_loads(depth, velocity, cell_y, cell_width, floor_z, walls, roll, rate, acc,
+                   sway_acc, heave_acc, gravity, weights, density):
+    """Force (y, z) and roll moment about G exerted by the water on the tank, per metre of tank
+    length, ship axes, from the pressure on the floor (rho G h) and on the two side walls
+    (rho G h^2 / 2, acting at h/3 above the floor). ``walls`` False (open ends) keeps the floor
+    only. Returns (force_y, force_z, roll_moment, wall_depth_left, wall_depth_right)."""
+    n = depth.shape[0]
+    force_y = 0.0
+    force_z = 0.0
+    moment = 0.0
+    for i in range(n):
+        h = depth[i]
+        if h <= 0.0:
+            continue
+        _, normal = apparent_acceleration(cell_y[i], floor_z + 0.5 * h, velocity[i], roll, rate,
+                                          acc, sway_acc, heave_acc, gravity, weights)
+        floor_force = density * normal * h * cell_width
+        force_z -= floor_force
+        moment -= floor_force * cell_y[i]
+    h_left = 0.0
+    h_right = 0.0
+    if walls:
+        for side in range(2):
+            i = 0 if side == 0 else n - 1
+            h = depth[i]
+            along, normal = apparent_acceleration(cell_y[i], floor_z + 0.5 * h, velocity[i], roll,
+                                                  rate, acc, sway_acc, heave_acc, gravity, weights)
+            distance = -0.5 * cell_width if side == 0 else 0.5 * cell_width
+            y_wall = cell_y[i] + distance
+            _, normal_wall = apparent_acceleration(y_wall, floor_z + 0.5 * h, 0.0, roll, rate, acc,
+                                                   sway_acc, heave_acc, gravity, weights)
+            root_g = math.sqrt(normal)
+            h_wall = _wall_depth(h, root_g, along / root_g, distance, normal_wall)
+            wall_force = 0.5 * density * normal_wall * h_wall * h_wall
+            lever = floor_z + h_wall / 3.0
+            if side == 0:
+                h_left = h_wall
+                force_y -= wall_force
+                moment += lever * wall_force
+            else:
+                h_right = h_wall
+                force_y += wall_force
+                moment -= lever * wall_force
+    return force_y, force_z, moment, h_left, h_right
+
+
+@njit(cache=True)
+def momentum_loads(depth, velocity, cell_y, cell_width, floor_z, roll, rate, acc, sway_acc,
+                   heave_acc, gravity, weights, density):
+    """The same loads from the momentum balance of the water: the apparent body forces on the
+    water minus the rate of change of its momentum must be what the water pushes on the ship.
+    Returns (body_force_y, body_force_z, body_moment, momentum_y, angular_momentum); the caller
+    subtracts the time derivatives of the last two. Angular momentum about G in the ship frame is
+    -rho sum z_mean h v dy (shallow water: no vertical velocity)."""
+    force_y = 0.0
+    force_z = 0.0
+    moment = 0.0
+    momentum = 0.0
+    angular = 0.0
+    w_tan = weights[TERM_ROLL_ACC_TANGENTIAL]
+    for i in range(depth.shape[0]):
+        h = depth[i]
+        if h <= 0.0:
+            continue
+        z_mean = floor_z + 0.5 * h
+        along, normal = apparent_acceleration(cell_y[i], z_mean, velocity[i], roll, rate, acc,
+                                              sway_acc, heave_acc, gravity, weights)
+        mass = density * h * cell_width
+        force_y += mass * along
+        force_z -= mass * normal
+        # Moment of the column: -y * (normal force) - integral of z f_y(z) over the column, where
+        # f_y is linear in z through the roll-acceleration term (second moment h^3/12).
+        moment += -cell_y[i] * mass * normal - mass * along * z_mean \
+            - w_tan * acc * density * cell_width * h * h * h / 12.0
+        momentum += mass * velocity[i]
+        angular -= mass * z_mean * velocity[i]
+    return force_y, force_z, moment, momentum, angular

@@ -1,0 +1,349 @@
+"""Glimm's random-choice method for the water in a tank across the ship (1-D, ship-fixed frame).
+
+Scheme: non-staggered random choice (Toro 2001, section 7.3.2). Every step solves one exact Riemann
+problem per cell and replaces the cell by the exact solution sampled at one point of its half-cell
+next to the face given by the step's van der Corput number. Chosen over Chorin's staggered form
+because the grid stays fixed: walls sit on cell faces every step, the loads and the volume are
+sums over the same cells every step, and the 2-D solver can reuse it dimension by dimension.
+Chorin's form halves the work per half step but puts the walls half a cell inside the tank on
+alternate half steps.
+
+Forcing: the ship-frame accelerations enter through the Riemann problems themselves (see the
+comment above ``advance_glimm1d`` in ``_kernels.py``), which makes the scheme exactly well
+balanced: a tank held at a steady heel, sway acceleration, roll rate or any steady mix of them and
+started from its hydrostatic surface (a plane, or a wedge when part of the floor is dry) stays
+there, at rest, to rounding. The time loop runs in compiled code; Python is entered once per call
+of ``run`` or once per output time of ``solve``.
+
+Volume: a random-choice sample does not conserve volume exactly. After every step the lost or
+gained volume is given back by a uniform change of level over the wet cells (switch
+``volume_correction``); the volume handed back is counted in ``volume_added``.
+"""
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import _kernels as k
+from .motion import ForcingTerms, TankMotion, motion_at, motion_table
+
+logger = logging.getLogger(__name__)
+
+STATUS_MESSAGES = {
+    k.STATUS_NONPOSITIVE_NORMAL_GRAVITY: "the effective gravity normal to the deck became <= 0 "
+                                         "(the water would leave the floor): the shallow-water "
+                                         "model does not apply to this motion",
+    k.STATUS_NONFINITE_STATE: "a depth or velocity became non-finite",
+    k.STATUS_STEP_LIMIT: "the step limit was reached",
+}
+
+# Above this fill ratio h/b plain shallow-water sloshing is measurably too fast (no dispersion).
+SHALLOW_FILL_RATIO_LIMIT = 0.15
+
+
+class SloshingError(RuntimeError):
+    """The water model cannot continue (the message says why and when)."""
+
+
+@dataclass(frozen=True)
+class SloshingHistory:
+    """Output of ``Glimm1D.solve``: one row per output time.
+
+    time (s); depth, velocity (m, m/s; time x cell); force_y, force_z (N/m) and roll_moment (N m/m)
+    exerted by the water on the ship per metre of tank length; volume (m^3/m).
+    """
+    time: np.ndarray
+    depth: np.ndarray
+    velocity: np.ndarray
+    force_y: np.ndarray
+    force_z: np.ndarray
+    roll_moment: np.ndarray
+    volume: np.ndarray
+
+
+def _positive(name, value, unit):
+    value = float(value)
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} = {value!r}: must be finite and > 0 {unit}")
+    return value
+
+
+def _finite(name, value, unit):
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} = {value!r}: must be finite ({unit})")
+    return value
+
+
+class Glimm1D:
+    """Shallow water across one tank, in the ship-fixed frame.
+
+    Parameters
+    ----------
+    n_cells : number of cells across the tank.
+    length : breadth of the tank across the ship, m.
+    g : gravity, m/s2.
+    cfl : Courant number of the sampling, in (0, 0.5]: the fastest wave of a step crosses at most
+        this fraction of a cell, so a sample never sees two Riemann problems.
+    boundary : "wall" (reflecting) or "open" (transmissive: zero-gradient ghost cells).
+    floor_z, center_y : height of the tank floor and position of its centre line relative to G in
+        ship axes, m.
+    sequence_start : index of the first van der Corput number used.
+    density : water density, kg/m3 (used by the loads only).
+    terms : ForcingTerms, which apparent-acceleration terms act.
+    dry_depth : depths below this (m) are set to a dry bed.
+    volume_correction : restore the volume after every step (see module docstring); default on
+        for walls, and not allowed with open boundaries (water leaves through them).
+    k1, k2 : the van der Corput sequence parameters.
+    """
+
+    def __init__(self, n_cells, length, g=9.81, cfl=0.45, boundary="wall", floor_z=0.0,
+                 center_y=0.0, sequence_start=1, *, density=1025.0, terms=None,
+                 dry_depth=1e-9, volume_correction=None, k1=5, k2=3, max_steps=100_000_000):
+        if int(n_cells) != n_cells or n_cells < 2:
+            raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
+        self.n_cells = int(n_cells)
+        self.length = _positive("length", length, "m")
+        self.g = _positive("g", g, "m/s2")
+        cfl = float(cfl)
+        if not (0.0 < cfl <= 0.5):
+            raise ValueError(f"cfl = {cfl!r}: the random-choice Courant number must lie in "
+                             "(0, 0.5]")
+        self.cfl = cfl
+        if boundary not in ("wall", "open"):
+            raise ValueError(f"boundary = {boundary!r}: must be 'wall' or 'open'")
+        self.boundary = boundary
+        self.floor_z = _finite("floor_z", floor_z, "m")
+        self.center_y = _finite("center_y", center_y, "m")
+        if int(sequence_start) != sequence_start or sequence_start < 0:
+            raise ValueError(f"sequence_start = {sequence_start!r}: must be an integer >= 0")
+        self.sequence_start = int(sequence_start)
+        self.sequence_index = self.sequence_start
+        self.density = _positive("density", density, "kg/m3")
+        self.terms = ForcingTerms() if terms is None else terms
+        if not isinstance(self.terms, ForcingTerms):
+            raise TypeError("terms must be a ForcingTerms")
+        self.dry_depth = float(dry_depth)
+        if not (math.isfinite(self.dry_depth) and self.dry_depth >= 0.0):
+            raise ValueError(f"dry_depth = {dry_depth!r}: must be finite and >= 0 m")
+        if volume_correction is None:
+            volume_correction = boundary == "wall"
+        if volume_correction and boundary != "wall":
+            raise ValueError("volume_correction = True needs boundary = 'wall': through open "
+                             "boundaries the volume changes physically")
+        self.volume_correction = bool(volume_correction)
+        self.k1 = int(k1)
+        self.k2 = int(k2)
+        if self.k1 < 2 or not 1 <= self.k2 < self.k1 or math.gcd(self.k1, self.k2) != 1:
+            raise ValueError(f"(k1, k2) = ({k1}, {k2}): need k1 >= 2 and 1 <= k2 < k1 coprime")
+        self.max_steps = int(max_steps)
+        self.cell_width = self.length / self.n_cells
+        self.cell_y = self.center_y + (np.arange(self.n_cells) + 0.5) * self.cell_width \
+            - 0.5 * self.length
+        self._weights = self.terms.weights()
+        # [steps, volume added, max Courant, time reached, last dt, status]
+        self._diagnostics = np.zeros(6)
+        self._warned_fill_ratio = False
+
+    # ---- diagnostics -------------------------------------------------------------------------
+    @property
+    def steps(self):
+        """Time steps taken so far by this solver."""
+        return int(self._diagnostics[0])
+
+    @property
+    def volume_added(self):
+        """Net volume (m^3 per m) the volume correction has given back so far (negative: taken)."""
+        return float(self._diagnostics[1])
+
+    @property
+    def max_courant(self):
+        """Largest Courant number of the sampling used so far."""
+        return float(self._diagnostics[2])
+
+    @property
+    def time_step(self):
+        """The last time step taken, s."""
+        return float(self._diagnostics[4])
+
+    def volume(self, h):
+        """Water volume per metre of tank length, m^3/m."""
+        return k.volume_of(np.ascontiguousarray(h, dtype=float), self.cell_width)
+
+    # ---- state checks ------------------------------------------------------------------------
+    def _state(self, h, u):
+        h = np.array(h, dtype=float)
+        u = np.array(u, dtype=float)
+        if h.shape != (self.n_cells,):
+            raise ValueError(f"h0 has shape {h.shape}: must be ({self.n_cells},)")
+        if u.shape != (self.n_cells,):
+            raise ValueError(f"u0 has shape {u.shape}: must be ({self.n_cells},)")
+        if not np.all(np.isfinite(h)) or np.any(h < 0.0):
+            bad = int(np.flatnonzero(~np.isfinite(h) | (h < 0.0))[0])
+            raise ValueError(f"h0[{bad}] = {h[bad]!r}: depths must be finite and >= 0 m")
+        if not np.all(np.isfinite(u)):
+            bad = int(np.flatnonzero(~np.isfinite(u))[0])
+            raise ValueError(f"u0[{bad}] = {u[bad]!r}: velocities must be finite (m/s)")
+        dry = h < self.dry_depth
+        h[dry] = 0.0
+        u[dry] = 0.0
+        return h, u
+
+    def _warn_fill_ratio(self, h):
+        if self._warned_fill_ratio or self.boundary != "wall":
+            return
+        ratio = self.volume(h) / self.length ** 2
+        if ratio > SHALLOW_FILL_RATIO_LIMIT:
+            mean_depth = ratio * self.length
+            swe = 2.0 * self.length / math.sqrt(self.g * mean_depth)
+            omega2 = math.pi * self.g / self.length * math.tanh(math.pi * mean_depth / self.length)
+            linear = 2.0 * math.pi / math.sqrt(omega2)
+            logger.warning("fill ratio h/b = %.3f > %.2f: shallow-water sloshing has no "
+                           "dispersion; its first-mode period %.2f s is shorter than the linear "
+                           "%.2f s (use the oscillator model for deep fills)",
+                           ratio, SHALLOW_FILL_RATIO_LIMIT, swe, linear)
+        self._warned_fill_ratio = True
+
+    def _table(self, motion, t_start, t_end, h, u):
+        wave_speed = float(np.max(np.abs(u) + np.sqrt(self.g * h)))
+        spacing = self.cfl * self.cell_width / max(wave_speed, 1e-3)
+        spacing = min(spacing, max(t_end - t_start, 1e-12))
+        return motion_table(motion, t_start, t_end, spacing)
+
+    # ---- time stepping -----------------------------------------------------------------------
+    def _advance(self, h, u, t_start, t_end, table):
+        volume = k.volume_of(h, self.cell_width)
+        status, self.sequence_index = k.advance_glimm1d(
+            h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
+            self.cfl, self.g, self._weights, table, 0 if self.boundary == "wall" else 1,
+            self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
+            self.volume_correction, self.max_steps, self._diagnostics)
+        if status != k.STATUS_OK:
+            raise SloshingError(f"{STATUS_MESSAGES[status]} at t = {self._diagnostics[3]:.6g} s "
+                                f"(started at {t_start:.6g} s)")
+
+    def run(self, h0, u0, t_end, motion=None, t_start=0.0):
+        """Advance depths ``h0`` (m) and velocities ``u0`` (m/s) from ``t_start`` to ``t_end`` (s).
+
+        ``motion``: None (fixed frame), a TankMotion (held constant) or a callable t -> TankMotion
+        (prescribed motion; tabulated at about the sloshing time step and interpolated linearly).
+        Returns new arrays (h, u); the sequence index carries on from call to call.
+        """
+        t_start = _finite("t_start", t_start, "s")
+        t_end = _finite("t_end", t_end, "s")
+        if t_end < t_start:
+            raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
+        h, u = self._state(h0, u0)
+        self._warn_fill_ratio(h)
+        if t_end > t_start:
+            self._advance(h, u, t_start, t_end, self._table(motion, t_start, t_end, h, u))
+        return h, u
+
+    def solve(self, h0, u0, output_times, motion=None):
+        """Run through increasing ``output_times`` (s; the first is the start) and return a
+        SloshingHistory with the state, the loads and the volume at each of them."""
+        times = np.asarray(output_times, dtype=float)
+        if times.ndim != 1 or times.size < 1 or not np.all(np.isfinite(times)) \
+                or np.any(np.diff(times) <= 0.0):
+            raise ValueError("output_times must be a finite, strictly increasing 1-D sequence (s)")
+        h, u = self._state(h0, u0)
+        self._warn_fill_ratio(h)
+        table = self._table(motion, times[0], times[-1], h, u)
+        n = times.size
+        depth = np.empty((n, self.n_cells))
+        velocity = np.empty((n, self.n_cells))
+        loads = np.empty((n, 3))
+        volume = np.empty(n)
+        for i, t in enumerate(times):
+            if i > 0:
+                self._advance(h, u, times[i - 1], t, table)
+            depth[i] = h
+            velocity[i] = u
+            loads[i] = self.loads(h, u, motion_at(motion, t))
+            volume[i] = self.volume(h)
+        return SloshingHistory(times, depth, velocity, loads[:, 0], loads[:, 1], loads[:, 2],
+                               volume)
+
+    # ---- loads -------------------------------------------------------------------------------
+    def _motion_args(self, motion):
+        m = TankMotion() if motion is None else motion
+        if not isinstance(m, TankMotion):
+            raise TypeError("loads need the TankMotion at the instant of the state")
+        return m.roll, m.roll_rate, m.roll_acc, m.sway_acc, m.heave_acc
+
+    def loads(self, h, u, motion=None):
+        """(force_y N/m, force_z N/m, roll_moment N m/m): what the water exerts on the ship per
+        metre of tank length, ship axes, roll moment about G positive in the +roll sense; from the
+        pressure on the floor and the side walls ("open" boundaries: floor only)."""
+        h = np.ascontiguousarray(h, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
+        fy, fz, m, _, _ = k.pressure_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
+                                           self.boundary == "wall", *self._motion_args(motion),
+                                           self.g, self._weights, self.density)
+        return fy, fz, m
+
+    def wall_depths(self, h, u, motion=None):
+        """Depths at the port (+y) and starboard (-y) walls by hydrostatic extrapolation, m:
+        returned as (left = -y wall, right = +y wall)."""
+        h = np.ascontiguousarray(h, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
+        _, _, _, left, right = k.pressure_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
+                                                True, *self._motion_args(motion), self.g,
+                                                self._weights, self.density)
+        return left, right
+
+    def momentum_loads(self, h, u, motion=None):
+        """Independent evaluation of the loads from the momentum balance of the water.
+
+        Returns (body_force_y, body_force_z, body_moment, momentum_y, angular_momentum): the
+        apparent body forces on the water (N/m, N m/m) and its momentum (kg m/s per m) and angular
+        momentum about G (kg m^2/s per m). The load on the ship is the body force minus the rate of
+        change of the corresponding momentum (the caller differences successive states)."""
+        h = np.ascontiguousarray(h, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
+        return k.momentum_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
+                                *self._motion_args(motion), self.g, self._weights, self.density)
+
+    # ---- initial states ----------------------------------------------------------------------
+    def hydrostatic_state(self, fill_depth=None, motion=None, volume=None):
+        """Depths (and zero velocities) of the discrete equilibrium of this scheme under the steady
+        ``motion`` (a TankMotion, held): a plane surface under heel or sway acceleration, a wedge
+        when part of the floor is dry, a parabola under a steady roll rate. Give the fill depth at
+        rest upright (m) or the volume (m^3 per m)."""
+        if (fill_depth is None) == (volume is None):
+            raise ValueError("give exactly one of fill_depth (m) or volume (m^3 per m)")
+        if volume is None:
+            volume = _positive("fill_depth", fill_depth, "m") * self.length
+        volume = _positive("volume", volume, "m^3 per m")
+        m = TankMotion() if motion is None else motion
+        h = np.full(self.n_cells, volume / self.length)
+        u = np.zeros(self.n_cells)
+        along = np.empty(self.n_cells)
+        normal = np.empty(self.n_cells)
+        for _ in range(100):
+            if not k.forcing_fields(h, u, self.cell_y, self.floor_z, *self._motion_args(m),
+                                    self.g, self._weights, along, normal):
+                raise SloshingError("the effective gravity normal to the deck is <= 0 for this "
+                                    "motion: no hydrostatic state")
+            root_g = np.sqrt(normal)
+            q = along / root_g
+            potential = np.concatenate([[0.0], np.cumsum(0.5 * (q[1:] + q[:-1]))]) \
+                * self.cell_width
+
+            def excess(level):
+                return np.sum(np.maximum(level + potential, 0.0) / root_g) * self.cell_width \
+                    - volume
+
+            low = -np.max(potential)
+            high = low + volume / self.cell_width * np.max(root_g) + 1.0
+            level = brentq(excess, low, high, xtol=1e-15 * (abs(high) + 1.0), rtol=1e-15,
+                           maxiter=500)
+            h_new = np.maximum(level + potential, 0.0) / root_g
+            h_new[h_new < self.dry_depth] = 0.0
+            converged = np.max(np.abs(h_new - h)) <= 1e-15 * np.max(h_new)
+            h = h_new
+            if converged:
+                break
+        return h, u

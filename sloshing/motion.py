@@ -1,0 +1,154 @@
+"""Motion of a tank in the ship-fixed frame, and the switches of the apparent-acceleration terms."""
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from . import _kernels as k
+
+
+@dataclass(frozen=True)
+class TankMotion:
+    """Instantaneous motion of the ship carrying the tank (DESIGN.md section 3).
+
+    roll (rad), roll_rate (rad/s), roll_acc (rad/s2): roll of the ship, positive lifting port (+y).
+    sway_acc, heave_acc (m/s2): acceleration of G in earth axes (Y across, Z up).
+    """
+    roll: float = 0.0
+    roll_rate: float = 0.0
+    roll_acc: float = 0.0
+    sway_acc: float = 0.0
+    heave_acc: float = 0.0
+
+    def __post_init__(self):
+        units = {"roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2",
+                 "sway_acc": "m/s2", "heave_acc": "m/s2"}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                raise ValueError(f"TankMotion.{f.name} = {value!r}: must be a number "
+                                 f"({units[f.name]})") from None
+            if not math.isfinite(number):
+                raise ValueError(f"TankMotion.{f.name} = {value!r}: must be finite "
+                                 f"({units[f.name]})")
+            object.__setattr__(self, f.name, number)
+
+    def as_row(self, time=0.0):
+        return (time, self.roll, self.roll_rate, self.roll_acc, self.sway_acc, self.heave_acc)
+
+
+@dataclass(frozen=True)
+class ForcingTerms:
+    """Which terms of the apparent acceleration act on the water (all on by default).
+
+    heel_gravity: gravity resolved in ship axes, -g sin(phi) along the deck and g cos(phi) normal
+        to it; off, the water feels g normal to the deck whatever the roll.
+    translation: the acceleration of G (sway and heave), -a_Oy along and +a_Oz normal.
+    roll_acceleration: the Euler term along the deck, +phi_dd z.
+    normal_roll_acceleration: the Euler term normal to the deck, +phi_dd y: the variation of G
+        across the tank (about 11 % of g at the walls of the de Kat compartment).
+    centripetal: +phi_d^2 y along, -phi_d^2 z normal.
+    coriolis: +2 phi_d v normal to the deck (the along-deck 2 phi_d w vanishes in shallow water).
+    """
+    heel_gravity: bool = True
+    translation: bool = True
+    roll_acceleration: bool = True
+    normal_roll_acceleration: bool = True
+    centripetal: bool = True
+    coriolis: bool = True
+
+    def weights(self):
+        w = np.zeros(k.N_TERMS)
+        w[k.TERM_HEEL_GRAVITY] = self.heel_gravity
+        w[k.TERM_TRANSLATION] = self.translation
+        w[k.TERM_ROLL_ACC_TANGENTIAL] = self.roll_acceleration
+        w[k.TERM_ROLL_ACC_NORMAL] = self.normal_roll_acceleration
+        w[k.TERM_CENTRIPETAL] = self.centripetal
+        w[k.TERM_CORIOLIS] = self.coriolis
+        return w
+
+
+@dataclass(frozen=True)
+class HarmonicRoll:
+    """Prescribed harmonic roll phi = amplitude sin(2 pi t / period + phase), optionally started
+    smoothly: over ``ramp_time`` the amplitude grows as (1 - cos(pi t / ramp_time)) / 2, so rate and
+    acceleration start from the values of a smooth motion. Angles in rad, times in s."""
+    amplitude: float
+    period: float
+    phase: float = 0.0
+    ramp_time: float = 0.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.period) and self.period > 0.0):
+            raise ValueError(f"HarmonicRoll.period = {self.period!r}: must be > 0 s")
+        if not math.isfinite(self.amplitude):
+            raise ValueError(f"HarmonicRoll.amplitude = {self.amplitude!r}: must be finite (rad)")
+        if not (math.isfinite(self.ramp_time) and self.ramp_time >= 0.0):
+            raise ValueError(f"HarmonicRoll.ramp_time = {self.ramp_time!r}: must be >= 0 s")
+
+    def table(self, times):
+        """Rows (t, roll, rate, acc, 0, 0) at the given times, vectorised and exact."""
+        t = np.asarray(times, dtype=float)
+        omega = 2.0 * math.pi / self.period
+        arg = omega * t + self.phase
+        base = self.amplitude * np.sin(arg)
+        base_d = self.amplitude * omega * np.cos(arg)
+        base_dd = -self.amplitude * omega ** 2 * np.sin(arg)
+        if self.ramp_time > 0.0:
+            nu = math.pi / self.ramp_time
+            inside = t < self.ramp_time
+            ramp = np.where(inside, 0.5 * (1.0 - np.cos(nu * t)), 1.0)
+            ramp_d = np.where(inside, 0.5 * nu * np.sin(nu * t), 0.0)
+            ramp_dd = np.where(inside, 0.5 * nu ** 2 * np.cos(nu * t), 0.0)
+        else:
+            ramp, ramp_d, ramp_dd = 1.0, 0.0, 0.0
+        roll = ramp * base
+        rate = ramp_d * base + ramp * base_d
+        acc = ramp_dd * base + 2.0 * ramp_d * base_d + ramp * base_dd
+        zeros = np.zeros_like(t)
+        return np.column_stack([t, roll, rate, acc, zeros, zeros])
+
+    def __call__(self, time):
+        row = self.table(np.array([time]))[0]
+        return TankMotion(*row[1:])
+
+
+def motion_table(motion, t_start, t_end, spacing):
+    """The motion as a table the kernels interpolate linearly: one row for None or a TankMotion,
+    rows every ``spacing`` seconds for a callable t -> TankMotion (or an object with a vectorised
+    ``table(times)`` method, such as HarmonicRoll)."""
+    if motion is None:
+        return np.array([TankMotion().as_row()], dtype=float)
+    if isinstance(motion, TankMotion):
+        return np.array([motion.as_row()], dtype=float)
+    if not callable(motion) and not hasattr(motion, "table"):
+        raise TypeError(f"motion = {motion!r}: must be None, a TankMotion or a callable "
+                        "t -> TankMotion")
+    n_intervals = max(1, int(math.ceil((t_end - t_start) / spacing)))
+    times = np.linspace(t_start, t_end, n_intervals + 1)
+    if hasattr(motion, "table"):
+        table = np.asarray(motion.table(times), dtype=float)
+    else:
+        rows = []
+        for t in times:
+            m = motion(float(t))
+            if not isinstance(m, TankMotion):
+                raise TypeError(f"motion({t}) returned {type(m).__name__}: a motion callable must "
+                                "return a TankMotion")
+            rows.append(m.as_row(float(t)))
+        table = np.array(rows, dtype=float)
+    if table.ndim != 2 or table.shape[1] != 6 or not np.all(np.isfinite(table)):
+        raise ValueError("the motion table must be finite with columns "
+                         "(t, roll, roll_rate, roll_acc, sway_acc, heave_acc)")
+    return np.ascontiguousarray(table)
+
+
+def motion_at(motion, time):
+    """The TankMotion at ``time`` for any accepted form of motion."""
+    if motion is None:
+        return TankMotion()
+    if isinstance(motion, TankMotion):
+        return motion
+    return motion(float(time))
