@@ -37,6 +37,10 @@ N_TERMS = 6
 BOUNDARY_WALL = 0
 BOUNDARY_OPEN = 1
 
+# Largest factor by which carrying a neighbour's discharge into a thinner column may raise its
+# velocity (see _neighbour_in_frame).
+MAX_VELOCITY_GAIN = 1.5
+
 STATUS_OK = 0
 STATUS_NONPOSITIVE_NORMAL_GRAVITY = 1
 STATUS_NONFINITE_STATE = 2
@@ -49,17 +53,31 @@ STATUS_STEP_LIMIT = 3
 @njit(cache=True)
 def van_der_corput_kernel(n, k1, k2):
     """Generalised van der Corput number: the base-k1 digits of n, each multiplied by k2 mod k1,
-    mirrored about the radix point. (k1, k2) = (5, 3) gives 0.6, 0.2, 0.8, 0.4, 0.12, ..."""
-    # Integer numerator and denominator, one division at the end: the result is the correctly
-    # rounded rational (0.6, not 0.6000000000000001) for n < k1**27.
+    mirrored about the radix point. (k1, k2) = (5, 3) gives 0.6, 0.2, 0.8, 0.4, 0.12, ...
+
+    While k1**digits <= 2**53 the number is an integer ratio divided once, so it is correctly
+    rounded (0.6, not 0.6000000000000001); beyond, it is summed from the last digit inwards, which
+    is within an ulp or two and never overflows (any non-negative int64 n)."""
     numerator = 0
     denominator = 1
-    while n > 0:
-        digit = n % k1
-        numerator = numerator * k1 + (k2 * digit) % k1
+    m = n
+    while m > 0 and denominator <= 9007199254740992 // k1:
+        numerator = numerator * k1 + (k2 * (m % k1)) % k1
         denominator *= k1
-        n //= k1
-    return numerator / denominator
+        m //= k1
+    if m == 0:
+        return numerator / denominator
+    digits = np.empty(64, dtype=np.int64)
+    count = 0
+    m = n
+    while m > 0:
+        digits[count] = (k2 * (m % k1)) % k1
+        count += 1
+        m //= k1
+    theta = 0.0
+    for j in range(count - 1, -1, -1):
+        theta = (digits[j] + theta) / k1
+    return theta
 
 
 # --------------------------------------------------------------------------------------------
@@ -106,8 +124,10 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
     if h_tr <= h_min:
         return h_tr, 0.5 * (ul + ur) + al - ar
     # At least one shock: the root lies in (h_min, h_tr]. Start from Toro's two-shock estimate.
-    gl = math.sqrt(0.5 * gravity * (h_tr + hl) / (h_tr * hl))
-    gr = math.sqrt(0.5 * gravity * (h_tr + hr) / (h_tr * hr))
+    # g_K = sqrt(g (h + h_K) / (2 h h_K)) written as sqrt((h + h_K) / (2 h)) g / a_K: the product
+    # h h_K would underflow or overflow for extreme (but valid) depths.
+    gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * gravity / al
+    gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * gravity / ar
     h = (gl * hl + gr * hr - du) / (gl + gr)
     lower = h_min
     upper = h_tr
@@ -125,39 +145,49 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
             fl = 2.0 * (a - al)
             dfl = gravity / a
         else:
-            gk = math.sqrt(0.5 * gravity * (h + hl) / (h * hl))
+            gk = math.sqrt(0.5 * (h + hl) / h) * gravity / al
             fl = (h - hl) * gk
-            dfl = gk - gravity * (h - hl) / (4.0 * h * h * gk)
+            dfl = gk - gravity * ((h - hl) / h) / (4.0 * h * gk)
         if h <= hr:
             fr = 2.0 * (a - ar)
             dfr = gravity / a
         else:
-            gk = math.sqrt(0.5 * gravity * (h + hr) / (h * hr))
+            gk = math.sqrt(0.5 * (h + hr) / h) * gravity / ar
             fr = (h - hr) * gk
-            dfr = gk - gravity * (h - hr) / (4.0 * h * h * gk)
+            dfr = gk - gravity * ((h - hr) / h) / (4.0 * h * gk)
         residual = fl + fr + du
+        if residual == 0.0:
+            break
         if residual > 0.0:
             upper = h
         else:
             lower = h
         step = residual / (dfl + dfr)
         h_new = h - step
-        if not (h_new > lower and h_new < upper):
-            # Safeguard: keep the bracket (never needed for a concave f from inside it).
-            h_new = 0.5 * (lower + upper)
+        newton = True
+        if not (h_new >= lower and h_new <= upper):
+            # Safeguard: stay in the bracket (geometric bisection when it spans decades, as it
+            # does for a shock onto a very thin layer). Only a Newton step may end the iteration.
+            newton = False
+            if upper > 4.0 * lower:
+                h_new = math.sqrt(lower) * math.sqrt(upper)
+            else:
+                h_new = 0.5 * (lower + upper)
             step = h - h_new
+        if h_new == h:
+            break
         h = h_new
-        if abs(step) <= _NEWTON_RELATIVE_STEP * h:
+        if newton and abs(step) <= _NEWTON_RELATIVE_STEP * h:
             break
     # Velocity from the final depth (one more evaluation, so u* is consistent with h*).
     if h <= hl:
         fl = 2.0 * (math.sqrt(gravity * h) - al)
     else:
-        fl = (h - hl) * math.sqrt(0.5 * gravity * (h + hl) / (h * hl))
+        fl = (h - hl) * (math.sqrt(0.5 * (h + hl) / h) * gravity / al)
     if h <= hr:
         fr = 2.0 * (math.sqrt(gravity * h) - ar)
     else:
-        fr = (h - hr) * math.sqrt(0.5 * gravity * (h + hr) / (h * hr))
+        fr = (h - hr) * (math.sqrt(0.5 * (h + hr) / h) * gravity / ar)
     return h, 0.5 * (ul + ur) + 0.5 * (fr - fl)
 
 
@@ -252,12 +282,14 @@ def max_wave_speed_kernel(hl, ul, hr, ur, h_star, u_star, gravity):
     ar = math.sqrt(gravity * hr)
     if h_star <= 0.0:
         return max(max(abs(ul - al), abs(ul + 2.0 * al)), max(abs(ur + ar), abs(ur - 2.0 * ar)))
+    # On a shock side |u*| is included: in exact arithmetic u* lies between the shock speeds, but
+    # for a shock onto a very thin layer rounding can put the computed shock speed a few ulps past.
     if h_star > hl:
-        left = abs(ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl)
+        left = max(abs(ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl), abs(u_star))
     else:
         left = max(abs(ul - al), abs(u_star - math.sqrt(gravity * h_star)))
     if h_star > hr:
-        right = abs(ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr)
+        right = max(abs(ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr), abs(u_star))
     else:
         right = max(abs(ur + ar), abs(u_star + math.sqrt(gravity * h_star)))
     return max(left, right)
@@ -368,15 +400,22 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
 
 @njit(cache=True)
 def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_minus_y_j):
-    """State of neighbour j as seen from cell i's frame; a reflected state if j acts as a wall."""
+    """State (h, u) of neighbour j as seen from cell i's frame, and the depth of cell i's water
+    that lies below a dry neighbour's ground (0 unless j is dry ground lower than i's surface).
+    A dry neighbour whose ground is at or above cell i's surface returns the reflected state."""
     shift = y_i_minus_y_j * 0.5 * (q_i + q_j)
     if h_j <= 0.0:
-        if h_i > 0.0 and shift >= h_i * root_g_i:
-            return h_i, -u_i
-        return 0.0, 0.0
+        if h_i > 0.0 and shift > 0.0:
+            # Dry ground standing `step` above cell i's floor: a wall for the water below it; only
+            # the layer above it can spill (see _face_problem).
+            step = shift / root_g_i
+            if step >= h_i:
+                return h_i, -u_i, 0.0
+            return 0.0, 0.0, step
+        return 0.0, 0.0, 0.0
     s = h_j * root_g_j + shift
     if s <= 0.0:
-        return 0.0, 0.0
+        return 0.0, 0.0, 0.0
     h = s / root_g_i
     # The discharge h u, not the velocity, is carried over: the mass flux through the face is
     # then the same whichever cell's frame solves it, and mass is conserved to first order in the
@@ -384,35 +423,44 @@ def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_mi
     # summed over the tank does not vanish with the cell size: at resonance, where the forcing and
     # the flow are in phase, it pumped half the volume into the tank in ten roll periods.)
     u = h_j * u_j / h
-    if h < h_j:
-        # Up a step the carried flow cannot exceed the critical (Froude 1) speed on the step,
-        # unless it arrived faster than that.
-        limit = max(abs(u_j), math.sqrt(root_g_i * root_g_i * h))
-        if u > limit:
-            u = limit
-        elif u < -limit:
-            u = -limit
-    return h, u
+    if h * MAX_VELOCITY_GAIN < h_j:
+        # Carried onto a much thinner column (the shoreline cell of a wedge, above a deeper
+        # neighbour: there h_j / h >= 2 always) the discharge turns into a velocity many times the
+        # neighbour's, and that gain made rounding grow at the shoreline of a wedge at rest until
+        # it sloshed at 0.1-0.4 m/s within 1600 s. The velocity gain is therefore capped: at 2 the
+        # growth was slower but still there; at 1.5 a wedge stays at rest (< 1e-11 m/s after
+        # 1600 s for every shoreline depth tried), and the volume drift of a resonant run is
+        # within its run-to-run scatter. (Keeping the velocity outright, gain 1, is stable too but
+        # lets the volume drift three times as much.)
+        u = MAX_VELOCITY_GAIN * u_j
+    return h, u, 0.0
 
 
 @njit(cache=True)
 def _face_problem(depth, velocity, root_g, ratio, i, left_face, cell_width, boundary):
-    """Riemann data (hl, ul, hr, ur) on the left or right face of cell i, in cell i's frame."""
+    """Riemann data (hl, ul, hr, ur, blocked) on the left or right face of cell i, in cell i's
+    frame. ``blocked`` > 0 when the neighbour is dry ground lower than cell i's surface: then the
+    problem is posed for the layer of cell i above that ground only (it spills onto the dry bed),
+    and the ``blocked`` depth below it is added back to the sample. Posing the whole column as a
+    dam break instead made cell i lose far more than the neighbour gained, and that mismatch at the
+    shoreline amplified rounding until a wedge at rest sloshed at 0.1 m/s after 800 s."""
     n = depth.shape[0]
     h_i = depth[i]
     u_i = velocity[i]
     j = i - 1 if left_face else i + 1
+    blocked = 0.0
     if 0 <= j < n:
-        hn, un = _neighbour_in_frame(depth[j], velocity[j], root_g[j], ratio[j], h_i, u_i,
-                                     root_g[i], ratio[i],
-                                     cell_width if left_face else -cell_width)
+        hn, un, blocked = _neighbour_in_frame(depth[j], velocity[j], root_g[j], ratio[j], h_i,
+                                              u_i, root_g[i], ratio[i],
+                                              cell_width if left_face else -cell_width)
     elif boundary == BOUNDARY_WALL:
         hn, un = h_i, -u_i
     else:
         hn, un = h_i, u_i
+    h_own = h_i - blocked
     if left_face:
-        return hn, un, h_i, u_i
-    return h_i, u_i, hn, un
+        return hn, un, h_own, u_i, blocked
+    return h_own, u_i, hn, un, blocked
 
 
 @njit(cache=True)
@@ -454,6 +502,29 @@ def correct_volume(depth, velocity, cell_width, target_volume):
     return added
 
 
+# Time step: every step, the fastest wave of all Riemann problems of the step (both faces of every
+# cell, so dt does not depend on which face theta picks) crosses at most ``cfl`` of a cell, and the
+# steps left to t_end share the remaining time equally. Equal sharing matters: ending each output
+# or coupling interval on a short step made the short step periodic in the step count, so it
+# always drew theta from the same part of the structured sequence; in a resonant forced roll of
+# the de Kat compartment (4 m fill, 4000 output intervals) that drained 19 % of the volume.
+# (Holding dt fixed for thousands of steps, as in Glimm's own analysis, was also tried: it made no
+# measurable difference to the volume or to the wave positions, so the simpler rule stays.)
+
+# Layout of the solver-state vector ``diagnostics`` shared with the Python class.
+DIAG_STEPS, DIAG_VOLUME_ADDED, DIAG_MAX_COURANT, DIAG_TIME, DIAG_LAST_DT, DIAG_STATUS = range(6)
+N_DIAGNOSTICS = 6
+
+
+@njit(cache=True)
+def _steps_to(remaining, dt_max):
+    """Length of equal steps, none longer than dt_max, that end exactly after ``remaining``."""
+    n = math.ceil(remaining / dt_max * (1.0 - 1e-12))
+    if n < 1:
+        n = 1
+    return remaining / n
+
+
 @njit(cache=True)
 def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
                     weights, motion_table, boundary, sequence_index, k1, k2, dry_depth,
@@ -462,12 +533,11 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
 
     One van der Corput number per step, shared by all cells; theta < 1/2 samples the Riemann
     problem on a cell's left face at x/t = theta dy/dt, otherwise the right face at
-    (theta - 1) dy/dt. The time step makes the fastest wave of the problems solved in the step
-    cross at most ``cfl`` (< 1/2) of a cell, so no sample sees two problems' waves.
+    (theta - 1) dy/dt. The time step keeps the fastest wave of all problems within ``cfl``
+    (<= 1/2) of a cell per step, so no sample sees two problems' waves.
 
-    ``diagnostics`` (float64[6]) is updated: [0] steps taken, [1] volume added by the correction,
-    [2] largest Courant number used, [3] time reached, [4] last time step, [5] status.
-    Returns (status, next sequence index).
+    ``diagnostics`` (float64[N_DIAGNOSTICS], indices DIAG_*) carries the counters and the last
+    time step from call to call. Returns (status, next sequence index).
     """
     n = depth.shape[0]
     along = np.empty(n)
@@ -480,27 +550,28 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     right_u = np.empty(n)
     star_h = np.empty(n)
     star_u = np.empty(n)
+    blocked_h = np.empty(n)
     status = STATUS_OK
     t = t_start
-    dt_guess = diagnostics[4]
-    if not dt_guess > 0.0:
-        # First call: a time step from the cell wave speeds, only to place the first forcing time.
+    dt = diagnostics[DIAG_LAST_DT]
+    if not dt > 0.0:
+        # First call: a provisional step, only to place the first forcing time.
         fastest = 0.0
         for i in range(n):
             speed = abs(velocity[i]) + 2.0 * math.sqrt(gravity * max(depth[i], 0.0))
             if speed > fastest:
                 fastest = speed
-        dt_guess = cfl * cell_width / fastest if fastest > 0.0 else 0.0
+        dt = cfl * cell_width / fastest if fastest > 0.0 else t_end - t_start
     row = 0
     steps = 0
     added_volume = 0.0
-    max_courant = diagnostics[2]
+    max_courant = diagnostics[DIAG_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
             status = STATUS_STEP_LIMIT
             break
         remaining = t_end - t
-        t_mid = t + 0.5 * (dt_guess if 0.0 < dt_guess < remaining else remaining)
+        t_mid = t + 0.5 * min(dt, remaining)
         roll, rate, acc, sway_acc, heave_acc, row = interpolate_motion(motion_table, t_mid, row)
         if not forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc,
                               heave_acc, gravity, weights, along, normal):
@@ -511,16 +582,11 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
             ratio[i] = along[i] / root_g[i]
         theta = van_der_corput_kernel(sequence_index, k1, k2)
         use_left_face = theta < 0.5
-        # Both faces of every cell are solved, so the time step is the same whichever face theta
-        # picks: a step that depended on theta would bias the mean wave speeds (a shock moves one
-        # cell with probability S dt / dy, so dt must not be correlated with the draw).
         fastest = 0.0
         for i in range(n):
-            h_i = depth[i]
-            u_i = velocity[i]
             for face in range(2):
-                hl, ul, hr, ur = _face_problem(depth, velocity, root_g, ratio, i, face == 0,
-                                               cell_width, boundary)
+                hl, ul, hr, ur, blocked = _face_problem(depth, velocity, root_g, ratio, i,
+                                                        face == 0, cell_width, boundary)
                 hs, us = star_state_kernel(hl, ul, hr, ur, normal[i])
                 speed = max_wave_speed_kernel(hl, ul, hr, ur, hs, us, normal[i])
                 if speed > fastest:
@@ -532,12 +598,10 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
                     right_u[i] = ur
                     star_h[i] = hs
                     star_u[i] = us
+                    blocked_h[i] = blocked
+        dt = remaining
         if fastest > 0.0:
-            dt = cfl * cell_width / fastest
-        else:
-            dt = remaining
-        if dt >= remaining:
-            dt = remaining
+            dt = _steps_to(remaining, cfl * cell_width / fastest)
         courant = fastest * dt / cell_width
         if courant > max_courant:
             max_courant = courant
@@ -546,6 +610,12 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         for i in range(n):
             h, u, _ = sample_star_kernel(left_h[i], left_u[i], 0.0, right_h[i], right_u[i], 0.0,
                                          star_h[i], star_u[i], xi, normal[i])
+            if blocked_h[i] > 0.0:
+                # The water below the dry ground's level keeps its velocity; the layer above it
+                # is what the sample returned.
+                momentum = h * u + blocked_h[i] * velocity[i]
+                h += blocked_h[i]
+                u = momentum / h
             if h < dry_depth:
                 h = 0.0
                 u = 0.0
@@ -560,14 +630,13 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
             added_volume += correct_volume(depth, velocity, cell_width, target_volume)
         sequence_index += 1
         steps += 1
-        dt_guess = dt
         t = t_end if dt == remaining else t + dt
-    diagnostics[0] += steps
-    diagnostics[1] += added_volume
-    diagnostics[2] = max_courant
-    diagnostics[3] = t
-    diagnostics[4] = dt_guess
-    diagnostics[5] = status
+    diagnostics[DIAG_STEPS] += steps
+    diagnostics[DIAG_VOLUME_ADDED] += added_volume
+    diagnostics[DIAG_MAX_COURANT] = max_courant
+    diagnostics[DIAG_TIME] = t
+    diagnostics[DIAG_LAST_DT] = dt
+    diagnostics[DIAG_STATUS] = status
     return status, sequence_index
 
 

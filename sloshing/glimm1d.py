@@ -143,30 +143,29 @@ class Glimm1D:
         self.cell_y = self.center_y + (np.arange(self.n_cells) + 0.5) * self.cell_width \
             - 0.5 * self.length
         self._weights = self.terms.weights()
-        # [steps, volume added, max Courant, time reached, last dt, status]
-        self._diagnostics = np.zeros(6)
+        self._diagnostics = np.zeros(k.N_DIAGNOSTICS)
         self._warned_fill_ratio = False
 
     # ---- diagnostics -------------------------------------------------------------------------
     @property
     def steps(self):
         """Time steps taken so far by this solver."""
-        return int(self._diagnostics[0])
+        return int(self._diagnostics[k.DIAG_STEPS])
 
     @property
     def volume_added(self):
         """Net volume (m^3 per m) the volume correction has given back so far (negative: taken)."""
-        return float(self._diagnostics[1])
+        return float(self._diagnostics[k.DIAG_VOLUME_ADDED])
 
     @property
     def max_courant(self):
-        """Largest Courant number of the sampling used so far."""
-        return float(self._diagnostics[2])
+        """Largest Courant number of the sampling used so far (never above 0.5)."""
+        return float(self._diagnostics[k.DIAG_MAX_COURANT])
 
     @property
     def time_step(self):
         """The last time step taken, s."""
-        return float(self._diagnostics[4])
+        return float(self._diagnostics[k.DIAG_LAST_DT])
 
     def volume(self, h):
         """Water volume per metre of tank length, m^3/m."""
@@ -221,7 +220,7 @@ class Glimm1D:
             self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
             self.volume_correction, self.max_steps, self._diagnostics)
         if status != k.STATUS_OK:
-            raise SloshingError(f"{STATUS_MESSAGES[status]} at t = {self._diagnostics[3]:.6g} s "
+            raise SloshingError(f"{STATUS_MESSAGES[status]} at t = {self._diagnostics[k.DIAG_TIME]:.6g} s "
                                 f"(started at {t_start:.6g} s)")
 
     def run(self, h0, u0, t_end, motion=None, t_start=0.0):

@@ -41,7 +41,7 @@ class TankMotion:
 
 @dataclass(frozen=True)
 class ForcingTerms:
-    """Which terms of the apparent acceleration act on the water (all on by default).
+    """Which terms of the apparent acceleration act on the water (all but Coriolis on by default).
 
     heel_gravity: gravity resolved in ship axes, -g sin(phi) along the deck and g cos(phi) normal
         to it; off, the water feels g normal to the deck whatever the roll.
@@ -50,14 +50,17 @@ class ForcingTerms:
     normal_roll_acceleration: the Euler term normal to the deck, +phi_dd y: the variation of G
         across the tank (about 11 % of g at the walls of the de Kat compartment).
     centripetal: +phi_d^2 y along, -phi_d^2 z normal.
-    coriolis: +2 phi_d v normal to the deck (the along-deck 2 phi_d w vanishes in shallow water).
+    coriolis: +2 phi_d v normal to the deck. Off by default: shallow water has no vertical
+        velocity, so the along-deck partner 2 phi_d w of this term is missing, and alone it does
+        work on the flow; at a steady roll rate of 0.3 rad/s it turned rounding errors in a tank
+        at rest into 0.8 m/s of sloshing within 100 s.
     """
     heel_gravity: bool = True
     translation: bool = True
     roll_acceleration: bool = True
     normal_roll_acceleration: bool = True
     centripetal: bool = True
-    coriolis: bool = True
+    coriolis: bool = False
 
     def weights(self):
         w = np.zeros(k.N_TERMS)

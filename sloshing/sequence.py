@@ -16,9 +16,12 @@ def van_der_corput(n, k1=5, k2=3):
     k2 = operator.index(k2)
     if n < 0:
         raise ValueError(f"n = {n}: the sequence index must be >= 0")
+    if n >= 2 ** 63:
+        raise ValueError(f"n = {n}: the sequence index must be below 2**63 (a 64-bit integer)")
     if k1 < 2:
         raise ValueError(f"k1 = {k1}: the base must be an integer >= 2")
     if not 1 <= k2 < k1 or math.gcd(k1, k2) != 1:
         raise ValueError(f"k2 = {k2}: must lie in [1, {k1}) and be coprime with k1 = {k1}")
     return van_der_corput_kernel(n, k1, k2)
+
 

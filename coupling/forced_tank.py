@@ -1,0 +1,108 @@
+"""A tank rolled harmonically about G: the built-in sloshing run until the coupled ship exists.
+
+Built-in data: the de Kat (1996) MARIN tanker compartment (DESIGN.md section 6): 31.76 m wide,
+82.50 m long, floor 5.20 m above the keel, KG of the ship 10.0 m, so the floor lies 4.80 m below G.
+"""
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from sloshing import Glimm1D, HarmonicRoll
+
+
+@dataclass(frozen=True)
+class Compartment:
+    """A rectangular tank across the ship (lengths in m)."""
+    breadth: float = 31.76          # across the ship
+    length: float = 82.50           # along the ship
+    height: float = 20.87           # floor to lid: depth 26.07 m less floor height 5.20 m
+    floor_above_keel: float = 5.20
+    vcg_above_keel: float = 10.0    # KG of the ship (G is the origin of ship axes)
+
+    @property
+    def floor_z(self):
+        """Height of the floor relative to G, m (negative: below G)."""
+        return self.floor_above_keel - self.vcg_above_keel
+
+
+DEKAT_COMPARTMENT = Compartment()
+
+
+def swe_first_mode_period(breadth, fill_depth, g):
+    """First-mode sloshing period of plain shallow water, 2 b / sqrt(g h), s."""
+    return 2.0 * breadth / math.sqrt(g * fill_depth)
+
+
+def linear_first_mode_period(breadth, fill_depth, g):
+    """First-mode period from linear theory, omega^2 = (pi g / b) tanh(pi h / b), s."""
+    omega2 = math.pi * g / breadth * math.tanh(math.pi * fill_depth / breadth)
+    return 2.0 * math.pi / math.sqrt(omega2)
+
+
+def quasi_static_roll_moment(roll, breadth, fill_depth, floor_z, g, density):
+    """Roll moment about G (N m per m, +roll sense) of water whose surface stays horizontal in a
+    fully wet rectangular tank centred on the ship's centre line: its weight acting at the centre
+    of the heeled water body, y_c = -b^2 tan(phi) / (12 h), z_c = floor_z + h/2 + b^2 tan^2(phi)
+    / (24 h) (ship axes)."""
+    weight = density * g * breadth * fill_depth
+    tan = np.tan(roll)
+    y_c = -breadth ** 2 * tan / (12.0 * fill_depth)
+    z_c = floor_z + 0.5 * fill_depth + breadth ** 2 * tan ** 2 / (24.0 * fill_depth)
+    return -weight * (y_c * np.cos(roll) - z_c * np.sin(roll))
+
+
+def harmonic_amplitude(time_s, signal, period):
+    """Amplitude of the first harmonic at the given period (least squares with a mean)."""
+    omega = 2.0 * math.pi / period
+    basis = np.column_stack([np.cos(omega * time_s), np.sin(omega * time_s),
+                             np.ones_like(time_s)])
+    coefficients, *_ = np.linalg.lstsq(basis, signal, rcond=None)
+    return float(math.hypot(coefficients[0], coefficients[1]))
+
+
+@dataclass(frozen=True)
+class ForcedRollResult:
+    roll_amplitude: float           # rad
+    period: float                   # s
+    fill_depth: float               # m
+    moment_first_harmonic: float    # N m per m of tank length
+    moment_peak: float              # N m per m, half the peak-to-peak over the analysed periods
+    quasi_static_first_harmonic: float  # N m per m
+    steps: int
+    max_courant: float
+    volume: float                   # m^3 per m
+    volume_added: float             # m^3 per m, net correction over the run
+    wall_time: float                # s
+    simulated_time: float           # s
+
+
+def forced_roll_run(compartment=DEKAT_COMPARTMENT, fill_depth=4.0, roll_amplitude=math.radians(3),
+                    period=None, n_periods=20, analysed_periods=5, n_cells=128, g=9.81,
+                    density=1025.0, sequence_start=1):
+    """Roll the compartment harmonically about G (smooth start over two periods) and return the
+    roll moment of the water. ``period`` None: the shallow-water first sloshing mode."""
+    if period is None:
+        period = swe_first_mode_period(compartment.breadth, fill_depth, g)
+    solver = Glimm1D(n_cells, compartment.breadth, g=g, floor_z=compartment.floor_z,
+                     sequence_start=sequence_start, density=density)
+    depth, velocity = solver.hydrostatic_state(fill_depth=fill_depth)
+    motion = HarmonicRoll(roll_amplitude, period, ramp_time=2.0 * period)
+    samples_per_period = 200
+    times = np.linspace(0.0, n_periods * period, n_periods * samples_per_period + 1)
+    started = time.perf_counter()
+    history = solver.solve(depth, velocity, times, motion)
+    wall_time = time.perf_counter() - started
+    window = times >= (n_periods - analysed_periods) * period - 1e-9
+    moment = history.roll_moment[window]
+    roll = motion.table(times[window])[:, 1]
+    quasi_static = quasi_static_roll_moment(roll, compartment.breadth, fill_depth,
+                                            compartment.floor_z, g, density)
+    return ForcedRollResult(
+        roll_amplitude=roll_amplitude, period=period, fill_depth=fill_depth,
+        moment_first_harmonic=harmonic_amplitude(times[window], moment, period),
+        moment_peak=0.5 * float(moment.max() - moment.min()),
+        quasi_static_first_harmonic=harmonic_amplitude(times[window], quasi_static, period),
+        steps=solver.steps, max_courant=solver.max_courant, volume=float(history.volume[-1]),
+        volume_added=solver.volume_added, wall_time=wall_time, simulated_time=float(times[-1]))

@@ -1,0 +1,19 @@
+"""Shared fixtures. Kernels compile once per session (numba's on-disk cache keeps them between
+sessions); the tanks here are small so the suite stays fast."""
+import math
+
+import pytest
+
+GRAVITY = 9.81
+DEKAT_BREADTH = 31.76      # m, de Kat (1996) compartment width
+DEKAT_FLOOR_Z = -4.80      # m, floor 5.20 m above keel with KG 10.0 m
+
+
+@pytest.fixture
+def dekat_breadth():
+    return DEKAT_BREADTH
+
+
+def swe_first_mode_period(breadth, depth):
+    """Linear long-wave (shallow-water) first-mode period 2 b / sqrt(g h)."""
+    return 2.0 * breadth / math.sqrt(GRAVITY * depth)
