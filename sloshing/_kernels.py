@@ -126,13 +126,17 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
     # At least one shock: the root lies in (h_min, h_tr]. Start from Toro's two-shock estimate.
     # g_K = sqrt(g (h + h_K) / (2 h h_K)) written as sqrt((h + h_K) / (2 h)) g / a_K: the product
     # h h_K would underflow or overflow for extreme (but valid) depths.
-    gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * gravity / al
-    gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * gravity / ar
+    g_over_al = gravity / al
+    g_over_ar = gravity / ar
+    gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * g_over_al
+    gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * g_over_ar
     h = (gl * hl + gr * hr - du) / (gl + gr)
     lower = h_min
     upper = h_tr
     if not (h > lower and h <= upper):
-        h = 0.5 * (lower + upper)
+        # With one shock and one rarefaction the two-shock estimate can overshoot the bound;
+        # h_TR itself is then the better start (tight for weak waves).
+        h = upper
     fl = 0.0
     fr = 0.0
     for _ in range(_NEWTON_MAX_ITERATIONS):
@@ -145,14 +149,14 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
             fl = 2.0 * (a - al)
             dfl = gravity / a
         else:
-            gk = math.sqrt(0.5 * (h + hl) / h) * gravity / al
+            gk = math.sqrt(0.5 * (h + hl) / h) * g_over_al
             fl = (h - hl) * gk
             dfl = gk - gravity * ((h - hl) / h) / (4.0 * h * gk)
         if h <= hr:
             fr = 2.0 * (a - ar)
             dfr = gravity / a
         else:
-            gk = math.sqrt(0.5 * (h + hr) / h) * gravity / ar
+            gk = math.sqrt(0.5 * (h + hr) / h) * g_over_ar
             fr = (h - hr) * gk
             dfr = gk - gravity * ((h - hr) / h) / (4.0 * h * gk)
         residual = fl + fr + du
@@ -183,11 +187,11 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
     if h <= hl:
         fl = 2.0 * (math.sqrt(gravity * h) - al)
     else:
-        fl = (h - hl) * (math.sqrt(0.5 * (h + hl) / h) * gravity / al)
+        fl = (h - hl) * (math.sqrt(0.5 * (h + hl) / h) * g_over_al)
     if h <= hr:
         fr = 2.0 * (math.sqrt(gravity * h) - ar)
     else:
-        fr = (h - hr) * (math.sqrt(0.5 * (h + hr) / h) * gravity / ar)
+        fr = (h - hr) * (math.sqrt(0.5 * (h + hr) / h) * g_over_ar)
     return h, 0.5 * (ul + ur) + 0.5 * (fr - fl)
 
 
@@ -398,7 +402,9 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
 # and otherwise (the water reaches over it) a dry bed the water may run onto.
 
 
-@njit(cache=True)
+# inline="always": as separate functions taking arrays, numba would not inline these and each call
+# paid reference counting on its arrays (measured: 25 % of a step).
+@njit(cache=True, inline="always")
 def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_minus_y_j):
     """State (h, u) of neighbour j as seen from cell i's frame, and the depth of cell i's water
     that lies below a dry neighbour's ground (0 unless j is dry ground lower than i's surface).
@@ -436,7 +442,7 @@ def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_mi
     return h, u, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _face_problem(depth, velocity, root_g, ratio, i, left_face, cell_width, boundary):
     """Riemann data (hl, ul, hr, ur, blocked) on the left or right face of cell i, in cell i's
     frame. ``blocked`` > 0 when the neighbour is dry ground lower than cell i's surface: then the

@@ -181,10 +181,10 @@ class Glimm1D:
             raise ValueError(f"u0 has shape {u.shape}: must be ({self.n_cells},)")
         if not np.all(np.isfinite(h)) or np.any(h < 0.0):
             bad = int(np.flatnonzero(~np.isfinite(h) | (h < 0.0))[0])
-            raise ValueError(f"h0[{bad}] = {h[bad]!r}: depths must be finite and >= 0 m")
+            raise ValueError(f"h0[{bad}] = {float(h[bad])!r}: depths must be finite and >= 0 m")
         if not np.all(np.isfinite(u)):
             bad = int(np.flatnonzero(~np.isfinite(u))[0])
-            raise ValueError(f"u0[{bad}] = {u[bad]!r}: velocities must be finite (m/s)")
+            raise ValueError(f"u0[{bad}] = {float(u[bad])!r}: velocities must be finite (m/s)")
         dry = h < self.dry_depth
         h[dry] = 0.0
         u[dry] = 0.0

@@ -1,0 +1,132 @@
+"""Glimm1D's contract: volume bookkeeping, determinism, argument checks, the public interface."""
+import math
+
+import numpy as np
+import pytest
+
+from sloshing import Glimm1D, HarmonicRoll, SloshingError, TankMotion
+
+from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
+
+
+def resonant_run(fill=1.0, periods=10, **options):
+    """The de Kat compartment rolled 3 deg at its shallow-water first-mode period: bores."""
+    solver = Glimm1D(64, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, **options)
+    h, u = solver.hydrostatic_state(fill_depth=fill)
+    period = swe_first_mode_period(DEKAT_BREADTH, fill)
+    times = np.linspace(0.0, periods * period, periods * 20 + 1)
+    history = solver.solve(h, u, times, HarmonicRoll(math.radians(3.0), period,
+                                                       ramp_time=2 * period))
+    return solver, history
+
+
+def test_volume_correction_keeps_the_volume_through_resonant_bores():
+    # The correction gives back what the sampling loses or gains, every step: the volume stays
+    # to rounding (rel 1e-12 of 31.76 m^3/m after ~7000 steps), and what it gave back is counted.
+    solver, history = resonant_run()
+    assert np.max(np.abs(history.velocity)) > 1.0            # bores really ran
+    assert history.volume == pytest.approx(np.full_like(history.volume, DEKAT_BREADTH),
+                                           rel=1e-12)
+    assert solver.volume_added != 0.0
+    raw_solver, raw = resonant_run(volume_correction=False)
+    # Without it the sampling's volume error shows (bounded only on average); the correction's
+    # bookkeeping accounts for a change of the same order.
+    raw_drift = abs(raw.volume[-1] - raw.volume[0])
+    assert raw_drift > 1e-6 * DEKAT_BREADTH
+    assert raw_solver.volume_added == 0.0
+
+
+def test_same_input_and_sequence_start_are_bit_identical():
+    _, first = resonant_run()
+    _, second = resonant_run()
+    assert np.array_equal(first.depth, second.depth)
+    assert np.array_equal(first.velocity, second.velocity)
+    assert np.array_equal(first.roll_moment, second.roll_moment)
+    _, other = resonant_run(sequence_start=7)
+    assert not np.array_equal(first.depth, other.depth)
+
+
+def test_sequence_index_carries_on_between_runs():
+    solver = Glimm1D(32, 10.0, g=GRAVITY, sequence_start=3)
+    h, u = solver.run(np.ones(32), np.zeros(32), 1.0)
+    assert solver.sequence_index == 3 + solver.steps
+
+
+def test_courant_number_never_exceeds_the_setting():
+    solver, _ = resonant_run(cfl=0.3)
+    assert 0.25 < solver.max_courant <= 0.3 + 1e-12
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(n_cells=1), "n_cells"),
+    (dict(n_cells=10.5), "n_cells"),
+    (dict(length=-1.0), "length"),
+    (dict(length=float("nan")), "length"),
+    (dict(g=0.0), "g ="),
+    (dict(cfl=0.6), "cfl"),
+    (dict(cfl=0.0), "cfl"),
+    (dict(boundary="periodic"), "boundary"),
+    (dict(floor_z=float("inf")), "floor_z"),
+    (dict(sequence_start=-1), "sequence_start"),
+    (dict(density=-1000.0), "density"),
+    (dict(dry_depth=-1.0), "dry_depth"),
+    (dict(boundary="open", volume_correction=True), "volume_correction"),
+    (dict(k1=5, k2=5), "k1, k2"),
+])
+def test_bad_solver_arguments_are_named(kwargs, message):
+    arguments = dict(n_cells=10, length=5.0)
+    arguments.update(kwargs)
+    with pytest.raises(ValueError, match=message):
+        Glimm1D(**arguments)
+
+
+def test_bad_states_are_named():
+    solver = Glimm1D(4, 1.0)
+    with pytest.raises(ValueError, match=r"h0\[2\] = -0.5"):
+        solver.run([1.0, 1.0, -0.5, 1.0], np.zeros(4), 1.0)
+    with pytest.raises(ValueError, match=r"h0\[0\] = nan"):
+        solver.run([np.nan, 1.0, 1.0, 1.0], np.zeros(4), 1.0)
+    with pytest.raises(ValueError, match=r"u0\[3\]"):
+        solver.run(np.ones(4), [0.0, 0.0, 0.0, np.inf], 1.0)
+    with pytest.raises(ValueError, match="shape"):
+        solver.run(np.ones(5), np.zeros(5), 1.0)
+    with pytest.raises(ValueError, match="t_end"):
+        solver.run(np.ones(4), np.zeros(4), -1.0)
+    with pytest.raises(ValueError, match="TankMotion.roll"):
+        TankMotion(roll=float("nan"))
+    with pytest.raises(ValueError, match="fill_depth"):
+        solver.hydrostatic_state(fill_depth=-1.0)
+
+
+def test_motion_callable_must_return_tank_motion():
+    solver = Glimm1D(8, 1.0)
+    with pytest.raises(TypeError, match="TankMotion"):
+        solver.run(np.ones(8), np.zeros(8), 0.1, motion=lambda t: 0.1)
+
+
+def test_prescribed_callable_equals_its_tabulated_form():
+    # A plain callable is tabulated at the sloshing step and interpolated; HarmonicRoll supplies
+    # its own exact table. Both describe the same motion, so the moments agree to the linear
+    # interpolation error of a 20 s sinusoid sampled every ~0.04 s (relative ~(omega dt)^2/8 =
+    # 2e-5), hence rel 1e-3 on the final roll moment (it also moves the samples slightly).
+    motion = HarmonicRoll(math.radians(2.0), 20.0)
+    results = []
+    for form in (motion, lambda t: motion(t)):
+        solver = Glimm1D(32, 10.0, g=GRAVITY, floor_z=-2.0)
+        h, u = solver.hydrostatic_state(fill_depth=1.0)
+        history = solver.solve(h, u, np.linspace(0.0, 5.0, 6), form)
+        results.append(history.roll_moment)
+    scale = np.max(np.abs(results[0]))
+    assert np.max(np.abs(results[0] - results[1])) <= 1e-3 * scale
+
+
+def test_public_interface_of_design_section_4():
+    from sloshing import Glimm1D as _G, TankMotion as _T, van_der_corput  # noqa: F401
+    from sloshing.riemann import sample, star_state  # noqa: F401
+    motion = TankMotion(roll=0.0, roll_rate=0.0, roll_acc=0.0, sway_acc=0.0, heave_acc=0.0)
+    solver = Glimm1D(n_cells=20, length=2.0, g=9.81, cfl=0.45, boundary="wall", floor_z=0.0,
+                     center_y=0.0, sequence_start=1)
+    h, u = solver.run(np.full(20, 0.1), np.zeros(20), 0.5, motion=None, t_start=0.0)
+    assert h.shape == (20,) and u.shape == (20,)
+    force_y, force_z, roll_moment = solver.loads(h, u, motion)
+    assert all(math.isfinite(x) for x in (force_y, force_z, roll_moment))
