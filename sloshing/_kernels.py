@@ -39,7 +39,7 @@ BOUNDARY_OPEN = 1
 
 # Largest factor by which carrying a neighbour's discharge into a thinner column may raise its
 # velocity (see _neighbour_in_frame).
-MAX_VELOCITY_GAIN = 1.5
+MAX_VELOCITY_GAIN = 1.25
 
 STATUS_OK = 0
 STATUS_NONPOSITIVE_NORMAL_GRAVITY = 1
@@ -392,15 +392,13 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
 #     s = h sqrt(G)   satisfies   ds/dy = f_y / sqrt(G) =: q.
 # Each cell i is advanced in its own frame: the neighbour j is replaced by the state that is in
 # equilibrium with it at cell i (s_j shifted by the trapezoidal integral of q from y_j to y_i,
-# divided by sqrt(G_i), with its discharge h v kept), and the Riemann problem is solved with
-# gravity G_i. An equilibrium then
-# gives identical left and right states, the Riemann problem is trivial, and the sample returns the
-# cell's own state: the scheme is well balanced, wet or partly dry, for every steady combination of
-# forcing terms. Out of equilibrium the jump seen by the Riemann problem is the departure from
-# equilibrium, so the forcing acts through the exact wave dynamics rather than a split source step.
-# A dry neighbour is dry ground: it is a wall for a wet cell whose surface lies below that ground,
-# and otherwise (the water reaches over it) a dry bed the water may run onto.
-
+# divided by sqrt(G_i), carrying its discharge h v), and the Riemann problem is solved with
+# gravity G_i. An equilibrium then gives identical left and right states, the Riemann problem is
+# trivial, and the sample returns the cell's own state: the scheme is well balanced, wet or partly
+# dry, for every steady combination of forcing terms. Out of equilibrium the jump seen by the
+# Riemann problem is the departure from equilibrium, so the forcing acts through the exact wave
+# dynamics rather than a split source step. A dry neighbour is dry ground: a wall for a wet cell
+# whose surface lies below that ground; otherwise only the layer above it spills onto it.
 
 # inline="always": as separate functions taking arrays, numba would not inline these and each call
 # paid reference counting on its arrays (measured: 25 % of a step).
@@ -433,11 +431,12 @@ def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_mi
         # Carried onto a much thinner column (the shoreline cell of a wedge, above a deeper
         # neighbour: there h_j / h >= 2 always) the discharge turns into a velocity many times the
         # neighbour's, and that gain made rounding grow at the shoreline of a wedge at rest until
-        # it sloshed at 0.1-0.4 m/s within 1600 s. The velocity gain is therefore capped: at 2 the
-        # growth was slower but still there; at 1.5 a wedge stays at rest (< 1e-11 m/s after
-        # 1600 s for every shoreline depth tried), and the volume drift of a resonant run is
-        # within its run-to-run scatter. (Keeping the velocity outright, gain 1, is stable too but
-        # lets the volume drift three times as much.)
+        # it sloshed at 0.1-0.4 m/s within 1600 s. The velocity gain is therefore capped. Measured
+        # on five wedges (heel 5 and 10 deg, with and without a sway acceleration, 64 and 128
+        # cells) run for 8000 s at rest: cap 2 and 1.5 still grew in some (to 0.3 m/s), 1.25
+        # stays below 4e-13 m/s in all; in a resonant run the cap never binds, so the volume drift
+        # is unchanged. (Gain 1 on every step up, i.e. keeping the velocity, is stable as well but
+        # lets a resonant 1 m run drift three times as much.)
         u = MAX_VELOCITY_GAIN * u_j
     return h, u, 0.0
 
