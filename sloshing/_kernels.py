@@ -90,6 +90,18 @@ _NEWTON_RELATIVE_STEP = 1e-8
 _NEWTON_MAX_ITERATIONS = 60
 
 
+@njit(cache=True, inline="always")
+def _depth_function(h, hk, ak, g_over_ak, gravity):
+    """Toro's f_K(h) and its derivative: rarefaction branch 2 (sqrt(g h) - a_K) for h <= h_K,
+    shock branch (h - h_K) g_K with g_K = sqrt((h + h_K) / (2 h)) g / a_K (the form in which
+    h h_K cannot under- or overflow) otherwise."""
+    if h <= hk:
+        a = math.sqrt(gravity * h)
+        return 2.0 * (a - ak), gravity / a
+    gk = math.sqrt(0.5 * (h + hk) / h) * g_over_ak
+    return (h - hk) * gk, gk - gravity * ((h - hk) / h) / (4.0 * h * gk)
+
+
 @njit(cache=True)
 def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gravity):
     """Exact star-region depth and velocity of the shallow-water Riemann problem.
@@ -137,28 +149,9 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
         # With one shock and one rarefaction the two-shock estimate can overshoot the bound;
         # h_TR itself is then the better start (tight for weak waves).
         h = upper
-    fl = 0.0
-    fr = 0.0
     for _ in range(_NEWTON_MAX_ITERATIONS):
-        # f_L, f_R and their derivatives at h; the rarefaction branches share sqrt(g h).
-        if h <= hl or h <= hr:
-            a = math.sqrt(gravity * h)
-        else:
-            a = 0.0
-        if h <= hl:
-            fl = 2.0 * (a - al)
-            dfl = gravity / a
-        else:
-            gk = math.sqrt(0.5 * (h + hl) / h) * g_over_al
-            fl = (h - hl) * gk
-            dfl = gk - gravity * ((h - hl) / h) / (4.0 * h * gk)
-        if h <= hr:
-            fr = 2.0 * (a - ar)
-            dfr = gravity / a
-        else:
-            gk = math.sqrt(0.5 * (h + hr) / h) * g_over_ar
-            fr = (h - hr) * gk
-            dfr = gk - gravity * ((h - hr) / h) / (4.0 * h * gk)
+        fl, dfl = _depth_function(h, hl, al, g_over_al, gravity)
+        fr, dfr = _depth_function(h, hr, ar, g_over_ar, gravity)
         residual = fl + fr + du
         if residual == 0.0:
             break
@@ -184,14 +177,8 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
         if newton and abs(step) <= _NEWTON_RELATIVE_STEP * h:
             break
     # Velocity from the final depth (one more evaluation, so u* is consistent with h*).
-    if h <= hl:
-        fl = 2.0 * (math.sqrt(gravity * h) - al)
-    else:
-        fl = (h - hl) * (math.sqrt(0.5 * (h + hl) / h) * g_over_al)
-    if h <= hr:
-        fr = 2.0 * (math.sqrt(gravity * h) - ar)
-    else:
-        fr = (h - hr) * (math.sqrt(0.5 * (h + hr) / h) * g_over_ar)
+    fl, _ = _depth_function(h, hl, al, g_over_al, gravity)
+    fr, _ = _depth_function(h, hr, ar, g_over_ar, gravity)
     return h, 0.5 * (ul + ur) + 0.5 * (fr - fl)
 
 

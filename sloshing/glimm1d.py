@@ -27,6 +27,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import _kernels as k
+from ._checks import finite, non_negative, positive
 from .motion import ForcingTerms, TankMotion, motion_at, motion_table
 
 logger = logging.getLogger(__name__)
@@ -63,20 +64,6 @@ class SloshingHistory:
     volume: np.ndarray
 
 
-def _positive(name, value, unit):
-    value = float(value)
-    if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(f"{name} = {value!r}: must be finite and > 0 {unit}")
-    return value
-
-
-def _finite(name, value, unit):
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} = {value!r}: must be finite ({unit})")
-    return value
-
-
 class Glimm1D:
     """Shallow water across one tank, in the ship-fixed frame.
 
@@ -105,8 +92,8 @@ class Glimm1D:
         if int(n_cells) != n_cells or n_cells < 2:
             raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
         self.n_cells = int(n_cells)
-        self.length = _positive("length", length, "m")
-        self.g = _positive("g", g, "m/s2")
+        self.length = positive("length", length, "m")
+        self.g = positive("g", g, "m/s2")
         cfl = float(cfl)
         if not (0.0 < cfl <= 0.5):
             raise ValueError(f"cfl = {cfl!r}: the random-choice Courant number must lie in "
@@ -115,19 +102,17 @@ class Glimm1D:
         if boundary not in ("wall", "open"):
             raise ValueError(f"boundary = {boundary!r}: must be 'wall' or 'open'")
         self.boundary = boundary
-        self.floor_z = _finite("floor_z", floor_z, "m")
-        self.center_y = _finite("center_y", center_y, "m")
+        self.floor_z = finite("floor_z", floor_z, "m")
+        self.center_y = finite("center_y", center_y, "m")
         if int(sequence_start) != sequence_start or sequence_start < 0:
             raise ValueError(f"sequence_start = {sequence_start!r}: must be an integer >= 0")
         self.sequence_start = int(sequence_start)
         self.sequence_index = self.sequence_start
-        self.density = _positive("density", density, "kg/m3")
+        self.density = positive("density", density, "kg/m3")
         self.terms = ForcingTerms() if terms is None else terms
         if not isinstance(self.terms, ForcingTerms):
             raise TypeError("terms must be a ForcingTerms")
-        self.dry_depth = float(dry_depth)
-        if not (math.isfinite(self.dry_depth) and self.dry_depth >= 0.0):
-            raise ValueError(f"dry_depth = {dry_depth!r}: must be finite and >= 0 m")
+        self.dry_depth = non_negative("dry_depth", dry_depth, "m")
         if volume_correction is None:
             volume_correction = boundary == "wall"
         if volume_correction and boundary != "wall":
@@ -230,8 +215,8 @@ class Glimm1D:
         (prescribed motion; tabulated at about the sloshing time step and interpolated linearly).
         Returns new arrays (h, u); the sequence index carries on from call to call.
         """
-        t_start = _finite("t_start", t_start, "s")
-        t_end = _finite("t_end", t_end, "s")
+        t_start = finite("t_start", t_start, "s")
+        t_end = finite("t_end", t_end, "s")
         if t_end < t_start:
             raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
         h, u = self._state(h0, u0)
@@ -314,8 +299,8 @@ class Glimm1D:
         if (fill_depth is None) == (volume is None):
             raise ValueError("give exactly one of fill_depth (m) or volume (m^3 per m)")
         if volume is None:
-            volume = _positive("fill_depth", fill_depth, "m") * self.length
-        volume = _positive("volume", volume, "m^3 per m")
+            volume = positive("fill_depth", fill_depth, "m") * self.length
+        volume = positive("volume", volume, "m^3 per m")
         m = TankMotion() if motion is None else motion
         h = np.full(self.n_cells, volume / self.length)
         u = np.zeros(self.n_cells)

@@ -8,10 +8,9 @@ already computed) in ``sloshing._kernels``; they are re-exported here.
 Wave structure covered: two shocks, two rarefactions, shock-rarefaction either way (transcritical
 fans included), dry bed left or right, and a dry middle (depth positivity violated).
 """
-import math
-
 import numpy as np
 
+from ._checks import finite, non_negative, positive
 from ._kernels import (max_wave_speed_kernel, sample_kernel, sample_many_kernel,
                        sample_star_kernel, star_state_kernel)
 
@@ -19,30 +18,9 @@ __all__ = ["star_state", "sample", "star_state_kernel", "sample_kernel", "sample
            "max_wave_speed_kernel"]
 
 
-def _check_depth(name, value):
-    value = float(value)
-    if not math.isfinite(value) or value < 0.0:
-        raise ValueError(f"{name} = {value!r}: a depth must be finite and >= 0 m")
-    return value
-
-
-def _check_finite(name, value, unit):
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} = {value!r}: must be a finite number ({unit})")
-    return value
-
-
-def _check_gravity(g):
-    g = float(g)
-    if not math.isfinite(g) or g <= 0.0:
-        raise ValueError(f"g = {g!r}: gravity must be finite and > 0 m/s2")
-    return g
-
-
 def _checked(hl, ul, hr, ur, g):
-    return (_check_depth("hl", hl), _check_finite("ul", ul, "m/s"),
-            _check_depth("hr", hr), _check_finite("ur", ur, "m/s"), _check_gravity(g))
+    return (non_negative("hl", hl, "m"), finite("ul", ul, "m/s"),
+            non_negative("hr", hr, "m"), finite("ur", ur, "m/s"), positive("g", g, "m/s2"))
 
 
 def star_state(hl, ul, hr, ur, g):
