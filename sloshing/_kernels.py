@@ -390,7 +390,8 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
 # inline="always": as separate functions taking arrays, numba would not inline these and each call
 # paid reference counting on its arrays (measured: 25 % of a step).
 @njit(cache=True, inline="always")
-def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_minus_y_j):
+def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_minus_y_j,
+                        subcritical):
     """State (h, u) of neighbour j as seen from cell i's frame, and the depth of cell i's water
     that lies below a dry neighbour's ground (0 unless j is dry ground lower than i's surface).
     A dry neighbour whose ground is at or above cell i's surface returns the reflected state."""
@@ -404,7 +405,9 @@ def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_mi
                 return h_i, -u_i, 0.0
             return 0.0, 0.0, step
         return 0.0, 0.0, 0.0
-    s = h_j * root_g_j + shift
+    # In supercritical flow the transform would apply the forcing with the wrong sign (see
+    # moving_water_source); there the neighbour is taken as it is and the whole source is explicit.
+    s = h_j * root_g_j + (shift if subcritical else 0.0)
     if s <= 0.0:
         return 0.0, 0.0, 0.0
     h = s / root_g_i
@@ -429,7 +432,8 @@ def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_mi
 
 
 @njit(cache=True, inline="always")
-def _face_problem(depth, velocity, root_g, ratio, i, left_face, cell_width, boundary):
+def _face_problem(depth, velocity, root_g, ratio, subcritical, i, left_face, cell_width,
+                  boundary):
     """Riemann data (hl, ul, hr, ur, blocked) on the left or right face of cell i, in cell i's
     frame. ``blocked`` > 0 when the neighbour is dry ground lower than cell i's surface: then the
     problem is posed for the layer of cell i above that ground only (it spills onto the dry bed),
@@ -444,7 +448,8 @@ def _face_problem(depth, velocity, root_g, ratio, i, left_face, cell_width, boun
     if 0 <= j < n:
         hn, un, blocked = _neighbour_in_frame(depth[j], velocity[j], root_g[j], ratio[j], h_i,
                                               u_i, root_g[i], ratio[i],
-                                              cell_width if left_face else -cell_width)
+                                              cell_width if left_face else -cell_width,
+                                              subcritical[i])
     elif boundary == BOUNDARY_WALL:
         hn, un = h_i, -u_i
     else:
@@ -518,6 +523,39 @@ def _steps_to(remaining, dt_max):
 
 
 @njit(cache=True)
+def moving_water_source(depth, velocity, normal, along, cell_width, source_out):
+    """The part of the forcing that the frame transform misses in moving water, per cell (N/kg
+    times depth: m^2/s^2 per m, i.e. the rate of change of h v).
+
+    The transform carries the neighbour's discharge q and shifts its depth by delta, which changes
+    the momentum flux q^2/h + G h^2/2 by (G h - v^2) delta: it applies the equilibrium source
+    S = h f_y - (h^2/2) dG/dy times (1 - Fr^2), exactly at rest (hence well balanced) and too little
+    in moving water (reviewed: 14 % too little roll moment at the resonance of the 1 m de Kat fill
+    against a second-order finite-volume reference). The remainder Fr^2 S is applied here,
+    explicitly. In supercritical cells (Fr >= 1) the transform's share would change sign, so there
+    the transform is not applied (see _neighbour_in_frame) and this carries the whole source:
+    Fr^2 is capped at 1, which makes the two treatments meet at Fr = 1."""
+    n = depth.shape[0]
+    for i in range(n):
+        h = depth[i]
+        if h <= 0.0:
+            source_out[i] = 0.0
+            continue
+        if n == 1:
+            gradient = 0.0
+        elif i == 0:
+            gradient = (normal[1] - normal[0]) / cell_width
+        elif i == n - 1:
+            gradient = (normal[n - 1] - normal[n - 2]) / cell_width
+        else:
+            gradient = (normal[i + 1] - normal[i - 1]) / (2.0 * cell_width)
+        froude2 = velocity[i] * velocity[i] / (normal[i] * h)
+        if froude2 > 1.0:
+            froude2 = 1.0
+        source_out[i] = froude2 * (h * along[i] - 0.5 * h * h * gradient)
+
+
+@njit(cache=True)
 def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
                     weights, motion_table, boundary, sequence_index, k1, k2, dry_depth,
                     target_volume, volume_correction, max_steps, diagnostics):
@@ -536,6 +574,7 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     normal = np.empty(n)
     root_g = np.empty(n)
     ratio = np.empty(n)
+    subcritical = np.empty(n, dtype=np.bool_)
     left_h = np.empty(n)
     left_u = np.empty(n)
     right_h = np.empty(n)
@@ -543,6 +582,7 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     star_h = np.empty(n)
     star_u = np.empty(n)
     blocked_h = np.empty(n)
+    residual_source = np.empty(n)
     status = STATUS_OK
     t = t_start
     dt = diagnostics[DIAG_LAST_DT]
@@ -572,12 +612,14 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         for i in range(n):
             root_g[i] = math.sqrt(normal[i])
             ratio[i] = along[i] / root_g[i]
+            subcritical[i] = velocity[i] * velocity[i] <= normal[i] * depth[i]
         theta = van_der_corput_kernel(sequence_index, k1, k2)
         use_left_face = theta < 0.5
         fastest = 0.0
         for i in range(n):
             for face in range(2):
-                hl, ul, hr, ur, blocked = _face_problem(depth, velocity, root_g, ratio, i,
+                hl, ul, hr, ur, blocked = _face_problem(depth, velocity, root_g, ratio,
+                                                        subcritical, i,
                                                         face == 0, cell_width, boundary)
                 hs, us = star_state_kernel(hl, ul, hr, ur, normal[i])
                 speed = max_wave_speed_kernel(hl, ul, hr, ur, hs, us, normal[i])
@@ -598,6 +640,7 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         if courant > max_courant:
             max_courant = courant
         xi = (theta if use_left_face else theta - 1.0) * cell_width / dt
+        moving_water_source(depth, velocity, normal, along, cell_width, residual_source)
         finite = True
         for i in range(n):
             h, u, _ = sample_star_kernel(left_h[i], left_u[i], 0.0, right_h[i], right_u[i], 0.0,
@@ -608,6 +651,8 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
                 momentum = h * u + blocked_h[i] * velocity[i]
                 h += blocked_h[i]
                 u = momentum / h
+            if h > 0.0:
+                u += dt * residual_source[i] / h
             if h < dry_depth:
                 h = 0.0
                 u = 0.0

@@ -204,6 +204,26 @@ def test_roll_acceleration_drives_the_interior_at_roll_acc_times_height(floor_z)
     assert np.sign(u[interior][0]) == np.sign(along)
 
 
+@pytest.mark.parametrize("stream_velocity", [0.0, 1.0, 2.0, 2.5, 4.0])
+def test_uniform_stream_accelerates_at_the_applied_rate(stream_velocity):
+    # A uniform stream h = 1 m under a steady sway acceleration of G, a = 0.5 m/s2 (f_y = -a),
+    # in a 100 m channel with open ends. Reference: Newton for the interior that the ends' signal
+    # (speed |v| + sqrt(g h)) has not reached: v = v0 - a t, at any Froude number (0 to 1.3 here;
+    # a frame transform alone would apply the forcing times 1 - Fr^2, found in review). Tolerance:
+    # 2 random-choice velocity quanta dy a / (2 sqrt(g h)), as in the roll-acceleration test.
+    depth, sway_acc, t_end = 1.0, 0.5, 2.0
+    solver = Glimm1D(400, 100.0, g=GRAVITY, boundary="open")
+    h, u = solver.run(np.full(400, depth), np.full(400, stream_velocity), t_end,
+                      TankMotion(sway_acc=sway_acc))
+    reach = (abs(stream_velocity) + math.sqrt(GRAVITY * depth)) * t_end + 8 * solver.cell_width
+    interior = np.abs(solver.cell_y) < 50.0 - reach
+    quantum = solver.cell_width * sway_acc / (2.0 * math.sqrt(GRAVITY * depth))
+    assert interior.sum() > 100
+    assert np.ptp(u[interior]) == 0.0
+    assert u[interior][0] == pytest.approx(stream_velocity - sway_acc * t_end, abs=2 * quantum,
+                                           rel=0)
+
+
 def test_apparent_acceleration_matches_rigid_body_kinematics():
     # Reference: the apparent body force in a frame rotating at (rate, 0, 0) about G with angular
     # acceleration (acc, 0, 0) and G accelerating (Ydd, Zdd) in earth axes,
