@@ -7,6 +7,8 @@ import logging
 import math
 import sys
 
+from sloshing import SloshingError
+
 from .forced_tank import (DEKAT_COMPARTMENT, forced_roll_run, linear_first_mode_period,
                           swe_first_mode_period)
 
@@ -59,6 +61,14 @@ def _check_slosh(args):
     if not 0.0 < abs(args.roll_amplitude_deg) <= 30.0:
         raise InputError(f"--roll-amplitude-deg = {args.roll_amplitude_deg:g}: must be nonzero "
                          "and at most 30 degrees")
+    # The lid is not modelled: refuse a fill whose surface, heeled statically to the amplitude,
+    # would already reach it.
+    heeled_top = args.fill + 0.5 * c.breadth * math.tan(math.radians(abs(args.roll_amplitude_deg)))
+    if heeled_top >= c.height:
+        raise InputError(f"--fill = {args.fill:g} m with --roll-amplitude-deg = "
+                         f"{args.roll_amplitude_deg:g}: the heeled surface would reach the lid "
+                         f"({heeled_top:.2f} m >= {c.height:g} m above the floor); the lid is not "
+                         "modelled")
     if args.period is not None and not args.period > 0.0:
         raise InputError(f"--period = {args.period:g} s: must be > 0")
     if args.periods < 6:
@@ -89,7 +99,7 @@ def _slosh(args):
           f"metre of tank")
     print(f"  {result.moment_first_harmonic * c.length * mn:9.1f} / "
           f"{result.moment_peak * c.length * mn:9.1f} MN m for the {c.length:.1f} m compartment")
-    print(f"  quasi-static (horizontal surface) first harmonic: "
+    print(f"  quasi-static (horizontal surface, wedge if partly dry) first harmonic: "
           f"{result.quasi_static_first_harmonic * mn:.3f} MN m per metre (dynamic / quasi-static "
           f"= {result.moment_first_harmonic / result.quasi_static_first_harmonic:.2f})")
     print(f"steps {result.steps}, largest Courant number {result.max_courant:.3f}, volume "
@@ -109,6 +119,11 @@ def main(argv=None):
             return 0
         return {"slosh": _slosh}[args.command](args)
     except InputError as error:
+        print(f"sloshroll: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except SloshingError as error:
+        # The model cannot follow the motion asked for (e.g. a roll so fast that the water would
+        # leave the floor): a consequence of the input, so reported like bad input.
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
 

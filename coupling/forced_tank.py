@@ -9,7 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sloshing import Glimm1D, HarmonicRoll
+from scipy.interpolate import CubicSpline
+
+from sloshing import Glimm1D, HarmonicRoll, TankMotion
 
 
 @dataclass(frozen=True)
@@ -41,16 +43,25 @@ def linear_first_mode_period(breadth, fill_depth, g):
     return 2.0 * math.pi / math.sqrt(omega2)
 
 
-def quasi_static_roll_moment(roll, breadth, fill_depth, floor_z, g, density):
-    """Roll moment about G (N m per m, +roll sense) of water whose surface stays horizontal in a
-    fully wet rectangular tank centred on the ship's centre line: its weight acting at the centre
-    of the heeled water body, y_c = -b^2 tan(phi) / (12 h), z_c = floor_z + h/2 + b^2 tan^2(phi)
-    / (24 h) (ship axes)."""
-    weight = density * g * breadth * fill_depth
-    tan = np.tan(roll)
-    y_c = -breadth ** 2 * tan / (12.0 * fill_depth)
-    z_c = floor_z + 0.5 * fill_depth + breadth ** 2 * tan ** 2 / (24.0 * fill_depth)
-    return -weight * (y_c * np.cos(roll) - z_c * np.sin(roll))
+def quasi_static_roll_moment(solver, volume, roll):
+    """Roll moment about G (N m per m, +roll sense) of water whose surface stays horizontal at
+    each roll angle: the solver's own hydrostatic state (plane, or wedge when part of the floor is
+    dry) and its loads, so it is exact for the discretised tank. Evaluated on 61 angles across the
+    range of ``roll`` (rad) and interpolated (cubic), as it depends on the angle only."""
+    roll = np.asarray(roll, dtype=float)
+    low, high = float(roll.min()), float(roll.max())
+    if high - low < 1e-12:
+        angles = np.array([low])
+    else:
+        angles = np.linspace(low, high, 61)
+    moments = []
+    for angle in angles:
+        motion = TankMotion(roll=float(angle))
+        depth, velocity = solver.hydrostatic_state(volume=volume, motion=motion)
+        moments.append(solver.loads(depth, velocity, motion)[2])
+    if angles.size == 1:
+        return np.full_like(roll, moments[0])
+    return CubicSpline(angles, moments)(roll)
 
 
 def harmonic_amplitude(time_s, signal, period):
@@ -97,8 +108,7 @@ def forced_roll_run(compartment=DEKAT_COMPARTMENT, fill_depth=4.0, roll_amplitud
     window = times >= (n_periods - analysed_periods) * period - 1e-9
     moment = history.roll_moment[window]
     roll = motion.table(times[window])[:, 1]
-    quasi_static = quasi_static_roll_moment(roll, compartment.breadth, fill_depth,
-                                            compartment.floor_z, g, density)
+    quasi_static = quasi_static_roll_moment(solver, fill_depth * compartment.breadth, roll)
     return ForcedRollResult(
         roll_amplitude=roll_amplitude, period=period, fill_depth=fill_depth,
         moment_first_harmonic=harmonic_amplitude(times[window], moment, period),

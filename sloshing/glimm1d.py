@@ -40,6 +40,9 @@ STATUS_MESSAGES = {
     k.STATUS_STEP_LIMIT: "the step limit was reached",
 }
 
+# Warn once the volume correction has handed back more than this fraction of the volume.
+VOLUME_WARNING_FRACTION = 0.01
+
 # Above this fill ratio h/b plain shallow-water sloshing is measurably too fast (no dispersion).
 SHALLOW_FILL_RATIO_LIMIT = 0.15
 
@@ -130,6 +133,7 @@ class Glimm1D:
         self._weights = self.terms.weights()
         self._diagnostics = np.zeros(k.N_DIAGNOSTICS)
         self._warned_fill_ratio = False
+        self._warned_volume = False
 
     # ---- diagnostics -------------------------------------------------------------------------
     @property
@@ -205,8 +209,13 @@ class Glimm1D:
             self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
             self.volume_correction, self.max_steps, self._diagnostics)
         if status != k.STATUS_OK:
-            raise SloshingError(f"{STATUS_MESSAGES[status]} at t = {self._diagnostics[k.DIAG_TIME]:.6g} s "
-                                f"(started at {t_start:.6g} s)")
+            raise SloshingError(f"{STATUS_MESSAGES[status]} at t = "
+                                f"{self._diagnostics[k.DIAG_TIME]:.6g} s")
+        if not self._warned_volume and abs(self.volume_added) > VOLUME_WARNING_FRACTION * volume:
+            logger.warning("the volume correction has handed back %.1f %% of the water volume "
+                           "so far (random-choice sampling of strong bores or thin layers); "
+                           "Glimm1D.volume_added counts it", 100.0 * self.volume_added / volume)
+            self._warned_volume = True
 
     def run(self, h0, u0, t_end, motion=None, t_start=0.0):
         """Advance depths ``h0`` (m) and velocities ``u0`` (m/s) from ``t_start`` to ``t_end`` (s).
@@ -269,8 +278,8 @@ class Glimm1D:
         return fy, fz, m
 
     def wall_depths(self, h, u, motion=None):
-        """Depths at the port (+y) and starboard (-y) walls by hydrostatic extrapolation, m:
-        returned as (left = -y wall, right = +y wall)."""
+        """Depths at the two side walls by hydrostatic extrapolation, m, returned as
+        (starboard wall at -y, port wall at +y)."""
         h = np.ascontiguousarray(h, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         _, _, _, left, right = k.pressure_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
@@ -279,12 +288,16 @@ class Glimm1D:
         return left, right
 
     def momentum_loads(self, h, u, motion=None):
-        """Independent evaluation of the loads from the momentum balance of the water.
+        """A second evaluation of the loads, from the momentum balance of the water (a check of
+        signs and magnitudes for ``loads``; it shares no code with the pressure sums).
 
         Returns (body_force_y, body_force_z, body_moment, momentum_y, angular_momentum): the
         apparent body forces on the water (N/m, N m/m) and its momentum (kg m/s per m) and angular
         momentum about G (kg m^2/s per m). The load on the ship is the body force minus the rate of
-        change of the corresponding momentum (the caller differences successive states)."""
+        change of the corresponding momentum (the caller differences successive states). The two
+        agree at rest and in slow motion; in violent sloshing they differ by terms the
+        depth-averaged model does not close (for example rho/2 * integral h dh/dy v^2, about 1 %
+        of the roll moment at the 4 m resonance of the de Kat compartment)."""
         h = np.ascontiguousarray(h, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         return k.momentum_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
@@ -302,6 +315,9 @@ class Glimm1D:
             volume = positive("fill_depth", fill_depth, "m") * self.length
         volume = positive("volume", volume, "m^3 per m")
         m = TankMotion() if motion is None else motion
+        if not isinstance(m, TankMotion):
+            raise TypeError("hydrostatic_state needs a steady motion: a TankMotion (held), not "
+                            f"{type(motion).__name__}")
         h = np.full(self.n_cells, volume / self.length)
         u = np.zeros(self.n_cells)
         along = np.empty(self.n_cells)

@@ -23,6 +23,8 @@ def test_slosh_runs_and_reports_units(capsys):
     (["slosh", "--cells", "2"], "--cells = 2"),
     (["slosh", "--unknown"], "unrecognized arguments"),
     (["nonsense"], "invalid choice"),
+    (["slosh", "--fill", "19", "--roll-amplitude-deg", "10"], "reach the lid"),
+    (["slosh", "--period", "0.5"], "normal to the deck became <= 0"),
 ])
 def test_bad_input_is_one_line_and_exit_code_2(argv, field, capsys):
     assert main(argv) == 2

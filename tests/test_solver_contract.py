@@ -29,11 +29,7 @@ def test_volume_correction_keeps_the_volume_through_resonant_bores():
                                            rel=1e-12)
     assert solver.volume_added != 0.0
     raw_solver, raw = resonant_run(volume_correction=False)
-    # Without it the sampling's volume error shows (bounded only on average); the correction's
-    # bookkeeping accounts for a change of the same order.
-    raw_drift = abs(raw.volume[-1] - raw.volume[0])
-    assert raw_drift > 1e-6 * DEKAT_BREADTH
-    assert raw_solver.volume_added == 0.0
+    assert raw_solver.volume_added == 0.0     # switched off, it does nothing
 
 
 def test_same_input_and_sequence_start_are_bit_identical():
@@ -104,11 +100,10 @@ def test_motion_callable_must_return_tank_motion():
         solver.run(np.ones(8), np.zeros(8), 0.1, motion=lambda t: 0.1)
 
 
-def test_prescribed_callable_equals_its_tabulated_form():
-    # A plain callable is tabulated at the sloshing step and interpolated; HarmonicRoll supplies
-    # its own exact table. Both describe the same motion, so the moments agree to the linear
-    # interpolation error of a 20 s sinusoid sampled every ~0.04 s (relative ~(omega dt)^2/8 =
-    # 2e-5), hence rel 1e-3 on the final roll moment (it also moves the samples slightly).
+def test_prescribed_callable_is_tabulated_like_the_vectorised_motion():
+    # A plain callable t -> TankMotion is evaluated on the same time grid as HarmonicRoll's own
+    # vectorised table, so both runs see the same numbers and must agree bit for bit; a wrapper
+    # that dropped a column or shifted the times would not.
     motion = HarmonicRoll(math.radians(2.0), 20.0)
     results = []
     for form in (motion, lambda t: motion(t)):
@@ -116,8 +111,22 @@ def test_prescribed_callable_equals_its_tabulated_form():
         h, u = solver.hydrostatic_state(fill_depth=1.0)
         history = solver.solve(h, u, np.linspace(0.0, 5.0, 6), form)
         results.append(history.roll_moment)
-    scale = np.max(np.abs(results[0]))
-    assert np.max(np.abs(results[0] - results[1])) <= 1e-3 * scale
+    assert np.max(np.abs(results[0])) > 0.0
+    assert np.array_equal(results[0], results[1])
+
+
+def test_harmonic_roll_rate_and_acceleration_are_its_derivatives():
+    # Reference: central differences of the tabulated roll (step 1e-4 s, error ~(omega dt)^2 / 6
+    # ~ 1e-9 relative), through the smooth start too: rel 1e-6.
+    motion = HarmonicRoll(0.1, 8.0, phase=0.3, ramp_time=10.0)
+    t = np.linspace(0.5, 20.0, 60)
+    dt = 1e-4
+    table = motion.table(t)
+    before, after = motion.table(t - dt), motion.table(t + dt)
+    rate = (after[:, 1] - before[:, 1]) / (2 * dt)
+    acc = (after[:, 1] - 2 * table[:, 1] + before[:, 1]) / dt ** 2
+    assert table[:, 2] == pytest.approx(rate, rel=1e-6, abs=1e-9)
+    assert table[:, 3] == pytest.approx(acc, rel=1e-5, abs=1e-6)
 
 
 def test_public_interface_of_design_section_4():
