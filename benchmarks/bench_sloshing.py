@@ -12,6 +12,7 @@ in benchmarks/README.md.
 """
 import argparse
 import hashlib
+import logging
 import math
 import os
 import platform
@@ -24,6 +25,9 @@ from numba import njit
 
 from sloshing import Glimm1D, HarmonicRoll, TankMotion
 from sloshing import _kernels as k
+
+# The solver's warnings (volume correction, fill ratio) are not what a benchmark measures.
+logging.getLogger("sloshing").setLevel(logging.ERROR)
 
 GRAVITY = 9.81
 
@@ -81,6 +85,15 @@ FACES_SOLVED_PER_CELL = 2
 
 
 @njit
+def _subcritical(depth, velocity, root_g):
+    """The kernel's per-cell flag: Froude number at most 1 (dry cells count as subcritical)."""
+    out = np.empty(depth.shape[0], dtype=np.bool_)
+    for i in range(depth.shape[0]):
+        out[i] = velocity[i] * velocity[i] <= root_g[i] * root_g[i] * depth[i]
+    return out
+
+
+@njit
 def _riemann_inputs(depths, velocities, motions, thetas, cell_y, cell_width, floor_z, gravity,
                     weights, cfl, boundary, hl, ul, hr, ur, gs, chosen, xi, root_g_all,
                     ratio_all):
@@ -100,12 +113,13 @@ def _riemann_inputs(depths, velocities, motions, thetas, cell_y, cell_width, flo
             ratio_all[s, i] = along[i] / root_g_all[s, i]
         left_face = thetas[s] < 0.5
         fastest = 0.0
+        sub = _subcritical(depths[s], velocities[s], root_g_all[s])
         for i in range(n):
             j = s * n + i
             for face in range(2):
                 p = 2 * j + face
-                r = k._face_problem(depths[s], velocities[s], root_g_all[s], ratio_all[s], i,
-                                    face == 0, cell_width, boundary)
+                r = k._face_problem(depths[s], velocities[s], root_g_all[s], ratio_all[s], sub,
+                                    i, face == 0, cell_width, boundary)
                 hl[p], ul[p], hr[p], ur[p] = r[0], r[1], r[2], r[3]
                 gs[p] = normal[i]
                 hs, us = k.star_state_kernel(hl[p], ul[p], hr[p], ur[p], gs[p])
@@ -144,10 +158,11 @@ def _phase_faces(reps, depths, velocities, root_g_all, ratio_all, cell_width, bo
             v = velocities[s]
             rg = root_g_all[s]
             q = ratio_all[s]
+            sub = _subcritical(d, v, rg)
             for i in range(n):
                 for face in range(2):
                     p = 2 * (s * n + i) + face
-                    r = k._face_problem(d, v, rg, q, i, face == 0, cell_width, boundary)
+                    r = k._face_problem(d, v, rg, q, sub, i, face == 0, cell_width, boundary)
                     hl[p], ul[p], hr[p], ur[p] = r[0], r[1], r[2], r[3]
 
 
@@ -171,7 +186,8 @@ def _phase_faces_scalar(reps, depths, velocities, root_g_all, ratio_all, cell_wi
                     j = i - 1 if left else i + 1
                     if 0 <= j < n:
                         r = k._neighbour_in_frame(d[j], v[j], rg[j], q[j], d[i], v[i], rg[i], q[i],
-                                                  cell_width if left else -cell_width)
+                                                  cell_width if left else -cell_width,
+                                                  v[i] * v[i] <= rg[i] * rg[i] * d[i])
                         hn, un = r[0], r[1]
                     elif boundary == k.BOUNDARY_WALL:
                         hn, un = d[i], -v[i]
