@@ -424,9 +424,9 @@ def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_mi
         # it sloshed at 0.1-0.4 m/s within 1600 s. The velocity gain is therefore capped. Measured
         # on five wedges (heel 5 and 10 deg, with and without a sway acceleration, 64 and 128
         # cells) run for 8000 s at rest: cap 2 and 1.5 still grew in some (to 0.3 m/s), 1.25
-        # stays below 4e-13 m/s in all; in a resonant run the cap never binds, so the volume drift
-        # is unchanged. (Gain 1 on every step up, i.e. keeping the velocity, is stable as well but
-        # lets a resonant 1 m run drift three times as much.)
+        # stays below 4e-13 m/s in all; a resonant 1 m run gave the same volumes with caps 2, 1.5
+        # and 1.25. (Gain 1 on every step up, i.e. keeping the velocity, is stable as well but
+        # let that run's volume drift 2.5 times as much.)
         u = MAX_VELOCITY_GAIN * u_j
     return h, u, 0.0
 
@@ -438,8 +438,8 @@ def _face_problem(depth, velocity, root_g, ratio, subcritical, i, left_face, cel
     frame. ``blocked`` > 0 when the neighbour is dry ground lower than cell i's surface: then the
     problem is posed for the layer of cell i above that ground only (it spills onto the dry bed),
     and the ``blocked`` depth below it is added back to the sample. Posing the whole column as a
-    dam break instead made cell i lose far more than the neighbour gained, and that mismatch at the
-    shoreline amplified rounding until a wedge at rest sloshed at 0.1 m/s after 800 s."""
+    dam break instead would let cell i pour out its whole depth while the neighbour, seeing only
+    the layer above its ground, could receive no more than that layer."""
     n = depth.shape[0]
     h_i = depth[i]
     u_i = velocity[i]
@@ -506,7 +506,7 @@ def correct_volume(depth, velocity, cell_width, target_volume):
 # always drew theta from the same part of the structured sequence; in a resonant forced roll of
 # the de Kat compartment (4 m fill, 4000 output intervals) that drained 19 % of the volume.
 # (Holding dt fixed for thousands of steps, as in Glimm's own analysis, was also tried: it made no
-# measurable difference to the volume or to the wave positions, so the simpler rule stays.)
+# measurable difference to the volume drift, so the simpler rule stays.)
 
 # Layout of the solver-state vector ``diagnostics`` shared with the Python class.
 DIAG_STEPS, DIAG_VOLUME_ADDED, DIAG_MAX_COURANT, DIAG_TIME, DIAG_LAST_DT, DIAG_STATUS = range(6)
@@ -530,8 +530,9 @@ def moving_water_source(depth, velocity, normal, along, cell_width, source_out):
     The transform carries the neighbour's discharge q and shifts its depth by delta, which changes
     the momentum flux q^2/h + G h^2/2 by (G h - v^2) delta: it applies the equilibrium source
     S = h f_y - (h^2/2) dG/dy times (1 - Fr^2), exactly at rest (hence well balanced) and too little
-    in moving water (reviewed: 14 % too little roll moment at the resonance of the 1 m de Kat fill
-    against a second-order finite-volume reference). The remainder Fr^2 S is applied here,
+    in moving water (found in review: 14 % too little roll moment at the resonance of the 1 m de Kat
+    fill against a second-order finite-volume reference; with this term, within 1.5 % for fills of
+    0.3, 1 and 4 m at and off resonance, 128 cells). The remainder Fr^2 S is applied here,
     explicitly. In supercritical cells (Fr >= 1) the transform's share would change sign, so there
     the transform is not applied (see _neighbour_in_frame) and this carries the whole source:
     Fr^2 is capped at 1, which makes the two treatments meet at Fr = 1."""
