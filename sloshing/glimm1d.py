@@ -1,8 +1,9 @@
 """Glimm's random-choice method for the water in a tank across the ship (1-D, ship-fixed frame).
 
-Scheme: non-staggered random choice (Toro 2001, section 7.3.2). Every step solves one exact Riemann
-problem per cell and replaces the cell by the exact solution sampled at one point of its half-cell
-next to the face given by the step's van der Corput number. Chosen over Chorin's staggered form
+Scheme: non-staggered random choice (Toro 2001, section 7.3.2). Every step solves the exact Riemann
+problems on both faces of every cell, in the cell's own frame (all of them set the time step), and
+replaces the cell by the exact solution of one of them sampled at one point of its half-cell next
+to the face given by the step's van der Corput number. Chosen over Chorin's staggered form
 because the grid stays fixed: walls sit on cell faces every step, the loads and the volume are
 sums over the same cells every step, and the 2-D solver can reuse it dimension by dimension.
 Chorin's form halves the work per half step but puts the walls half a cell inside the tank on
@@ -12,8 +13,9 @@ Forcing: the ship-frame accelerations enter through the Riemann problems themsel
 comment above ``advance_glimm1d`` in ``_kernels.py``), which makes the scheme exactly well
 balanced: a tank held at a steady heel, sway acceleration, roll rate or any steady mix of them and
 started from its hydrostatic surface (a plane, or a wedge when part of the floor is dry) stays
-there, at rest, to rounding. The time loop runs in compiled code; Python is entered once per call
-of ``run`` or once per output time of ``solve``.
+there, at rest, to rounding. In moving water that treatment alone under-applies the forcing by
+the fraction Fr^2, which is added explicitly (``moving_water_source``). The time loop runs in
+compiled code; Python is entered once per call of ``run`` or once per output time of ``solve``.
 
 Volume: a random-choice sample does not conserve volume exactly. After every step the lost or
 gained volume is given back by a uniform change of level over the wet cells (switch
