@@ -175,8 +175,9 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
             break
         h = h_new
         if newton and abs(step) <= _NEWTON_RELATIVE_STEP * h:
-            break
-    # Velocity from the final depth (one more evaluation, so u* is consistent with h*).
+            # f_R - f_L at the new depth from the derivatives already at hand: the neglected
+            # term is O(step^2), below rounding, and it saves a third evaluation of f.
+            return h, 0.5 * (ul + ur) + 0.5 * ((fr - fl) - (dfr - dfl) * step)
     fl, _ = _depth_function(h, hl, al, g_over_al, gravity)
     fr, _ = _depth_function(h, hr, ar, g_over_ar, gravity)
     return h, 0.5 * (ul + ur) + 0.5 * (fr - fl)
