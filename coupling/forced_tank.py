@@ -102,6 +102,9 @@ def forced_roll_run(compartment=DEKAT_COMPARTMENT, fill_depth=4.0, roll_amplitud
     motion = HarmonicRoll(roll_amplitude, period, ramp_time=2.0 * period)
     samples_per_period = 200
     times = np.linspace(0.0, n_periods * period, n_periods * samples_per_period + 1)
+    # Compile (or load from numba's cache) before timing, so the real-time factor is the solver's.
+    warm_up = Glimm1D(8, compartment.breadth, g=g, floor_z=compartment.floor_z)
+    warm_up.solve(np.full(8, fill_depth), np.zeros(8), [0.0, 1e-3], motion)
     started = time.perf_counter()
     history = solver.solve(depth, velocity, times, motion)
     wall_time = time.perf_counter() - started
