@@ -1,0 +1,161 @@
+"""Prismatic hull: a constant cross-section extruded over a length, with exact hydrostatics.
+
+Section geometry is a closed polygon in section coordinates (y across, to port; z up from the
+keel). Hydrostatics at any heel come from clipping the polygon, rotated into earth axes, by the
+waterline and integrating the submerged polygon exactly (shoelace formulas), so the righting
+lever GZ is exact to any angle for the polygon: deck-edge immersion and bilge emergence included.
+The wall-sided formula is a small-angle cross-check, not the model.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+class HullError(ValueError):
+    """Hull data that cannot describe a floating ship (the message names the field)."""
+
+
+def _clip_below(points, level):
+    """Part of polygon ``points`` (n x 2, earth Y, Z) with Z <= level (Sutherland-Hodgman)."""
+    out = []
+    n = len(points)
+    for k in range(n):
+        y0, z0 = points[k]
+        y1, z1 = points[(k + 1) % n]
+        inside0 = z0 <= level
+        inside1 = z1 <= level
+        if inside0:
+            out.append((y0, z0))
+        if inside0 != inside1:
+            w = (level - z0) / (z1 - z0)
+            out.append((y0 + w * (y1 - y0), level))
+    return np.array(out) if out else np.zeros((0, 2))
+
+
+def _area_centroid(points):
+    """Area and centroid of a simple polygon (counter-clockwise positive)."""
+    if len(points) < 3:
+        return 0.0, 0.0, 0.0
+    y = points[:, 0]
+    z = points[:, 1]
+    y1 = np.roll(y, -1)
+    z1 = np.roll(z, -1)
+    cross = y * z1 - y1 * z
+    area = 0.5 * np.sum(cross)
+    if area == 0.0:
+        return 0.0, 0.0, 0.0
+    cy = np.sum((y + y1) * cross) / (6.0 * area)
+    cz = np.sum((z + z1) * cross) / (6.0 * area)
+    return area, cy, cz
+
+
+@dataclass(frozen=True)
+class PrismaticHull:
+    """A hull of constant section over ``length`` (m); ``section`` is an (n, 2) array of (y, z)
+    vertices in m, z from the keel, counter-clockwise, closed implicitly."""
+    length: float
+    section: np.ndarray
+
+    def __post_init__(self):
+        if not (math.isfinite(self.length) and self.length > 0.0):
+            raise HullError(f"length = {self.length!r} m: must be finite and > 0")
+        section = np.asarray(self.section, dtype=float)
+        if section.ndim != 2 or section.shape[1] != 2 or section.shape[0] < 3 \
+                or not np.all(np.isfinite(section)):
+            raise HullError("section: must be at least 3 finite (y, z) vertices, in m")
+        area, _, _ = _area_centroid(section)
+        if not area > 0.0:
+            raise HullError(f"section area = {area:g} m2: vertices must run counter-clockwise "
+                            "and enclose an area")
+        object.__setattr__(self, "section", section)
+
+    @classmethod
+    def box(cls, length, breadth, depth, bilge_radius=0.0, arc_points=24):
+        """Rectangular section breadth x depth (m), optionally with bilge arcs of the given
+        radius (m) at both lower corners, each arc drawn with ``arc_points`` straight segments."""
+        for name, value in (("length", length), ("breadth", breadth), ("depth", depth)):
+            if not (math.isfinite(value) and value > 0.0):
+                raise HullError(f"{name} = {value!r} m: must be finite and > 0")
+        if not (math.isfinite(bilge_radius) and 0.0 <= bilge_radius <= min(0.5 * breadth, depth)):
+            raise HullError(f"bilge_radius = {bilge_radius!r} m: must lie between 0 and "
+                            f"{min(0.5 * breadth, depth):g} m (half the breadth and the depth)")
+        half = 0.5 * breadth
+        r = bilge_radius
+        if r == 0.0:
+            section = [(-half, 0.0), (half, 0.0), (half, depth), (-half, depth)]
+        else:
+            section = []
+            # starboard bilge: centre (-half + r, r), from angle pi to 3pi/2
+            for a in np.linspace(math.pi, 1.5 * math.pi, arc_points + 1):
+                section.append((-half + r + r * math.cos(a), r + r * math.sin(a)))
+            # port bilge: centre (half - r, r), from -pi/2 to 0
+            for a in np.linspace(-0.5 * math.pi, 0.0, arc_points + 1):
+                section.append((half - r + r * math.cos(a), r + r * math.sin(a)))
+            section += [(half, depth), (-half, depth)]
+        return cls(float(length), np.array(section))
+
+    # ---- upright hydrostatics ----------------------------------------------------------------
+    @property
+    def section_area(self):
+        return _area_centroid(self.section)[0]
+
+    def _submerged(self, heel, level):
+        c, s = math.cos(heel), math.sin(heel)
+        y, z = self.section[:, 0], self.section[:, 1]
+        earth = np.column_stack([y * c - z * s, y * s + z * c])
+        return _area_centroid(_clip_below(earth, level))
+
+    def _level_for(self, heel, area):
+        c, s = math.cos(heel), math.sin(heel)
+        y, z = self.section[:, 0], self.section[:, 1]
+        heights = y * s + z * c
+        low, high = float(heights.min()), float(heights.max())
+        if not 0.0 < area < self.section_area:
+            raise HullError(f"displaced area {area:g} m2: must lie between 0 and the section "
+                            f"area {self.section_area:g} m2 (the ship would sink or fly)")
+        return brentq(lambda lv: self._submerged(heel, lv)[0] - area, low, high,
+                      xtol=1e-13 * (high - low), rtol=4 * np.finfo(float).eps, maxiter=200)
+
+    def draft(self, displacement, rho=1025.0):
+        """Upright equilibrium draft (m) for a mass ``displacement`` (kg)."""
+        return self._level_for(0.0, displacement / (rho * self.length))
+
+    def gz(self, heel, displacement, vcg, rho=1025.0):
+        """Righting lever GZ (m, positive when righting) at the heel angles (rad), at constant
+        displacement (kg), G at height ``vcg`` (m) above the keel on the centre line."""
+        heel_array = np.atleast_1d(np.asarray(heel, dtype=float))
+        area = displacement / (rho * self.length)
+        out = np.empty_like(heel_array)
+        for k, phi in enumerate(heel_array):
+            level = self._level_for(phi, area)
+            _, y_b, _ = self._submerged(phi, level)
+            # G in earth axes: (-vcg sin(phi), vcg cos(phi)); GZ = Y_G - Y_B.
+            out[k] = -vcg * math.sin(phi) - y_b
+        return out if np.ndim(heel) else float(out[0])
+
+    def upright(self, displacement, vcg, rho=1025.0):
+        """Upright particulars: draft T, KB, BM, GM (m) and waterplane area (m2)."""
+        area = displacement / (rho * self.length)
+        level = self._level_for(0.0, area)
+        _, _, z_b = self._submerged(0.0, level)
+        y_wl = _waterline_half_breadths(self.section, level)
+        width = y_wl[1] - y_wl[0]
+        inertia = self.length * width ** 3 / 12.0
+        volume = area * self.length
+        bm = inertia / volume
+        return {"draft": level, "KB": z_b, "BM": bm, "GM": z_b + bm - vcg,
+                "waterplane_area": self.length * width}
+
+
+def _waterline_half_breadths(section, level):
+    """(y_min, y_max) of the section at height ``level`` (single waterline segment)."""
+    ys = []
+    n = len(section)
+    for k in range(n):
+        y0, z0 = section[k]
+        y1, z1 = section[(k + 1) % n]
+        if (z0 - level) * (z1 - level) <= 0.0 and z0 != z1:
+            w = (level - z0) / (z1 - z0)
+            ys.append(y0 + w * (y1 - y0))
+    return min(ys), max(ys)
