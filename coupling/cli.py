@@ -94,7 +94,7 @@ def _slosh(args):
           f"{linear_period:.2f} s")
     print(f"forced roll: {args.roll_amplitude_deg:.2f} deg at period {result.period:.2f} s, "
           f"{args.periods} periods, {args.cells} cells")
-    print(f"roll moment of the water, last 5 periods (first harmonic / half peak-to-peak):")
+    print("roll moment of the water, last 5 periods (first harmonic / half peak-to-peak):")
     print(f"  {result.moment_first_harmonic * mn:9.3f} / {result.moment_peak * mn:9.3f} MN m per "
           f"metre of tank")
     print(f"  {result.moment_first_harmonic * c.length * mn:9.1f} / "

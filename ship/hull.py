@@ -139,23 +139,14 @@ class PrismaticHull:
         area = displacement / (rho * self.length)
         level = self._level_for(0.0, area)
         _, _, z_b = self._submerged(0.0, level)
-        y_wl = _waterline_half_breadths(self.section, level)
-        width = y_wl[1] - y_wl[0]
+        # The clipped section's vertices on the waterline are its two ends (upright, the earth
+        # and section axes coincide).
+        immersed = _clip_below(self.section, level)
+        on_waterline = immersed[immersed[:, 1] == level, 0]
+        width = float(on_waterline.max() - on_waterline.min())
         inertia = self.length * width ** 3 / 12.0
         volume = area * self.length
         bm = inertia / volume
         return {"draft": level, "KB": z_b, "BM": bm, "GM": z_b + bm - vcg,
                 "waterplane_area": self.length * width}
 
-
-def _waterline_half_breadths(section, level):
-    """(y_min, y_max) of the section at height ``level`` (single waterline segment)."""
-    ys = []
-    n = len(section)
-    for k in range(n):
-        y0, z0 = section[k]
-        y1, z1 = section[(k + 1) % n]
-        if (z0 - level) * (z1 - level) <= 0.0 and z0 != z1:
-            w = (level - z0) / (z1 - z0)
-            ys.append(y0 + w * (y1 - y0))
-    return min(ys), max(ys)

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from sloshing import Glimm1D, HarmonicRoll, SloshingError, TankMotion
+from sloshing import Glimm1D, HarmonicRoll, TankMotion
 
 from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
 
