@@ -11,8 +11,10 @@ Contents
   tangential velocity: ``star_state_kernel``, ``sample_star_kernel``, ``sample_kernel``,
   ``max_wave_speed_kernel``;
 * the apparent accelerations felt by the water in the ship-fixed frame (``forcing_fields``);
-* the 1-D Glimm random-choice time loop (``advance_glimm1d``) with its well-balanced treatment of
-  the forcing and the conservative volume correction;
+* the 1-D Glimm random-choice time loop (``advance_glimm1d``): one exact Riemann problem per face
+  on hydrostatically reconstructed face states (``face_states``), a sampled update whose
+  expectation is conservative and well balanced, bed friction, and the volume correction that
+  keeps the volume equal to its initial value plus the water through open boundaries;
 * the loads of the water on the ship (``pressure_loads``, ``momentum_loads``).
 
 Status codes returned by ``advance_glimm1d`` are listed in ``STATUS_MESSAGES`` of ``glimm1d.py``.
@@ -37,9 +39,10 @@ N_TERMS = 6
 BOUNDARY_WALL = 0
 BOUNDARY_OPEN = 1
 
-# Largest factor by which carrying a neighbour's discharge into a thinner column may raise its
-# velocity (see _neighbour_in_frame).
-MAX_VELOCITY_GAIN = 1.25
+# Face ground of the hydrostatic reconstruction: centred between the two cells' grounds when both
+# columns are at least this many ground jumps deep, moving to the upper ground as the thinner one
+# vanishes (see face_states).
+CENTRED_GROUND_DEPTH_RATIO = 2.0
 
 STATUS_OK = 0
 STATUS_NONPOSITIVE_NORMAL_GRAVITY = 1
@@ -122,8 +125,14 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
         return 0.0, ul + 2.0 * math.sqrt(gravity * hl)
     if hl == hr and ul == ur:
         return hl, ul
-    al = math.sqrt(gravity * hl)
-    ar = math.sqrt(gravity * hr)
+    return _star_state_wet(hl, ul, hr, ur, math.sqrt(gravity * hl), math.sqrt(gravity * hr),
+                           gravity)
+
+
+@njit(cache=True, inline="always")
+def _star_state_wet(hl, ul, hr, ur, al, ar, gravity):
+    """``star_state_kernel`` for two wet states whose celerities al = sqrt(g hl), ar = sqrt(g hr)
+    the caller already has (the Glimm step needs them for its time step too)."""
     du = ur - ul
     if du >= 2.0 * (al + ar):
         # Depth positivity fails: two rarefactions with a dry bed between them.
@@ -209,8 +218,13 @@ def sample_star_kernel(hl, ul, vl, hr, ur, vr, h_star, u_star, xi, gravity):
             a = (-ur + 2.0 * ar + xi) / 3.0
             return a * a / gravity, (ur - 2.0 * ar + 2.0 * xi) / 3.0, vr
         return 0.0, 0.0, 0.0
-    al = math.sqrt(gravity * hl)
-    ar = math.sqrt(gravity * hr)
+    return _sample_wet(hl, ul, vl, hr, ur, vr, math.sqrt(gravity * hl), math.sqrt(gravity * hr),
+                       h_star, u_star, xi, gravity)
+
+
+@njit(cache=True, inline="always")
+def _sample_wet(hl, ul, vl, hr, ur, vr, al, ar, h_star, u_star, xi, gravity):
+    """``sample_star_kernel`` for two wet states with their celerities al, ar at hand."""
     if h_star <= 0.0:
         # Dry middle: a left and a right rarefaction, each ending at a dry front.
         if xi <= ul - al:
@@ -270,8 +284,13 @@ def max_wave_speed_kernel(hl, ul, hr, ur, h_star, u_star, gravity):
     if hl <= 0.0:
         ar = math.sqrt(gravity * hr)
         return max(abs(ur + ar), abs(ur - 2.0 * ar))
-    al = math.sqrt(gravity * hl)
-    ar = math.sqrt(gravity * hr)
+    return _wave_speed_wet(hl, ul, hr, ur, math.sqrt(gravity * hl), math.sqrt(gravity * hr),
+                           h_star, u_star, gravity)
+
+
+@njit(cache=True, inline="always")
+def _wave_speed_wet(hl, ul, hr, ur, al, ar, h_star, u_star, gravity):
+    """``max_wave_speed_kernel`` for two wet states with their celerities al, ar at hand."""
     if h_star <= 0.0:
         return max(max(abs(ul - al), abs(ul + 2.0 * al)), max(abs(ur + ar), abs(ur - 2.0 * ar)))
     # On a shock side |u*| is included: in exact arithmetic u* lies between the shock speeds, but
@@ -327,6 +346,27 @@ def interpolate_motion(table, time, row_hint):
             row)
 
 
+@njit(cache=True, inline="always")
+def forcing_coefficients(roll, rate, acc, sway_acc, heave_acc, gravity, weights):
+    """The apparent acceleration is affine in the position (y, z) and the velocity v along the
+    deck; its coefficients (along_0, along_y, along_z, normal_0, normal_y, normal_z, normal_v) for
+    one instant, so a step evaluates the trigonometry once, not once per cell."""
+    s = math.sin(roll)
+    c = math.cos(roll)
+    a_oy = sway_acc * c + heave_acc * s
+    a_oz = -sway_acc * s + heave_acc * c
+    w_heel = weights[TERM_HEEL_GRAVITY]
+    rate2 = rate * rate
+    along_0 = -w_heel * gravity * s - weights[TERM_TRANSLATION] * a_oy
+    along_y = weights[TERM_CENTRIPETAL] * rate2
+    along_z = weights[TERM_ROLL_ACC_TANGENTIAL] * acc
+    normal_0 = gravity * (w_heel * c + (1.0 - w_heel)) + weights[TERM_TRANSLATION] * a_oz
+    normal_y = weights[TERM_ROLL_ACC_NORMAL] * acc
+    normal_z = -weights[TERM_CENTRIPETAL] * rate2
+    normal_v = weights[TERM_CORIOLIS] * 2.0 * rate
+    return along_0, along_y, along_z, normal_0, normal_y, normal_z, normal_v
+
+
 @njit(cache=True)
 def apparent_acceleration(y, z, v, roll, rate, acc, sway_acc, heave_acc, gravity, weights):
     """Apparent acceleration felt by water at ship-frame point (y, z) moving at v along the deck.
@@ -338,21 +378,9 @@ def apparent_acceleration(y, z, v, roll, rate, acc, sway_acc, heave_acc, gravity
         G   =  g cos(phi) + a_Oz + phi_dd y - phi_d^2 z + 2 phi_d v
     each term scaled by its weight (TERM_* indices).
     """
-    s = math.sin(roll)
-    c = math.cos(roll)
-    a_oy = sway_acc * c + heave_acc * s
-    a_oz = -sway_acc * s + heave_acc * c
-    w_heel = weights[TERM_HEEL_GRAVITY]
-    along = (-w_heel * gravity * s
-             - weights[TERM_TRANSLATION] * a_oy
-             + weights[TERM_ROLL_ACC_TANGENTIAL] * acc * z
-             + weights[TERM_CENTRIPETAL] * rate * rate * y)
-    normal = (gravity * (w_heel * c + (1.0 - w_heel))
-              + weights[TERM_TRANSLATION] * a_oz
-              + weights[TERM_ROLL_ACC_NORMAL] * acc * y
-              - weights[TERM_CENTRIPETAL] * rate * rate * z
-              + weights[TERM_CORIOLIS] * 2.0 * rate * v)
-    return along, normal
+    a0, ay, az, n0, ny, nz, nv = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc,
+                                                      gravity, weights)
+    return a0 + ay * y + az * z, n0 + ny * y + nz * z + nv * v
 
 
 @njit(cache=True)
@@ -360,12 +388,14 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
                    gravity, weights, along_out, normal_out):
     """Cell values of f_y and G, evaluated at each column's mid-depth z = floor_z + h/2 (the
     exact depth average of the terms linear in z). Returns False if G <= 0 anywhere."""
+    a0, ay, az, n0, ny, nz, nv = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc,
+                                                      gravity, weights)
     ok = True
     for i in range(depth.shape[0]):
-        along, normal = apparent_acceleration(cell_y[i], floor_z + 0.5 * depth[i], velocity[i],
-                                              roll, rate, acc, sway_acc, heave_acc, gravity,
-                                              weights)
-        along_out[i] = along
+        y = cell_y[i]
+        z = floor_z + 0.5 * depth[i]
+        along_out[i] = a0 + ay * y + az * z
+        normal = n0 + ny * y + nz * z + nv * velocity[i]
         normal_out[i] = normal
         if not normal > 0.0:
             ok = False
@@ -373,92 +403,65 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
 
 
 # --------------------------------------------------------------------------------------------
-# 1-D Glimm scheme, non-staggered (Toro 2001, section 7.3), well balanced
+# 1-D Glimm scheme, non-staggered (Toro 2001, section 7.3), one Riemann problem per face
 # --------------------------------------------------------------------------------------------
-# The equations are dh/dt + d(hv)/dy = 0 and d(hv)/dt + d(hv^2 + G h^2/2)/dy = h f_y with G(y)
-# and f_y(y) from ``forcing_fields``. At rest they balance when d(G h^2/2)/dy = h f_y, i.e. when
-#     s = h sqrt(G)   satisfies   ds/dy = f_y / sqrt(G) =: q.
-# Each cell i is advanced in its own frame: the neighbour j is replaced by the state that is in
-# equilibrium with it at cell i (s_j shifted by the trapezoidal integral of q from y_j to y_i,
-# divided by sqrt(G_i), carrying its discharge h v), and the Riemann problem is solved with
-# gravity G_i. An equilibrium then gives identical left and right states, the Riemann problem is
-# trivial, and the sample returns the cell's own state: the scheme is well balanced, wet or partly
-# dry, for every steady combination of forcing terms. Out of equilibrium the jump seen by the
-# Riemann problem is the departure from equilibrium, so the forcing acts through the exact wave
-# dynamics rather than a split source step. A dry neighbour is dry ground: a wall for a wet cell
-# whose surface lies below that ground; otherwise only the layer above it spills onto it.
+# Equations: dh/dt + d(hv)/dy = 0, d(hv)/dt + d(hv^2 + G h^2/2)/dy = h f_y, with the effective
+# gravity G(y) normal to the deck and the along-deck acceleration f_y(y) from ``forcing_fields``.
+#
+# Equilibria. At rest the momentum equation reads d(G h^2/2)/dy = h f_y. With s = h sqrt(G) this is
+# s ds/dy = s f_y / sqrt(G), i.e. s + B = const on the wet part, where the "ground"
+#     B(y) = -integral of q dy,   q = f_y / sqrt(G),
+# is the apparent potential of the steady forcing in units of s. It is discretised per step as
+# B_0 = 0, B_i = B_(i-1) - dy (q_(i-1) + q_i) / 2 (trapezoidal).
+#
+# Face states (hydrostatic reconstruction, Audusse et al. 2004, in the variable s). At face
+# i+1/2 between cells L = i and R = i+1, with the ground jump D = B_R - B_L, the face ground is
+#     B_f = max(B_L, B_R) - w |D| / 2,   w = min(1, min(s_L, s_R) / (2 |D|)),
+# i.e. the mean of the two grounds (a centred, second-order source) where both columns are at
+# least two jumps deep, and Audusse's upper ground as the thinner column vanishes, so that a dry
+# cell never lends water and a face depth never exceeds 1.25 times its cell's (with the mean
+# ground everywhere the shoreline cell of a heeled wedge, its face depth six times its own,
+# turned rounding into 0.2 m/s of sloshing within 20 s). The face gravity is
+# G_f = ((sqrt(G_L) + sqrt(G_R)) / 2)^2, and the face depths are
+#     h_L^f = max(0, s_L + B_L - B_f) / sqrt(G_f),   h_R^f = max(0, s_R + B_R - B_f) / sqrt(G_f),
+# each side keeping its cell velocity. In equilibrium s + B is the same on both sides, so the two
+# face states are equal (or both dry) and the face problem is trivial: any steady mix of heel,
+# sway/heave acceleration, roll rate and roll acceleration, with G varying across the tank, stays
+# at rest to rounding, plane or wedge. One exact Riemann problem is solved per face and step, with
+# gravity G_f, and both cells beside the face sample the same solution.
+#
+# Sampled update without volume bias. Cell i draws one point of its half-cell next to the face the
+# step's theta picks, and adds to its conserved state U = (h, h v) the departure of the face
+# solution there from its own face state U_i^f:
+#     U_i^new = U_i + (W_f(xi) - U_i^f) - dt/dy (A(U_i^+) - A(U_i^-)),     A(U) = (h v, h v^2),
+# where U_i^- and U_i^+ are cell i's face states on its left and right faces. Over theta uniform on
+# [0, 1) the mean of W_f - U_i^f on a half-cell is (2 dt/dy)(F*_f - F(U_i^f)) by the integral form
+# of the conservation law on that half-cell (the waves stay inside it at Courant <= 1/2), so
+#     E[U_i^new] = U_i - dt/dy (F*_(i+1/2) - F*_(i-1/2))
+#                  + dt/dy (G_(i+1/2) (h_i^+)^2 / 2 - G_(i-1/2) (h_i^-)^2 / 2) e_momentum:
+# the hydrostatic-reconstruction finite-volume scheme (conservative mass; a well-balanced
+# momentum source, the difference of s^2/2 = G h^2/2 between the cell's two face states, equal to
+# h f_y dy to second order with the centred ground), which the sample equals in expectation. Without the advective correction the mean would carry the spurious mass flux
+# dt/dy v_i (h_i^+ - h_i^-), which does not vanish with the cell size; sampling the face state
+# itself instead of its departure would add dy (h_i^f - h_i)/2 of volume per sample. Either way is
+# the volume bias the cell-frame scheme had. At no forcing U_i^f = U_i and the update is Glimm's.
+#
+# Time step: every wave of every face problem (its exact speeds: shocks, rarefaction heads and
+# tails, dry fronts) crosses at most ``cfl`` of a cell, and the steps left to t_end share the
+# remaining time equally. Equal sharing matters: ending each output or coupling interval on a
+# short step made the short step periodic in the step count, so it always drew theta from the
+# same part of the structured sequence (in a resonant forced roll of the de Kat compartment, 4 m
+# fill, 4000 output intervals, that drained 19 % of the volume in the first kernel).
+#
+# Bed friction (off by default) is a split step after the sample, implicit in the velocity so a
+# thin layer slows down but never reverses: v <- v / (1 + dt (G n^2 |v| / h^(4/3) + 3 nu / h^2)),
+# with Manning's n (s/m^(1/3)) and the laminar (Poiseuille film) drag 3 nu v / h^2 (nu the
+# kinematic viscosity, m^2/s).
 
-# inline="always": as separate functions taking arrays, numba would not inline these and each call
-# paid reference counting on its arrays (measured: 25 % of a step).
-@njit(cache=True, inline="always")
-def _neighbour_in_frame(h_j, u_j, root_g_j, q_j, h_i, u_i, root_g_i, q_i, y_i_minus_y_j,
-                        subcritical):
-    """State (h, u) of neighbour j as seen from cell i's frame, and the depth of cell i's water
-    that lies below a dry neighbour's ground (0 unless j is dry ground lower than i's surface).
-    A dry neighbour whose ground is at or above cell i's surface returns the reflected state."""
-    shift = y_i_minus_y_j * 0.5 * (q_i + q_j)
-    if h_j <= 0.0:
-        if h_i > 0.0 and shift > 0.0:
-            # Dry ground standing `step` above cell i's floor: a wall for the water below it; only
-            # the layer above it can spill (see _face_problem).
-            step = shift / root_g_i
-            if step >= h_i:
-                return h_i, -u_i, 0.0
-            return 0.0, 0.0, step
-        return 0.0, 0.0, 0.0
-    # In supercritical flow the transform would apply the forcing with the wrong sign (see
-    # moving_water_source); there the neighbour is taken as it is and the whole source is explicit.
-    s = h_j * root_g_j + (shift if subcritical else 0.0)
-    if s <= 0.0:
-        return 0.0, 0.0, 0.0
-    h = s / root_g_i
-    # The discharge h u, not the velocity, is carried over: the mass flux through the face is
-    # then the same whichever cell's frame solves it, and mass is conserved to first order in the
-    # frame shift. (Keeping u instead makes the two frames disagree by (shift) * u per face, which
-    # summed over the tank does not vanish with the cell size: at resonance, where the forcing and
-    # the flow are in phase, it pumped half the volume into the tank in ten roll periods.)
-    u = h_j * u_j / h
-    if h * MAX_VELOCITY_GAIN < h_j:
-        # Carried onto a much thinner column (the shoreline cell of a wedge, above a deeper
-        # neighbour: there h_j / h >= 2 always) the discharge turns into a velocity many times the
-        # neighbour's, and that gain made rounding grow at the shoreline of a wedge at rest until
-        # it sloshed at 0.1-0.4 m/s within 1600 s. The velocity gain is therefore capped. Measured
-        # on five wedges (heel 5 and 10 deg, with and without a sway acceleration, 64 and 128
-        # cells) run for 8000 s at rest: cap 2 and 1.5 still grew in some (to 0.3 m/s), 1.25
-        # stays below 4e-13 m/s in all; a resonant 1 m run gave the same volumes with caps 2, 1.5
-        # and 1.25. (Gain 1 on every step up, i.e. keeping the velocity, is stable as well but
-        # let that run's volume drift 2.5 times as much.)
-        u = MAX_VELOCITY_GAIN * u_j
-    return h, u, 0.0
-
-
-@njit(cache=True, inline="always")
-def _face_problem(depth, velocity, root_g, ratio, subcritical, i, left_face, cell_width,
-                  boundary):
-    """Riemann data (hl, ul, hr, ur, blocked) on the left or right face of cell i, in cell i's
-    frame. ``blocked`` > 0 when the neighbour is dry ground lower than cell i's surface: then the
-    problem is posed for the layer of cell i above that ground only (it spills onto the dry bed),
-    and the ``blocked`` depth below it is added back to the sample. Posing the whole column as a
-    dam break instead would let cell i pour out its whole depth while the neighbour, seeing only
-    the layer above its ground, could receive no more than that layer."""
-    n = depth.shape[0]
-    h_i = depth[i]
-    u_i = velocity[i]
-    j = i - 1 if left_face else i + 1
-    blocked = 0.0
-    if 0 <= j < n:
-        hn, un, blocked = _neighbour_in_frame(depth[j], velocity[j], root_g[j], ratio[j], h_i,
-                                              u_i, root_g[i], ratio[i],
-                                              cell_width if left_face else -cell_width,
-                                              subcritical[i])
-    elif boundary == BOUNDARY_WALL:
-        hn, un = h_i, -u_i
-    else:
-        hn, un = h_i, u_i
-    h_own = h_i - blocked
-    if left_face:
-        return hn, un, h_own, u_i, blocked
-    return h_own, u_i, hn, un, blocked
+# Layout of the solver-state vector ``diagnostics`` shared with the Python class.
+(DIAG_STEPS, DIAG_VOLUME_ADDED, DIAG_MAX_COURANT, DIAG_TIME, DIAG_LAST_DT, DIAG_STATUS,
+ DIAG_BOUNDARY_INFLOW, DIAG_CLIPPED_VOLUME) = range(8)
+N_DIAGNOSTICS = 8
 
 
 @njit(cache=True)
@@ -471,20 +474,23 @@ def volume_of(depth, cell_width):
 
 @njit(cache=True)
 def correct_volume(depth, velocity, cell_width, target_volume):
-    """Restore the volume by a uniform change of level over the wet cells (a level change keeps a
-    surface that is in equilibrium in equilibrium). Returns the volume added (m^3 per m)."""
+    """Restore the volume to ``target_volume`` (m^3 per m) by a uniform change of level over the
+    wet cells (a level change keeps a surface that is in equilibrium in equilibrium). A lowering
+    that empties a cell is repeated over the cells still wet. Returns the volume added (m^3 per
+    m)."""
     added = 0.0
     for _ in range(4):
-        deficit = target_volume - volume_of(depth, cell_width)
-        if deficit == 0.0:
-            break
+        total = 0.0
         n_wet = 0
         for i in range(depth.shape[0]):
+            total += depth[i]
             if depth[i] > 0.0:
                 n_wet += 1
-        if n_wet == 0:
+        deficit = target_volume - total * cell_width
+        if deficit == 0.0 or n_wet == 0:
             break
         level_change = deficit / (n_wet * cell_width)
+        emptied = False
         for i in range(depth.shape[0]):
             if depth[i] > 0.0:
                 new_depth = depth[i] + level_change
@@ -492,26 +498,13 @@ def correct_volume(depth, velocity, cell_width, target_volume):
                     added -= depth[i] * cell_width
                     depth[i] = 0.0
                     velocity[i] = 0.0
+                    emptied = True
                 else:
                     added += level_change * cell_width
                     depth[i] = new_depth
-        if abs(deficit) <= 1e-15 * abs(target_volume):
+        if not emptied:
             break
     return added
-
-
-# Time step: every step, the fastest wave of all Riemann problems of the step (both faces of every
-# cell, so dt does not depend on which face theta picks) crosses at most ``cfl`` of a cell, and the
-# steps left to t_end share the remaining time equally. Equal sharing matters: ending each output
-# or coupling interval on a short step made the short step periodic in the step count, so it
-# always drew theta from the same part of the structured sequence; in a resonant forced roll of
-# the de Kat compartment (4 m fill, 4000 output intervals) that drained 19 % of the volume.
-# (Holding dt fixed for thousands of steps, as in Glimm's own analysis, was also tried: it made no
-# measurable difference to the volume drift, so the simpler rule stays.)
-
-# Layout of the solver-state vector ``diagnostics`` shared with the Python class.
-DIAG_STEPS, DIAG_VOLUME_ADDED, DIAG_MAX_COURANT, DIAG_TIME, DIAG_LAST_DT, DIAG_STATUS = range(6)
-N_DIAGNOSTICS = 6
 
 
 @njit(cache=True)
@@ -523,68 +516,223 @@ def _steps_to(remaining, dt_max):
     return remaining / n
 
 
-@njit(cache=True)
-def moving_water_source(depth, velocity, normal, along, cell_width, source_out):
-    """The part of the forcing that the frame transform misses in moving water, per cell (N/kg
-    times depth: m^2/s^2 per m, i.e. the rate of change of h v).
+@njit(cache=True, inline="always")
+def _face_solution(hl, ul, hr, ur, gravity):
+    """Star state, fastest wave speed |x/t| (exact) and the two celerities (0 where dry) of one
+    face problem."""
+    if hl > 0.0 and hr > 0.0:
+        al = math.sqrt(gravity * hl)
+        ar = math.sqrt(gravity * hr)
+        if hl == hr and ul == ur:
+            return hl, ul, abs(ul) + al, al, ar
+        hs, us = _star_state_wet(hl, ul, hr, ur, al, ar, gravity)
+        return hs, us, _wave_speed_wet(hl, ul, hr, ur, al, ar, hs, us, gravity), al, ar
+    hs, us = star_state_kernel(hl, ul, hr, ur, gravity)
+    return hs, us, max_wave_speed_kernel(hl, ul, hr, ur, hs, us, gravity), 0.0, 0.0
 
-    The transform carries the neighbour's discharge q and shifts its depth by delta, which changes
-    the momentum flux q^2/h + G h^2/2 by (G h - v^2) delta: it applies the equilibrium source
-    S = h f_y - (h^2/2) dG/dy times (1 - Fr^2), exactly at rest (hence well balanced) and too little
-    in moving water (found in review: 14 % too little roll moment at the resonance of the 1 m de Kat
-    fill against a second-order finite-volume reference; with this term, within 1.5 % for fills of
-    0.3, 1 and 4 m at and off resonance, 128 cells). The remainder Fr^2 S is applied here,
-    explicitly. In supercritical cells (Fr >= 1) the transform's share would change sign, so there
-    the transform is not applied (see _neighbour_in_frame) and this carries the whole source:
-    Fr^2 is capped at 1, which makes the two treatments meet at Fr = 1."""
+
+# Columns of the per-face record of a step: reconstructed data, face gravity, star state,
+# celerities of the two sides and the fastest wave speed.
+(FACE_HL, FACE_UL, FACE_HR, FACE_UR, FACE_G, FACE_HS, FACE_US, FACE_AL, FACE_AR,
+ FACE_SPEED) = range(10)
+N_FACE_FIELDS = 10
+# Columns of the per-cell record: effective gravity G, sqrt(G), q = f_y / sqrt(G), s = h sqrt(G).
+CELL_NORMAL, CELL_ROOT, CELL_Q, CELL_S = range(4)
+N_CELL_FIELDS = 4
+
+# The helpers below take and return scalars only: written as inline functions taking the state
+# arrays, the same passes ran up to 25 times slower (numba then counts references to every array
+# on every call).
+
+
+@njit(cache=True, inline="always")
+def _ghost(h, u, kind):
+    """The state beyond a boundary cell (h, u): mirrored at a wall, copied when open."""
+    if kind == BOUNDARY_WALL:
+        return h, -u
+    return h, u
+
+
+@njit(cache=True, inline="always")
+def _reconstruct(s_left, q_left, root_left, u_left, s_right, q_right, root_right, u_right,
+                 cell_width):
+    """Face data (hl, ul, hr, ur, G_f) between two cells from their s = h sqrt(G),
+    q = f_y / sqrt(G), sqrt(G) and velocities (the scheme note above). The ground jump
+    D = B_R - B_L = -dy (q_L + q_R) / 2 is formed per face, not from a running sum, so equal
+    neighbours give bit-equal face problems anywhere in the tank."""
+    jump = -0.5 * cell_width * (q_left + q_right)
+    # Face ground above each cell's own: the upper ground (the jump, on the lower side), less up
+    # to half the jump where both columns are deep against it (centred ground).
+    lift_left = max(jump, 0.0)
+    lift_right = max(-jump, 0.0)
+    size = abs(jump)
+    if size > 0.0:
+        depth_ratio = min(s_left, s_right) / (CENTRED_GROUND_DEPTH_RATIO * size)
+        if depth_ratio > 0.0:
+            centring = 0.5 * size * min(1.0, depth_ratio)
+            lift_left -= centring
+            lift_right -= centring
+    # Face gravity from the mean celerity scale (no square root per face; any face gravity
+    # common to both sides keeps the equilibria trivial).
+    root_face = 0.5 * (root_left + root_right)
+    inverse_root = 1.0 / root_face
+    s_left -= lift_left
+    s_right -= lift_right
+    hl = 0.0
+    ul = 0.0
+    hr = 0.0
+    ur = 0.0
+    if s_left > 0.0:
+        hl = s_left * inverse_root
+        ul = u_left
+    if s_right > 0.0:
+        hr = s_right * inverse_root
+        ur = u_right
+    return hl, ul, hr, ur, root_face * root_face
+
+
+@njit(cache=True, inline="always")
+def _sample_face(hl, ul, hr, ur, gravity, h_star, u_star, al, ar, xi):
+    """The exact solution of a face problem solved by ``_face_solution`` at x/t = xi."""
+    if hl == hr and ul == ur:
+        return hl, ul
+    if hl > 0.0 and hr > 0.0:
+        h, u, _ = _sample_wet(hl, ul, 0.0, hr, ur, 0.0, al, ar, h_star, u_star, xi, gravity)
+    else:
+        h, u, _ = sample_star_kernel(hl, ul, 0.0, hr, ur, 0.0, h_star, u_star, xi, gravity)
+    return h, u
+
+
+@njit(cache=True, inline="always")
+def _sampled_update(h_i, u_i, normal_i, h_own, u_own, h_sample, u_sample, h_minus, u_minus,
+                    h_plus, u_plus, dt, dt_over_dy, dry_depth, manning2, laminar):
+    """A cell's new (depth, velocity) from its sample (the scheme note above), then the friction
+    step; third value: the depth a dry threshold or a negative depth clipped (m)."""
+    q_minus = h_minus * u_minus
+    q_plus = h_plus * u_plus
+    h = h_i + (h_sample - h_own) - dt_over_dy * (q_plus - q_minus)
+    if h < dry_depth:
+        # A negative depth can only come from the advective correction or the face gravity at a
+        # thin shoreline cell; it is counted, not hidden.
+        return 0.0, 0.0, -h
+    momentum = h_i * u_i + (h_sample * u_sample - h_own * u_own) \
+        - dt_over_dy * (q_plus * u_plus - q_minus * u_minus)
+    u = momentum / h
+    if manning2 > 0.0 or laminar > 0.0:
+        drag = normal_i * manning2 * abs(u) / h ** (4.0 / 3.0) + laminar / (h * h)
+        u = u / (1.0 + dt * drag)
+    return h, u, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _solve_faces(depth, velocity, cell_y, floor_z, coefficients, cell_width, boundary_left,
+                 boundary_right, cells, faces):
+    """First pass of a step: forcing and reconstruction variables per cell, then every face's
+    data and exact solution (boundary faces: the cell's own state and gravity against its
+    ghost). Returns the fastest wave speed, or -1 if G <= 0 in some cell."""
     n = depth.shape[0]
+    a0, ay, az, n0, ny, nz, nv = coefficients
     for i in range(n):
-        h = depth[i]
-        if h <= 0.0:
-            source_out[i] = 0.0
-            continue
-        if n == 1:
-            gradient = 0.0
-        elif i == 0:
-            gradient = (normal[1] - normal[0]) / cell_width
-        elif i == n - 1:
-            gradient = (normal[n - 1] - normal[n - 2]) / cell_width
+        z = floor_z + 0.5 * depth[i]
+        normal = n0 + ny * cell_y[i] + nz * z + nv * velocity[i]
+        if not normal > 0.0:
+            return -1.0
+        root = math.sqrt(normal)
+        cells[i, CELL_NORMAL] = normal
+        cells[i, CELL_ROOT] = root
+        cells[i, CELL_Q] = (a0 + ay * cell_y[i] + az * z) / root
+        cells[i, CELL_S] = depth[i] * root
+    fastest = 0.0
+    for f in range(n + 1):
+        if f == 0:
+            hr = depth[0]
+            ur = velocity[0]
+            hl, ul = _ghost(hr, ur, boundary_left)
+            g_face = cells[0, CELL_NORMAL]
+        elif f == n:
+            hl = depth[n - 1]
+            ul = velocity[n - 1]
+            hr, ur = _ghost(hl, ul, boundary_right)
+            g_face = cells[n - 1, CELL_NORMAL]
         else:
-            gradient = (normal[i + 1] - normal[i - 1]) / (2.0 * cell_width)
-        froude2 = velocity[i] * velocity[i] / (normal[i] * h)
-        if froude2 > 1.0:
-            froude2 = 1.0
-        source_out[i] = froude2 * (h * along[i] - 0.5 * h * h * gradient)
+            hl, ul, hr, ur, g_face = _reconstruct(
+                cells[f - 1, CELL_S], cells[f - 1, CELL_Q], cells[f - 1, CELL_ROOT],
+                velocity[f - 1], cells[f, CELL_S], cells[f, CELL_Q], cells[f, CELL_ROOT],
+                velocity[f], cell_width)
+        hs, us, speed, al, ar = _face_solution(hl, ul, hr, ur, g_face)
+        faces[f, FACE_HL] = hl
+        faces[f, FACE_UL] = ul
+        faces[f, FACE_HR] = hr
+        faces[f, FACE_UR] = ur
+        faces[f, FACE_G] = g_face
+        faces[f, FACE_HS] = hs
+        faces[f, FACE_US] = us
+        faces[f, FACE_AL] = al
+        faces[f, FACE_AR] = ar
+        if speed > fastest:
+            fastest = speed
+    return fastest
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _face_sample(faces, f, xi):
+    return _sample_face(faces[f, FACE_HL], faces[f, FACE_UL], faces[f, FACE_HR],
+                        faces[f, FACE_UR], faces[f, FACE_G], faces[f, FACE_HS],
+                        faces[f, FACE_US], faces[f, FACE_AL], faces[f, FACE_AR], xi)
+
+
+@njit(cache=True, error_model="numpy")
+def _update_cells(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces, dry_depth,
+                  manning2, laminar):
+    """Second pass of a step: every cell's sampled update. Returns the depth clipped (m, summed
+    over the cells) and whether every new state is finite."""
+    clipped = 0.0
+    finite = True
+    for i in range(depth.shape[0]):
+        if use_left_face:
+            f = i
+            h_own = faces[f, FACE_HR]
+            u_own = faces[f, FACE_UR]
+        else:
+            f = i + 1
+            h_own = faces[f, FACE_HL]
+            u_own = faces[f, FACE_UL]
+        h_sample, u_sample = _sample_face(
+            faces[f, FACE_HL], faces[f, FACE_UL], faces[f, FACE_HR], faces[f, FACE_UR],
+            faces[f, FACE_G], faces[f, FACE_HS], faces[f, FACE_US], faces[f, FACE_AL],
+            faces[f, FACE_AR], xi)
+        h, u, cut = _sampled_update(depth[i], velocity[i], cells[i, CELL_NORMAL], h_own, u_own,
+                                    h_sample, u_sample, faces[i, FACE_HR], faces[i, FACE_UR],
+                                    faces[i + 1, FACE_HL], faces[i + 1, FACE_UL], dt, dt_over_dy,
+                                    dry_depth, manning2, laminar)
+        clipped += cut
+        if not (math.isfinite(h) and math.isfinite(u)):
+            finite = False
+        depth[i] = h
+        velocity[i] = u
+    return clipped, finite
+
+
+@njit(cache=True, error_model="numpy")
 def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
-                    weights, motion_table, boundary, sequence_index, k1, k2, dry_depth,
-                    target_volume, volume_correction, max_steps, diagnostics):
-    """Advance the tank from t_start to t_end in place.
+                    weights, motion_table, boundary_left, boundary_right, sequence_index, k1, k2,
+                    dry_depth, target_volume, volume_correction, manning, laminar_viscosity,
+                    max_steps, diagnostics):
+    """Advance the tank from t_start to t_end in place (scheme note above).
 
     One van der Corput number per step, shared by all cells; theta < 1/2 samples the Riemann
-    problem on a cell's left face at x/t = theta dy/dt, otherwise the right face at
-    (theta - 1) dy/dt. The time step keeps the fastest wave of all problems within ``cfl``
-    (<= 1/2) of a cell per step, so no sample sees two problems' waves.
-
-    ``diagnostics`` (float64[N_DIAGNOSTICS], indices DIAG_*) carries the counters and the last
-    time step from call to call. Returns (status, next sequence index).
+    problem on a cell's left face at x/t = theta dy/dt, otherwise the one on its right face at
+    (theta - 1) dy/dt. ``target_volume`` is the volume at t_start (m^3 per m); the water that
+    crosses open boundaries is added to it as the exact face fluxes of each step, and with
+    ``volume_correction`` every step ends on that target. ``diagnostics`` (float64[N_DIAGNOSTICS], indices
+    DIAG_*) carries the counters and the last time step from call to call. Returns (status,
+    next sequence index).
     """
     n = depth.shape[0]
-    along = np.empty(n)
-    normal = np.empty(n)
-    root_g = np.empty(n)
-    ratio = np.empty(n)
-    subcritical = np.empty(n, dtype=np.bool_)
-    left_h = np.empty(n)
-    left_u = np.empty(n)
-    right_h = np.empty(n)
-    right_u = np.empty(n)
-    star_h = np.empty(n)
-    star_u = np.empty(n)
-    blocked_h = np.empty(n)
-    residual_source = np.empty(n)
+    cells = np.empty((n, N_CELL_FIELDS))
+    faces = np.empty((n + 1, N_FACE_FIELDS))
+    manning2 = manning * manning
+    laminar = 3.0 * laminar_viscosity
     status = STATUS_OK
     t = t_start
     dt = diagnostics[DIAG_LAST_DT]
@@ -599,6 +747,8 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     row = 0
     steps = 0
     added_volume = 0.0
+    clipped_volume = 0.0
+    inflow = 0.0
     max_courant = diagnostics[DIAG_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
@@ -607,64 +757,38 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         remaining = t_end - t
         t_mid = t + 0.5 * min(dt, remaining)
         roll, rate, acc, sway_acc, heave_acc, row = interpolate_motion(motion_table, t_mid, row)
-        if not forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc,
-                              heave_acc, gravity, weights, along, normal):
+        coefficients = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc, gravity,
+                                            weights)
+        fastest = _solve_faces(depth, velocity, cell_y, floor_z, coefficients, cell_width,
+                               boundary_left, boundary_right, cells, faces)
+        if fastest < 0.0:
             status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
             break
-        for i in range(n):
-            root_g[i] = math.sqrt(normal[i])
-            ratio[i] = along[i] / root_g[i]
-            subcritical[i] = velocity[i] * velocity[i] <= normal[i] * depth[i]
-        theta = van_der_corput_kernel(sequence_index, k1, k2)
-        use_left_face = theta < 0.5
-        fastest = 0.0
-        for i in range(n):
-            for face in range(2):
-                hl, ul, hr, ur, blocked = _face_problem(depth, velocity, root_g, ratio,
-                                                        subcritical, i,
-                                                        face == 0, cell_width, boundary)
-                hs, us = star_state_kernel(hl, ul, hr, ur, normal[i])
-                speed = max_wave_speed_kernel(hl, ul, hr, ur, hs, us, normal[i])
-                if speed > fastest:
-                    fastest = speed
-                if (face == 0) == use_left_face:
-                    left_h[i] = hl
-                    left_u[i] = ul
-                    right_h[i] = hr
-                    right_u[i] = ur
-                    star_h[i] = hs
-                    star_u[i] = us
-                    blocked_h[i] = blocked
         dt = remaining
         if fastest > 0.0:
             dt = _steps_to(remaining, cfl * cell_width / fastest)
         courant = fastest * dt / cell_width
         if courant > max_courant:
             max_courant = courant
-        xi = (theta if use_left_face else theta - 1.0) * cell_width / dt
-        moving_water_source(depth, velocity, normal, along, cell_width, residual_source)
-        finite = True
-        for i in range(n):
-            h, u, _ = sample_star_kernel(left_h[i], left_u[i], 0.0, right_h[i], right_u[i], 0.0,
-                                         star_h[i], star_u[i], xi, normal[i])
-            if blocked_h[i] > 0.0:
-                # The water below the dry ground's level keeps its velocity; the layer above it
-                # is what the sample returned.
-                momentum = h * u + blocked_h[i] * velocity[i]
-                h += blocked_h[i]
-                u = momentum / h
-            if h > 0.0:
-                u += dt * residual_source[i] / h
-            if h < dry_depth:
-                h = 0.0
-                u = 0.0
-            if not (math.isfinite(h) and math.isfinite(u)):
-                finite = False
-            depth[i] = h
-            velocity[i] = u
+        dt_over_dy = dt / cell_width
+        theta = van_der_corput_kernel(sequence_index, k1, k2)
+        use_left_face = theta < 0.5
+        xi = (theta if use_left_face else theta - 1.0) / dt_over_dy
+        # Water through the boundary faces: the exact face flux h u at x/t = 0 (zero at a wall).
+        if boundary_left == BOUNDARY_OPEN:
+            hb, ub = _face_sample(faces, 0, 0.0)
+            inflow += dt * hb * ub
+            target_volume += dt * hb * ub
+        if boundary_right == BOUNDARY_OPEN:
+            hb, ub = _face_sample(faces, n, 0.0)
+            inflow -= dt * hb * ub
+            target_volume -= dt * hb * ub
+        clipped, finite = _update_cells(use_left_face, xi, dt, dt_over_dy, depth, velocity,
+                                        cells, faces, dry_depth, manning2, laminar)
         if not finite:
             status = STATUS_NONFINITE_STATE
             break
+        clipped_volume += clipped * cell_width
         if volume_correction:
             added_volume += correct_volume(depth, velocity, cell_width, target_volume)
         sequence_index += 1
@@ -676,6 +800,8 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     diagnostics[DIAG_TIME] = t
     diagnostics[DIAG_LAST_DT] = dt
     diagnostics[DIAG_STATUS] = status
+    diagnostics[DIAG_BOUNDARY_INFLOW] += inflow
+    diagnostics[DIAG_CLIPPED_VOLUME] += clipped_volume
     return status, sequence_index
 
 
@@ -696,12 +822,12 @@ def _wall_depth(h_cell, root_g_cell, q_cell, distance, normal_wall):
 
 
 @njit(cache=True)
-def pressure_loads(depth, velocity, cell_y, cell_width, floor_z, walls, roll, rate, acc,
-                   sway_acc, heave_acc, gravity, weights, density):
+def pressure_loads(depth, velocity, cell_y, cell_width, floor_z, wall_left, wall_right, roll,
+                   rate, acc, sway_acc, heave_acc, gravity, weights, density):
     """Force (y, z) and roll moment about G exerted by the water on the tank, per metre of tank
     length, ship axes, from the pressure on the floor (rho G h) and on the two side walls
-    (rho G h^2 / 2, acting at h/3 above the floor). ``walls`` False (open ends) keeps the floor
-    only. Returns (force_y, force_z, roll_moment, wall_depth_left, wall_depth_right)."""
+    (rho G h^2 / 2, acting at h/3 above the floor); an open side (``wall_left`` or ``wall_right``
+    False) has no wall force. Returns (force_y, force_z, roll_moment, wall_depth_left, wall_depth_right)."""
     n = depth.shape[0]
     force_y = 0.0
     force_z = 0.0
@@ -717,8 +843,8 @@ def pressure_loads(depth, velocity, cell_y, cell_width, floor_z, walls, roll, ra
         moment -= floor_force * cell_y[i]
     h_left = 0.0
     h_right = 0.0
-    if walls:
-        for side in range(2):
+    for side in range(2):
+        if (wall_left if side == 0 else wall_right):
             i = 0 if side == 0 else n - 1
             h = depth[i]
             along, normal = apparent_acceleration(cell_y[i], floor_z + 0.5 * h, velocity[i], roll,

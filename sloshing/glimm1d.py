@@ -1,25 +1,31 @@
 """Glimm's random-choice method for the water in a tank across the ship (1-D, ship-fixed frame).
 
-Scheme: non-staggered random choice (Toro 2001, section 7.3.2). Every step solves the exact Riemann
-problems on both faces of every cell, in the cell's own frame (all of them set the time step), and
-replaces the cell by the exact solution of one of them sampled at one point of its half-cell next
-to the face given by the step's van der Corput number. Chosen over Chorin's staggered form
-because the grid stays fixed: walls sit on cell faces every step, the loads and the volume are
-sums over the same cells every step, and the 2-D solver can reuse it dimension by dimension.
-Chorin's form halves the work per half step but puts the walls half a cell inside the tank on
-alternate half steps.
+Scheme: non-staggered random choice (Toro 2001, section 7.3.2) with one exact Riemann problem per
+cell face and step, shared by the two cells beside it. Each cell is replaced by its own state plus
+the departure of that face solution, sampled at one point of its half-cell next to the face
+given by the step's van der Corput number, from the cell's own face state. Chosen over Chorin's
+staggered form because the grid stays fixed: walls sit on cell faces every step, the loads and
+the volume are sums over the same cells every step, and the 2-D solver can reuse it dimension by
+dimension.
 
-Forcing: the ship-frame accelerations enter through the Riemann problems themselves (see the
-comment above ``advance_glimm1d`` in ``_kernels.py``), which makes the scheme exactly well
-balanced: a tank held at a steady heel, sway acceleration, roll rate or any steady mix of them and
-started from its hydrostatic surface (a plane, or a wedge when part of the floor is dry) stays
-there, at rest, to rounding. In moving water that treatment alone under-applies the forcing by
-the fraction Fr^2, which is added explicitly (``moving_water_source``). The time loop runs in
-compiled code; Python is entered once per call of ``run`` or once per output time of ``solve``.
+Forcing: the ship-frame accelerations enter through the face states (hydrostatic reconstruction
+of the apparent potential of the forcing, with the effective gravity varying across the tank;
+derived in the note above ``advance_glimm1d`` in ``_kernels.py``). A tank held at a steady heel,
+sway acceleration, roll rate or any steady mix of them and started from its hydrostatic surface
+(a plane, or a wedge when part of the floor is dry) stays there, at rest, to rounding.
 
-Volume: a random-choice sample does not conserve volume exactly. After every step the lost or
-gained volume is given back by a uniform change of level over the wet cells (switch
-``volume_correction``); the volume handed back is counted in ``volume_added``.
+Volume: the expected update over the sampling number is the conservative, well-balanced
+hydrostatic-reconstruction finite-volume update, so the sampling has no volume bias; a single
+sample still moves volume by up to a bore height times a cell. After every step the volume is
+restored to its initial value plus the water that crossed open boundaries (the exact face
+fluxes) by a uniform change of level over the wet cells (switch ``volume_correction``, on by
+default); what it hands back is counted in ``volume_added``, the water through the boundaries in
+``boundary_inflow``, and depths clipped at a dry shoreline in ``clipped_volume``. The time loop
+runs in compiled code; Python is entered once per call of ``run`` or once per output time of
+``solve``.
+
+Bed friction (Manning and a laminar film law) is off by default and applied as an implicit split
+step after each sample, so a thin layer slows down but never reverses.
 """
 import logging
 import math
@@ -47,6 +53,29 @@ VOLUME_WARNING_FRACTION = 0.01
 
 # Above this fill ratio h/b plain shallow-water sloshing is measurably too fast (no dispersion).
 SHALLOW_FILL_RATIO_LIMIT = 0.15
+
+
+# Courant number of the sampling by default: the largest at which no sample sees two problems.
+DEFAULT_CFL = 0.5
+
+_BOUNDARY_KINDS = {"wall": k.BOUNDARY_WALL, "open": k.BOUNDARY_OPEN}
+_WALLS = (k.BOUNDARY_WALL, k.BOUNDARY_WALL)
+_SIDES = ("y_min", "y_max")
+
+
+def _boundary_codes(boundary):
+    """(starboard, port) kernel codes from "wall", "open" or {"y_min": ..., "y_max": ...}."""
+    if isinstance(boundary, str):
+        boundary = dict.fromkeys(_SIDES, boundary)
+    if not isinstance(boundary, dict) or set(boundary) != set(_SIDES):
+        raise ValueError(f"boundary = {boundary!r}: must be 'wall', 'open' or a dict with the "
+                         "keys 'y_min' and 'y_max'")
+    codes = []
+    for side in _SIDES:
+        if boundary[side] not in _BOUNDARY_KINDS:
+            raise ValueError(f"boundary[{side!r}] = {boundary[side]!r}: must be 'wall' or 'open'")
+        codes.append(_BOUNDARY_KINDS[boundary[side]])
+    return tuple(codes)
 
 
 class SloshingError(RuntimeError):
@@ -78,22 +107,29 @@ class Glimm1D:
     length : breadth of the tank across the ship, m.
     g : gravity, m/s2.
     cfl : Courant number of the sampling, in (0, 0.5]: the fastest wave of a step crosses at most
-        this fraction of a cell, so a sample never sees two Riemann problems.
-    boundary : "wall" (reflecting) or "open" (transmissive: zero-gradient ghost cells).
+        this fraction of a cell, so a sample never sees two Riemann problems. The default 0.5 is
+        the largest for which that holds; every sample is exact at any Courant number up to it,
+        so a smaller one only takes more steps (more cost, more sampling noise per second).
+    boundary : "wall" (reflecting), "open" (transmissive: zero-gradient ghost cells), or one of
+        them per side as {"y_min": ..., "y_max": ...} (y_min is the starboard side, -y).
     floor_z, center_y : height of the tank floor and position of its centre line relative to G in
         ship axes, m.
     sequence_start : index of the first van der Corput number used.
     density : water density, kg/m3 (used by the loads only).
     terms : ForcingTerms, which apparent-acceleration terms act.
     dry_depth : depths below this (m) are set to a dry bed.
-    volume_correction : restore the volume after every step (see module docstring); default on
-        for walls, and not allowed with open boundaries (water leaves through them).
+    volume_correction : restore the volume after every step to its initial value plus the
+        water that came in through open boundaries (see module docstring); default on.
+    manning : Manning's bed-friction coefficient n, s/m^(1/3); 0 (default) is frictionless.
+    laminar_viscosity : kinematic viscosity nu (m2/s) of a laminar film drag 3 nu v / h^2 (thin
+        layers at model scale; water at 20 C: 1.0e-6); 0 (default) is off.
     k1, k2 : the van der Corput sequence parameters.
     """
 
-    def __init__(self, n_cells, length, g=9.81, cfl=0.45, boundary="wall", floor_z=0.0,
+    def __init__(self, n_cells, length, g=9.81, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
                  center_y=0.0, sequence_start=1, *, density=1025.0, terms=None,
-                 dry_depth=1e-9, volume_correction=None, k1=5, k2=3, max_steps=100_000_000):
+                 dry_depth=1e-9, volume_correction=True, manning=0.0, laminar_viscosity=0.0,
+                 k1=5, k2=3, max_steps=100_000_000):
         if int(n_cells) != n_cells or n_cells < 2:
             raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
         self.n_cells = int(n_cells)
@@ -104,9 +140,8 @@ class Glimm1D:
             raise ValueError(f"cfl = {cfl!r}: the random-choice Courant number must lie in "
                              "(0, 0.5]")
         self.cfl = cfl
-        if boundary not in ("wall", "open"):
-            raise ValueError(f"boundary = {boundary!r}: must be 'wall' or 'open'")
         self.boundary = boundary
+        self._boundary_codes = _boundary_codes(boundary)
         self.floor_z = finite("floor_z", floor_z, "m")
         self.center_y = finite("center_y", center_y, "m")
         if int(sequence_start) != sequence_start or sequence_start < 0:
@@ -118,12 +153,9 @@ class Glimm1D:
         if not isinstance(self.terms, ForcingTerms):
             raise TypeError("terms must be a ForcingTerms")
         self.dry_depth = non_negative("dry_depth", dry_depth, "m")
-        if volume_correction is None:
-            volume_correction = boundary == "wall"
-        if volume_correction and boundary != "wall":
-            raise ValueError("volume_correction = True needs boundary = 'wall': through open "
-                             "boundaries the volume changes physically")
         self.volume_correction = bool(volume_correction)
+        self.manning = non_negative("manning", manning, "s/m^(1/3)")
+        self.laminar_viscosity = non_negative("laminar_viscosity", laminar_viscosity, "m2/s")
         self.k1 = int(k1)
         self.k2 = int(k2)
         if self.k1 < 2 or not 1 <= self.k2 < self.k1 or math.gcd(self.k1, self.k2) != 1:
@@ -147,6 +179,18 @@ class Glimm1D:
     def volume_added(self):
         """Net volume (m^3 per m) the volume correction has given back so far (negative: taken)."""
         return float(self._diagnostics[k.DIAG_VOLUME_ADDED])
+
+    @property
+    def boundary_inflow(self):
+        """Net volume (m^3 per m) that came in through open boundaries so far (exact face
+        fluxes; negative: went out)."""
+        return float(self._diagnostics[k.DIAG_BOUNDARY_INFLOW])
+
+    @property
+    def clipped_volume(self):
+        """Volume (m^3 per m) added by setting depths below ``dry_depth`` (or negative, at a thin
+        shoreline cell) to a dry bed; the volume correction hands it back."""
+        return float(self._diagnostics[k.DIAG_CLIPPED_VOLUME])
 
     @property
     def max_courant(self):
@@ -182,7 +226,7 @@ class Glimm1D:
         return h, u
 
     def _warn_fill_ratio(self, h):
-        if self._warned_fill_ratio or self.boundary != "wall":
+        if self._warned_fill_ratio or self._boundary_codes != _WALLS:
             return
         ratio = self.volume(h) / self.length ** 2
         if ratio > SHALLOW_FILL_RATIO_LIMIT:
@@ -207,9 +251,10 @@ class Glimm1D:
         volume = k.volume_of(h, self.cell_width)
         status, self.sequence_index = k.advance_glimm1d(
             h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
-            self.cfl, self.g, self._weights, table, 0 if self.boundary == "wall" else 1,
+            self.cfl, self.g, self._weights, table, *self._boundary_codes,
             self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
-            self.volume_correction, self.max_steps, self._diagnostics)
+            self.volume_correction, self.manning, self.laminar_viscosity, self.max_steps,
+            self._diagnostics)
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES[status]} at t = "
                                 f"{self._diagnostics[k.DIAG_TIME]:.6g} s")
@@ -268,6 +313,9 @@ class Glimm1D:
             raise TypeError("loads need the TankMotion at the instant of the state")
         return m.roll, m.roll_rate, m.roll_acc, m.sway_acc, m.heave_acc
 
+    def _walls(self):
+        return tuple(code == k.BOUNDARY_WALL for code in self._boundary_codes)
+
     def loads(self, h, u, motion=None):
         """(force_y N/m, force_z N/m, roll_moment N m/m): what the water exerts on the ship per
         metre of tank length, ship axes, roll moment about G positive in the +roll sense; from the
@@ -275,7 +323,7 @@ class Glimm1D:
         h = np.ascontiguousarray(h, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         fy, fz, m, _, _ = k.pressure_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
-                                           self.boundary == "wall", *self._motion_args(motion),
+                                           *self._walls(), *self._motion_args(motion),
                                            self.g, self._weights, self.density)
         return fy, fz, m
 
@@ -285,7 +333,7 @@ class Glimm1D:
         h = np.ascontiguousarray(h, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
         _, _, _, left, right = k.pressure_loads(h, u, self.cell_y, self.cell_width, self.floor_z,
-                                                True, *self._motion_args(motion), self.g,
+                                                True, True, *self._motion_args(motion), self.g,
                                                 self._weights, self.density)
         return left, right
 

@@ -24,8 +24,8 @@ LENGTH = 2.0     # m; waves travel < 0.9 m in T, so they never reach the open en
 T = 0.2          # s
 
 
-def dam_break_errors(depth_right, n_cells):
-    solver = Glimm1D(n_cells, LENGTH, g=G, boundary="open")
+def dam_break_errors(depth_right, n_cells, **options):
+    solver = Glimm1D(n_cells, LENGTH, g=G, boundary="open", **options)
     y = solver.cell_y
     h0 = np.where(y < 0.0, 1.0, depth_right)
     h, u = solver.run(h0, np.zeros(n_cells), T)
@@ -34,14 +34,19 @@ def dam_break_errors(depth_right, n_cells):
     return np.sum(np.abs(h - exact_h)) * dy, np.sum(np.abs(u - exact_u)) * dy, solver
 
 
+@pytest.mark.parametrize("volume_correction", [False, True], ids=["sampler", "corrected"])
 @pytest.mark.parametrize("depth_right", [0.1, 0.0], ids=["stoker", "ritter"])
-def test_dam_break_l1_error_within_a_few_cells_of_the_waves(depth_right):
+def test_dam_break_l1_error_within_a_few_cells_of_the_waves(depth_right, volume_correction):
+    # The sampler alone, and with the default volume correction, which restores the volume to
+    # its initial value plus the (here zero) flux through the open ends: it spreads the volume a
+    # misplaced wave moves as a level change, which must keep the same bound.
     exact_h, exact_u = sample(1.0, 0.0, depth_right, 0.0, np.linspace(-10, 10, 20001), G)
     variation_h = np.sum(np.abs(np.diff(exact_h)))
     variation_u = np.sum(np.abs(np.diff(exact_u)))
     for n in (100, 200, 400, 800, 1600):
-        error_h, error_u, solver = dam_break_errors(depth_right, n)
-        assert solver.max_courant <= 0.45 + 1e-12
+        error_h, error_u, solver = dam_break_errors(depth_right, n,
+                                                    volume_correction=volume_correction)
+        assert solver.max_courant <= solver.cfl + 1e-12
         assert error_h <= 3.0 * solver.cell_width * variation_h, (n, error_h)
         assert error_u <= 3.0 * solver.cell_width * variation_u, (n, error_u)
 
@@ -58,7 +63,9 @@ def test_ritter_closed_form_matches_exact_sampler():
 def test_stoker_plateau_is_exact_in_the_solution():
     # Random choice copies exact states: the plateau between rarefaction and shock carries the
     # exact star depth 0.396175 (Stoker table, 6 digits) in most of its cells.
-    solver = Glimm1D(400, LENGTH, g=G, boundary="open")
+    # The sampler alone: the volume correction would shift every level by the volume the
+    # sampled waves' positions move, so the plateau would no longer hold the exact star depth.
+    solver = Glimm1D(400, LENGTH, g=G, boundary="open", volume_correction=False)
     y = solver.cell_y
     h, _ = solver.run(np.where(y < 0.0, 1.0, 0.1), np.zeros(400), T)
     plateau = (y > 0.2 * 0.9) & (y < 0.2 * 2.6)      # inside (u*-a*, S) * T with margin

@@ -66,7 +66,10 @@ def test_courant_number_never_exceeds_the_setting():
     (dict(sequence_start=-1), "sequence_start"),
     (dict(density=-1000.0), "density"),
     (dict(dry_depth=-1.0), "dry_depth"),
-    (dict(boundary="open", volume_correction=True), "volume_correction"),
+    (dict(boundary={"y_min": "wall"}), "boundary"),
+    (dict(boundary={"y_min": "wall", "y_max": "sea"}), "y_max"),
+    (dict(manning=-0.01), "manning"),
+    (dict(laminar_viscosity=float("nan")), "laminar_viscosity"),
     (dict(k1=5, k2=5), "k1, k2"),
 ])
 def test_bad_solver_arguments_are_named(kwargs, message):

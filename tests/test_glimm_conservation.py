@@ -1,0 +1,96 @@
+"""Volume bookkeeping of the random-choice kernel: no bias over the sampling number, and the
+volume correction that follows the water through open boundaries.
+
+Reference for the first test: the scheme's own derivation (sloshing/_kernels.py, note above
+advance_glimm1d). Averaged over the sampling number theta uniform on [0, 1), a step's volume change
+is minus dt times the sum of the face-flux differences, which telescopes to zero in a closed tank,
+exactly. One sample moves volume by up to a bore height times a cell, so the test compares the
+average with the spread of the samples.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from sloshing import Glimm1D, HarmonicRoll, TankMotion
+from sloshing.riemann import star_state
+
+from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
+
+# Uniform thetas from the sequence itself: in base k1 with k2 = 1, van_der_corput(n) = n / k1
+# for 0 <= n < k1, so sequence starts 0 .. k1 - 1 give the grid n / k1 (k1 prime).
+THETA_GRID = 20011
+
+
+def developed_state(fill, periods):
+    """The de Kat compartment rolled 3 deg at its first-mode period: bores (and the motion)."""
+    period = swe_first_mode_period(DEKAT_BREADTH, fill)
+    roll = HarmonicRoll(math.radians(3.0), period, ramp_time=2 * period)
+    solver = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z)
+    h, u = solver.hydrostatic_state(fill_depth=fill)
+    t_end = periods * period + 0.3 * period
+    h, u = solver.run(h, u, t_end, roll)
+    return h, u, roll(t_end), 0.5 * solver.time_step
+
+
+@pytest.mark.parametrize("fill, periods", [(1.0, 6), (4.0, 6), (1.0, 11)])
+def test_volume_change_of_a_step_averages_to_zero_over_theta(fill, periods):
+    h, u, motion, dt = developed_state(fill, periods)
+    assert np.max(np.abs(u)) > 0.5              # sloshing, not at rest
+    changes = []
+    for start in range(THETA_GRID):
+        solver = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z,
+                         volume_correction=False, k1=THETA_GRID, k2=1, sequence_start=start)
+        h1, _ = solver.run(h, u, dt, motion)
+        assert solver.steps == 1
+        changes.append(solver.volume(h1) - solver.volume(h))
+    changes = np.array(changes)
+    spread = np.ptp(changes)
+    assert spread > 1e-6 * DEKAT_BREADTH * fill   # single samples do move volume
+    # The grid average is a quadrature of a piecewise-smooth function of theta with a few jumps
+    # (the waves), exact to O(spread / N); measured 0.2-0.6 spread / N, falling like 1/N from
+    # N = 2003 to 20011. The first kernel's bias stayed at 7-8 spread / N at 1 m whatever N.
+    assert abs(changes.mean()) <= 2.0 * spread / THETA_GRID, (changes.mean(), spread)
+
+
+def test_correction_follows_the_water_through_an_open_side():
+    # A dam break in a channel open at its downstream end (y_max): 1 m deep upstream, 0.1 m
+    # downstream, 2 m long. Reference: once the Stoker shock has passed the open end, the outflow
+    # is the star state's discharge h* u* (exact solver); before, nothing leaves. The volume
+    # correction (on) must keep the volume at its start value plus the boundary flow, to
+    # rounding; the boundary flow itself is the exact outflow to within the arrival time of the
+    # shock, which random choice places within a few cells (here 3 cells, 0.015 m, of 0.55 m).
+    solver = Glimm1D(400, 2.0, g=GRAVITY, boundary={"y_min": "wall", "y_max": "open"})
+    y = solver.cell_y
+    h0 = np.where(y < 0.0, 1.0, 0.1)
+    volume0 = solver.volume(h0)
+    h_star, u_star = star_state(1.0, 0.0, 0.1, 0.0, GRAVITY)
+    shock_speed = h_star * u_star / (h_star - 0.1)
+    arrival = 1.0 / shock_speed
+    t_end = 0.5      # before the rarefaction, reflected at the wall, comes back to the star region
+    h, u = solver.run(h0, np.zeros(400), t_end)
+    assert solver.volume(h) == pytest.approx(volume0 + solver.boundary_inflow, rel=1e-13)
+    expected = -h_star * u_star * (t_end - arrival)
+    tolerance = h_star * u_star * 3 * solver.cell_width / shock_speed
+    assert solver.boundary_inflow == pytest.approx(expected, abs=tolerance)
+    assert solver.boundary_inflow < 0.0
+
+
+def test_correction_keeps_a_through_flow_at_its_inflow_minus_outflow():
+    # A uniform stream (1 m, 1 m/s) through a channel open at both ends carrying a hump: what
+    # comes in equals what goes out plus the change inside, with and without the correction;
+    # with it, the volume equals start + boundary flow to rounding (rel 1e-13).
+    n = 200
+    for correction in (True, False):
+        solver = Glimm1D(n, 20.0, g=GRAVITY, boundary="open", volume_correction=correction)
+        y = solver.cell_y
+        h0 = 1.0 + 0.2 * np.exp(-(y / 2.0) ** 2)
+        h, _ = solver.run(h0, np.ones(n), 3.0, TankMotion(sway_acc=0.1))
+        target = solver.volume(h0) + solver.boundary_inflow
+        if correction:
+            assert solver.volume(h) == pytest.approx(target, rel=1e-13)
+            assert solver.volume_added != 0.0
+        else:
+            assert solver.volume_added == 0.0
+            # sampling noise only: a few cells' worth of the hump's height
+            assert abs(solver.volume(h) - target) < 5 * 0.2 * solver.cell_width
