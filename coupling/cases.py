@@ -13,7 +13,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
     [ship]                 # builtin = "dekat-tanker" fills every ship key; any key overrides it
     [[tanks]]              # zero or more; breadth_m, length_m, height_m, floor_above_keel_m and
                            # fill_depth_m required
-    [fluid]                # model, cells, cfl, sequence_start, oscillator_damping_ratio
+    [fluid]                # model, cells, cfl, sequence_start, oscillator_damping_ratio,
+                           # manning_s_m13, laminar_viscosity_m2_s (swe1d bed friction)
     [decay]                # roll0_deg, duration_s, time_step_s, record_every
     [run]                  # duration_s, time_step_s, record_every, snapshot_every_s
     [waves]                # kind = "none" | "regular" | "jonswap", and their parameters
@@ -23,6 +24,8 @@ import tomllib
 from dataclasses import asdict, dataclass, fields, replace
 from importlib import resources
 from pathlib import Path
+
+from sloshing.glimm1d import DEFAULT_CFL
 
 from .fluids import FLUID_MODELS
 
@@ -77,9 +80,14 @@ class TankCase:
 class FluidCase:
     model: str = "swe1d"
     cells: int = 128
-    cfl: float = 0.45
+    cfl: float = DEFAULT_CFL             # random-choice Courant number, (0, 0.5]
     sequence_start: int = 1
     oscillator_damping_ratio: float = 0.02
+    # swe1d bed friction (sloshing.Glimm1D), both off by default: Manning's n, and the
+    # kinematic viscosity of the laminar film drag 3 nu v / h^2 (at model scale, or its
+    # Froude-scaled full-scale equivalent nu_model * scale^1.5).
+    manning_s_m13: float = 0.0
+    laminar_viscosity_m2_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -245,6 +253,11 @@ def _validate(case):
              "must be >= 0")
     _require(0.0 <= fluid.oscillator_damping_ratio < 1.0, "fluid.oscillator_damping_ratio",
              fluid.oscillator_damping_ratio, "", "must lie in [0, 1)")
+    for name, unit, law in (("manning_s_m13", "s/m^(1/3)", "Manning"),
+                            ("laminar_viscosity_m2_s", "m2/s", "laminar")):
+        value = getattr(fluid, name)
+        _require(math.isfinite(value) and value >= 0.0, f"fluid.{name}", value, unit,
+                 f"must be finite and >= 0 (0: no {law} bed friction)")
     for title, section in (("decay", case.decay), ("run", case.run)):
         _require(0.0 < section.duration_s <= 1e6, f"{title}.duration_s", section.duration_s, "s",
                  "must lie in (0, 1e6]")

@@ -31,6 +31,7 @@ from ship import PrismaticHull
 from ship.integrate import rk4_step
 from sloshing import Glimm1D, TankMotion
 from sloshing._kernels import N_TERMS, apparent_acceleration
+from sloshing.glimm1d import DEFAULT_CFL
 
 from .forced_tank import linear_first_mode_period
 
@@ -215,15 +216,20 @@ class QuasiStaticWater(FluidModel):
 
 
 class SweWater(FluidModel):
-    """Glimm shallow water across the tank (``sloshing.Glimm1D``)."""
+    """Glimm shallow water across the tank (``sloshing.Glimm1D``).
+
+    ``manning`` (Manning's n, s/m^(1/3)) and ``laminar_viscosity`` (nu, m2/s, laminar film drag
+    3 nu v / h^2) are the solver's implicit bed friction, both off by default."""
     name = "swe1d"
     instantaneous = False
 
-    def __init__(self, tank, g=9.81, n_cells=128, cfl=0.45, sequence_start=1):
+    def __init__(self, tank, g=9.81, n_cells=128, cfl=DEFAULT_CFL, sequence_start=1,
+                 manning=0.0, laminar_viscosity=0.0):
         super().__init__(tank, g)
         self.solver = Glimm1D(n_cells, tank.breadth, g=g, cfl=cfl, boundary="wall",
                               floor_z=tank.floor_z, center_y=tank.center_y,
-                              sequence_start=sequence_start, density=tank.density)
+                              sequence_start=sequence_start, density=tank.density,
+                              manning=manning, laminar_viscosity=laminar_viscosity)
         self.depth = None
         self.velocity = None
 

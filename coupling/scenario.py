@@ -83,7 +83,9 @@ def fluids_for(prepared):
     f = prepared.case.fluid
     options = {"frozen": {}, "quasi-static": {},
                "oscillator": {"damping_ratio": f.oscillator_damping_ratio},
-               "swe1d": {"n_cells": f.cells, "cfl": f.cfl, "sequence_start": f.sequence_start}}
+               "swe1d": {"n_cells": f.cells, "cfl": f.cfl, "sequence_start": f.sequence_start,
+                         "manning": f.manning_s_m13,
+                         "laminar_viscosity": f.laminar_viscosity_m2_s}}
     return [make_fluid(prepared.fluid_model, tank, GRAVITY, **options[prepared.fluid_model])
             for tank in prepared.tanks]
 
