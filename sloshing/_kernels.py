@@ -22,7 +22,7 @@ Status codes returned by ``advance_glimm1d`` are listed in ``STATUS_MESSAGES`` o
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 # Indices of the motion table columns (one row per time).
 MOTION_TIME, MOTION_ROLL, MOTION_RATE, MOTION_ACC, MOTION_SWAY_ACC, MOTION_HEAVE_ACC = range(6)
@@ -86,23 +86,32 @@ def van_der_corput_kernel(n, k1, k2):
 # --------------------------------------------------------------------------------------------
 # Exact Riemann solver (Toro 2001, "Shock-capturing methods for free-surface shallow flows", ch. 5)
 # --------------------------------------------------------------------------------------------
-# Newton stops once its last correction is below this fraction of the depth. The iteration
-# converges quadratically and monotonically (f is increasing and concave), so the error left after
-# a correction of relative size 1e-8 is of order 1e-16: machine precision without a wasted step.
+# The star state is found in the celerity c = sqrt(g h*): there the rarefaction branch of Toro's
+# f_K is linear, 2 (c - a_K), and the shock branch (h - h_K) sqrt(g (h + h_K) / (2 h h_K)) reads
+#     f_K(c) = c (r - 1/r) R,   r = c / a_K >= 1,   R = sqrt((1 + 1/r^2) / 2),
+# which costs one square root and one division (derivative included) against the depth form's one
+# and three, leaves the rarefaction side free, and forms no product of two depths or celerities,
+# so extreme (valid) states neither under- nor overflow. F(c) = f_L + f_R + u_R - u_L is
+# increasing and convex, so Newton from the two-rarefaction root (an upper bound) descends
+# monotonically onto the root. It stops once its last correction is below this fraction of c:
+# the error left is then of order (1e-8)^2, machine precision without a wasted step.
 _NEWTON_RELATIVE_STEP = 1e-8
 _NEWTON_MAX_ITERATIONS = 60
+STRONG_SHOCK_RATIO = 8.0
 
 
 @njit(cache=True, inline="always")
-def _depth_function(h, hk, ak, g_over_ak, gravity):
-    """Toro's f_K(h) and its derivative: rarefaction branch 2 (sqrt(g h) - a_K) for h <= h_K,
-    shock branch (h - h_K) g_K with g_K = sqrt((h + h_K) / (2 h)) g / a_K (the form in which
-    h h_K cannot under- or overflow) otherwise."""
-    if h <= hk:
-        a = math.sqrt(gravity * h)
-        return 2.0 * (a - ak), gravity / a
-    gk = math.sqrt(0.5 * (h + hk) / h) * g_over_ak
-    return (h - hk) * gk, gk - gravity * ((h - hk) / h) / (4.0 * h * gk)
+def _celerity_function(c, inverse_c, ak, inverse_ak):
+    """f_K and df_K/dc at star celerity c (its inverse given) for the side of celerity ak (its
+    inverse given): rarefaction branch for c <= ak, shock branch otherwise, with
+    rho = 1/r = ak / c: f = c (r - rho) R, df/dc = (r (2 + rho^2) + rho^3) / (2 R)."""
+    if c <= ak:
+        return 2.0 * (c - ak), 2.0
+    rho = ak * inverse_c
+    r = c * inverse_ak
+    rho2 = rho * rho
+    root = math.sqrt(0.5 * (1.0 + rho2))
+    return c * (r - rho) * root, (r * (2.0 + rho2) + rho * rho2) * 0.5 / root
 
 
 @njit(cache=True)
@@ -125,71 +134,83 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
         return 0.0, ul + 2.0 * math.sqrt(gravity * hl)
     if hl == hr and ul == ur:
         return hl, ul
-    return _star_state_wet(hl, ul, hr, ur, math.sqrt(gravity * hl), math.sqrt(gravity * hr),
-                           gravity)
+    h, u, _ = _star_state_wet(hl, ul, hr, ur, math.sqrt(gravity * hl),
+                              math.sqrt(gravity * hr), gravity)
+    return h, u
 
 
 @njit(cache=True, inline="always")
 def _star_state_wet(hl, ul, hr, ur, al, ar, gravity):
     """``star_state_kernel`` for two wet states whose celerities al = sqrt(g hl), ar = sqrt(g hr)
-    the caller already has (the Glimm step needs them for its time step too)."""
+    the caller already has (the Glimm step needs them for its time step too); also returns the
+    star celerity sqrt(g h*) (0 for a dry middle)."""
     du = ur - ul
     if du >= 2.0 * (al + ar):
         # Depth positivity fails: two rarefactions with a dry bed between them.
-        return 0.0, 0.5 * ((ul + 2.0 * al) + (ur - 2.0 * ar))
+        return 0.0, 0.5 * ((ul + 2.0 * al) + (ur - 2.0 * ar)), 0.0
     # Two-rarefaction depth: exact when it lies below both data depths, and an upper bound on the
     # true star depth otherwise (the shock branch of f_K lies above the rarefaction branch).
     a_tr = 0.5 * (al + ar) - 0.25 * du
-    h_tr = a_tr * a_tr / gravity
-    h_min = hl if hl < hr else hr
-    if h_tr <= h_min:
-        return h_tr, 0.5 * (ul + ur) + al - ar
-    # At least one shock: the root lies in (h_min, h_tr]. Start from Toro's two-shock estimate.
-    # g_K = sqrt(g (h + h_K) / (2 h h_K)) written as sqrt((h + h_K) / (2 h)) g / a_K: the product
-    # h h_K would underflow or overflow for extreme (but valid) depths.
-    g_over_al = gravity / al
-    g_over_ar = gravity / ar
-    gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * g_over_al
-    gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * g_over_ar
-    h = (gl * hl + gr * hr - du) / (gl + gr)
-    lower = h_min
-    upper = h_tr
-    if not (h > lower and h <= upper):
-        # With one shock and one rarefaction the two-shock estimate can overshoot the bound;
-        # h_TR itself is then the better start (tight for weak waves).
-        h = upper
+    a_min = al if al < ar else ar
+    if a_tr <= a_min:
+        return a_tr * a_tr / gravity, 0.5 * (ul + ur) + al - ar, a_tr
+    # At least one shock: the root lies in (a_min, a_tr], and Newton starts from a_tr, tight for
+    # the weak and moderate waves of a sloshing tank. Far above the root F grows like c^2 and
+    # Newton only halves c per step, so for a shock onto a much thinner layer (celerities more
+    # than STRONG_SHOCK_RATIO apart) or a collision much faster than both celerities it starts
+    # from Toro's two-shock estimate instead, which has the right order of magnitude there
+    # (h* ~ 2 sqrt(2 h_L h_R) onto a thin layer).
+    lower = a_min
+    upper = a_tr
+    c = a_tr
+    a_max = al if al > ar else ar
+    if a_max > STRONG_SHOCK_RATIO * a_min or a_tr > STRONG_SHOCK_RATIO * a_max:
+        h_tr = a_tr * a_tr / gravity
+        # g_K = sqrt(g (h + h_K) / (2 h h_K)) as sqrt((h + h_K) / (2 h)) g / a_K: the product
+        # h h_K would underflow for extreme (valid) depths.
+        gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * gravity / al
+        gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * gravity / ar
+        h_ts = (gl * hl + gr * hr - du) / (gl + gr)
+        c_ts = math.sqrt(gravity * h_ts) if h_ts > 0.0 else 0.0
+        if c_ts > lower and c_ts < upper:
+            c = c_ts
+    inverse_al = 1.0 / al
+    inverse_ar = 1.0 / ar
     for _ in range(_NEWTON_MAX_ITERATIONS):
-        fl, dfl = _depth_function(h, hl, al, g_over_al, gravity)
-        fr, dfr = _depth_function(h, hr, ar, g_over_ar, gravity)
+        inverse_c = 1.0 / c
+        fl, dfl = _celerity_function(c, inverse_c, al, inverse_al)
+        fr, dfr = _celerity_function(c, inverse_c, ar, inverse_ar)
         residual = fl + fr + du
         if residual == 0.0:
             break
         if residual > 0.0:
-            upper = h
+            upper = c
         else:
-            lower = h
+            lower = c
         step = residual / (dfl + dfr)
-        h_new = h - step
+        c_new = c - step
         newton = True
-        if not (h_new >= lower and h_new <= upper):
-            # Safeguard: stay in the bracket (geometric bisection when it spans decades, as it
-            # does for a shock onto a very thin layer). Only a Newton step may end the iteration.
+        if not (c_new >= lower and c_new <= upper):
+            # Safeguard (rounding near the root only, as Newton descends monotonically): stay in
+            # the bracket, geometric bisection when it spans decades. Only a Newton step may end
+            # the iteration.
             newton = False
             if upper > 4.0 * lower:
-                h_new = math.sqrt(lower) * math.sqrt(upper)
+                c_new = math.sqrt(lower) * math.sqrt(upper)
             else:
-                h_new = 0.5 * (lower + upper)
-            step = h - h_new
-        if h_new == h:
+                c_new = 0.5 * (lower + upper)
+            step = c - c_new
+        if c_new == c:
             break
-        h = h_new
-        if newton and abs(step) <= _NEWTON_RELATIVE_STEP * h:
-            # f_R - f_L at the new depth from the derivatives already at hand: the neglected
+        c = c_new
+        if newton and abs(step) <= _NEWTON_RELATIVE_STEP * c:
+            # f_R - f_L at the new celerity from the derivatives already at hand: the neglected
             # term is O(step^2), below rounding, and it saves a third evaluation of f.
-            return h, 0.5 * (ul + ur) + 0.5 * ((fr - fl) - (dfr - dfl) * step)
-    fl, _ = _depth_function(h, hl, al, g_over_al, gravity)
-    fr, _ = _depth_function(h, hr, ar, g_over_ar, gravity)
-    return h, 0.5 * (ul + ur) + 0.5 * (fr - fl)
+            return (c * c / gravity, 0.5 * (ul + ur) + 0.5 * ((fr - fl) - (dfr - dfl) * step),
+                    c)
+    fl, _ = _celerity_function(c, 1.0 / c, al, inverse_al)
+    fr, _ = _celerity_function(c, 1.0 / c, ar, inverse_ar)
+    return c * c / gravity, 0.5 * (ul + ur) + 0.5 * (fr - fl), c
 
 
 @njit(cache=True)
@@ -223,46 +244,59 @@ def sample_star_kernel(hl, ul, vl, hr, ur, vr, h_star, u_star, xi, gravity):
 
 
 @njit(cache=True, inline="always")
-def _sample_wet(hl, ul, vl, hr, ur, vr, al, ar, h_star, u_star, xi, gravity):
-    """``sample_star_kernel`` for two wet states with their celerities al, ar at hand."""
+def _wave_fronts(hl, ul, hr, ur, al, ar, h_star, u_star, a_star):
+    """The x/t edges of the two waves of a problem with two wet sides (celerities al, ar; star
+    celerity a_star): (left_lo, left_hi, right_lo, right_hi). A shock has both edges at its
+    speed; a rarefaction runs from its head to its tail; with a dry middle the fans end at the
+    dry fronts."""
     if h_star <= 0.0:
-        # Dry middle: a left and a right rarefaction, each ending at a dry front.
-        if xi <= ul - al:
-            return hl, ul, vl
-        if xi < ul + 2.0 * al:
-            a = (ul + 2.0 * al - xi) / 3.0
-            return a * a / gravity, (ul + 2.0 * al + 2.0 * xi) / 3.0, vl
-        if xi >= ur + ar:
-            return hr, ur, vr
-        if xi > ur - 2.0 * ar:
-            a = (-ur + 2.0 * ar + xi) / 3.0
-            return a * a / gravity, (ur - 2.0 * ar + 2.0 * xi) / 3.0, vr
-        return 0.0, 0.0, 0.0
+        return ul - al, ul + 2.0 * al, ur - 2.0 * ar, ur + ar
+    if h_star > hl:
+        left_lo = ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl
+        left_hi = left_lo
+    else:
+        left_lo = ul - al
+        left_hi = u_star - a_star
+    if h_star > hr:
+        right_hi = ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr
+        right_lo = right_hi
+    else:
+        right_lo = u_star + a_star
+        right_hi = ur + ar
+    return left_lo, left_hi, right_lo, right_hi
+
+
+@njit(cache=True, inline="always")
+def _sample_fronts(hl, ul, vl, hr, ur, vr, al, ar, h_star, u_star, left_lo, left_hi, right_lo,
+                   right_hi, xi, gravity):
+    """The solution at x/t = xi of a problem with two wet sides from its star state and wave
+    fronts (``_wave_fronts``): no square root is left to take but in the fans."""
     if xi <= u_star:
-        if h_star > hl:
-            shock_speed = ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl
-            if xi <= shock_speed:
-                return hl, ul, vl
-            return h_star, u_star, vl
-        if xi <= ul - al:
+        if xi <= left_lo:
             return hl, ul, vl
-        a_star = math.sqrt(gravity * h_star)
-        if xi >= u_star - a_star:
+        if xi >= left_hi:
+            if h_star <= 0.0:
+                return 0.0, 0.0, 0.0
             return h_star, u_star, vl
         a = (ul + 2.0 * al - xi) / 3.0
         return a * a / gravity, (ul + 2.0 * al + 2.0 * xi) / 3.0, vl
-    if h_star > hr:
-        shock_speed = ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr
-        if xi >= shock_speed:
-            return hr, ur, vr
-        return h_star, u_star, vr
-    if xi >= ur + ar:
+    if xi >= right_hi:
         return hr, ur, vr
-    a_star = math.sqrt(gravity * h_star)
-    if xi <= u_star + a_star:
+    if xi <= right_lo:
+        if h_star <= 0.0:
+            return 0.0, 0.0, 0.0
         return h_star, u_star, vr
     a = (-ur + 2.0 * ar + xi) / 3.0
     return a * a / gravity, (ur - 2.0 * ar + 2.0 * xi) / 3.0, vr
+
+
+@njit(cache=True, inline="always")
+def _sample_wet(hl, ul, vl, hr, ur, vr, al, ar, h_star, u_star, xi, gravity):
+    """``sample_star_kernel`` for two wet states with their celerities al, ar at hand."""
+    left_lo, left_hi, right_lo, right_hi = _wave_fronts(hl, ul, hr, ur, al, ar, h_star, u_star,
+                                                        math.sqrt(gravity * h_star))
+    return _sample_fronts(hl, ul, vl, hr, ur, vr, al, ar, h_star, u_star, left_lo, left_hi,
+                          right_lo, right_hi, xi, gravity)
 
 
 @njit(cache=True)
@@ -289,21 +323,22 @@ def max_wave_speed_kernel(hl, ul, hr, ur, h_star, u_star, gravity):
 
 
 @njit(cache=True, inline="always")
+def _fastest_front(h_star, u_star, hl, hr, left_lo, left_hi, right_lo, right_hi):
+    """Largest |x/t| of the wave fronts. On a shock side |u*| is included: in exact arithmetic u*
+    lies between the shock speeds, but for a shock onto a very thin layer rounding can put the
+    computed shock speed a few ulps past."""
+    speed = max(max(abs(left_lo), abs(left_hi)), max(abs(right_lo), abs(right_hi)))
+    if h_star > 0.0 and (h_star > hl or h_star > hr):
+        speed = max(speed, abs(u_star))
+    return speed
+
+
+@njit(cache=True, inline="always")
 def _wave_speed_wet(hl, ul, hr, ur, al, ar, h_star, u_star, gravity):
     """``max_wave_speed_kernel`` for two wet states with their celerities al, ar at hand."""
-    if h_star <= 0.0:
-        return max(max(abs(ul - al), abs(ul + 2.0 * al)), max(abs(ur + ar), abs(ur - 2.0 * ar)))
-    # On a shock side |u*| is included: in exact arithmetic u* lies between the shock speeds, but
-    # for a shock onto a very thin layer rounding can put the computed shock speed a few ulps past.
-    if h_star > hl:
-        left = max(abs(ul - al * math.sqrt(0.5 * (h_star + hl) * h_star) / hl), abs(u_star))
-    else:
-        left = max(abs(ul - al), abs(u_star - math.sqrt(gravity * h_star)))
-    if h_star > hr:
-        right = max(abs(ur + ar * math.sqrt(0.5 * (h_star + hr) * h_star) / hr), abs(u_star))
-    else:
-        right = max(abs(ur + ar), abs(u_star + math.sqrt(gravity * h_star)))
-    return max(left, right)
+    left_lo, left_hi, right_lo, right_hi = _wave_fronts(hl, ul, hr, ur, al, ar, h_star, u_star,
+                                                        math.sqrt(gravity * h_star))
+    return _fastest_front(h_star, u_star, hl, hr, left_lo, left_hi, right_lo, right_hi)
 
 
 @njit(cache=True)
@@ -473,20 +508,22 @@ def volume_of(depth, cell_width):
 
 
 @njit(cache=True)
-def correct_volume(depth, velocity, cell_width, target_volume):
+def correct_volume(depth, velocity, cell_width, target_volume, total_depth=-1.0, n_wet=-1):
     """Restore the volume to ``target_volume`` (m^3 per m) by a uniform change of level over the
     wet cells (a level change keeps a surface that is in equilibrium in equilibrium). A lowering
-    that empties a cell is repeated over the cells still wet. Returns the volume added (m^3 per
-    m)."""
+    that empties a cell is repeated over the cells still wet. ``total_depth`` (sum of the depths,
+    m) and ``n_wet`` may be given when the caller has just formed them. Returns the volume added
+    (m^3 per m)."""
     added = 0.0
     for _ in range(4):
-        total = 0.0
-        n_wet = 0
-        for i in range(depth.shape[0]):
-            total += depth[i]
-            if depth[i] > 0.0:
-                n_wet += 1
-        deficit = target_volume - total * cell_width
+        if n_wet < 0:
+            total_depth = 0.0
+            n_wet = 0
+            for i in range(depth.shape[0]):
+                total_depth += depth[i]
+                if depth[i] > 0.0:
+                    n_wet += 1
+        deficit = target_volume - total_depth * cell_width
         if deficit == 0.0 or n_wet == 0:
             break
         level_change = deficit / (n_wet * cell_width)
@@ -504,6 +541,7 @@ def correct_volume(depth, velocity, cell_width, target_volume):
                     depth[i] = new_depth
         if not emptied:
             break
+        n_wet = -1
     return added
 
 
@@ -518,24 +556,27 @@ def _steps_to(remaining, dt_max):
 
 @njit(cache=True, inline="always")
 def _face_solution(hl, ul, hr, ur, gravity):
-    """Star state, fastest wave speed |x/t| (exact) and the two celerities (0 where dry) of one
-    face problem."""
+    """Star state, fastest wave speed |x/t| (exact), the two celerities and the four wave fronts
+    (``_wave_fronts``; zero where a side is dry or the problem is trivial) of one face problem."""
     if hl > 0.0 and hr > 0.0:
         al = math.sqrt(gravity * hl)
         ar = math.sqrt(gravity * hr)
         if hl == hr and ul == ur:
-            return hl, ul, abs(ul) + al, al, ar
-        hs, us = _star_state_wet(hl, ul, hr, ur, al, ar, gravity)
-        return hs, us, _wave_speed_wet(hl, ul, hr, ur, al, ar, hs, us, gravity), al, ar
+            return hl, ul, abs(ul) + al, al, ar, 0.0, 0.0, 0.0, 0.0
+        hs, us, cs = _star_state_wet(hl, ul, hr, ur, al, ar, gravity)
+        ll, lh, rl, rh = _wave_fronts(hl, ul, hr, ur, al, ar, hs, us, cs)
+        return (hs, us, _fastest_front(hs, us, hl, hr, ll, lh, rl, rh), al, ar,
+                ll, lh, rl, rh)
     hs, us = star_state_kernel(hl, ul, hr, ur, gravity)
-    return hs, us, max_wave_speed_kernel(hl, ul, hr, ur, hs, us, gravity), 0.0, 0.0
+    return (hs, us, max_wave_speed_kernel(hl, ul, hr, ur, hs, us, gravity), 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0)
 
 
 # Columns of the per-face record of a step: reconstructed data, face gravity, star state,
-# celerities of the two sides and the fastest wave speed.
-(FACE_HL, FACE_UL, FACE_HR, FACE_UR, FACE_G, FACE_HS, FACE_US, FACE_AL, FACE_AR,
- FACE_SPEED) = range(10)
-N_FACE_FIELDS = 10
+# celerities of the two sides and the wave fronts.
+(FACE_HL, FACE_UL, FACE_HR, FACE_UR, FACE_G, FACE_HS, FACE_US, FACE_AL, FACE_AR, FACE_LEFT_LO,
+ FACE_LEFT_HI, FACE_RIGHT_LO, FACE_RIGHT_HI) = range(13)
+N_FACE_FIELDS = 13
 # Columns of the per-cell record: effective gravity G, sqrt(G), q = f_y / sqrt(G), s = h sqrt(G).
 CELL_NORMAL, CELL_ROOT, CELL_Q, CELL_S = range(4)
 N_CELL_FIELDS = 4
@@ -554,13 +595,16 @@ def _ghost(h, u, kind):
 
 
 @njit(cache=True, inline="always")
-def _reconstruct(s_left, q_left, root_left, u_left, s_right, q_right, root_right, u_right,
-                 cell_width):
+def _reconstruct(h_left, s_left, q_left, root_left, u_left, h_right, s_right, q_right, root_right,
+                 u_right, cell_width):
     """Face data (hl, ul, hr, ur, G_f) between two cells from their s = h sqrt(G),
     q = f_y / sqrt(G), sqrt(G) and velocities (the scheme note above). The ground jump
     D = B_R - B_L = -dy (q_L + q_R) / 2 is formed per face, not from a running sum, so equal
-    neighbours give bit-equal face problems anywhere in the tank."""
+    neighbours give bit-equal face problems anywhere in the tank. Where nothing varies (no
+    along-deck forcing, the same G) the face data are the cells' own, exactly."""
     jump = -0.5 * cell_width * (q_left + q_right)
+    if jump == 0.0 and root_left == root_right:
+        return h_left, u_left, h_right, u_right, root_left * root_left
     # Face ground above each cell's own: the upper ground (the jump, on the lower side), less up
     # to half the jump where both columns are deep against it (centred ground).
     lift_left = max(jump, 0.0)
@@ -592,12 +636,14 @@ def _reconstruct(s_left, q_left, root_left, u_left, s_right, q_right, root_right
 
 
 @njit(cache=True, inline="always")
-def _sample_face(hl, ul, hr, ur, gravity, h_star, u_star, al, ar, xi):
+def _sample_face(hl, ul, hr, ur, gravity, h_star, u_star, al, ar, left_lo, left_hi, right_lo,
+                 right_hi, xi):
     """The exact solution of a face problem solved by ``_face_solution`` at x/t = xi."""
     if hl == hr and ul == ur:
         return hl, ul
     if hl > 0.0 and hr > 0.0:
-        h, u, _ = _sample_wet(hl, ul, 0.0, hr, ur, 0.0, al, ar, h_star, u_star, xi, gravity)
+        h, u, _ = _sample_fronts(hl, ul, 0.0, hr, ur, 0.0, al, ar, h_star, u_star, left_lo,
+                                 left_hi, right_lo, right_hi, xi, gravity)
     else:
         h, u, _ = sample_star_kernel(hl, ul, 0.0, hr, ur, 0.0, h_star, u_star, xi, gravity)
     return h, u
@@ -624,26 +670,41 @@ def _sampled_update(h_i, u_i, normal_i, h_own, u_own, h_sample, u_sample, h_minu
     return h, u, 0.0
 
 
-@njit(cache=True, error_model="numpy")
-def _solve_faces(depth, velocity, cell_y, floor_z, coefficients, cell_width, boundary_left,
-                 boundary_right, cells, faces):
-    """First pass of a step: forcing and reconstruction variables per cell, then every face's
-    data and exact solution (boundary faces: the cell's own state and gravity against its
-    ghost). Returns the fastest wave speed, or -1 if G <= 0 in some cell."""
-    n = depth.shape[0]
+@njit(cache=True, inline="always")
+def _cell_values(h, u, y, floor_z, coefficients, root_uniform):
+    """(G, sqrt(G), q = f_y / sqrt(G), s = h sqrt(G)) of one cell; G <= 0 returns G alone
+    meaningful. ``root_uniform`` > 0 is sqrt(G) when G is the same everywhere."""
     a0, ay, az, n0, ny, nz, nv = coefficients
-    for i in range(n):
-        z = floor_z + 0.5 * depth[i]
-        normal = n0 + ny * cell_y[i] + nz * z + nv * velocity[i]
+    z = floor_z + 0.5 * h
+    normal = n0 + ny * y + nz * z + nv * u
+    if not normal > 0.0:
+        return normal, 0.0, 0.0, 0.0
+    root = root_uniform if root_uniform > 0.0 else math.sqrt(normal)
+    return normal, root, (a0 + ay * y + az * z) / root, h * root
+
+
+@njit(cache=True, error_model="numpy")
+def _solve_faces(start, stop, depth, velocity, cell_y, floor_z, coefficients, cell_width,
+                 boundary_left, boundary_right, cells, faces):
+    """The first pass of a step over faces start..stop-1 (face f lies left of cell f): the
+    forcing of the cells start..min(stop, n)-1, then each face's data and exact solution
+    (boundary faces pose the cell's own state and gravity against its ghost). The cell left of
+    the first face is recomputed, not read, so that chunks never read what another writes.
+    Returns the fastest wave speed, or -1 if G <= 0 in a cell."""
+    n = depth.shape[0]
+    n0, ny, nz, nv = coefficients[3], coefficients[4], coefficients[5], coefficients[6]
+    root_uniform = math.sqrt(n0) if ny == 0.0 and nz == 0.0 and nv == 0.0 and n0 > 0.0 else 0.0
+    for i in range(start, min(stop, n)):
+        normal, root, q, s = _cell_values(depth[i], velocity[i], cell_y[i], floor_z,
+                                          coefficients, root_uniform)
         if not normal > 0.0:
             return -1.0
-        root = math.sqrt(normal)
         cells[i, CELL_NORMAL] = normal
         cells[i, CELL_ROOT] = root
-        cells[i, CELL_Q] = (a0 + ay * cell_y[i] + az * z) / root
-        cells[i, CELL_S] = depth[i] * root
+        cells[i, CELL_Q] = q
+        cells[i, CELL_S] = s
     fastest = 0.0
-    for f in range(n + 1):
+    for f in range(start, stop):
         if f == 0:
             hr = depth[0]
             ur = velocity[0]
@@ -653,13 +714,28 @@ def _solve_faces(depth, velocity, cell_y, floor_z, coefficients, cell_width, bou
             hl = depth[n - 1]
             ul = velocity[n - 1]
             hr, ur = _ghost(hl, ul, boundary_right)
-            g_face = cells[n - 1, CELL_NORMAL]
+            if f == start:
+                g_face, _, _, _ = _cell_values(hl, ul, cell_y[n - 1], floor_z, coefficients,
+                                               root_uniform)
+                if not g_face > 0.0:
+                    return -1.0
+            else:
+                g_face = cells[n - 1, CELL_NORMAL]
         else:
+            if f == start:
+                normal_l, root_l, q_l, s_l = _cell_values(depth[f - 1], velocity[f - 1],
+                                                          cell_y[f - 1], floor_z, coefficients,
+                                                          root_uniform)
+                if not normal_l > 0.0:
+                    return -1.0
+            else:
+                root_l = cells[f - 1, CELL_ROOT]
+                q_l = cells[f - 1, CELL_Q]
+                s_l = cells[f - 1, CELL_S]
             hl, ul, hr, ur, g_face = _reconstruct(
-                cells[f - 1, CELL_S], cells[f - 1, CELL_Q], cells[f - 1, CELL_ROOT],
-                velocity[f - 1], cells[f, CELL_S], cells[f, CELL_Q], cells[f, CELL_ROOT],
-                velocity[f], cell_width)
-        hs, us, speed, al, ar = _face_solution(hl, ul, hr, ur, g_face)
+                depth[f - 1], s_l, q_l, root_l, velocity[f - 1], depth[f], cells[f, CELL_S],
+                cells[f, CELL_Q], cells[f, CELL_ROOT], velocity[f], cell_width)
+        hs, us, speed, al, ar, ll, lh, rl, rh = _face_solution(hl, ul, hr, ur, g_face)
         faces[f, FACE_HL] = hl
         faces[f, FACE_UL] = ul
         faces[f, FACE_HR] = hr
@@ -669,26 +745,36 @@ def _solve_faces(depth, velocity, cell_y, floor_z, coefficients, cell_width, bou
         faces[f, FACE_US] = us
         faces[f, FACE_AL] = al
         faces[f, FACE_AR] = ar
+        faces[f, FACE_LEFT_LO] = ll
+        faces[f, FACE_LEFT_HI] = lh
+        faces[f, FACE_RIGHT_LO] = rl
+        faces[f, FACE_RIGHT_HI] = rh
         if speed > fastest:
             fastest = speed
     return fastest
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _face_sample(faces, f, xi):
+    """``_sample_face`` of face f of a step's face record (the boundary fluxes)."""
     return _sample_face(faces[f, FACE_HL], faces[f, FACE_UL], faces[f, FACE_HR],
                         faces[f, FACE_UR], faces[f, FACE_G], faces[f, FACE_HS],
-                        faces[f, FACE_US], faces[f, FACE_AL], faces[f, FACE_AR], xi)
+                        faces[f, FACE_US], faces[f, FACE_AL], faces[f, FACE_AR],
+                        faces[f, FACE_LEFT_LO], faces[f, FACE_LEFT_HI], faces[f, FACE_RIGHT_LO],
+                        faces[f, FACE_RIGHT_HI], xi)
 
 
 @njit(cache=True, error_model="numpy")
-def _update_cells(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces, dry_depth,
-                  manning2, laminar):
-    """Second pass of a step: every cell's sampled update. Returns the depth clipped (m, summed
-    over the cells) and whether every new state is finite."""
+def _update_cells(start, stop, use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces,
+                  dry_depth, manning2, laminar):
+    """Sampled update of cells start..stop-1. Returns the depth clipped (m), the sum of the new
+    depths (m) and the number of wet cells, all over those cells, and whether every new state is
+    finite."""
     clipped = 0.0
+    total_depth = 0.0
+    n_wet = 0
     finite = True
-    for i in range(depth.shape[0]):
+    for i in range(start, stop):
         if use_left_face:
             f = i
             h_own = faces[f, FACE_HR]
@@ -700,7 +786,8 @@ def _update_cells(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, fac
         h_sample, u_sample = _sample_face(
             faces[f, FACE_HL], faces[f, FACE_UL], faces[f, FACE_HR], faces[f, FACE_UR],
             faces[f, FACE_G], faces[f, FACE_HS], faces[f, FACE_US], faces[f, FACE_AL],
-            faces[f, FACE_AR], xi)
+            faces[f, FACE_AR], faces[f, FACE_LEFT_LO], faces[f, FACE_LEFT_HI],
+            faces[f, FACE_RIGHT_LO], faces[f, FACE_RIGHT_HI], xi)
         h, u, cut = _sampled_update(depth[i], velocity[i], cells[i, CELL_NORMAL], h_own, u_own,
                                     h_sample, u_sample, faces[i, FACE_HR], faces[i, FACE_UR],
                                     faces[i + 1, FACE_HL], faces[i + 1, FACE_UL], dt, dt_over_dy,
@@ -710,21 +797,95 @@ def _update_cells(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, fac
             finite = False
         depth[i] = h
         velocity[i] = u
-    return clipped, finite
+        total_depth += h
+        if h > 0.0:
+            n_wet += 1
+    return clipped, total_depth, n_wet, finite
+
+
+# A step has two passes, each over fixed chunks of PARALLEL_CHUNK cells: the forcing and face
+# solutions from the old state, then the cells' updates. Every cell and face depends on the old
+# state alone, and what is summed over the cells (the clipped depth, the volume) is summed chunk
+# by chunk in chunk order, so a step gives bit-identical results with any number of threads,
+# and serially (as small tanks run: there starting the threads costs more than the work they
+# share).
+PARALLEL_CHUNK = 512
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def _first_pass_parallel(depth, velocity, cell_y, floor_z, coefficients, cell_width,
+                         boundary_left, boundary_right, cells, faces):
+    """``_solve_faces`` over all faces, chunk by chunk on numba's threads."""
+    n = depth.shape[0]
+    n_chunks = (n + PARALLEL_CHUNK) // PARALLEL_CHUNK
+    fastest = np.empty(n_chunks)
+    for chunk in prange(n_chunks):
+        fastest[chunk] = _solve_faces(chunk * PARALLEL_CHUNK,
+                                      min(n + 1, (chunk + 1) * PARALLEL_CHUNK), depth, velocity,
+                                      cell_y, floor_z, coefficients, cell_width, boundary_left,
+                                      boundary_right, cells, faces)
+    if fastest.min() < 0.0:
+        return -1.0
+    return fastest.max()
+
+
+@njit(cache=True, error_model="numpy")
+def _second_pass_serial(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces,
+                        dry_depth, manning2, laminar):
+    """``_update_cells`` over all cells on one thread, summed chunk by chunk like the parallel
+    pass, so that both give the same bits."""
+    n = depth.shape[0]
+    clipped_sum = 0.0
+    total_sum = 0.0
+    n_wet = 0
+    finite = True
+    for start in range(0, n, PARALLEL_CHUNK):
+        clipped, total, wet, good = _update_cells(
+            start, min(n, start + PARALLEL_CHUNK), use_left_face, xi, dt, dt_over_dy, depth,
+            velocity, cells, faces, dry_depth, manning2, laminar)
+        clipped_sum += clipped
+        total_sum += total
+        n_wet += wet
+        finite = finite and good
+    return clipped_sum, total_sum, n_wet, finite
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def _second_pass_parallel(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces,
+                          dry_depth, manning2, laminar):
+    """``_update_cells`` over all cells, chunk by chunk on numba's threads; the sums are formed
+    in chunk order."""
+    n = depth.shape[0]
+    n_chunks = (n + PARALLEL_CHUNK - 1) // PARALLEL_CHUNK
+    clipped = np.empty(n_chunks)
+    total = np.empty(n_chunks)
+    wet = np.empty(n_chunks, dtype=np.int64)
+    finite = np.empty(n_chunks, dtype=np.bool_)
+    for chunk in prange(n_chunks):
+        clipped[chunk], total[chunk], wet[chunk], finite[chunk] = _update_cells(
+            chunk * PARALLEL_CHUNK, min(n, (chunk + 1) * PARALLEL_CHUNK), use_left_face, xi, dt,
+            dt_over_dy, depth, velocity, cells, faces, dry_depth, manning2, laminar)
+    clipped_sum = 0.0
+    total_sum = 0.0
+    for chunk in range(n_chunks):
+        clipped_sum += clipped[chunk]
+        total_sum += total[chunk]
+    return clipped_sum, total_sum, wet.sum(), np.all(finite)
 
 
 @njit(cache=True, error_model="numpy")
 def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
                     weights, motion_table, boundary_left, boundary_right, sequence_index, k1, k2,
                     dry_depth, target_volume, volume_correction, manning, laminar_viscosity,
-                    max_steps, diagnostics):
+                    parallel, max_steps, diagnostics):
     """Advance the tank from t_start to t_end in place (scheme note above).
 
     One van der Corput number per step, shared by all cells; theta < 1/2 samples the Riemann
     problem on a cell's left face at x/t = theta dy/dt, otherwise the one on its right face at
     (theta - 1) dy/dt. ``target_volume`` is the volume at t_start (m^3 per m); the water that
     crosses open boundaries is added to it as the exact face fluxes of each step, and with
-    ``volume_correction`` every step ends on that target. ``diagnostics`` (float64[N_DIAGNOSTICS], indices
+    ``volume_correction`` every step ends on that target. ``parallel`` runs the passes over
+    numba's threads (the same results, see PARALLEL_CHUNK). ``diagnostics`` (float64[N_DIAGNOSTICS], indices
     DIAG_*) carries the counters and the last time step from call to call. Returns (status,
     next sequence index).
     """
@@ -759,8 +920,13 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         roll, rate, acc, sway_acc, heave_acc, row = interpolate_motion(motion_table, t_mid, row)
         coefficients = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc, gravity,
                                             weights)
-        fastest = _solve_faces(depth, velocity, cell_y, floor_z, coefficients, cell_width,
-                               boundary_left, boundary_right, cells, faces)
+        if parallel:
+            fastest = _first_pass_parallel(depth, velocity, cell_y, floor_z, coefficients,
+                                           cell_width, boundary_left, boundary_right, cells,
+                                           faces)
+        else:
+            fastest = _solve_faces(0, n + 1, depth, velocity, cell_y, floor_z, coefficients,
+                                   cell_width, boundary_left, boundary_right, cells, faces)
         if fastest < 0.0:
             status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
             break
@@ -783,14 +949,21 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
             hb, ub = _face_sample(faces, n, 0.0)
             inflow -= dt * hb * ub
             target_volume -= dt * hb * ub
-        clipped, finite = _update_cells(use_left_face, xi, dt, dt_over_dy, depth, velocity,
-                                        cells, faces, dry_depth, manning2, laminar)
+        if parallel:
+            clipped, total_depth, n_wet, finite = _second_pass_parallel(
+                use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces, dry_depth,
+                manning2, laminar)
+        else:
+            clipped, total_depth, n_wet, finite = _second_pass_serial(
+                use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces, dry_depth,
+                manning2, laminar)
         if not finite:
             status = STATUS_NONFINITE_STATE
             break
         clipped_volume += clipped * cell_width
         if volume_correction:
-            added_volume += correct_volume(depth, velocity, cell_width, target_volume)
+            added_volume += correct_volume(depth, velocity, cell_width, target_volume,
+                                           total_depth, n_wet)
         sequence_index += 1
         steps += 1
         t = t_end if dt == remaining else t + dt
