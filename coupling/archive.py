@@ -1,4 +1,4 @@
-"""Result archives: one HDF5 file per run or sweep, written as the run goes (DESIGN.md section 4).
+"""Result archives: one HDF5 file per run or sweep, written as the run goes (README, archives).
 
 Layout (netCDF4-compatible, so ``h5py`` alone and ``xarray.open_dataset(path, engine="h5netcdf")``
 both read it)::
@@ -31,7 +31,7 @@ Use::
     data = read_archive("out.h5")        # attributes and numpy arrays with units
 
 ``TIME_DIMENSION``/``TIME_VARIABLES`` and ``PERIOD_DIMENSION``/``RAO_VARIABLES`` are the layouts of
-DESIGN.md section 4; any other name -> :class:`Variable` mapping works the same way.
+README, archives; any other name -> :class:`Variable` mapping works the same way.
 
 Lifecycle. The constructor checks the output path and raises :class:`ArchiveError` (naming the
 path and the problem) before any computation starts; it creates ``out.h5.partial`` in the same
@@ -160,7 +160,7 @@ class Snapshots:
             raise ValueError("Snapshots variables: declare at least one snapshot variable")
 
 
-# The standard layouts of DESIGN.md section 4 (read-only; extend with {**TIME_VARIABLES, ...}).
+# The standard layouts (README, archives; read-only; extend with {**TIME_VARIABLES, ...}).
 TIME_DIMENSION = ("time", "s", "time")
 TIME_VARIABLES = MappingProxyType({
     "roll": Variable("rad", "roll angle, + lifts the port side"),
@@ -369,7 +369,7 @@ class ArchiveWriter:
     dimension: (name, units, long_name) of the dimension coordinate, e.g. ("time", "s", "time")
         or ("period", "s", "wave period").
     variables: name -> Variable for the 1-D data variables along the dimension.
-    case, fluid_model, sequence_start: root attributes (DESIGN.md section 4).
+    case, fluid_model, sequence_start: root attributes (README, archives).
     attributes: extra root attributes (strings, numbers, 1-D sequences of numbers).
     snapshots: optional :class:`Snapshots` (2-D variables such as ``surface``).
     flush_interval: seconds between writes of the buffered rows (0: every append; math.inf:

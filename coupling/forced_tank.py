@@ -1,6 +1,6 @@
 """A tank rolled harmonically about G: the built-in sloshing run until the coupled ship exists.
 
-Built-in data: the de Kat (1996) MARIN tanker compartment (DESIGN.md section 6): 31.76 m wide,
+Built-in data: the de Kat (1996) MARIN tanker compartment (validation README): 31.76 m wide,
 82.50 m long, floor 5.20 m above the keel, KG of the ship 10.0 m, so the floor lies 4.80 m below G.
 """
 import math

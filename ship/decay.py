@@ -1,4 +1,4 @@
-"""Roll-decay analysis: natural period and the half-cycle decrement fit (DESIGN.md section 6).
+"""Roll-decay analysis: natural period and the half-cycle decrement fit (validation README).
 
 With the half-cycle peaks phi_k (rad, absolute values of successive extrema), the decrement
 dphi = phi_k - phi_(k+1) at the mean amplitude phi_m = (phi_k + phi_(k+1)) / 2 is fitted as

@@ -1,7 +1,7 @@
 """The intact MARIN tanker of de Kat (1996) as a built-in ship, every assumption next to its number.
 
 de Kat tested a 1:82.5 tanker model at zero speed in beam seas with a soft-spring mooring
-(DESIGN.md section 6). The paper gives the main particulars and the intact roll period; it is
+(validation README). The paper gives the main particulars and the intact roll period; it is
 silent on hull lines, damping and wave excitation, so those are assumptions here, each listed in
 ``DekatTanker.assumptions`` with its source, and written into every decay and run archive by the
 coupling (attribute ``ship_model``).
@@ -12,7 +12,7 @@ What is taken as published (de Kat 1996):
 
 What is assumed (source in the table below the code):
 * the hull is the equivalent prismatic box of the same displacement at the same draft:
-  L_eq = displacement volume / (B T) = 261.8 m (DESIGN.md section 6), square bilges. Its GM is
+  L_eq = displacement volume / (B T) = 261.8 m (validation README), square bilges. Its GM is
   9.60 m (KB 8.00 + BM 11.61 - KG 10.0), 1 % above the published 9.50 m: a real hull's fine ends
   carry less waterplane inertia than a box of the same volume. KG is kept as published rather
   than GM, because the water's moments act about G; the 1 % in GM moves the small-angle period
@@ -33,7 +33,7 @@ What is assumed (source in the table below the code):
   as far as we can tell, MSC.1/Circ.1227 of 2007), a ship whose wave damping is small, so that N
   there is mostly viscous. The wave (radiation) part is the BEM's own, added linearly. The half-cycle
   decrement d(phi) = N phi_m^2 (degrees) is b = N * 180 / pi per radian in the project's
-  d(phi) = a phi_m + b phi_m^2, and B2 = (3/4) b (I + A) (DESIGN.md section 6). de Kat's intact
+  d(phi) = a phi_m + b phi_m^2, and B2 = (3/4) b (I + A) (validation README). de Kat's intact
   decay record should replace this number once digitised.
 """
 import math
@@ -57,7 +57,7 @@ PUBLISHED = {
     "roll_period": (10.0, "s", "de Kat (1996), intact natural roll period"),
 }
 
-# de Kat's regular waves: 8-12 s (DESIGN.md section 6), with a margin.
+# de Kat's regular waves: 8-12 s (validation README), with a margin.
 DEKAT_EXCITATION_PERIODS = (6.0, 7.0, 8.0, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0, 11.5, 12.0, 13.0, 14.0)
 
 BILGE_DECREMENT_N_PER_DEG = 0.0122
@@ -89,7 +89,7 @@ class DekatTanker:
 
 
 def dekat_hull():
-    """The equivalent prismatic box of DESIGN.md section 6: L_eq = 261.8 m (displacement volume
+    """The equivalent prismatic box of validation README: L_eq = 261.8 m (displacement volume
     197,660 m3 / (B T); 202,600 t / 1025 kg/m3 / (B T) gives 261.73 m, and the box floats at
     15.997 m)."""
     return PrismaticHull.box(length=261.8, breadth=PUBLISHED["breadth"][0],
@@ -117,7 +117,7 @@ def assumptions(strip, builtin=""):
           f"{model.hull.length} m")
     return (
         Assumption("hull_length", model.hull.length, "m",
-                   "equivalent prismatic box: displacement / (rho B T) (DESIGN.md section 6); "
+                   "equivalent prismatic box: displacement / (rho B T) (validation README); "
                    "Lpp 310.2 m in de Kat (1996)" if dekat else "case"),
         Assumption("bilge_radius", 0.0 if dekat else math.nan, "m",
                    "assumed square bilges (no lines published)" if dekat else "case"),

@@ -14,7 +14,7 @@ decrement, build the ``ShipModel`` and the wave excitation table:
   estimate I + A44 - A24^2 / (m + A22) = m g GM (T_roll / 2 pi)^2);
 * the quadratic viscous roll damping from a Bertin decrement N (per degree): the half-cycle
   decrement N phi_m^2 (degrees) is b = N 180 / pi per radian in d(phi) = a phi_m + b phi_m^2,
-  and b = (4/3) B2 / (I + A) (DESIGN.md section 6), with I + A the intact coupled inertia. It is
+  and b = (4/3) B2 / (I + A) (validation README), with I + A the intact coupled inertia. It is
   a property of the hull, so a loaded ship keeps the intact value;
 * with water on board (``carried_mass``), the hull floats at the draft of ship plus water, and
   its added mass, damping and excitation are those at that draft.

@@ -1,6 +1,6 @@
 """sloshing: shallow water in a moving tank, solved with Glimm's random-choice method.
 
-Public interface (DESIGN.md section 4): ``van_der_corput``, ``TankMotion``, ``Glimm1D`` and the
+Public interface (README, using the solver): ``van_der_corput``, ``TankMotion``, ``Glimm1D`` and the
 exact Riemann solver in ``sloshing.riemann``.
 """
 from .glimm1d import Glimm1D, SloshingError, SloshingHistory

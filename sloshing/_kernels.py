@@ -353,7 +353,7 @@ def sample_many_kernel(hl, ul, hr, ur, xi, gravity, depth_out, velocity_out):
 
 
 # --------------------------------------------------------------------------------------------
-# Apparent accelerations in the ship-fixed frame (DESIGN.md section 3)
+# Apparent accelerations in the ship-fixed frame (README, conventions)
 # --------------------------------------------------------------------------------------------
 @njit(cache=True)
 def interpolate_motion(table, time, row_hint):
@@ -476,10 +476,12 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
 #                  + dt/dy (G_(i+1/2) (h_i^+)^2 / 2 - G_(i-1/2) (h_i^-)^2 / 2) e_momentum:
 # the hydrostatic-reconstruction finite-volume scheme (conservative mass; a well-balanced
 # momentum source, the difference of s^2/2 = G h^2/2 between the cell's two face states, equal to
-# h f_y dy to second order with the centred ground), which the sample equals in expectation. Without the advective correction the mean would carry the spurious mass flux
+# h f_y dy to second order with the centred ground), which the sample equals in expectation.
+# Without the advective correction the mean would carry the spurious mass flux
 # dt/dy v_i (h_i^+ - h_i^-), which does not vanish with the cell size; sampling the face state
-# itself instead of its departure would add dy (h_i^f - h_i)/2 of volume per sample. Either way is
-# the volume bias the cell-frame scheme had. At no forcing U_i^f = U_i and the update is Glimm's.
+# itself instead of its departure would add dy (h_i^f - h_i)/2 of volume per sample. Either would
+# be a volume bias, as the first kernel (each cell solving both its faces in its own frame) had.
+# At no forcing U_i^f = U_i and the update is Glimm's.
 #
 # Time step: every wave of every face problem (its exact speeds: shocks, rarefaction heads and
 # tails, dry fronts) crosses at most ``cfl`` of a cell, and the steps left to t_end share the
@@ -885,9 +887,9 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     (theta - 1) dy/dt. ``target_volume`` is the volume at t_start (m^3 per m); the water that
     crosses open boundaries is added to it as the exact face fluxes of each step, and with
     ``volume_correction`` every step ends on that target. ``parallel`` runs the passes over
-    numba's threads (the same results, see PARALLEL_CHUNK). ``diagnostics`` (float64[N_DIAGNOSTICS], indices
-    DIAG_*) carries the counters and the last time step from call to call. Returns (status,
-    next sequence index).
+    numba's threads (the same results, see PARALLEL_CHUNK). ``diagnostics``
+    (float64[N_DIAGNOSTICS], indices DIAG_*) carries the counters and the last time step from
+    call to call. Returns (status, next sequence index).
     """
     n = depth.shape[0]
     cells = np.empty((n, N_CELL_FIELDS))
@@ -1000,7 +1002,8 @@ def pressure_loads(depth, velocity, cell_y, cell_width, floor_z, wall_left, wall
     """Force (y, z) and roll moment about G exerted by the water on the tank, per metre of tank
     length, ship axes, from the pressure on the floor (rho G h) and on the two side walls
     (rho G h^2 / 2, acting at h/3 above the floor); an open side (``wall_left`` or ``wall_right``
-    False) has no wall force. Returns (force_y, force_z, roll_moment, wall_depth_left, wall_depth_right)."""
+    False) has no wall force. Returns (force_y, force_z, roll_moment, wall_depth_left,
+    wall_depth_right)."""
     n = depth.shape[0]
     force_y = 0.0
     force_z = 0.0

@@ -9,7 +9,7 @@ from . import _kernels as k
 
 @dataclass(frozen=True)
 class TankMotion:
-    """Instantaneous motion of the ship carrying the tank (DESIGN.md section 3).
+    """Instantaneous motion of the ship carrying the tank (README, conventions).
 
     roll (rad), roll_rate (rad/s), roll_acc (rad/s2): roll of the ship, positive lifting port (+y).
     sway_acc, heave_acc (m/s2): acceleration of G in earth axes (Y across, Z up).

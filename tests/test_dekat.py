@@ -14,7 +14,7 @@ def tanker():
 
 
 def test_hydrostatics_match_the_published_particulars(tanker):
-    # DESIGN.md section 6: the equivalent box floats 202,600 t at T = 16.00 m (the box gives
+    # validation README: the equivalent box floats 202,600 t at T = 16.00 m (the box gives
     # 15.996 m: L_eq rounded to 261.8 m), KB 8.0, BM 11.6, KM 19.6; GM 9.60 against the published
     # 9.50 (a box carries more waterplane inertia than the real hull) - documented, within 1.1 %.
     model = tanker.model

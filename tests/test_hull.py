@@ -10,7 +10,7 @@ RHO = 1025.0
 
 
 def test_box_upright_particulars_of_the_dekat_equivalent_hull():
-    # DESIGN.md section 6: the equivalent prismatic hull L = 261.8 m, B = 47.2 m with the
+    # validation README: the equivalent prismatic hull L = 261.8 m, B = 47.2 m with the
     # displaced volume 197,660 m3 floats at T = 16.0 m with KB 8.0 m, BM 11.6 m. Quoted to 3
     # digits (the 261.8 m is rounded), so rel 1e-3.
     hull = PrismaticHull.box(length=261.8, breadth=47.2, depth=26.07)

@@ -1,7 +1,7 @@
 """Figure of the de Kat (1996) roll decays written by run_dekat_decays.py: roll against time for
 each fill and fluid model, the period of each cycle, and the published observation on each panel.
 
-Reference: de Kat (1996), DESIGN.md section 6 (observations quoted on the figure).
+Reference: de Kat (1996), validation README (observations quoted on the figure).
 Cost: a few seconds.
 Run:  python validation/plot_dekat_decays.py [-i validation/output/dekat_decays]
                                              [-o validation/figures/dekat_decays.png]

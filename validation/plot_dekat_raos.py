@@ -2,7 +2,7 @@
 period, per fill and fluid model, one column per wave height, the published observation in the
 title.
 
-Reference: de Kat (1996), DESIGN.md section 6.
+Reference: de Kat (1996), validation README.
 Cost: a few seconds.
 Run:  python validation/plot_dekat_raos.py [-i validation/output/dekat_raos]
                                            [-o validation/figures/dekat_raos.png]

@@ -1,7 +1,7 @@
 """de Kat (1996) roll decays from 10 deg: intact and with the compartment filled 1 m, 4 m, 16 m,
 under every applicable fluid model, coupled sway-heave-roll.
 
-Reference: de Kat (1996), MARIN tanker model tests (DESIGN.md section 6). Observations:
+Reference: de Kat (1996), MARIN tanker model tests (validation README). Observations:
 intact decay well predicted, period ~10 s; 16 m: natural period ~1 s longer than intact, no
 sloshing; 1 m: monotonic decay, the period falling from ~11 s toward 10 s, more damping than the
 quasi-static model gives; 4 m: very fast decay over the first two cycles, then beat-type

@@ -2,7 +2,7 @@
 intact, and the compartment filled 1 m, 4 m (quasi-static and shallow water) and 16 m
 (quasi-static and the first-mode oscillator), coupled sway-heave-roll.
 
-Reference: de Kat (1996), MARIN tanker tests (DESIGN.md section 6): roll RAO at 4 m - the water
+Reference: de Kat (1996), MARIN tanker tests (validation README): roll RAO at 4 m - the water
 acts as a well-tuned anti-roll tank over the whole range; heave RAO predicted well for all
 fills, heave falling as the fluid mass grows. Every period is run from rest until the roll
 amplitude of the last two five-period windows agrees within 1 % (at most 80 periods); the grid

@@ -2,7 +2,7 @@
 theory, plain shallow water, and the period the Glimm solver itself rings at.
 
 Reference: linear sloshing omega_1^2 = (pi g / b) tanh(pi h / b) and its shallow-water limit
-pi sqrt(g h) / b (DESIGN.md section 6); the solver must ring at the latter (it has no
+pi sqrt(g h) / b (validation README); the solver must ring at the latter (it has no
 dispersion) and the gap to the former shows where the oscillator model is needed (h/b > 0.15).
 Cost: about 20 s.
 Run:  python validation/run_sloshing_period.py [-o validation/figures/sloshing_period.png]

@@ -1,15 +1,19 @@
 """Volume drift of the random-choice method in resonant sloshing, with and without correction.
 
-Reference: the water volume is constant (closed tank). Random choice conserves it only on
-average; this run measures how far it wanders over hundreds of first-mode periods of violent,
-bore-carrying sloshing: the de Kat (1996) compartment (31.76 m wide, floor 4.8 m below G), 128
-cells, rolled 3 deg at its shallow-water first-mode period from a smooth start, fills 1 m and 4 m.
-Without the correction the volume drifts; with it (the default) it stays to rounding, and the
-volume the correction handed back is reported.
-Cost: about 40 s on one core (4 runs of 200 periods).
-Run: python validation/run_volume_drift.py [--periods 200] [--cells 128]
+Reference: the water volume of a closed tank is constant. The kernel's expected update over the
+sampling number is conservative (sloshing/_kernels.py, note above advance_glimm1d), so without
+the correction the volume should only wander, by sampling noise correlated with the sequence,
+not drift one way. Measured on the de Kat (1996) compartment (31.76 m wide, floor 4.8 m below G),
+rolled 3 deg at its shallow-water first-mode period 2b/sqrt(g h) from a smooth start (ramp over two
+periods), fills 1 m and 4 m, 128 and 512 cells, over seven sampling sequences ((k1, k2) = (5, 3)
+started at 1, 10 000 and 123 457; (7, 4); (3, 2); (11, 7); (2, 1)): the volume change after the
+run, in % of the initial volume, per sequence, with its mean and largest magnitude. With the
+correction on (the default): the net volume it handed back per period, in % of the volume.
+Cost: about 2 minutes on one core with the defaults (--periods 50 200).
+Run: python validation/run_volume_drift.py [--periods 50 200] [--cells 128 512] [--fills 1 4]
 """
 import argparse
+import logging
 import math
 import time
 
@@ -19,40 +23,47 @@ from sloshing import Glimm1D, HarmonicRoll
 
 BREADTH = 31.76   # m
 FLOOR_Z = -4.80   # m
-G = 9.81
+G = 9.81          # m/s2
+ROLL_AMPLITUDE = math.radians(3.0)
+SEQUENCES = ((5, 3, 1), (5, 3, 10_000), (5, 3, 123_457), (7, 4, 1), (3, 2, 1), (11, 7, 1),
+             (2, 1, 1))
 
 
-def drift(fill, periods, n_cells, correction):
+def resonant_run(fill, periods, n_cells, correction, k1=5, k2=3, start=1):
+    """(relative volume change, volume handed back per period as a fraction, solver)."""
     period = 2.0 * BREADTH / math.sqrt(G * fill)
-    solver = Glimm1D(n_cells, BREADTH, g=G, floor_z=FLOOR_Z, volume_correction=correction)
+    solver = Glimm1D(n_cells, BREADTH, g=G, floor_z=FLOOR_Z, volume_correction=correction,
+                     k1=k1, k2=k2, sequence_start=start)
     h, u = solver.hydrostatic_state(fill_depth=fill)
-    times = np.linspace(0.0, periods * period, periods + 1)
-    started = time.perf_counter()
-    history = solver.solve(h, u, times, HarmonicRoll(math.radians(3.0), period,
-                                                       ramp_time=2.0 * period))
-    wall = time.perf_counter() - started
-    relative = history.volume / history.volume[0] - 1.0
-    return period, relative, solver, wall, np.max(np.abs(history.velocity))
+    volume = solver.volume(h)
+    h, u = solver.run(h, u, periods * period, HarmonicRoll(ROLL_AMPLITUDE, period,
+                                                           ramp_time=2.0 * period))
+    return solver.volume(h) / volume - 1.0, solver.volume_added / volume / periods, solver
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--periods", type=int, default=200)
-    parser.add_argument("--cells", type=int, default=128)
+    parser.add_argument("--periods", type=int, nargs="+", default=[50, 200])
+    parser.add_argument("--cells", type=int, nargs="+", default=[128, 512])
+    parser.add_argument("--fills", type=float, nargs="+", default=[1.0, 4.0])
     args = parser.parse_args()
-    every = max(1, args.periods // 10)
-    print(f"volume change (% of the initial volume) every {every} periods; 3 deg roll at the "
-          f"first-mode period, {args.cells} cells")
-    for fill in (1.0, 4.0):
-        for correction in (False, True):
-            period, relative, solver, wall, vmax = drift(fill, args.periods, args.cells,
-                                                         correction)
-            label = "corrected" if correction else "raw"
-            row = " ".join(f"{100 * x:+7.3f}" for x in relative[::every])
-            print(f"fill {fill:.0f} m (T1 {period:5.2f} s) {label:9s}: {row}")
-            print(f"    max |dV|/V {100 * np.max(np.abs(relative)):.3g} %, correction handed "
-                  f"back {100 * solver.volume_added / (fill * BREADTH):+.3g} % in total, "
-                  f"{solver.steps} steps, max |u| {vmax:.2f} m/s, {wall:.1f} s wall")
+    logging.getLogger("sloshing").setLevel(logging.ERROR)   # the drift is what is measured
+    print("volume change (% of the initial volume) after N first-mode periods of 3 deg resonant "
+          "roll, correction off, per sequence (k1,k2,start):")
+    print("  " + "  ".join(f"{k1},{k2},{start}" for k1, k2, start in SEQUENCES))
+    for fill in args.fills:
+        for n_cells in args.cells:
+            for periods in args.periods:
+                started = time.perf_counter()
+                drifts = np.array([100.0 * resonant_run(fill, periods, n_cells, False, *seq)[0]
+                                   for seq in SEQUENCES])
+                _, handed_back, solver = resonant_run(fill, periods, n_cells, True)
+                row = " ".join(f"{d:+7.2f}" for d in drifts)
+                print(f"fill {fill:g} m, {n_cells:4d} cells, {periods:3d} periods: {row}  | mean "
+                      f"{drifts.mean():+6.2f} %, max |{np.max(np.abs(drifts)):.2f}| %, std "
+                      f"{drifts.std(ddof=1):.2f} %; corrected: {100 * handed_back:+.4f} % per "
+                      f"period handed back, {solver.steps} steps; "
+                      f"{time.perf_counter() - started:.1f} s")
 
 
 if __name__ == "__main__":
