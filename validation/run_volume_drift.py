@@ -9,7 +9,7 @@ periods), fills 1 m and 4 m, 128 and 512 cells, over seven sampling sequences ((
 started at 1, 10 000 and 123 457; (7, 4); (3, 2); (11, 7); (2, 1)): the volume change after the
 run, in % of the initial volume, per sequence, with its mean and largest magnitude. With the
 correction on (the default): the net volume it handed back per period, in % of the volume.
-Cost: about 2 minutes on one core with the defaults (--periods 50 200).
+Cost: about 10 minutes on one core with the defaults (the 512-cell runs take most of it).
 Run: python validation/run_volume_drift.py [--periods 50 200] [--cells 128 512] [--fills 1 4]
 """
 import argparse
