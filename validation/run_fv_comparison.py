@@ -6,28 +6,36 @@ same load definition and the comparison tests the dynamics only). Same equations
 ship-fixed frame, 1-D across the tank:
     h_t + (h v)_y = 0,   (h v)_t + (h v^2 + G h^2 / 2)_y = h f_y,
     G   =  g cos(phi) + phi_dd y - phi_d^2 z_m,   f_y = -g sin(phi) + phi_dd z_m + phi_d^2 y,
-with z_m = z_f + h/2 the column mid-depth. Scheme: MUSCL reconstruction (MC limiter) of the
-surface-type variable eta = s + B, of s = h sqrt(G) and of v, with B the apparent potential of
-the forcing in units of s (dB/dy = -f_y / sqrt(G), trapezoidal between cell centres); the
-second-order hydrostatic reconstruction of Audusse et al. (2004) written in (s, B), so a tank at a
-steady heel stays at rest, plane or wedge; first order (zero slopes) in cells next to a dry cell;
-HLLE fluxes with the dry-front speeds at a dry side; reflecting walls by mirrored ghost states;
-SSP-RK2 (Heun) at Courant number 0.4. Verified first (printed): steady heel at rest (1 m plane,
-0.3 m wedge), the free first-mode period against 2 b / sqrt(g h) at 256 cells, and its damping.
+with z_m = z_f + h/2 the column mid-depth. Scheme: MUSCL reconstruction (MC limiter; minmod as a
+check) of the surface-type variable eta = s + B, of s = h sqrt(G) and of v, with B the apparent
+potential of the forcing in units of s (dB/dy = -f_y / sqrt(G), trapezoidal between cell
+centres); the second-order hydrostatic reconstruction of Audusse et al. (2004, SIAM J. Sci.
+Comput. 25) written in (s, B): face ground max(B-, B+), pressure corrections on both face sides
+and a centred source inside each cell, so a tank at a steady heel stays at rest, plane or wedge;
+first order (zero slopes) in cells next to a dry cell; HLLE fluxes (dry-front speeds at a dry
+side) with the face gravity G at the face position; reflecting walls by mirrored face states;
+SSP-RK2 (Heun) at Courant number 0.4.
+Verified first (printed): steady 3 deg heel at rest for 200 s (1 m plane, 0.3 m wedge), the
+free first-mode period against 2 b / sqrt(g h) at 256 and 128 cells, its damping per period.
 
 Comparison: de Kat compartment (b = 31.76 m, floor 4.8 m below G), fills 0.3, 1 and 4 m, roll
-3 deg at T = T1 = 2 b / sqrt(g h0) and at 1.6 T1, ramped in over two periods, 14 periods; first
-harmonic of the roll moment by least squares over the last 8 periods (64 samples per period);
-Glimm1D at 128 cells (defaults) against the FV solver at 512 cells, FV at 128 and 1024 cells for
-the FV solver's own grid dependence.
-Cost: about 1-2 minutes on one core (one process; numba, nothing cached on disk).
-Run:  python validation/run_fv_comparison.py
+3 deg at T = T1 = 2 b / sqrt(g h0) and at 1.6 T1, ramped in over two periods, 14 periods from
+rest; first harmonic of the roll moment by least squares over the last 8 periods (64 samples per
+period). Glimm1D(128) (defaults: sequence start 1, volume correction on) against FV at 512 cells.
+Printed: (1) the table amplitude / phase; (2) Glimm in detail: phase of M1 against the roll, the
+component in phase with the roll rate (the part that does work on the roll), the complex
+difference, the spread over five more sequence starts, Glimm1D(512), and Glimm1D(128) without
+the volume correction; (3) the FV reference against itself: FV128, FV512 with minmod, FV1024.
+Cost: about 2.5 minutes on one core (one process; numba, nothing cached on disk); the FV1024
+runs take half of it (``--fine`` with no value drops them).
+Run:  python validation/run_fv_comparison.py [--fine 1024] [--starts 2 3 5 8 13]
+      [--glimm-fine 512] [--periods 14] [--skip-verify]
 """
 import argparse
+import logging
 import math
 import time
 
-import numba
 import numpy as np
 from numba import njit
 
@@ -313,13 +321,15 @@ class FiniteVolume:
         return np.maximum(0.5 * (lo + hi) - b, 0.0) / math.sqrt(grav)
 
     def roll_run(self, fill, period, n_periods):
-        """Harmonic roll from rest; returns (times, roll moment N m/m, clipped volume)."""
+        """Harmonic roll from rest; returns (times, roll moment N m/m, dict of checks: clipped
+        volume m^3/m, relative volume change, largest dry width m at the output times)."""
         omega = 2.0 * math.pi / period
         ramp = 2.0 * period
         h = np.full(self.n, fill)
         q = np.zeros(self.n)
         times = np.arange(n_periods * SAMPLES_PER_PERIOD + 1) * (period / SAMPLES_PER_PERIOD)
         moment = np.empty(times.size)
+        dry = 0.0
         self.stats[:] = 0.0
         for k, t in enumerate(times):
             if k > 0:
@@ -327,7 +337,9 @@ class FiniteVolume:
             phi, pd, pdd = _motion(t, 0.0, AMPLITUDE, omega, ramp)
             motion = TankMotion(roll=phi, roll_rate=pd, roll_acc=pdd)
             moment[k] = self.loads.loads(h, self.velocity(h, q), motion)[2]
-        return times, moment, self.stats[1]
+            dry = max(dry, np.count_nonzero(h <= H_VELOCITY) * self.dy)
+        checks = dict(clipped=self.stats[1], volume=np.sum(h) / (self.n * fill) - 1.0, dry=dry)
+        return times, moment, checks
 
 
 # --------------------------------------------------------------------------------------------
@@ -393,64 +405,125 @@ def verify(n_cells=256):
     print(f"  FV roll motion vs sloshing.HarmonicRoll: max difference {err:.1e}")
 
 
+def glimm_run(n_cells, fill, period, times, sequence_start=1, volume_correction=True):
+    solver = Glimm1D(n_cells, BREADTH, g=GRAVITY, floor_z=FLOOR_Z, sequence_start=sequence_start,
+                     volume_correction=volume_correction)
+    h, u = solver.hydrostatic_state(fill_depth=fill)
+    motion = HarmonicRoll(amplitude=AMPLITUDE, period=period, ramp_time=2.0 * period)
+    history = solver.solve(h, u, times, motion)
+    return (first_harmonic(history.time, history.roll_moment, period), solver.volume_added,
+            history.volume[-1] / history.volume[0] - 1.0)
+
+
+def rel(a, b):
+    """Relative amplitude difference of complex amplitude a against b, %."""
+    return 100.0 * (abs(a) / abs(b) - 1.0)
+
+
+def dphase(a, b):
+    """Phase of a minus phase of b, deg (+: a leads)."""
+    return math.degrees(np.angle(a / b))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=14)
     parser.add_argument("--fine", type=int, nargs="*", default=[1024],
-                        help="extra FV grids for the FV solver's own grid dependence")
+                        help="extra FV grids (MC limiter) for the FV solver's own grid dependence")
+    parser.add_argument("--starts", type=int, nargs="*", default=[2, 3, 5, 8, 13],
+                        help="further sequence starts of Glimm1D(128) for its sampling spread")
+    parser.add_argument("--glimm-fine", type=int, nargs="*", default=[512],
+                        help="further Glimm1D grids (default sequence)")
     parser.add_argument("--skip-verify", action="store_true")
     args = parser.parse_args()
+    # the volume-correction warnings of Glimm1D: its volume bookkeeping is printed at the end
+    logging.getLogger("sloshing").setLevel(logging.ERROR)
     started = time.perf_counter()
     if not args.skip_verify:
         verify()
         print(f"  ({time.perf_counter() - started:.0f} s)\n")
 
-    grids = [128, 512] + list(args.fine)
+    fv_runs = [(128, LIMITER_MC), (512, LIMITER_MC), (512, LIMITER_MINMOD)] + \
+        [(n, LIMITER_MC) for n in args.fine]
     rows = []
     for fill in FILLS:
         t1 = 2.0 * BREADTH / math.sqrt(GRAVITY * fill)
         for ratio in PERIOD_RATIOS:
             period = ratio * t1
-            z = {}
-            clipped = {}
-            for n in grids:
-                times, moment, clipped[n] = FiniteVolume(n).roll_run(fill, period, args.periods)
-                z[n] = first_harmonic(times, moment, period)
-            solver = Glimm1D(128, BREADTH, g=GRAVITY, floor_z=FLOOR_Z)
-            h, u = solver.hydrostatic_state(fill_depth=fill)
-            motion = HarmonicRoll(amplitude=AMPLITUDE, period=period, ramp_time=2.0 * period)
-            history = solver.solve(h, u, times, motion)
-            z["glimm"] = first_harmonic(history.time, history.roll_moment, period)
-            rows.append((fill, ratio, z, clipped, solver.volume_added))
+            fv, checks = {}, {}
+            for n, limiter in fv_runs:
+                times, moment, checks[n, limiter] = FiniteVolume(n, limiter).roll_run(
+                    fill, period, args.periods)
+                fv[n, limiter] = first_harmonic(times, moment, period)
+            glimm, added, _ = glimm_run(128, fill, period, times)
+            spread = [glimm_run(128, fill, period, times, start)[0] for start in args.starts]
+            fine = {n: glimm_run(n, fill, period, times)[0] for n in args.glimm_fine}
+            raw, _, raw_volume = glimm_run(128, fill, period, times, volume_correction=False)
+            rows.append(dict(fill=fill, ratio=ratio, fv=fv, checks=checks, glimm=glimm,
+                             added=added, spread=spread, fine=fine, raw=raw,
+                             raw_volume=raw_volume))
             print(f"  done fill {fill} m, T/T1 {ratio}: {time.perf_counter() - started:.0f} s",
                   flush=True)
 
-    def rel(a, b):
-        return 100.0 * (abs(a) / abs(b) - 1.0)
+    ref = (512, LIMITER_MC)
+    print(f"\nFirst harmonic M1 of the roll moment (N m per m of tank), roll 3 deg, last 8 of "
+          f"{args.periods} periods; Glimm1D(128) default sequence against FV 512 cells; "
+          "phase + = Glimm leads")
+    print(f"{'fill m':>6s} {'T/T1':>5s} {'|M1| FV512':>11s} {'|M1| FV128':>11s} "
+          f"{'|M1| Glimm128':>13s} {'Glimm vs FV512 %':>16s} {'phase diff deg':>14s}")
+    for r in rows:
+        z = r["fv"]
+        print(f"{r['fill']:6.1f} {r['ratio']:5.1f} {abs(z[ref]):11.4e} "
+              f"{abs(z[128, LIMITER_MC]):11.4e} {abs(r['glimm']):13.4e} "
+              f"{rel(r['glimm'], z[ref]):+16.2f} {dphase(r['glimm'], z[ref]):+14.2f}")
 
-    def dphase(a, b):
-        return math.degrees(np.angle(a / b))
-
-    print("\nFirst harmonic of the roll moment, 3 deg roll, last 8 of "
-          f"{args.periods} periods; phase: + = leads FV512")
-    head = (f"{'fill m':>6s} {'T/T1':>5s} {'|M1| FV512':>11s} {'|M1| FV128':>11s} "
-            f"{'|M1| Glimm128':>13s} {'Glimm-FV512 %':>13s} {'phase deg':>9s}")
-    extra = "".join(f" {'FV128 %':>8s} {'FV128 deg':>9s}" if n == 128 else
-                    f" {f'FV{n} %':>8s} {f'FV{n} deg':>9s}"
-                    for n in grids if n != 512)
-    print(head + extra)
-    for fill, ratio, z, clipped, added in rows:
-        line = (f"{fill:6.1f} {ratio:5.1f} {abs(z[512]):11.4e} {abs(z[128]):11.4e} "
-                f"{abs(z['glimm']):13.4e} {rel(z['glimm'], z[512]):+13.2f} "
-                f"{dphase(z['glimm'], z[512]):+9.2f}")
-        line += "".join(f" {rel(z[n], z[512]):+8.2f} {dphase(z[n], z[512]):+9.2f}"
-                        for n in grids if n != 512)
+    starts = ",".join(str(s) for s in [1] + list(args.starts))
+    print("\nGlimm in more detail. psi: phase of M1 against the roll phi = A sin(wt) (FV512); "
+          "quad: the M1 component in phase with the roll rate, |M1| sin psi, the part that does "
+          "work on the roll: Glimm128 - FV512 in % of |M1| and of the FV512 quad (- where "
+          "|sin psi| < 0.1); |dZ|: magnitude of the complex difference in % of |M1|; ranges "
+          f"over sequence starts {starts}; G<n>: Glimm1D(n); no corr: Glimm1D(128, "
+          "volume_correction=False), with its volume change over the run")
+    head = (f"{'fill m':>6s} {'T/T1':>5s} {'psi deg':>8s} {'quad %M1':>8s} {'quad %':>7s} "
+            f"{'|dZ| %':>7s} {'amp % range':>15s} {'phase deg range':>15s}")
+    head += "".join(f" {f'G{n} amp %':>10s} {f'G{n} deg':>8s}" for n in args.glimm_fine)
+    head += f" {'no corr amp %':>13s} {'deg':>6s} {'volume %':>8s}"
+    print(head)
+    for r in rows:
+        zr = r["fv"][ref]
+        g = r["glimm"]
+        every = [g] + r["spread"]
+        amps = [rel(z, zr) for z in every]
+        phases = [dphase(z, zr) for z in every]
+        quad = (f"{100 * (g.imag / zr.imag - 1):+7.1f}" if abs(zr.imag) > 0.1 * abs(zr)
+                else f"{'-':>7s}")
+        line = (f"{r['fill']:6.1f} {r['ratio']:5.1f} {math.degrees(np.angle(zr)):+8.2f} "
+                f"{100 * (g.imag - zr.imag) / abs(zr):+8.2f} {quad} "
+                f"{100 * abs(g - zr) / abs(zr):7.2f} "
+                f"{min(amps):+7.2f}{max(amps):+8.2f} {min(phases):+7.2f}{max(phases):+8.2f}")
+        line += "".join(f" {rel(z, zr):+10.2f} {dphase(z, zr):+8.2f}" for z in r["fine"].values())
+        line += (f" {rel(r['raw'], zr):+13.2f} {dphase(r['raw'], zr):+6.2f} "
+                 f"{100 * r['raw_volume']:+8.1f}")
         print(line)
-    print("\nFV clipped volume (m^3/m, of b h0 = 9.5-127): " + "; ".join(
-        f"{fill} m {ratio}: " + ", ".join(f"{n}: {c:.1e}" for n, c in clipped.items())
-        for fill, ratio, _, clipped, _ in rows))
-    print("Glimm volume correction handed back (m^3/m): " + "; ".join(
-        f"{fill} m {ratio}: {added:+.2e}" for fill, ratio, _, _, added in rows))
+
+    print("\nFV reference against itself (vs FV512 MC): amplitude % / phase deg")
+    others = [key for key in fv_runs if key != ref]
+    print(f"{'fill m':>6s} {'T/T1':>5s}" + "".join(
+        f" {('FV%d %s' % (n, 'MC' if lim == LIMITER_MC else 'minmod')):>18s}"
+        for n, lim in others))
+    for r in rows:
+        z = r["fv"]
+        print(f"{r['fill']:6.1f} {r['ratio']:5.1f}" + "".join(
+            f" {rel(z[key], z[ref]):+9.3f} {dphase(z[key], z[ref]):+8.3f}" for key in others))
+    every = [c for r in rows for c in r["checks"].values()]
+    print(f"\nFV checks over all runs: volume clipped at dry cells <= "
+          f"{max(c['clipped'] for c in every):.1e} m^3/m, relative volume change <= "
+          f"{max(abs(c['volume']) for c in every):.1e}; largest dry width at the output times "
+          "(m, FV512): " + ", ".join(
+              f"{r['fill']} m T/T1 {r['ratio']}: {r['checks'][ref]['dry']:.1f}" for r in rows))
+    print("Glimm1D(128) volume correction handed back over the run, % of the volume: " + "; ".join(
+        f"{r['fill']} m T/T1 {r['ratio']}: {100 * r['added'] / (r['fill'] * BREADTH):+.1f}"
+        for r in rows))
     print(f"total {time.perf_counter() - started:.0f} s")
 
 
