@@ -6,11 +6,13 @@ Run by hand (never from the test suite):
     python benchmarks/bench_sloshing.py            # full run, about 1-2 minutes
     python benchmarks/bench_sloshing.py --quick    # reduced sizes and repeats, well under 30 s
 
-All timings are wall-clock (time.perf_counter), single thread, best of several repeats after a
-warm-up call (numba compilation and first-touch of the arrays are never timed). Column meanings are
-in benchmarks/README.md.
+All timings are wall-clock (time.perf_counter), best of several repeats after a warm-up call
+(numba compilation and first-touch of the arrays are never timed), on one thread except the rows
+marked parallel (tables 2 and 4), which run Glimm1D(parallel=True) on all of numba's threads.
+Column meanings are in benchmarks/README.md.
 """
 import argparse
+import contextlib
 import hashlib
 import logging
 import math
@@ -30,6 +32,7 @@ from sloshing import _kernels as k
 logging.getLogger("sloshing").setLevel(logging.ERROR)
 
 GRAVITY = 9.81
+ALL_THREADS = numba.config.NUMBA_NUM_THREADS
 
 # The de Kat (1996) compartment, DESIGN.md section 6: 31.76 m wide, floor 5.20 m above the keel;
 # with KG = 10.0 m the floor lies 4.8 m below G.
@@ -38,6 +41,16 @@ FLOOR_Z = -4.8
 ROLL_AMPLITUDE = math.radians(3.0)
 ROLL_PERIOD = 10.1          # near the SWE first-mode period 2b/sqrt(g h) = 10.14 s at 4 m fill
 RAMP_TIME = 20.0
+SPINUP_TIME = 60.0          # developed sloshing state (tables 2 and 4) at this time
+
+# Rows of the face record of table 1a's Glimm-path loop: the faces of the 128-cell tank, so the
+# record stays in the L1 cache as the step's own does.
+FACE_PATH_CHUNK = 128
+
+# Branches of star_state_kernel (table 1b, note of table 4), in the order the kernel tests them.
+(BRANCH_DRY_SIDE, BRANCH_IDENTICAL, BRANCH_DRY_MIDDLE, BRANCH_TWO_RAREFACTION,
+ BRANCH_NEWTON) = range(5)
+BRANCH_NAMES = ("dry side", "identical", "dry middle", "2-rarefaction", "Newton")
 
 
 # --------------------------------------------------------------------------------------------
@@ -61,199 +74,234 @@ def _sample_from_star_loop(hl, ul, hr, ur, hs, us, xi, gravity, h_out, u_out):
 
 
 @njit
-def _glimm_like_loop(hl, ul, hr, ur, xi, gravity, h_out, u_out):
-    """The per-problem work of one Glimm step: star state, exact largest wave speed, sample."""
+def _face_path_loop(hl, ul, hr, ur, xi, gravity, record, sample, h_out, u_out):
+    """The per-face work of a Glimm step on the problems (hl, ul, hr, ur), in chunks of
+    record.shape[0]: the first pass of _solve_faces (_face_solution, its results stored in the
+    face record, the fastest speed kept), then, if ``sample``, the second pass's one _sample_face
+    per problem from the stored record at x/t = xi. Returns the fastest wave speed."""
+    n = hl.shape[0]
+    chunk = record.shape[0]
     fastest = 0.0
+    for start in range(0, n, chunk):
+        stop = min(n, start + chunk)
+        for i in range(start, stop):
+            hs, us, speed, al, ar, ll, lh, rl, rh = k._face_solution(hl[i], ul[i], hr[i], ur[i],
+                                                                     gravity)
+            f = i - start
+            record[f, k.FACE_HL] = hl[i]
+            record[f, k.FACE_UL] = ul[i]
+            record[f, k.FACE_HR] = hr[i]
+            record[f, k.FACE_UR] = ur[i]
+            record[f, k.FACE_G] = gravity
+            record[f, k.FACE_HS] = hs
+            record[f, k.FACE_US] = us
+            record[f, k.FACE_AL] = al
+            record[f, k.FACE_AR] = ar
+            record[f, k.FACE_LEFT_LO] = ll
+            record[f, k.FACE_LEFT_HI] = lh
+            record[f, k.FACE_RIGHT_LO] = rl
+            record[f, k.FACE_RIGHT_HI] = rh
+            if speed > fastest:
+                fastest = speed
+        if sample:
+            for i in range(start, stop):
+                f = i - start
+                h, u = k._sample_face(record[f, k.FACE_HL], record[f, k.FACE_UL],
+                                      record[f, k.FACE_HR], record[f, k.FACE_UR],
+                                      record[f, k.FACE_G], record[f, k.FACE_HS],
+                                      record[f, k.FACE_US], record[f, k.FACE_AL],
+                                      record[f, k.FACE_AR], record[f, k.FACE_LEFT_LO],
+                                      record[f, k.FACE_LEFT_HI], record[f, k.FACE_RIGHT_LO],
+                                      record[f, k.FACE_RIGHT_HI], xi[i])
+                h_out[i] = h
+                u_out[i] = u
+    return fastest
+
+
+@njit
+def _newton_passes(hl, ul, hr, ur, gravity):
+    """The Newton iteration of star_state_kernel (k._star_state_wet) for two wet states whose
+    two-rarefaction root fails, re-run only to count it: the same operations in the same order,
+    so it gives the kernel's bits (classify_loop checks that on every problem it counts). Returns
+    (h*, u*, passes = evaluations of F in the loop, whether Toro's two-shock start was taken)."""
+    al = math.sqrt(gravity * hl)
+    ar = math.sqrt(gravity * hr)
+    du = ur - ul
+    a_tr = 0.5 * (al + ar) - 0.25 * du
+    a_min = al if al < ar else ar
+    lower = a_min
+    upper = a_tr
+    c = a_tr
+    two_shock = False
+    a_max = al if al > ar else ar
+    if a_max > k.STRONG_SHOCK_RATIO * a_min or a_tr > k.STRONG_SHOCK_RATIO * a_max:
+        h_tr = a_tr * a_tr / gravity
+        gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * gravity / al
+        gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * gravity / ar
+        h_ts = (gl * hl + gr * hr - du) / (gl + gr)
+        c_ts = math.sqrt(gravity * h_ts) if h_ts > 0.0 else 0.0
+        if c_ts > lower and c_ts < upper:
+            c = c_ts
+            two_shock = True
+    inverse_al = 1.0 / al
+    inverse_ar = 1.0 / ar
+    passes = 0
+    for _ in range(k._NEWTON_MAX_ITERATIONS):
+        passes += 1
+        inverse_c = 1.0 / c
+        fl, dfl = k._celerity_function(c, inverse_c, al, inverse_al)
+        fr, dfr = k._celerity_function(c, inverse_c, ar, inverse_ar)
+        residual = fl + fr + du
+        if residual == 0.0:
+            break
+        if residual > 0.0:
+            upper = c
+        else:
+            lower = c
+        step = residual / (dfl + dfr)
+        c_new = c - step
+        newton = True
+        if not (c_new >= lower and c_new <= upper):
+            newton = False
+            if upper > 4.0 * lower:
+                c_new = math.sqrt(lower) * math.sqrt(upper)
+            else:
+                c_new = 0.5 * (lower + upper)
+            step = c - c_new
+        if c_new == c:
+            break
+        c = c_new
+        if newton and abs(step) <= k._NEWTON_RELATIVE_STEP * c:
+            return (c * c / gravity, 0.5 * (ul + ur) + 0.5 * ((fr - fl) - (dfr - dfl) * step),
+                    passes, two_shock)
+    fl, _ = k._celerity_function(c, 1.0 / c, al, inverse_al)
+    fr, _ = k._celerity_function(c, 1.0 / c, ar, inverse_ar)
+    return c * c / gravity, 0.5 * (ul + ur) + 0.5 * (fr - fl), passes, two_shock
+
+
+@njit
+def classify_loop(hl, ul, hr, ur, gravity, branch, passes, two_shock):
+    """Per problem (gravity per problem): the branch of star_state_kernel (BRANCH_*, the kernel's
+    tests in its order) and, on the Newton branch, the passes of its iteration and whether it
+    started from the two-shock estimate. Returns how many Newton problems the re-run does not
+    reproduce bit for bit (0 unless the kernel changed)."""
+    mismatches = 0
     for i in range(hl.shape[0]):
-        hs, us = k.star_state_kernel(hl[i], ul[i], hr[i], ur[i], gravity)
-        s = k.max_wave_speed_kernel(hl[i], ul[i], hr[i], ur[i], hs, us, gravity)
-        if s > fastest:
-            fastest = s
-        h, u, _ = k.sample_star_kernel(hl[i], ul[i], 0.0, hr[i], ur[i], 0.0, hs, us, xi[i],
-                                       gravity)
-        h_out[i] = h
-        u_out[i] = u
-    return fastest
+        passes[i] = 0
+        two_shock[i] = False
+        a, b, c, d, g = hl[i], ul[i], hr[i], ur[i], gravity[i]
+        if a <= 0.0 or c <= 0.0:
+            branch[i] = BRANCH_DRY_SIDE
+            continue
+        if a == c and b == d:
+            branch[i] = BRANCH_IDENTICAL
+            continue
+        al = math.sqrt(g * a)
+        ar = math.sqrt(g * c)
+        if d - b >= 2.0 * (al + ar):
+            branch[i] = BRANCH_DRY_MIDDLE
+            continue
+        if 0.5 * (al + ar) - 0.25 * (d - b) <= min(al, ar):
+            branch[i] = BRANCH_TWO_RAREFACTION
+            continue
+        branch[i] = BRANCH_NEWTON
+        h, u, passes[i], two_shock[i] = _newton_passes(a, b, c, d, g)
+        h_kernel, u_kernel = k.star_state_kernel(a, b, c, d, g)
+        if h != h_kernel or u != u_kernel:
+            mismatches += 1
+    return mismatches
 
 
-# ---- replay of the phases of advance_glimm1d on recorded states (section 4) -----------------
-# These loops follow the structure of advance_glimm1d: per step, forcing fields; for every cell the
-# Riemann problems of BOTH its faces in its own frame (_face_problem), their star states and exact
-# wave speeds (the time step uses all of them, whichever face theta picks); then one sample per
-# cell on the face theta picks; then the volume correction. Keep them in step with the kernel.
-FACES_SOLVED_PER_CELL = 2
-
-
+# ---- the phases of a step on recorded states (table 4) ----------------------------------------
+# A step of advance_glimm1d: interpolate_motion + forcing_coefficients; the first pass _solve_faces
+# over all faces (cell forcing, reconstruction, one _face_solution per face into the face record,
+# fastest speed); dt, theta, xi; the second pass _second_pass_serial (one _sample_face and
+# _sampled_update per cell); correct_volume. The loops below call these kernels with the
+# arguments advance_glimm1d passes (walls, no friction), on recorded states.
 @njit
-def _subcritical(depth, velocity, root_g):
-    """The kernel's per-cell flag: Froude number at most 1 (dry cells count as subcritical)."""
-    out = np.empty(depth.shape[0], dtype=np.bool_)
-    for i in range(depth.shape[0]):
-        out[i] = velocity[i] * velocity[i] <= root_g[i] * root_g[i] * depth[i]
-    return out
-
-
-@njit
-def _riemann_inputs(depths, velocities, motions, thetas, cell_y, cell_width, floor_z, gravity,
-                    weights, cfl, boundary, hl, ul, hr, ur, gs, chosen, xi, root_g_all,
-                    ratio_all):
-    """For each recorded state (row of depths/velocities) build the Riemann problems that
-    advance_glimm1d solves in a step with that state (both faces of every cell: problem 2j is the
-    left face of flat cell j, 2j+1 its right face), their gravity, which of them is sampled and
-    at which x/t."""
-    n_snap, n = depths.shape
-    along = np.empty(n)
-    normal = np.empty(n)
-    for s in range(n_snap):
-        m = motions[s]
-        k.forcing_fields(depths[s], velocities[s], cell_y, floor_z, m[0], m[1], m[2], m[3], m[4],
-                         gravity, weights, along, normal)
-        for i in range(n):
-            root_g_all[s, i] = math.sqrt(normal[i])
-            ratio_all[s, i] = along[i] / root_g_all[s, i]
-        left_face = thetas[s] < 0.5
-        fastest = 0.0
-        sub = _subcritical(depths[s], velocities[s], root_g_all[s])
-        for i in range(n):
-            j = s * n + i
-            for face in range(2):
-                p = 2 * j + face
-                r = k._face_problem(depths[s], velocities[s], root_g_all[s], ratio_all[s], sub,
-                                    i, face == 0, cell_width, boundary)
-                hl[p], ul[p], hr[p], ur[p] = r[0], r[1], r[2], r[3]
-                gs[p] = normal[i]
-                hs, us = k.star_state_kernel(hl[p], ul[p], hr[p], ur[p], gs[p])
-                speed = k.max_wave_speed_kernel(hl[p], ul[p], hr[p], ur[p], hs, us, gs[p])
-                fastest = max(fastest, speed)
-            chosen[j] = 2 * j + (0 if left_face else 1)
+def _prepare_states(depths, velocities, table, cell_y, floor_z, gravity, weights, cell_width,
+                    cfl, thetas, dry_depth, cells_all, faces_all, steps, after_h, after_u,
+                    sums):
+    """For each recorded state s (motion at table row s): its face record, its step (use_left,
+    xi, dt, dt/dy in ``steps``), the state after the second pass and that pass's sums (total
+    depth, wet cells) for correct_volume. Untimed: the inputs of the timed phases."""
+    wall = k.BOUNDARY_WALL
+    n = depths.shape[1]
+    for s in range(depths.shape[0]):
+        roll, rate, acc, sway, heave, _ = k.interpolate_motion(table, table[s, k.MOTION_TIME], s)
+        coefficients = k.forcing_coefficients(roll, rate, acc, sway, heave, gravity, weights)
+        fastest = k._solve_faces(0, n + 1, depths[s], velocities[s], cell_y, floor_z,
+                                 coefficients, cell_width, wall, wall, cells_all[s], faces_all[s])
         dt = cfl * cell_width / fastest
-        for i in range(n):
-            xi[s * n + i] = (thetas[s] if left_face else thetas[s] - 1.0) * cell_width / dt
+        dt_over_dy = dt / cell_width
+        use_left = thetas[s] < 0.5
+        steps[s, 0] = 1.0 if use_left else 0.0
+        steps[s, 1] = (thetas[s] if use_left else thetas[s] - 1.0) / dt_over_dy
+        steps[s, 2] = dt
+        steps[s, 3] = dt_over_dy
+        after_h[s, :] = depths[s]
+        after_u[s, :] = velocities[s]
+        _, total, n_wet, _ = k._second_pass_serial(use_left, steps[s, 1], dt, dt_over_dy,
+                                                   after_h[s], after_u[s], cells_all[s],
+                                                   faces_all[s], dry_depth, 0.0, 0.0)
+        sums[s, 0] = total
+        sums[s, 1] = n_wet
 
 
 @njit
-def _phase_forcing(reps, depths, velocities, motions, cell_y, floor_z, gravity, weights,
-                   root_g_all, ratio_all):
-    n_snap, n = depths.shape
-    along = np.empty(n)
-    normal = np.empty(n)
-    for _ in range(reps):
-        for s in range(n_snap):
-            m = motions[s]
-            k.forcing_fields(depths[s], velocities[s], cell_y, floor_z, m[0], m[1], m[2], m[3],
-                             m[4], gravity, weights, along, normal)
-            for i in range(n):
-                root_g_all[s, i] = math.sqrt(normal[i])
-                ratio_all[s, i] = along[i] / root_g_all[s, i]
-
-
-@njit
-def _phase_faces(reps, depths, velocities, root_g_all, ratio_all, cell_width, boundary,
-                 hl, ul, hr, ur):
-    """The neighbour-in-frame construction of both faces of every cell."""
-    n_snap, n = depths.shape
-    for _ in range(reps):
-        for s in range(n_snap):
-            d = depths[s]           # row views taken once per state, as advance_glimm1d has them
-            v = velocities[s]
-            rg = root_g_all[s]
-            q = ratio_all[s]
-            sub = _subcritical(d, v, rg)
-            for i in range(n):
-                for face in range(2):
-                    p = 2 * (s * n + i) + face
-                    r = k._face_problem(d, v, rg, q, sub, i, face == 0, cell_width, boundary)
-                    hl[p], ul[p], hr[p], ur[p] = r[0], r[1], r[2], r[3]
-
-
-@njit
-def _phase_faces_scalar(reps, depths, velocities, root_g_all, ratio_all, cell_width, boundary,
-                        hl, ul, hr, ur):
-    """The same states as _phase_faces, built by calling _neighbour_in_frame on scalars (what
-    _face_problem does, minus passing four arrays to a separately compiled function). Any extra
-    outputs of _face_problem beyond (hl, ul, hr, ur) (e.g. a dry-ground layer) are ignored, so the
-    states agree only where no neighbour is dry; the 4 m run has no dry cells."""
-    n_snap, n = depths.shape
-    for _ in range(reps):
-        for s in range(n_snap):
-            d = depths[s]
-            v = velocities[s]
-            rg = root_g_all[s]
-            q = ratio_all[s]
-            for i in range(n):
-                for face in range(2):
-                    left = face == 0
-                    j = i - 1 if left else i + 1
-                    if 0 <= j < n:
-                        r = k._neighbour_in_frame(d[j], v[j], rg[j], q[j], d[i], v[i], rg[i], q[i],
-                                                  cell_width if left else -cell_width,
-                                                  v[i] * v[i] <= rg[i] * rg[i] * d[i])
-                        hn, un = r[0], r[1]
-                    elif boundary == k.BOUNDARY_WALL:
-                        hn, un = d[i], -v[i]
-                    else:
-                        hn, un = d[i], v[i]
-                    p = 2 * (s * n + i) + face
-                    if left:
-                        hl[p], ul[p], hr[p], ur[p] = hn, un, d[i], v[i]
-                    else:
-                        hl[p], ul[p], hr[p], ur[p] = d[i], v[i], hn, un
-
-
-@njit
-def _phase_star(reps, hl, ul, hr, ur, gs, h_out, u_out):
-    for _ in range(reps):
-        for i in range(hl.shape[0]):
-            h, u = k.star_state_kernel(hl[i], ul[i], hr[i], ur[i], gs[i])
-            h_out[i] = h
-            u_out[i] = u
-
-
-@njit
-def _phase_speed(reps, hl, ul, hr, ur, gs, hs, us):
+def _time_first_pass(reps, depths, velocities, table, cell_y, floor_z, gravity, weights,
+                     cell_width, cells, faces):
+    """interpolate_motion + forcing_coefficients + _solve_faces over all faces, per state, into
+    one cell and face record (as a step reuses its own)."""
+    wall = k.BOUNDARY_WALL
+    n = depths.shape[1]
     fastest = 0.0
     for _ in range(reps):
-        for i in range(hl.shape[0]):
-            fastest = max(fastest, k.max_wave_speed_kernel(hl[i], ul[i], hr[i], ur[i], hs[i],
-                                                           us[i], gs[i]))
+        for s in range(depths.shape[0]):
+            roll, rate, acc, sway, heave, _ = k.interpolate_motion(table,
+                                                                   table[s, k.MOTION_TIME], s)
+            coefficients = k.forcing_coefficients(roll, rate, acc, sway, heave, gravity, weights)
+            fastest = max(fastest, k._solve_faces(0, n + 1, depths[s], velocities[s], cell_y,
+                                                  floor_z, coefficients, cell_width, wall, wall,
+                                                  cells, faces))
     return fastest
 
 
 @njit
-def _phase_sample(reps, chosen, hl, ul, hr, ur, gs, hs, us, xi, dry_depth, h_out, u_out):
-    finite = True
+def _time_second_pass(reps, run, depths, velocities, steps, cells_all, faces_all, dry_depth,
+                      work_h, work_u):
+    """Copy each state into the work arrays and, if ``run``, apply _second_pass_serial with that
+    state's record and step: run=True minus run=False is the second pass alone."""
+    total = 0.0
     for _ in range(reps):
-        for i in range(chosen.shape[0]):
-            p = chosen[i]
-            h, u, _ = k.sample_star_kernel(hl[p], ul[p], 0.0, hr[p], ur[p], 0.0, hs[p], us[p],
-                                           xi[i], gs[p])
-            if h < dry_depth:
-                h = 0.0
-                u = 0.0
-            if not (math.isfinite(h) and math.isfinite(u)):
-                finite = False
-            h_out[i] = h
-            u_out[i] = u
-    return finite
+        for s in range(depths.shape[0]):
+            work_h[:] = depths[s]
+            work_u[:] = velocities[s]
+            if run:
+                _, depth_sum, _, _ = k._second_pass_serial(steps[s, 0] > 0.5, steps[s, 1],
+                                                           steps[s, 2], steps[s, 3], work_h,
+                                                           work_u, cells_all[s], faces_all[s],
+                                                           dry_depth, 0.0, 0.0)
+                total += depth_sum
+            else:
+                total += work_h[0]
+    return total
 
 
 @njit
-def _phase_volume(reps, sampled_h, sampled_u, targets, cell_width, correct):
-    """Copy each sampled state into a scratch row and (if ``correct``) restore its volume: the
-    difference between correct=True and False is the cost of correct_volume alone."""
-    n_snap, n = sampled_h.shape
-    h = np.empty(n)
-    u = np.empty(n)
+def _time_volume(reps, run, after_h, after_u, targets, sums, cell_width, work_h, work_u):
+    """Copy each state after its second pass into the work arrays and, if ``run``, restore its
+    volume with correct_volume given the pass's sums (as advance_glimm1d calls it)."""
     added = 0.0
     for _ in range(reps):
-        for s in range(n_snap):
-            for i in range(n):
-                h[i] = sampled_h[s, i]
-                u[i] = sampled_u[s, i]
-            if correct:
-                added += k.correct_volume(h, u, cell_width, targets[s])
+        for s in range(after_h.shape[0]):
+            work_h[:] = after_h[s]
+            work_u[:] = after_u[s]
+            if run:
+                added += k.correct_volume(work_h, work_u, cell_width, targets[s], sums[s, 0],
+                                          np.int64(sums[s, 1]))
             else:
-                added += h[0]
+                added += work_h[0]
     return added
 
 
@@ -268,6 +316,16 @@ def best_time(fn, repeats):
         fn()
         best = min(best, time.perf_counter() - t0)
     return best
+
+
+@contextlib.contextmanager
+def threads(count):
+    """numba's thread count for the runs inside (then back to one thread)."""
+    numba.set_num_threads(count)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(1)
 
 
 def cpu_model():
@@ -308,25 +366,19 @@ def print_table(title, header, rows, note=None):
     sys.stdout.flush()
 
 
-def classify_paths(hl, ul, hr, ur, gravity):
-    """Which branch of star_state_kernel each problem takes (same tests, same order)."""
-    both_dry = (hl <= 0) & (hr <= 0)
-    one_dry = ~both_dry & ((hl <= 0) | (hr <= 0))
-    wet = ~(both_dry | one_dry)
-    trivial = wet & (hl == hr) & (ul == ur)
-    rest = wet & ~trivial
-    with np.errstate(invalid="ignore"):
-        al = np.sqrt(gravity * np.where(wet, hl, 1.0))
-        ar = np.sqrt(gravity * np.where(wet, hr, 1.0))
-    du = ur - ul
-    dry_middle = rest & (du >= 2.0 * (al + ar))
-    rest &= ~dry_middle
-    a_tr = 0.5 * (al + ar) - 0.25 * du
-    h_tr = a_tr * a_tr / gravity
-    two_rarefaction = rest & (h_tr <= np.minimum(hl, hr))
-    newton = rest & ~two_rarefaction
-    return {"dry": both_dry | one_dry, "dry middle": dry_middle, "trivial": trivial,
-            "2-rarefaction": two_rarefaction, "Newton": newton}
+def classify(hl, ul, hr, ur, gravity):
+    """(branch, Newton passes, two-shock start) per problem; gravity a float or one per problem."""
+    n = hl.shape[0]
+    gs = np.ascontiguousarray(np.broadcast_to(np.asarray(gravity, dtype=float), (n,)))
+    branch = np.empty(n, dtype=np.int64)
+    passes = np.empty(n, dtype=np.int64)
+    two_shock = np.empty(n, dtype=np.bool_)
+    mismatches = classify_loop(hl, ul, hr, ur, gs, branch, passes, two_shock)
+    if mismatches:
+        raise RuntimeError(f"{mismatches} Newton problems: the benchmark's re-run of the Newton "
+                           "iteration no longer reproduces star_state_kernel; update "
+                           "_newton_passes")
+    return branch, passes, two_shock
 
 
 def riemann_mix(name, n, rng):
@@ -366,8 +418,10 @@ def de_kat_motion():
     return HarmonicRoll(ROLL_AMPLITUDE, ROLL_PERIOD, ramp_time=RAMP_TIME)
 
 
-def de_kat_solver(n_cells):
-    return Glimm1D(n_cells, TANK_WIDTH, g=GRAVITY, floor_z=FLOOR_Z)
+def de_kat_solver(n_cells, parallel=False, **options):
+    """The de Kat compartment; one thread unless ``parallel`` (never the automatic choice)."""
+    return Glimm1D(n_cells, TANK_WIDTH, g=GRAVITY, floor_z=FLOOR_Z, parallel=parallel,
+                   **options)
 
 
 # --------------------------------------------------------------------------------------------
@@ -379,6 +433,8 @@ def bench_riemann(quick):
     rng = np.random.default_rng(20240611)
     rows = []
     path_rows = []
+    worst = 0.0
+    record = np.empty((FACE_PATH_CHUNK, k.N_FACE_FIELDS))
     for name in ("smooth", "strong", "dry mix"):
         hl, ul, hr, ur, xi = riemann_mix(name, n, rng)
         h_out = np.empty(n)
@@ -395,79 +451,99 @@ def bench_riemann(quick):
         def many():
             k.sample_many_kernel(hl, ul, hr, ur, xi, GRAVITY, h_out, u_out)
 
-        def glimm_like():
-            _glimm_like_loop(hl, ul, hr, ur, xi, GRAVITY, h_out, u_out)
+        def face_solve():
+            _face_path_loop(hl, ul, hr, ur, xi, GRAVITY, record, False, h_out, u_out)
+
+        def face_path():
+            _face_path_loop(hl, ul, hr, ur, xi, GRAVITY, record, True, h_out, u_out)
 
         times = {}
         for label, fn in (("star", star), ("sample", sample_only), ("many", many),
-                          ("glimm", glimm_like)):
+                          ("face", face_solve), ("path", face_path)):
             fn()                                            # compile / warm up
             times[label] = best_time(fn, repeats)
-        # Cross-check: the star+sample loop of sample_many_kernel gives what star then sample gives.
+        # Cross-checks: star then sample gives sample_many_kernel's bits; the Glimm face path
+        # gives the same solution (its fronts use the Newton celerity, so to rounding).
         star()
         sample_only()
         h_check = h_out.copy()
         many()
         assert np.array_equal(h_check, h_out, equal_nan=True)
-        rows.append([name, f"{n:,}",
-                     f"{n / times['star'] / 1e6:.1f}",
-                     f"{n / times['sample'] / 1e6:.1f}",
-                     f"{n / times['many'] / 1e6:.1f}",
-                     f"{n / times['glimm'] / 1e6:.1f}",
-                     f"{times['star'] / n * 1e9:.1f}",
-                     f"{times['many'] / n * 1e9:.1f}",
-                     f"{100 * times['star'] / times['many']:.0f} %"])
+        u_check = u_out.copy()
+        face_path()
+        scale = max(np.max(np.abs(h_check)), 1.0)
+        worst = max(worst, np.max(np.abs(h_out - h_check)) / scale,
+                    np.max(np.abs(u_out - u_check)) / max(np.max(np.abs(u_check)), 1.0))
+        assert worst < 1e-9, worst
+        rows.append([name, f"{n:,}"]
+                    + [f"{n / times[x] / 1e6:.1f}" for x in ("star", "sample", "many", "face",
+                                                             "path")]
+                    + [f"{times[x] / n * 1e9:.1f}" for x in ("star", "many", "path")])
 
-        paths = classify_paths(hl, ul, hr, ur, GRAVITY)
+        branch, passes, two_shock = classify(hl, ul, hr, ur, GRAVITY)
+        newton = branch == BRANCH_NEWTON
         # Cost of the star state on each branch alone (problems of one branch, tiled to n).
         branch_ns = {}
-        for branch in ("2-rarefaction", "Newton"):
-            idx = np.flatnonzero(paths[branch])
+        for code in (BRANCH_TWO_RAREFACTION, BRANCH_NEWTON):
+            idx = np.flatnonzero(branch == code)
             if idx.size < 1000:
-                branch_ns[branch] = "-"
+                branch_ns[code] = "-"
                 continue
             sel = np.resize(idx, n)
             a, b, c, d = (np.ascontiguousarray(x[sel]) for x in (hl, ul, hr, ur))
             _star_loop(a, b, c, d, GRAVITY, hs, us)
             t = best_time(lambda: _star_loop(a, b, c, d, GRAVITY, hs, us), repeats)
-            branch_ns[branch] = f"{t / n * 1e9:.1f}"
-        path_rows.append([name] + [f"{100 * paths[p].mean():.1f}" for p in
-                                   ("dry", "dry middle", "trivial", "2-rarefaction", "Newton")]
-                         + [branch_ns["2-rarefaction"], branch_ns["Newton"]])
+            branch_ns[code] = f"{t / n * 1e9:.1f}"
+        path_rows.append([name] + [f"{100 * np.mean(branch == c):.1f}" for c in range(5)]
+                         + [f"{100 * np.mean(two_shock):.1f}",
+                            f"{passes[newton].mean():.2f}" if newton.any() else "-",
+                            f"{passes[newton].max()}" if newton.any() else "-",
+                            branch_ns[BRANCH_TWO_RAREFACTION], branch_ns[BRANCH_NEWTON]])
 
     print_table(
         "1a. Exact Riemann solver, one core: Msamples/s (best of %d, after warm-up)" % repeats,
-        ["mix", "problems", "star", "sample|star", "star+sample", "star+speed+sample",
-         "ns star", "ns star+sample", "star share"],
+        ["mix", "problems", "star", "sample|star", "star+sample", "face solve", "Glimm path",
+         "ns star", "ns star+sample", "ns Glimm path"],
         rows,
         ["star = star_state_kernel only; sample|star = sample_star_kernel from stored star "
-         "states;",
-         "star+sample = sample_many_kernel; star+speed+sample = the per-problem work of a Glimm "
-         "step",
-         "(adds max_wave_speed_kernel). Mixes: smooth = 4 m +-1 %, +-0.05 m/s; strong = 0.4..4 m "
-         "(ratio <= 10),",
-         "+-3 m/s; dry mix = 0..6 m, 25 % dry per side, 10 % shallow separating pairs, +-4 m/s. "
-         "Random order."])
+         "states; star+sample = sample_many_kernel",
+         "(the public path). face solve = _face_solution (star state, wave fronts, fastest "
+         "speed) stored in a face record",
+         f"as _solve_faces stores it ({FACE_PATH_CHUNK} faces at a time); Glimm path = that, "
+         "then one _sample_face per problem from the",
+         "stored record: exact Riemann samples as the Glimm step takes them. Mixes: smooth = 4 m "
+         "+-1 %, +-0.05 m/s;",
+         "strong = 0.4..4 m (ratio <= 10), +-3 m/s; dry mix = 0..6 m, 25 % dry per side, 10 % "
+         "shallow separating pairs,",
+         "+-4 m/s. Random order. The Glimm path's samples equal sample_many_kernel's "
+         + ("bit for bit." if worst == 0.0 else f"to {worst:.0e} (relative).")])
     print_table(
-        "1b. Branch taken by star_state_kernel (% of problems) and star-state cost per branch",
-        ["mix", "dry %", "dry middle %", "trivial %", "2-rarefaction %", "Newton %",
-         "ns 2-raref.", "ns Newton"],
+        "1b. Branch taken by star_state_kernel (% of problems), Newton passes and star-state "
+        "cost per branch",
+        ["mix"] + [f"{b} %" for b in BRANCH_NAMES]
+        + ["2-shock start %", "mean passes", "max passes", "ns 2-raref.", "ns Newton"],
         path_rows,
-        ["2-rarefaction = closed form h_TR = (0.5(aL+aR) - 0.25(uR-uL))^2/g <= min(hL, hR); "
-         "ns columns: star_state_kernel",
-         "on problems of that branch only (tiled to the same count, so no branch mispredictions "
-         "between branches)."])
+        ["dry side = a side dry; identical = equal states; 2-rarefaction = closed form "
+         "a_TR = (aL+aR)/2 - (uR-uL)/4 <= min(aL, aR);",
+         "Newton = the iteration in the celerity from a_TR, or from Toro's two-shock estimate "
+         "(2-shock start, a share of all",
+         "problems) when the celerities differ by more than "
+         f"{k.STRONG_SHOCK_RATIO:g}x; passes = evaluations of F per Newton problem (counted by "
+         "a re-run of the",
+         "kernel's iteration, checked bit for bit). ns columns: star_state_kernel on problems of "
+         "that branch only (tiled",
+         "to the same count, so no branch mispredictions between branches)."])
 
 
 # --------------------------------------------------------------------------------------------
 # 2. Glimm1D scaling with the number of cells
 # --------------------------------------------------------------------------------------------
-def developed_state(t_spinup):
-    """A sloshing state of the 4 m de Kat compartment (128 cells, run to t_spinup under the
+def developed_state():
+    """A sloshing state of the 4 m de Kat compartment (128 cells, run to SPINUP_TIME under the
     forced roll), so the timed runs see bores and waves rather than water at rest."""
     solver = de_kat_solver(128)
     h, u = solver.hydrostatic_state(fill_depth=4.0, motion=TankMotion())
-    return solver.run(h, u, t_spinup, motion=de_kat_motion())
+    return solver.run(h, u, SPINUP_TIME, motion=de_kat_motion())
 
 
 def on_grid(h, u, n_cells):
@@ -478,48 +554,71 @@ def on_grid(h, u, n_cells):
     return h_new, u[idx].copy()
 
 
-def bench_scaling(quick):
+def bench_scaling(quick, developed):
     sizes = [100, 200, 400, 800, 1600, 3200]
     target = 0.15 if quick else 0.5         # wall seconds per timed run
     repeats = 1 if quick else 5
-    t_spinup = 60.0
     motion = de_kat_motion()
-    h128, u128 = developed_state(t_spinup)
+    h128, u128 = developed
     rows = []
+    serial_ns = {}
+    identical = []
     for n in sizes:
         h0, u0 = on_grid(h128, u128, n)
+        runs = [(False, 1)]
+        if n >= 1024 and ALL_THREADS > 1:
+            runs.append((True, ALL_THREADS))
+        for parallel, count in runs:
+            def timed(t_sim):
+                solver = de_kat_solver(n, parallel=parallel)
+                with threads(count):
+                    t0 = time.perf_counter()
+                    h, u = solver.run(h0, u0, SPINUP_TIME + t_sim, motion=motion,
+                                      t_start=SPINUP_TIME)
+                    wall = time.perf_counter() - t0
+                return wall, solver.steps, h, u
 
-        def timed(t_sim):
-            solver = de_kat_solver(n)
-            t0 = time.perf_counter()
-            solver.run(h0, u0, t_spinup + t_sim, motion=motion, t_start=t_spinup)
-            return time.perf_counter() - t0, solver.steps
-
-        timed(0.5)                                 # warm-up (compiled kernels, caches)
-        t_sim = 0.5
-        wall, _ = timed(t_sim)
-        while wall < 0.03:
-            t_sim *= 4.0
-            wall, _ = timed(t_sim)
-        t_sim *= target / wall
-        best = math.inf
-        for _ in range(repeats):                   # identical work each time (deterministic)
-            wall, steps = timed(t_sim)
-            best = min(best, wall)
-        cell_steps = n * steps
-        rows.append([n, f"{t_sim:.1f}", f"{steps:,}", f"{cell_steps:,}", f"{best:.3f}",
-                     f"{cell_steps / best / 1e6:.2f}", f"{best / cell_steps * 1e9:.1f}",
-                     f"{best / steps * 1e6:.1f}", f"{t_sim / best:.1f}"])
+            t_sim = 0.05
+            _, _, h_end, u_end = timed(t_sim)          # warm-up (compiled kernels, threads)
+            if parallel:                               # same bits as on one thread?
+                de_kat = de_kat_solver(n)
+                h1, u1 = de_kat.run(h0, u0, SPINUP_TIME + t_sim, motion=motion,
+                                    t_start=SPINUP_TIME)
+                identical.append(np.array_equal(h1, h_end) and np.array_equal(u1, u_end))
+            for _ in range(6):                         # simulated span for ~target of wall
+                wall, _, _, _ = timed(t_sim)
+                if 0.5 * target <= wall <= 2.0 * target:
+                    break
+                t_sim *= min(16.0, target / wall)
+            best = math.inf
+            for _ in range(repeats):                   # identical work each time (deterministic)
+                wall, steps, _, _ = timed(t_sim)
+                best = min(best, wall)
+            cell_steps = n * steps
+            ns = best / cell_steps * 1e9
+            if not parallel:
+                serial_ns[n] = ns
+            rows.append([n, "parallel" if parallel else "serial", count, f"{t_sim:.2f}",
+                         f"{steps:,}", f"{cell_steps:,}", f"{best:.3f}",
+                         f"{cell_steps / best / 1e6:.2f}", f"{ns:.1f}",
+                         f"{best / steps * 1e6:.1f}", f"{t_sim / best:.1f}",
+                         f"{serial_ns[n] / ns:.2f}"])
+    layer = numba.threading_layer() if identical else "-"
     print_table(
         "2. Glimm1D scaling: 31.76 m tank, 4 m fill, floor_z -4.8 m, roll 3 deg at 10.1 s "
         f"(best of {repeats})",
-        ["cells", "sim s", "steps", "cell*steps", "wall s", "Mcell*steps/s", "ns/cell*step",
-         "us/step", "sim s/wall s"],
+        ["cells", "mode", "threads", "sim s", "steps", "cell*steps", "wall s", "Mcell*steps/s",
+         "ns/cell*step", "us/step", "sim s/wall s", "x serial"],
         rows,
-        [f"Each run starts at t = {t_spinup:.0f} s from a developed sloshing state (128-cell "
+        [f"Each run starts at t = {SPINUP_TIME:.0f} s from a developed sloshing state (128-cell "
          "run, nearest-cell transfer) and",
          "goes on long enough for ~%.2f s of wall time; timed = the whole Glimm1D.run call "
-         "(checks, motion table, kernel)." % target])
+         "(checks, motion table, kernel)." % target,
+         "serial = Glimm1D(parallel=False); parallel = Glimm1D(parallel=True) on all "
+         f"{ALL_THREADS} numba threads (threading layer {layer}),",
+         "chunks of %d cells; x serial = serial ns/cell*step over the row's. Parallel results "
+         "bit-identical to serial: %s."
+         % (k.PARALLEL_CHUNK, ("yes" if all(identical) else "NO") if identical else "-")])
 
 
 # --------------------------------------------------------------------------------------------
@@ -595,124 +694,166 @@ def bench_realtime(quick):
 # --------------------------------------------------------------------------------------------
 # 4. Where the time of a step goes
 # --------------------------------------------------------------------------------------------
-def bench_breakdown(quick):
-    n = 128
-    fill = 4.0
-    duration = 300.0 if quick else 600.0
-    record_dt = 1.0 if quick else 0.25
+# Bytes of phase inputs per batch of recorded states: the timed loops go over one batch at a time
+# so that the records of the states they replay stay in the L2 cache, as a step's own record does.
+BATCH_BYTES = 1_000_000
+PARALLEL_WALL_LIMIT = 20.0
+
+
+def breakdown_case(n, h0, u0, t_start, duration, record_dt, quick):
+    """Table 4 for one grid: in-situ whole steps and the phases replayed on recorded states.
+    Returns (rows, note lines)."""
     motion = de_kat_motion()
-    solver = de_kat_solver(n)
-    h0, u0 = solver.hydrostatic_state(fill_depth=fill, motion=TankMotion())
+    t_end = t_start + duration
+    repeats = 3 if quick else 5
 
-    # Whole step, in situ: one Glimm1D.run call (600 s, so the Python wrapper is negligible), with
-    # and without the volume correction.
-    def advance(correction):
-        solver = Glimm1D(n, TANK_WIDTH, g=GRAVITY, floor_z=FLOOR_Z, volume_correction=correction)
-        t0 = time.perf_counter()
-        solver.run(h0, u0, duration, motion=motion)
-        return time.perf_counter() - t0, solver.steps
+    # Whole step, in situ: one Glimm1D.run call (long enough that the Python wrapper is
+    # negligible), with and without the volume correction, and on all threads for large grids.
+    def advance(correction, span, parallel=False, count=1):
+        solver = de_kat_solver(n, parallel=parallel, volume_correction=correction)
+        with threads(count):
+            t0 = time.perf_counter()
+            solver.run(h0, u0, t_start + span, motion=motion, t_start=t_start)
+            wall = time.perf_counter() - t0
+        return wall, solver.steps
 
-    advance(True)
-    whole = {}
-    for correction in (True, False):
+    in_situ = [("whole step, in situ (Glimm1D.run, serial)", True, False, 1),
+               ("  same, volume_correction=False", False, False, 1)]
+    if n >= 1024 and ALL_THREADS > 1:
+        in_situ.append((f"  same, parallel=True, {ALL_THREADS} threads", True, True,
+                        ALL_THREADS))
+    whole = []
+    for label, correction, parallel, count in in_situ:
+        span = duration
+        if parallel:
+            # Threads on a busy machine can be many times slower than one: a run projected to
+            # take over PARALLEL_WALL_LIMIT s is timed on the first part of the span only.
+            probe_span = min(duration, 1.0)
+            wall, _ = advance(correction, probe_span, parallel, count)      # warm-up
+            if wall / probe_span * duration > PARALLEL_WALL_LIMIT:
+                span = max(0.05, probe_span * 2.0 / wall)
+                label += f" (first {span:.2g} s)"
+        advance(correction, span, parallel, count)                          # warm-up
         best = math.inf
         for _ in range(2 if quick else 3):
-            wall, steps = advance(correction)
+            wall, steps = advance(correction, span, parallel, count)
             best = min(best, wall)
-        whole[correction] = best / (n * steps) * 1e9     # ns per cell*step
+        whole.append((label, best / (n * steps) * 1e9))       # ns per cell*step
 
-    # Record states along the same run and replay each phase of a step on them.
-    times = np.arange(0.0, duration + 0.5 * record_dt, record_dt)
+    # Record states along the same run; each timed loop replays one phase on them, batch by batch.
+    times = np.arange(t_start, t_end + 0.5 * record_dt, record_dt)
     history = de_kat_solver(n).solve(h0, u0, times, motion=motion)
-    depths = np.ascontiguousarray(history.depth[1:])
-    velocities = np.ascontiguousarray(history.velocity[1:])
-    motions = np.ascontiguousarray(motion.table(times[1:])[:, 1:6])
-    n_snap = depths.shape[0]
-    thetas = np.array([k.van_der_corput_kernel(i + 1, 5, 3) for i in range(n_snap)])
-    m = n_snap * n                                   # cell*steps replayed
-    mf = FACES_SOLVED_PER_CELL * m                   # Riemann problems solved
-    hl, ul, hr, ur, gs = (np.empty(mf) for _ in range(5))
-    xi = np.empty(m)
-    chosen = np.empty(m, dtype=np.int64)
-    root_g_all = np.empty((n_snap, n))
-    ratio_all = np.empty((n_snap, n))
-    wall_bc = k.BOUNDARY_WALL
-    _riemann_inputs(depths, velocities, motions, thetas, solver.cell_y, solver.cell_width,
-                    solver.floor_z, solver.g, solver._weights, solver.cfl, wall_bc, hl, ul, hr,
-                    ur, gs, chosen, xi, root_g_all, ratio_all)
-    hs, us, h_out, u_out = (np.empty(mf) for _ in range(4))
-    _phase_star(1, hl, ul, hr, ur, gs, hs, us)
-    _phase_sample(1, chosen, hl, ul, hr, ur, gs, hs, us, xi, solver.dry_depth, h_out, u_out)
-    sampled_h = h_out[:m].reshape(n_snap, n).copy()
-    sampled_u = u_out[:m].reshape(n_snap, n).copy()
-    targets = depths.sum(axis=1) * solver.cell_width
-    fh, fu, fh2, fu2 = (np.empty(mf) for _ in range(4))
-    reps = max(1, int((0.5e6 if quick else 2e6) / m))
-    repeats = 3 if quick else 5
-    g_, w_ = solver.g, solver._weights
+    probe = de_kat_solver(n)
+    all_depths = np.ascontiguousarray(history.depth[1:])
+    all_velocities = np.ascontiguousarray(history.velocity[1:])
+    all_table = np.ascontiguousarray(motion.table(times[1:]))
+    n_snap = all_depths.shape[0]
+    all_thetas = np.array([k.van_der_corput_kernel(i + 1, probe.k1, probe.k2)
+                           for i in range(n_snap)])
+    per_state = 8 * ((n + 1) * k.N_FACE_FIELDS + n * k.N_CELL_FIELDS + 4 * n)
+    batch = max(1, min(n_snap, BATCH_BYTES // per_state))
+    reps = max(1, round((0.3e6 if quick else 1e6) / (n_snap * n)))   # cell*steps per repeat
+    dy = probe.cell_width
+    work_h = np.empty(n)
+    work_u = np.empty(n)
+    cells = np.empty((n, k.N_CELL_FIELDS))
+    faces = np.empty((n + 1, k.N_FACE_FIELDS))
+    seconds = {"first": 0.0, "second": 0.0, "copy2": 0.0, "volume": 0.0, "copy3": 0.0}
+    counts = np.zeros(5)
+    newton_passes = 0
+    two_shock = 0
+    replayed = 0
+    for b0 in range(0, n_snap, batch):
+        depths = all_depths[b0:b0 + batch]
+        velocities = all_velocities[b0:b0 + batch]
+        table = all_table[b0:b0 + batch]
+        thetas = all_thetas[b0:b0 + batch]
+        m = depths.shape[0]
+        cells_all = np.empty((m, n, k.N_CELL_FIELDS))
+        faces_all = np.empty((m, n + 1, k.N_FACE_FIELDS))
+        steps = np.empty((m, 4))
+        after_h = np.empty((m, n))
+        after_u = np.empty((m, n))
+        sums = np.empty((m, 2))
+        _prepare_states(depths, velocities, table, probe.cell_y, probe.floor_z, probe.g,
+                        probe._weights, dy, probe.cfl, thetas, probe.dry_depth, cells_all,
+                        faces_all, steps, after_h, after_u, sums)
+        targets = np.array([k.volume_of(d, dy) for d in depths])
+        loops = {
+            "first": lambda: _time_first_pass(reps, depths, velocities, table, probe.cell_y,
+                                              probe.floor_z, probe.g, probe._weights, dy, cells,
+                                              faces),
+            "second": lambda: _time_second_pass(reps, True, depths, velocities, steps, cells_all,
+                                                faces_all, probe.dry_depth, work_h, work_u),
+            "copy2": lambda: _time_second_pass(reps, False, depths, velocities, steps, cells_all,
+                                               faces_all, probe.dry_depth, work_h, work_u),
+            "volume": lambda: _time_volume(reps, True, after_h, after_u, targets, sums, dy,
+                                           work_h, work_u),
+            "copy3": lambda: _time_volume(reps, False, after_h, after_u, targets, sums, dy,
+                                          work_h, work_u),
+        }
+        for key, fn in loops.items():
+            fn()                                             # compile / warm up
+            seconds[key] += best_time(fn, repeats)
+        replayed += m
+        # The face problems of these steps, by star_state branch.
+        record = faces_all.reshape(-1, k.N_FACE_FIELDS)
+        branch, passes, shock = classify(*(np.ascontiguousarray(record[:, c]) for c in
+                                           (k.FACE_HL, k.FACE_UL, k.FACE_HR, k.FACE_UR,
+                                            k.FACE_G)))
+        counts += np.bincount(branch, minlength=5)
+        newton_passes += int(passes.sum())
+        two_shock += int(shock.sum())
+    per_cell_step = 1e9 / (reps * replayed * n)
     phases = [
-        ("forcing_fields + sqrt(G), f/sqrt(G)",
-         lambda: _phase_forcing(reps, depths, velocities, motions, solver.cell_y, solver.floor_z,
-                                g_, w_, root_g_all, ratio_all)),
-        (f"_face_problem x{FACES_SOLVED_PER_CELL} (neighbour in frame)",
-         lambda: _phase_faces(reps, depths, velocities, root_g_all, ratio_all,
-                              solver.cell_width, wall_bc, fh, fu, fh2, fu2)),
-        (f"star_state_kernel x{FACES_SOLVED_PER_CELL}",
-         lambda: _phase_star(reps, hl, ul, hr, ur, gs, h_out, u_out)),
-        (f"max_wave_speed_kernel x{FACES_SOLVED_PER_CELL}",
-         lambda: _phase_speed(reps, hl, ul, hr, ur, gs, hs, us)),
-        ("sample_star_kernel x1 + dry/finite checks",
-         lambda: _phase_sample(reps, chosen, hl, ul, hr, ur, gs, hs, us, xi, solver.dry_depth,
-                               h_out, u_out)),
+        ("first pass: motion, forcing_coefficients, _solve_faces", seconds["first"]),
+        ("second pass: _second_pass_serial", seconds["second"] - seconds["copy2"]),
+        ("correct_volume", seconds["volume"] - seconds["copy3"]),
     ]
-    timed = []
-    for label, fn in phases:
-        fn()
-        timed.append((label, best_time(fn, repeats) / (reps * m) * 1e9))
-    vol = {}
-    for correct in (True, False):
-        _phase_volume(1, sampled_h, sampled_u, targets, solver.cell_width, correct)
-        vol[correct] = best_time(lambda: _phase_volume(reps, sampled_h, sampled_u, targets,
-                                                       solver.cell_width, correct),
-                                 repeats) / (reps * m) * 1e9
-    timed.append(("correct_volume", vol[True] - vol[False]))
-    total = sum(ns for _, ns in timed)
-    rows = [[label, f"{ns:.1f}", f"{100 * ns / total:.0f} %"] for label, ns in timed]
+    phases = [(label, wall * per_cell_step) for label, wall in phases]
+    total = sum(ns for _, ns in phases)
+    rows = [[label, f"{ns:.1f}", f"{100 * ns / total:.0f} %"] for label, ns in phases]
     rows.append(["sum of the phases (isolated)", f"{total:.1f}", "100 %"])
-    sh, su, sh2, su2 = (np.empty(mf) for _ in range(4))
+    for label, ns in whole:
+        rows.append([label, f"{ns:.1f}", f"{100 * ns / total:.0f} %"])
+    faces_solved = counts.sum()
+    shares = ", ".join(f"{name} {100 * counts[c] / faces_solved:.1f} %"
+                       for c, name in enumerate(BRANCH_NAMES))
+    newton = counts[BRANCH_NEWTON]
+    mean_passes = f"{newton_passes / newton:.2f}" if newton else "-"
+    note = [f"{n} cells: run {t_start:.0f}-{t_end:.0f} s, phases replayed on {replayed:,} states "
+            f"recorded every {record_dt:g} s ({batch} per batch, {reps} reps). Its face problems "
+            "by star_state branch:",
+            f"  {shares}; Newton: mean {mean_passes} passes, two-shock start "
+            f"{100 * two_shock / faces_solved:.1f} % of faces."]
+    return rows, note
 
-    def fn():
-        _phase_faces_scalar(reps, depths, velocities, root_g_all, ratio_all, solver.cell_width,
-                            wall_bc, sh, su, sh2, su2)
 
-    fn()
-    ns = best_time(fn, repeats) / (reps * m) * 1e9
-    same = all(np.array_equal(a, b) for a, b in ((fh, sh), (fu, su), (fh2, sh2), (fu2, su2)))
-    rows.append([f"  cf. face states from scalars{'' if same else ' (differ: dry cells?)'}",
-                 f"{ns:.1f}",
-                 ""])
-    rows.append(["whole step, in situ (Glimm1D.run)", f"{whole[True]:.1f}",
-                 f"{100 * whole[True] / total:.0f} %"])
-    rows.append(["  same, volume_correction=False", f"{whole[False]:.1f}",
-                 f"{100 * whole[False] / total:.0f} %"])
-    paths = classify_paths(hl, ul, hr, ur, gs)
-    shares = ", ".join(f"{p} {100 * paths[p].mean():.1f} %" for p in
-                       ("dry", "dry middle", "trivial", "2-rarefaction", "Newton"))
-    print_table(
-        f"4. Where a step goes: de Kat 4 m, {n} cells, {duration:.0f} s, roll 3 deg at 10.1 s "
-        f"(ns per cell*step; phases replayed on {n_snap:,} recorded states)",
-        ["phase", "ns/cell*step", "share of sum"],
-        rows,
-        [f"Riemann problems solved in the run, by star_state branch: {shares}.",
-         f"A step solves {FACES_SOLVED_PER_CELL} Riemann problems per cell (both faces, so dt "
-         "does not depend on theta) and samples 1.",
-         "Phases: each timed alone over all recorded states (best of %d); 'cf. face states from "
-         "scalars' builds the" % repeats,
-         "same face states as _face_problem by calling _neighbour_in_frame on scalars. The in-situ "
-         "rows are one",
-         f"Glimm1D.run of {duration:.0f} s / (cells*steps); isolated phases overlap less well than "
-         "in the real loop, so the",
-         "sum can exceed the in-situ step."])
+def bench_breakdown(quick, developed):
+    fill = 4.0
+    solver = de_kat_solver(128)
+    h0, u0 = solver.hydrostatic_state(fill_depth=fill, motion=TankMotion())
+    duration = 300.0 if quick else 600.0
+    rows, note = breakdown_case(128, h0, u0, 0.0, duration, 1.0 if quick else 0.25, quick)
+    h2, u2 = on_grid(*developed, 2000)
+    rows2, note2 = breakdown_case(2000, h2, u2, SPINUP_TIME, 3.0 if quick else 10.0,
+                                  0.2, quick)
+    header = ["phase", "ns/cell*step", "share of sum"]
+    title = ("4{}. Where a step goes: de Kat 4 m, {} cells, roll 3 deg at 10.1 s (ns per "
+             "cell*step; best of {})").format
+    repeats = 3 if quick else 5
+    print_table(title("a", 128, repeats), header, rows, note)
+    print_table(title("b", 2000, repeats), header, rows2, note2 + [
+        "Phases: each timed alone over the recorded states (cell and face records of the step "
+        "as advance_glimm1d passes",
+        "them, walls, no friction); the second pass and correct_volume work on a copy of each "
+        "state, whose cost is timed",
+        "separately and subtracted. 4a runs from rest upright (ramp 20 s), 4b from the developed "
+        f"state at {SPINUP_TIME:.0f} s (table 2).",
+        "In-situ rows: one Glimm1D.run / (cells*steps), with the per-step work the phases leave "
+        "out (theta, dt, the loop);",
+        "isolated phases may overlap less well than in the real loop, so the sum can exceed the "
+        "in-situ step."])
 
 
 # --------------------------------------------------------------------------------------------
@@ -722,6 +863,7 @@ def main(argv=None):
                         help="smaller problems and fewer repeats (under ~30 s)")
     args = parser.parse_args(argv)
     start = time.perf_counter()
+    numba.set_num_threads(1)
     try:
         affinity = len(os.sched_getaffinity(0))
     except AttributeError:
@@ -729,15 +871,17 @@ def main(argv=None):
     print("sloshroll sloshing benchmark" + (" (--quick)" if args.quick else ""))
     print(f"machine : processor={platform.processor()!r} cpu={cpu_model()!r} "
           f"({platform.machine()}, {platform.system()} {platform.release()})")
-    print(f"nproc   : {os.cpu_count()} (usable {affinity}); all timings single-threaded")
+    print(f"nproc   : {os.cpu_count()} (usable {affinity}); numba threads {ALL_THREADS}; "
+          "single-threaded except the parallel rows of tables 2 and 4b")
     print(f"python  : {platform.python_version()}  numba {numba.__version__}  "
           f"numpy {np.__version__}")
     print(f"solver  : {source_digest()}")
     sys.stdout.flush()
     bench_riemann(args.quick)
-    bench_scaling(args.quick)
+    developed = developed_state()
+    bench_scaling(args.quick, developed)
     bench_realtime(args.quick)
-    bench_breakdown(args.quick)
+    bench_breakdown(args.quick, developed)
     print(f"\ntotal benchmark time {time.perf_counter() - start:.1f} s")
 
 
