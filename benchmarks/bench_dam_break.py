@@ -16,8 +16,8 @@ to the initial volume, and the L1 difference of the depths of the two solvers at
 (sum |h_Glimm - h_PyClaw| dx, m^2; a check that both solved the same problem).
 
 Timing: PyClaw single-threaded (OMP_NUM_THREADS = 1; its classic 1-D solver is serial anyway);
-Glimm1D twice, on one numba thread and with its defaults (all of numba's threads; it splits a step
-over them from 1024 cells on, with bit-identical results), time.perf_counter, best of 3 repeats (1
+Glimm1D twice, with its defaults (one thread) and with parallel=True (each step over all of numba's
+threads, bit-identical results; best on an idle machine), time.perf_counter, best of 3 repeats (1
 with --quick) after one untimed warm-up run of each solver, so numba compilation is never timed.
 
 Cost: about 2-3 minutes in full (the work grows as cells^2: 8000 cells dominate), under 10 s with
@@ -30,8 +30,8 @@ PyClaw is optional: without it the script says how to install it and times Glimm
 """
 import os
 
-# PyClaw single-threaded; must be set before the Fortran/OpenMP runtimes load. Glimm1D's threads
-# are set per run with numba.set_num_threads.
+# PyClaw single-threaded; must be set before the Fortran/OpenMP runtimes load. Glimm1D's
+# parallel=True row uses numba's own threads (NUMBA_NUM_THREADS).
 os.environ["OMP_NUM_THREADS"] = "1"
 
 import argparse
@@ -50,6 +50,7 @@ import numba
 import numpy as np
 
 import sloshing
+from _tables import print_table
 from sloshing import Glimm1D
 
 # ---- the problem ------------------------------------------------------------------------------
@@ -78,8 +79,8 @@ INSTALL_HINT = ("apt-get install -y gfortran && .venv/bin/pip install -e '.[benc
                 "(or .venv/bin/pip install clawpack); see benchmarks/README.md")
 
 ALL_THREADS = numba.config.NUMBA_NUM_THREADS
-GLIMM_ONE = "Glimm1D 1 thread"
-GLIMM = f"Glimm1D default ({ALL_THREADS} threads)"
+GLIMM = "Glimm1D (defaults, 1 thread)"
+GLIMM_THREADS = f"Glimm1D parallel=True ({ALL_THREADS} threads)"
 PYCLAW = "PyClaw"
 
 
@@ -115,22 +116,23 @@ def volume(depth):
 
 
 # ---- Glimm1D ----------------------------------------------------------------------------------
-def new_glimm(n_cells):
-    """Glimm1D as the benchmark runs it: default Courant number (deliberately not passed)."""
+def new_glimm(n_cells, parallel=False):
+    """Glimm1D as the benchmark runs it: default Courant number (deliberately not passed); the
+    default is one thread, ``parallel`` spreads each step over numba's threads."""
+    if parallel:
+        return Glimm1D(n_cells=n_cells, length=LENGTH, g=GRAVITY, boundary="wall", parallel=True)
     return Glimm1D(n_cells=n_cells, length=LENGTH, g=GRAVITY, boundary="wall")
 
 
-def time_glimm(n_cells, repeats, threads):
+def time_glimm(n_cells, repeats, parallel):
     h0, u0 = initial_state(n_cells)
     best = math.inf
-    numba.set_num_threads(threads)
     for _ in range(repeats):
-        solver = new_glimm(n_cells)
+        solver = new_glimm(n_cells, parallel)
         start = time.perf_counter()
         depth, _ = solver.run(h0, u0, T_END)
         best = min(best, time.perf_counter() - start)
-    numba.set_num_threads(ALL_THREADS)
-    name = GLIMM_ONE if threads == 1 else GLIMM
+    name = GLIMM_THREADS if parallel else GLIMM
     return Result(name, n_cells, solver.steps, best, depth, solver.volume_added)
 
 
@@ -208,8 +210,8 @@ def measure(sizes, repeats, claw_modules):
     """{cells: {solver name: Result}} for every size, both solvers when PyClaw is there."""
     results = {}
     for n in sizes:
-        results[n] = {GLIMM_ONE: time_glimm(n, repeats, 1),
-                      GLIMM: time_glimm(n, repeats, ALL_THREADS)}
+        results[n] = {GLIMM: time_glimm(n, repeats, False),
+                      GLIMM_THREADS: time_glimm(n, repeats, True)}
         if claw_modules:
             results[n][PYCLAW] = time_pyclaw(*claw_modules, n, repeats)
     return results
@@ -236,22 +238,6 @@ def table_rows(results):
                          f"{r.cell_steps / r.seconds / 1e6:.2f}", speed,
                          f"{volume_change:+.1e}", l1))
     return rows
-
-
-def print_table(title, rows, notes=()):
-    widths = [max(len(str(h)), *(len(str(r[c])) for r in rows)) for c, h in enumerate(HEADER)]
-    line = "  ".join(f"{h:>{w}}" for h, w in zip(HEADER, widths))
-    print()
-    print(title)
-    print("-" * len(line))
-    print(line)
-    print("-" * len(line))
-    for r in rows:
-        print("  ".join(f"{str(x):>{w}}" for x, w in zip(r, widths)))
-    print("-" * len(line))
-    for note in notes:
-        print(note)
-    sys.stdout.flush()
 
 
 def table_notes(results):
@@ -330,12 +316,12 @@ def main(argv=None):
     measure([WARM_UP_CELLS], 1, claw_modules)     # numba compilation, first touch: untimed
 
     results = measure([MAIN_CELLS], repeats, claw_modules)
-    print_table(f"1. Dam break, {MAIN_CELLS} cells, t = {T_END} s, best of {repeats}",
-                table_rows(results), table_notes(results))
+    print_table(f"1. Dam break, {MAIN_CELLS} cells, t = {T_END} s, best of {repeats}", HEADER,
+                table_rows(results), list(table_notes(results)))
     results.update(measure([n for n in sizes if n != MAIN_CELLS], repeats, claw_modules))
     scaling = {n: results[n] for n in sorted(results)}
     print_table(f"2. Scaling, best of {repeats} ({MAIN_CELLS}-cell rows: the run of table 1)",
-                table_rows(scaling))
+                HEADER, table_rows(scaling))
     print(f"\nnumba threading layer {numba.threading_layer()}; total benchmark time "
           f"{time.perf_counter() - start:.1f} s")
 

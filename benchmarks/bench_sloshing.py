@@ -25,6 +25,7 @@ import numba
 import numpy as np
 from numba import njit
 
+from _tables import print_table
 from sloshing import Glimm1D, HarmonicRoll, TankMotion
 from sloshing import _kernels as k
 
@@ -347,23 +348,6 @@ def source_digest():
             parts.append(f"{os.path.basename(module.__file__)} "
                          f"{hashlib.sha1(f.read()).hexdigest()[:10]}")
     return ", ".join(parts)
-
-
-def print_table(title, header, rows, note=None):
-    widths = [max(len(str(h)), *(len(str(r[c])) for r in rows)) for c, h in enumerate(header)]
-    line = "  ".join(f"{h:>{w}}" for h, w in zip(header, widths))
-    print()
-    print(title)
-    print("-" * len(line))
-    print(line)
-    print("-" * len(line))
-    for r in rows:
-        print("  ".join(f"{str(x):>{w}}" for x, w in zip(r, widths)))
-    print("-" * len(line))
-    if note:
-        for text in note if isinstance(note, (list, tuple)) else [note]:
-            print(text)
-    sys.stdout.flush()
 
 
 def classify(hl, ul, hr, ur, gravity):

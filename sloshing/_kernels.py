@@ -174,8 +174,10 @@ def _star_state_wet(hl, ul, hr, ur, al, ar, gravity):
         c_ts = math.sqrt(gravity * h_ts) if h_ts > 0.0 else 0.0
         if c_ts > lower and c_ts < upper:
             c = c_ts
-    inverse_al = 1.0 / al
-    inverse_ar = 1.0 / ar
+    # c stays in the bracket, below a_tr: a side at least as fast stays on its rarefaction
+    # branch and never needs its inverse celerity.
+    inverse_al = 1.0 / al if al < a_tr else 0.0
+    inverse_ar = 1.0 / ar if ar < a_tr else 0.0
     for _ in range(_NEWTON_MAX_ITERATIONS):
         inverse_c = 1.0 / c
         fl, dfl = _celerity_function(c, inverse_c, al, inverse_al)
@@ -809,8 +811,8 @@ def _update_cells(start, stop, use_left_face, xi, dt, dt_over_dy, depth, velocit
 # solutions from the old state, then the cells' updates. Every cell and face depends on the old
 # state alone, and what is summed over the cells (the clipped depth, the volume) is summed chunk
 # by chunk in chunk order, so a step gives bit-identical results with any number of threads,
-# and serially (as small tanks run: there starting the threads costs more than the work they
-# share).
+# and serially (the default: below about 2000 cells starting the threads costs more than the
+# work they share).
 PARALLEL_CHUNK = 512
 
 

@@ -31,7 +31,6 @@ import logging
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 from scipy.optimize import brentq
 
@@ -55,10 +54,6 @@ VOLUME_WARNING_FRACTION = 0.01
 # Above this fill ratio h/b plain shallow-water sloshing is measurably too fast (no dispersion).
 SHALLOW_FILL_RATIO_LIMIT = 0.15
 
-
-# From this many cells on a step runs over all of numba's threads by default; below, starting the
-# threads costs more than the work they would share (measured: the 128-cell de Kat tank).
-PARALLEL_MIN_CELLS = 1024
 
 # Courant number of the sampling by default: the largest at which no sample sees two problems.
 DEFAULT_CFL = 0.5
@@ -129,15 +124,17 @@ class Glimm1D:
     laminar_viscosity : kinematic viscosity nu (m2/s) of a laminar film drag 3 nu v / h^2 (thin
         layers at model scale; water at 20 C: 1.0e-6); 0 (default) is off.
     k1, k2 : the van der Corput sequence parameters.
-    parallel : run each step over numba's threads (NUMBA_NUM_THREADS; bit-identical results
-        with any number of them); None (default) does so from PARALLEL_MIN_CELLS cells on when
-        numba has more than one thread.
+    parallel : run each step over numba's threads (NUMBA_NUM_THREADS), with results
+        bit-identical to one thread. Off by default: it pays from about 2000 cells on an idle
+        machine (dam break, 2000 cells, 2 cores: 0.55 s against 0.67 s), but numba's OpenMP
+        threads wait by spinning, so on a machine whose other core is busy the same run took
+        2.5 s.
     """
 
     def __init__(self, n_cells, length, g=9.81, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
                  center_y=0.0, sequence_start=1, *, density=1025.0, terms=None,
                  dry_depth=1e-9, volume_correction=True, manning=0.0, laminar_viscosity=0.0,
-                 k1=5, k2=3, parallel=None, max_steps=100_000_000):
+                 k1=5, k2=3, parallel=False, max_steps=100_000_000):
         if int(n_cells) != n_cells or n_cells < 2:
             raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
         self.n_cells = int(n_cells)
@@ -168,8 +165,8 @@ class Glimm1D:
         self.k2 = int(k2)
         if self.k1 < 2 or not 1 <= self.k2 < self.k1 or math.gcd(self.k1, self.k2) != 1:
             raise ValueError(f"(k1, k2) = ({k1}, {k2}): need k1 >= 2 and 1 <= k2 < k1 coprime")
-        if parallel not in (None, True, False):
-            raise ValueError(f"parallel = {parallel!r}: must be None (automatic), True or False")
+        if parallel not in (True, False):
+            raise ValueError(f"parallel = {parallel!r}: must be True or False")
         self.parallel = parallel
         self.max_steps = int(max_steps)
         self.cell_width = self.length / self.n_cells
@@ -264,7 +261,7 @@ class Glimm1D:
             h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
             self.cfl, self.g, self._weights, table, *self._boundary_codes,
             self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
-            self.volume_correction, self.manning, self.laminar_viscosity, self._use_threads(),
+            self.volume_correction, self.manning, self.laminar_viscosity, self.parallel,
             self.max_steps, self._diagnostics)
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES[status]} at t = "
@@ -274,11 +271,6 @@ class Glimm1D:
                            "so far (random-choice sampling of strong bores or thin layers); "
                            "Glimm1D.volume_added counts it", 100.0 * self.volume_added / volume)
             self._warned_volume = True
-
-    def _use_threads(self):
-        if self.parallel is not None:
-            return self.parallel
-        return self.n_cells >= PARALLEL_MIN_CELLS and numba.get_num_threads() > 1
 
     def run(self, h0, u0, t_end, motion=None, t_start=0.0):
         """Advance depths ``h0`` (m) and velocities ``u0`` (m/s) from ``t_start`` to ``t_end`` (s).
