@@ -50,7 +50,7 @@ import numba
 import numpy as np
 
 import sloshing
-from _tables import print_table
+from _report import cpu_model, print_table
 from sloshing import Glimm1D
 
 # ---- the problem ------------------------------------------------------------------------------
@@ -254,17 +254,6 @@ def table_notes(results):
 
 
 # ---- header -----------------------------------------------------------------------------------
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "?"
-
-
 def source_digest():
     """Short hashes of the solver sources, so a table can be matched to the code it timed."""
     folder = os.path.dirname(sloshing.__file__)

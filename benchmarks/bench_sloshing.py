@@ -25,7 +25,7 @@ import numba
 import numpy as np
 from numba import njit
 
-from _tables import print_table
+from _report import cpu_model, print_table
 from sloshing import Glimm1D, HarmonicRoll, TankMotion
 from sloshing import _kernels as k
 
@@ -121,71 +121,26 @@ def _face_path_loop(hl, ul, hr, ur, xi, gravity, record, sample, h_out, u_out):
 
 @njit
 def _newton_passes(hl, ul, hr, ur, gravity):
-    """The Newton iteration of star_state_kernel (k._star_state_wet) for two wet states whose
-    two-rarefaction root fails, re-run only to count it: the same operations in the same order,
-    so it gives the kernel's bits (classify_loop checks that on every problem it counts). Returns
-    (h*, u*, passes = evaluations of F in the loop, whether Toro's two-shock start was taken)."""
+    """(h*, u*, passes, two-shock start) of a problem with two wet states whose two-rarefaction
+    root fails: the kernel's own Newton iteration (k._star_state_wet reports its passes, the
+    evaluations of F) and its own test for the two-shock start."""
     al = math.sqrt(gravity * hl)
     ar = math.sqrt(gravity * hr)
-    du = ur - ul
-    a_tr = 0.5 * (al + ar) - 0.25 * du
-    a_min = al if al < ar else ar
-    lower = a_min
-    upper = a_tr
-    c = a_tr
-    two_shock = False
-    a_max = al if al > ar else ar
-    if a_max > k.STRONG_SHOCK_RATIO * a_min or a_tr > k.STRONG_SHOCK_RATIO * a_max:
-        h_tr = a_tr * a_tr / gravity
-        gl = math.sqrt(0.5 * (h_tr + hl) / h_tr) * gravity / al
-        gr = math.sqrt(0.5 * (h_tr + hr) / h_tr) * gravity / ar
-        h_ts = (gl * hl + gr * hr - du) / (gl + gr)
-        c_ts = math.sqrt(gravity * h_ts) if h_ts > 0.0 else 0.0
-        if c_ts > lower and c_ts < upper:
-            c = c_ts
-            two_shock = True
-    inverse_al = 1.0 / al
-    inverse_ar = 1.0 / ar
-    passes = 0
-    for _ in range(k._NEWTON_MAX_ITERATIONS):
-        passes += 1
-        inverse_c = 1.0 / c
-        fl, dfl = k._celerity_function(c, inverse_c, al, inverse_al)
-        fr, dfr = k._celerity_function(c, inverse_c, ar, inverse_ar)
-        residual = fl + fr + du
-        if residual == 0.0:
-            break
-        if residual > 0.0:
-            upper = c
-        else:
-            lower = c
-        step = residual / (dfl + dfr)
-        c_new = c - step
-        newton = True
-        if not (c_new >= lower and c_new <= upper):
-            newton = False
-            if upper > 4.0 * lower:
-                c_new = math.sqrt(lower) * math.sqrt(upper)
-            else:
-                c_new = 0.5 * (lower + upper)
-            step = c - c_new
-        if c_new == c:
-            break
-        c = c_new
-        if newton and abs(step) <= k._NEWTON_RELATIVE_STEP * c:
-            return (c * c / gravity, 0.5 * (ul + ur) + 0.5 * ((fr - fl) - (dfr - dfl) * step),
-                    passes, two_shock)
-    fl, _ = k._celerity_function(c, 1.0 / c, al, inverse_al)
-    fr, _ = k._celerity_function(c, 1.0 / c, ar, inverse_ar)
-    return c * c / gravity, 0.5 * (ul + ur) + 0.5 * (fr - fl), passes, two_shock
+    h, u, _, passes = k._star_state_wet(hl, ul, hr, ur, al, ar, gravity)
+    a_tr = 0.5 * (al + ar) - 0.25 * (ur - ul)
+    a_min = min(al, ar)
+    a_max = max(al, ar)
+    two_shock = a_max > k.STRONG_SHOCK_RATIO * a_min or a_tr > k.STRONG_SHOCK_RATIO * a_max
+    return h, u, passes, two_shock
 
 
 @njit
 def classify_loop(hl, ul, hr, ur, gravity, branch, passes, two_shock):
     """Per problem (gravity per problem): the branch of star_state_kernel (BRANCH_*, the kernel's
     tests in its order) and, on the Newton branch, the passes of its iteration and whether it
-    started from the two-shock estimate. Returns how many Newton problems the re-run does not
-    reproduce bit for bit (0 unless the kernel changed)."""
+    started from the two-shock estimate. Returns how many Newton problems the counted solve does
+    not give star_state_kernel's bits for (0 unless the classification here strays from the
+    kernel's own tests)."""
     mismatches = 0
     for i in range(hl.shape[0]):
         passes[i] = 0
@@ -329,17 +284,6 @@ def threads(count):
         numba.set_num_threads(1)
 
 
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "?"
-
-
 def source_digest():
     """Short hashes of the solver sources, so a table can be matched to the code it timed."""
     parts = []
@@ -359,9 +303,8 @@ def classify(hl, ul, hr, ur, gravity):
     two_shock = np.empty(n, dtype=np.bool_)
     mismatches = classify_loop(hl, ul, hr, ur, gs, branch, passes, two_shock)
     if mismatches:
-        raise RuntimeError(f"{mismatches} Newton problems: the benchmark's re-run of the Newton "
-                           "iteration no longer reproduces star_state_kernel; update "
-                           "_newton_passes")
+        raise RuntimeError(f"{mismatches} Newton problems: the benchmark's branch tests no longer "
+                           "follow star_state_kernel's; update classify_loop")
     return branch, passes, two_shock
 
 
@@ -512,9 +455,9 @@ def bench_riemann(quick):
          "Newton = the iteration in the celerity from a_TR, or from Toro's two-shock estimate "
          "(2-shock start, a share of all",
          "problems) when the celerities differ by more than "
-         f"{k.STRONG_SHOCK_RATIO:g}x; passes = evaluations of F per Newton problem (counted by "
-         "a re-run of the",
-         "kernel's iteration, checked bit for bit). ns columns: star_state_kernel on problems of "
+         f"{k.STRONG_SHOCK_RATIO:g}x; passes = evaluations of F per Newton problem (as the "
+         "kernel's iteration reports",
+         "them). ns columns: star_state_kernel on problems of "
          "that branch only (tiled",
          "to the same count, so no branch mispredictions between branches)."])
 

@@ -134,8 +134,8 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
         return 0.0, ul + 2.0 * math.sqrt(gravity * hl)
     if hl == hr and ul == ur:
         return hl, ul
-    h, u, _ = _star_state_wet(hl, ul, hr, ur, math.sqrt(gravity * hl),
-                              math.sqrt(gravity * hr), gravity)
+    h, u, _, _ = _star_state_wet(hl, ul, hr, ur, math.sqrt(gravity * hl),
+                                 math.sqrt(gravity * hr), gravity)
     return h, u
 
 
@@ -143,17 +143,18 @@ def star_state_kernel(depth_left, velocity_left, depth_right, velocity_right, gr
 def _star_state_wet(hl, ul, hr, ur, al, ar, gravity):
     """``star_state_kernel`` for two wet states whose celerities al = sqrt(g hl), ar = sqrt(g hr)
     the caller already has (the Glimm step needs them for its time step too); also returns the
-    star celerity sqrt(g h*) (0 for a dry middle)."""
+    star celerity sqrt(g h*) (0 for a dry middle) and the number of evaluations of F the Newton
+    iteration took (0 for the closed forms; the benchmarks count them)."""
     du = ur - ul
     if du >= 2.0 * (al + ar):
         # Depth positivity fails: two rarefactions with a dry bed between them.
-        return 0.0, 0.5 * ((ul + 2.0 * al) + (ur - 2.0 * ar)), 0.0
+        return 0.0, 0.5 * ((ul + 2.0 * al) + (ur - 2.0 * ar)), 0.0, 0
     # Two-rarefaction depth: exact when it lies below both data depths, and an upper bound on the
     # true star depth otherwise (the shock branch of f_K lies above the rarefaction branch).
     a_tr = 0.5 * (al + ar) - 0.25 * du
     a_min = al if al < ar else ar
     if a_tr <= a_min:
-        return a_tr * a_tr / gravity, 0.5 * (ul + ur) + al - ar, a_tr
+        return a_tr * a_tr / gravity, 0.5 * (ul + ur) + al - ar, a_tr, 0
     # At least one shock: the root lies in (a_min, a_tr], and Newton starts from a_tr, tight for
     # the weak and moderate waves of a sloshing tank. Far above the root F grows like c^2 and
     # Newton only halves c per step, so for a shock onto a much thinner layer (celerities more
@@ -178,7 +179,9 @@ def _star_state_wet(hl, ul, hr, ur, al, ar, gravity):
     # branch and never needs its inverse celerity.
     inverse_al = 1.0 / al if al < a_tr else 0.0
     inverse_ar = 1.0 / ar if ar < a_tr else 0.0
+    passes = 0
     for _ in range(_NEWTON_MAX_ITERATIONS):
+        passes += 1
         inverse_c = 1.0 / c
         fl, dfl = _celerity_function(c, inverse_c, al, inverse_al)
         fr, dfr = _celerity_function(c, inverse_c, ar, inverse_ar)
@@ -209,10 +212,10 @@ def _star_state_wet(hl, ul, hr, ur, al, ar, gravity):
             # f_R - f_L at the new celerity from the derivatives already at hand: the neglected
             # term is O(step^2), below rounding, and it saves a third evaluation of f.
             return (c * c / gravity, 0.5 * (ul + ur) + 0.5 * ((fr - fl) - (dfr - dfl) * step),
-                    c)
+                    c, passes)
     fl, _ = _celerity_function(c, 1.0 / c, al, inverse_al)
     fr, _ = _celerity_function(c, 1.0 / c, ar, inverse_ar)
-    return c * c / gravity, 0.5 * (ul + ur) + 0.5 * (fr - fl), c
+    return c * c / gravity, 0.5 * (ul + ur) + 0.5 * (fr - fl), c, passes
 
 
 @njit(cache=True)
@@ -567,7 +570,7 @@ def _face_solution(hl, ul, hr, ur, gravity):
         ar = math.sqrt(gravity * hr)
         if hl == hr and ul == ur:
             return hl, ul, abs(ul) + al, al, ar, 0.0, 0.0, 0.0, 0.0
-        hs, us, cs = _star_state_wet(hl, ul, hr, ur, al, ar, gravity)
+        hs, us, cs, _ = _star_state_wet(hl, ul, hr, ur, al, ar, gravity)
         ll, lh, rl, rh = _wave_fronts(hl, ul, hr, ur, al, ar, hs, us, cs)
         return (hs, us, _fastest_front(hs, us, hl, hr, ll, lh, rl, rh), al, ar,
                 ll, lh, rl, rh)

@@ -1,5 +1,6 @@
-"""Plain-text tables for the benchmark scripts (run from the repository root; this folder is on
-their import path as the scripts' own directory)."""
+"""What the benchmark scripts print: plain-text tables and the machine's processor (the scripts
+run from the repository root; this folder is on their import path as their own directory)."""
+import platform
 import sys
 
 
@@ -20,3 +21,15 @@ def print_table(title, header, rows, note=None):
         for text in note if isinstance(note, (list, tuple)) else [note]:
             print(text)
     sys.stdout.flush()
+
+
+def cpu_model():
+    """The processor's model name from /proc/cpuinfo (Linux), else what platform reports."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "?"
