@@ -35,7 +35,7 @@ logging.getLogger("sloshing").setLevel(logging.ERROR)
 GRAVITY = 9.81
 ALL_THREADS = numba.config.NUMBA_NUM_THREADS
 
-# The de Kat (1996) compartment, DESIGN.md section 6: 31.76 m wide, floor 5.20 m above the keel;
+# The de Kat (1996) compartment (validation README, source data): 31.76 m wide, floor 5.20 m above the keel;
 # with KG = 10.0 m the floor lies 4.8 m below G.
 TANK_WIDTH = 31.76
 FLOOR_Z = -4.8

@@ -428,18 +428,24 @@ def forcing_fields(depth, velocity, cell_y, floor_z, roll, rate, acc, sway_acc, 
                    gravity, weights, along_out, normal_out):
     """Cell values of f_y and G, evaluated at each column's mid-depth z = floor_z + h/2 (the
     exact depth average of the terms linear in z). Returns False if G <= 0 anywhere."""
-    a0, ay, az, n0, ny, nz, nv = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc,
-                                                      gravity, weights)
+    coefficients = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc, gravity, weights)
     ok = True
     for i in range(depth.shape[0]):
-        y = cell_y[i]
-        z = floor_z + 0.5 * depth[i]
-        along_out[i] = a0 + ay * y + az * z
-        normal = n0 + ny * y + nz * z + nv * velocity[i]
+        along, normal = _column_forcing(depth[i], velocity[i], cell_y[i], floor_z, coefficients)
+        along_out[i] = along
         normal_out[i] = normal
         if not normal > 0.0:
             ok = False
     return ok
+
+
+@njit(cache=True, inline="always")
+def _column_forcing(h, u, y, floor_z, coefficients):
+    """(f_y, G) of a water column of depth h moving at u at y, at its mid-depth
+    z = floor_z + h/2 (the exact depth average of the terms linear in z)."""
+    a0, ay, az, n0, ny, nz, nv = coefficients
+    z = floor_z + 0.5 * h
+    return a0 + ay * y + az * z, n0 + ny * y + nz * z + nv * u
 
 
 # --------------------------------------------------------------------------------------------
@@ -681,13 +687,11 @@ def _sampled_update(h_i, u_i, normal_i, h_own, u_own, h_sample, u_sample, h_minu
 def _cell_values(h, u, y, floor_z, coefficients, root_uniform):
     """(G, sqrt(G), q = f_y / sqrt(G), s = h sqrt(G)) of one cell; G <= 0 returns G alone
     meaningful. ``root_uniform`` > 0 is sqrt(G) when G is the same everywhere."""
-    a0, ay, az, n0, ny, nz, nv = coefficients
-    z = floor_z + 0.5 * h
-    normal = n0 + ny * y + nz * z + nv * u
+    along, normal = _column_forcing(h, u, y, floor_z, coefficients)
     if not normal > 0.0:
         return normal, 0.0, 0.0, 0.0
     root = root_uniform if root_uniform > 0.0 else math.sqrt(normal)
-    return normal, root, (a0 + ay * y + az * z) / root, h * root
+    return normal, root, along / root, h * root
 
 
 @njit(cache=True, error_model="numpy")
@@ -817,15 +821,19 @@ def _update_cells(start, stop, use_left_face, xi, dt, dt_over_dy, depth, velocit
 # and serially (the default: below about 2000 cells starting the threads costs more than the
 # work they share).
 PARALLEL_CHUNK = 512
+# Columns of the parallel passes' per-chunk scratch (allocated once per call, not per step).
+CHUNK_FASTEST, CHUNK_CLIPPED, CHUNK_TOTAL = range(3)
+CHUNK_WET, CHUNK_FINITE = range(2)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
 def _first_pass_parallel(depth, velocity, cell_y, floor_z, coefficients, cell_width,
-                         boundary_left, boundary_right, cells, faces):
-    """``_solve_faces`` over all faces, chunk by chunk on numba's threads."""
+                         boundary_left, boundary_right, cells, faces, chunk_values):
+    """``_solve_faces`` over all faces, chunk by chunk on numba's threads (``chunk_values``:
+    the step's scratch, one row per chunk of faces)."""
     n = depth.shape[0]
     n_chunks = (n + PARALLEL_CHUNK) // PARALLEL_CHUNK
-    fastest = np.empty(n_chunks)
+    fastest = chunk_values[:n_chunks, CHUNK_FASTEST]
     for chunk in prange(n_chunks):
         fastest[chunk] = _solve_faces(chunk * PARALLEL_CHUNK,
                                       min(n + 1, (chunk + 1) * PARALLEL_CHUNK), depth, velocity,
@@ -859,15 +867,15 @@ def _second_pass_serial(use_left_face, xi, dt, dt_over_dy, depth, velocity, cell
 
 @njit(cache=True, error_model="numpy", parallel=True)
 def _second_pass_parallel(use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces,
-                          dry_depth, manning2, laminar):
-    """``_update_cells`` over all cells, chunk by chunk on numba's threads; the sums are formed
-    in chunk order."""
+                          dry_depth, manning2, laminar, chunk_values, chunk_counts):
+    """``_update_cells`` over all cells, chunk by chunk on numba's threads (into the step's
+    scratch rows); the sums are formed in chunk order."""
     n = depth.shape[0]
     n_chunks = (n + PARALLEL_CHUNK - 1) // PARALLEL_CHUNK
-    clipped = np.empty(n_chunks)
-    total = np.empty(n_chunks)
-    wet = np.empty(n_chunks, dtype=np.int64)
-    finite = np.empty(n_chunks, dtype=np.bool_)
+    clipped = chunk_values[:n_chunks, CHUNK_CLIPPED]
+    total = chunk_values[:n_chunks, CHUNK_TOTAL]
+    wet = chunk_counts[:n_chunks, CHUNK_WET]
+    finite = chunk_counts[:n_chunks, CHUNK_FINITE]
     for chunk in prange(n_chunks):
         clipped[chunk], total[chunk], wet[chunk], finite[chunk] = _update_cells(
             chunk * PARALLEL_CHUNK, min(n, (chunk + 1) * PARALLEL_CHUNK), use_left_face, xi, dt,
@@ -877,7 +885,7 @@ def _second_pass_parallel(use_left_face, xi, dt, dt_over_dy, depth, velocity, ce
     for chunk in range(n_chunks):
         clipped_sum += clipped[chunk]
         total_sum += total[chunk]
-    return clipped_sum, total_sum, wet.sum(), np.all(finite)
+    return clipped_sum, total_sum, wet.sum(), np.all(finite == 1)
 
 
 @njit(cache=True, error_model="numpy")
@@ -899,6 +907,9 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     n = depth.shape[0]
     cells = np.empty((n, N_CELL_FIELDS))
     faces = np.empty((n + 1, N_FACE_FIELDS))
+    n_chunks = (n + PARALLEL_CHUNK) // PARALLEL_CHUNK
+    chunk_values = np.empty((n_chunks, 3))
+    chunk_counts = np.empty((n_chunks, 2), dtype=np.int64)
     manning2 = manning * manning
     laminar = 3.0 * laminar_viscosity
     status = STATUS_OK
@@ -930,7 +941,7 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         if parallel:
             fastest = _first_pass_parallel(depth, velocity, cell_y, floor_z, coefficients,
                                            cell_width, boundary_left, boundary_right, cells,
-                                           faces)
+                                           faces, chunk_values)
         else:
             fastest = _solve_faces(0, n + 1, depth, velocity, cell_y, floor_z, coefficients,
                                    cell_width, boundary_left, boundary_right, cells, faces)
@@ -951,15 +962,13 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
         if boundary_left == BOUNDARY_OPEN:
             hb, ub = _face_sample(faces, 0, 0.0)
             inflow += dt * hb * ub
-            target_volume += dt * hb * ub
         if boundary_right == BOUNDARY_OPEN:
             hb, ub = _face_sample(faces, n, 0.0)
             inflow -= dt * hb * ub
-            target_volume -= dt * hb * ub
         if parallel:
             clipped, total_depth, n_wet, finite = _second_pass_parallel(
                 use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces, dry_depth,
-                manning2, laminar)
+                manning2, laminar, chunk_values, chunk_counts)
         else:
             clipped, total_depth, n_wet, finite = _second_pass_serial(
                 use_left_face, xi, dt, dt_over_dy, depth, velocity, cells, faces, dry_depth,
@@ -969,7 +978,7 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
             break
         clipped_volume += clipped * cell_width
         if volume_correction:
-            added_volume += correct_volume(depth, velocity, cell_width, target_volume,
+            added_volume += correct_volume(depth, velocity, cell_width, target_volume + inflow,
                                            total_depth, n_wet)
         sequence_index += 1
         steps += 1

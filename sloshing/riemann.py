@@ -1,9 +1,10 @@
 """Exact Riemann solver for the 1-D shallow-water equations (Toro 2001, ch. 5).
 
 ``star_state`` and ``sample`` are the checked Python entry points of the public interface
-(README, "Using the solver"). The compiled versions, callable from other kernels, are ``star_state_kernel``, ``sample_kernel`` (which
-also carries a passive tangential velocity) and ``sample_star_kernel`` (sampling from a star state
-already computed) in ``sloshing._kernels``; they are re-exported here.
+(README, "Using the solver"). The compiled versions, callable from other kernels, are
+``star_state_kernel``, ``sample_kernel`` (which also carries a passive tangential velocity) and
+``sample_star_kernel`` (sampling from a star state already computed) in ``sloshing._kernels``;
+they are re-exported here.
 
 Wave structure covered: two shocks, two rarefactions, shock-rarefaction either way (transcritical
 fans included), dry bed left or right, and a dry middle (depth positivity violated).
