@@ -515,10 +515,9 @@ def _column_forcing(h, u, y, floor_z, coefficients):
  DIAG_BOUNDARY_INFLOW, DIAG_CLIPPED_VOLUME, DIAG_OPENING_VOLUME) = range(9)
 N_DIAGNOSTICS = 9
 
-# Layout of the opening-flow vector of advance_glimm1d: per side wall (starboard y_min, port
-# y_max) the discharge through its openings (m^2/s per metre of tank length, + into the tank)
-# and the velocity across the deck the entering water brings (m/s, + to port).
-OPENING_FLOW_LEFT, OPENING_VELOCITY_LEFT, OPENING_FLOW_RIGHT, OPENING_VELOCITY_RIGHT = range(4)
+# Column of the across-deck (y) component in the entry velocities of cell sources
+# (``sloshing.sources.CellSources``: (along x, across y)).
+SOURCE_VELOCITY_ACROSS = 1
 
 
 @njit(cache=True)
@@ -589,20 +588,43 @@ def correct_volume(depth, velocity, cell_width, target_volume, total_depth=-1.0,
 
 
 @njit(cache=True, inline="always")
-def _opening_source(h, u, discharge, entry_velocity, dt, cell_width):
-    """A wall cell's (depth, velocity) after the water through its wall's openings over dt, and
-    the volume that passed (m^3 per m; + in). Inflow brings the momentum discharge x
+def _opening_source(h, u, discharge, entry_velocity, dt, cell_size):
+    """A cell's (depth, velocity) after a source of ``discharge`` (volume per unit time per
+    ``cell_size``: m^2/s per metre in 1-D with the cell width, m^3/s in 2-D with the cell area)
+    over dt, and the volume that passed (+ in). Inflow brings the momentum discharge x
     entry_velocity; outflow leaves at the cell's own velocity and never takes more than the
-    cell holds. The same as a mass and momentum flux through the wall face."""
+    cell holds. The same as a mass and momentum flux through a wall face."""
     volume = discharge * dt
-    if volume < -h * cell_width:
-        volume = -h * cell_width
-    depth = h + volume / cell_width
+    if volume < -h * cell_size:
+        volume = -h * cell_size
+    depth = h + volume / cell_size
     if depth <= 0.0:
         return 0.0, 0.0, volume
     if volume > 0.0:
-        return depth, (h * u + volume / cell_width * entry_velocity) / depth, volume
+        return depth, (h * u + volume / cell_size * entry_velocity) / depth, volume
     return depth, u, volume
+
+
+@njit(cache=True)
+def apply_sources(depth, velocity, cells, weights, offsets, rates, entry_velocities, dt,
+                  cell_width, passed):
+    """The cell sources (``sloshing.sources``) over dt on a 1-D layer, group by group in order;
+    adds each group's passed volume (m^3 per m, + in) to ``passed`` and returns the total."""
+    total = 0.0
+    for group in range(rates.shape[0]):
+        rate = rates[group]
+        if rate == 0.0:
+            continue
+        entry = entry_velocities[group, SOURCE_VELOCITY_ACROSS]
+        group_total = 0.0
+        for m in range(offsets[group], offsets[group + 1]):
+            cell = cells[m]
+            depth[cell], velocity[cell], volume = _opening_source(
+                depth[cell], velocity[cell], rate * weights[m], entry, dt, cell_width)
+            group_total += volume
+        passed[group] += group_total
+        total += group_total
+    return total
 
 
 @njit(cache=True)
@@ -1224,7 +1246,8 @@ def _second_pass_parallel(use_left_face, xi, dt, dt_over_dy, depth, velocity, ce
 def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
                     weights, motion_table, boundary_left, boundary_right, sequence_index, k1, k2,
                     dry_depth, target_volume, volume_correction, manning, laminar_viscosity,
-                    parallel, max_steps, diagnostics, opening_flows):
+                    parallel, max_steps, diagnostics, source_cells, source_weights,
+                    source_offsets, source_rates, source_velocities, source_passed):
     """Advance the tank from t_start to t_end in place (scheme note above).
 
     One van der Corput number per step, shared by all cells; theta < 1/2 samples the Riemann
@@ -1234,9 +1257,10 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     ``volume_correction`` every step ends on that target. ``parallel`` runs the passes over
     numba's threads (the same results, see PARALLEL_CHUNK). ``diagnostics``
     (float64[N_DIAGNOSTICS], indices DIAG_*) carries the counters and the last time step from
-    call to call. ``opening_flows`` (float64[4], OPENING_*): the flow through openings in the
-    side walls, held over the call, added to the wall cells after every step
-    (``_opening_source``) and to the volume target. Returns (status, next sequence index).
+    call to call. ``source_*``: the cell sources (``sloshing.sources.CellSources.arrays``), held
+    over the call, applied after every step (``apply_sources``; each group's passed volume is
+    added to ``source_passed``) and added to the volume target. Returns (status, next sequence
+    index).
     """
     n = depth.shape[0]
     cells = np.empty((N_CELL_FIELDS, n))
@@ -1263,8 +1287,10 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     clipped_volume = 0.0
     inflow = 0.0
     opening_volume = 0.0
-    has_openings = (opening_flows[OPENING_FLOW_LEFT] != 0.0
-                    or opening_flows[OPENING_FLOW_RIGHT] != 0.0)
+    has_openings = False
+    for group in range(source_rates.shape[0]):
+        if source_rates[group] != 0.0:
+            has_openings = True
     max_courant = diagnostics[DIAG_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
@@ -1315,14 +1341,9 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
             break
         clipped_volume += clipped * cell_width
         if has_openings:
-            for side in range(2):
-                cell = 0 if side == 0 else n - 1
-                discharge = opening_flows[2 * side]
-                if discharge != 0.0:
-                    depth[cell], velocity[cell], passed = _opening_source(
-                        depth[cell], velocity[cell], discharge, opening_flows[2 * side + 1], dt,
-                        cell_width)
-                    opening_volume += passed
+            opening_volume += apply_sources(depth, velocity, source_cells, source_weights,
+                                            source_offsets, source_rates, source_velocities, dt,
+                                            cell_width, source_passed)
             total_depth = -1.0          # the sums of the second pass are out of date
             n_wet = -1
         if volume_correction:

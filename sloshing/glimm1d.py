@@ -37,6 +37,7 @@ from scipy.optimize import brentq
 from . import _kernels as k
 from ._checks import finite, non_negative, positive
 from .motion import ForcingTerms, TankMotion, motion_at, motion_table
+from .sources import CellSources
 
 logger = logging.getLogger(__name__)
 
@@ -176,6 +177,7 @@ class Glimm1D:
         self._diagnostics = np.zeros(k.N_DIAGNOSTICS)
         self._warned_fill_ratio = False
         self._warned_volume = False
+        self._source_passed = np.zeros(0)
 
     # ---- diagnostics -------------------------------------------------------------------------
     @property
@@ -196,9 +198,15 @@ class Glimm1D:
 
     @property
     def opening_volume(self):
-        """Net volume (m^3 per m) that came in through openings in the side walls so far
-        (run's ``opening_flow``; negative: went out)."""
+        """Net volume (m^3 per m) that came in through openings so far (run's ``opening_flow``
+        and ``sources``; negative: went out)."""
         return float(self._diagnostics[k.DIAG_OPENING_VOLUME])
+
+    @property
+    def source_passed(self):
+        """Volume (m^3 per m, + in) each source group of the last ``run`` passed (its
+        ``sources`` groups, then one per side of ``opening_flow``)."""
+        return self._source_passed.copy()
 
     @property
     def clipped_volume(self):
@@ -261,16 +269,18 @@ class Glimm1D:
         return motion_table(motion, t_start, t_end, spacing)
 
     # ---- time stepping -----------------------------------------------------------------------
-    def _advance(self, h, u, t_start, t_end, table, opening_flows=None):
+    def _advance(self, h, u, t_start, t_end, table, sources=None):
         volume = k.volume_of(h, self.cell_width)
-        if opening_flows is None:
-            opening_flows = np.zeros(4)
+        if sources is None:
+            sources = CellSources.none()
+        passed = np.zeros(sources.n_groups)
         status, self.sequence_index = k.advance_glimm1d(
             h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
             self.cfl, self.g, self._weights, table, *self._boundary_codes,
             self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
             self.volume_correction, self.manning, self.laminar_viscosity, self.parallel,
-            self.max_steps, self._diagnostics, opening_flows)
+            self.max_steps, self._diagnostics, *sources.arrays(), passed)
+        self._source_passed = passed
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES[status]} at t = "
                                 f"{self._diagnostics[k.DIAG_TIME]:.6g} s")
@@ -284,7 +294,7 @@ class Glimm1D:
                            "Glimm1D.volume_added counts it", 100.0 * self.volume_added / reference)
             self._warned_volume = True
 
-    def run(self, h0, u0, t_end, motion=None, t_start=0.0, opening_flow=None):
+    def run(self, h0, u0, t_end, motion=None, t_start=0.0, opening_flow=None, sources=None):
         """Advance depths ``h0`` (m) and velocities ``u0`` (m/s) from ``t_start`` to ``t_end`` (s).
 
         ``motion``: None (fixed frame), a TankMotion (held constant) or a callable t -> TankMotion
@@ -297,22 +307,45 @@ class Glimm1D:
         cell holds); ``opening_volume`` counts what passed, and the volume correction keeps the
         volume at its start value plus that (and plus ``boundary_inflow``). The sides must be
         walls.
+        ``sources``: a ``sloshing.sources.CellSources`` (openings anywhere: floor, deck head,
+        end bulkheads), held over the call; rates m^2/s per metre of tank length. What each
+        group passed is in ``source_passed`` afterwards (then ``opening_flow``'s sides with a discharge, y_min first).
         Returns new arrays (h, u); the sequence index carries on from call to call.
         """
         t_start = finite("t_start", t_start, "s")
         t_end = finite("t_end", t_end, "s")
         if t_end < t_start:
             raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
-        flows = self._opening_flows(opening_flow)
+        sources = self._sources(sources, opening_flow)
         h, u = self._state(h0, u0)
         self._warn_fill_ratio(h)
         if t_end > t_start:
-            self._advance(h, u, t_start, t_end, self._table(motion, t_start, t_end, h, u), flows)
+            self._advance(h, u, t_start, t_end, self._table(motion, t_start, t_end, h, u),
+                          sources)
+        else:
+            self._source_passed = np.zeros(sources.n_groups)
         return h, u
 
+    def _sources(self, sources, opening_flow):
+        """The CellSources of a run: ``sources``' groups, then ``opening_flow``'s sides."""
+        if sources is None:
+            sources = CellSources.none()
+        if not isinstance(sources, CellSources):
+            raise TypeError(f"sources = {sources!r}: must be a sloshing.sources.CellSources")
+        sources.check_cells(self.n_cells)
+        groups = [(sources.cells[a:b], sources.weights[a:b], rate, velocity)
+                  for a, b, rate, velocity in zip(sources.offsets[:-1], sources.offsets[1:],
+                                                  sources.rates, sources.velocities)]
+        for index, (discharge, velocity) in enumerate(self._opening_flows(opening_flow)):
+            if discharge != 0.0:
+                groups.append(([0 if index == 0 else self.n_cells - 1], [1.0], discharge,
+                               (0.0, velocity)))
+        return CellSources.of(groups) if groups else sources
+
     def _opening_flows(self, opening_flow):
-        """The kernel's opening-flow vector (OPENING_*) from run's ``opening_flow``."""
-        flows = np.zeros(4)
+        """(discharge m^2/s, entry velocity m/s) per side (y_min, y_max) from run's
+        ``opening_flow``."""
+        flows = [(0.0, 0.0), (0.0, 0.0)]
         if opening_flow is None:
             return flows
         if not isinstance(opening_flow, dict) or not set(opening_flow) <= set(_SIDES):
@@ -328,8 +361,7 @@ class Glimm1D:
             if discharge != 0.0 and self._boundary_codes[index] != k.BOUNDARY_WALL:
                 raise ValueError(f"opening_flow[{side!r}]: the {side} side is open; openings "
                                  "are in walls")
-            flows[2 * index] = discharge
-            flows[2 * index + 1] = velocity
+            flows[index] = (discharge, velocity)
         return flows
 
     def solve(self, h0, u0, output_times, motion=None):

@@ -187,3 +187,43 @@ def test_a_dry_tank_fills_through_an_opening_without_error():
     solver = Glimm1D(32, 4.0, g=GRAVITY)
     h, u = solver.run(np.zeros(32), np.zeros(32), 5.0, opening_flow={"y_min": 0.2})
     assert solver.volume(h) == pytest.approx(0.2 * 5.0, rel=1e-12)
+
+
+def test_cell_sources_through_the_floor_are_counted_per_group():
+    """Openings anywhere (``CellSources``): a floor inlet spread over 6 cells (0.04 m^2/s per
+    metre, entering at rest) and a drain under 3 cells that takes more than they can hold,
+    while the tank rolls. Reference: the source contract (sloshing/sources.py) - the inlet passes
+    rate x time exactly (rel 1e-12: the sum of equal steps), the drain no more than the water
+    it finds, every group's passed volume is reported, their sum is ``opening_volume`` and the
+    volume is the start volume plus it to rounding (rel 1e-12, the correction's target)."""
+    from sloshing.sources import CellSources, footprint_weights
+    solver = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z)
+    h, u = solver.hydrostatic_state(fill_depth=0.5)
+    volume0 = solver.volume(h)
+    edges = solver.center_y - 0.5 * solver.length + solver.cell_width * np.arange(129)
+    inlet_cells, inlet_weights = footprint_weights(-3.0, 3.0, edges)
+    assert inlet_weights.sum() == pytest.approx(6.0, rel=1e-12)
+    sources = CellSources.of([(inlet_cells, inlet_weights, 0.04, (0.0, 0.0)),
+                              ([100, 101, 102], [1.0, 1.0, 1.0], -30.0, (0.0, 0.0))])
+    roll = HarmonicRoll(math.radians(3.0), 12.0, ramp_time=12.0)
+    h, u = solver.run(h, u, 10.0, roll, sources=sources)
+    inlet, drain = solver.source_passed
+    assert inlet == pytest.approx(0.04 * 10.0, rel=1e-12)
+    assert drain < 0.0 and -drain < volume0 + inlet       # limited: it asked for 300 m^2/m
+    assert solver.opening_volume == pytest.approx(inlet + drain, rel=1e-12)
+    assert np.all(h >= 0.0)
+    assert solver.volume(h) == pytest.approx(volume0 + solver.opening_volume, rel=1e-12)
+
+
+def test_cell_sources_are_checked():
+    from sloshing.sources import CellSources
+    solver = Glimm1D(16, 1.0)
+    with pytest.raises(ValueError, match="source cell 16"):
+        solver.run(np.ones(16), np.zeros(16), 0.1, sources=CellSources.of([([16], [1.0], 0.1,
+                                                                              (0.0, 0.0))]))
+    with pytest.raises(TypeError, match="CellSources"):
+        solver.run(np.ones(16), np.zeros(16), 0.1, sources={"y_min": 0.1})
+    with pytest.raises(ValueError, match="weights"):
+        CellSources.of([([1, 2], [0.0, 0.0], 0.1, (0.0, 0.0))])
+    with pytest.raises(ValueError, match="finite"):
+        CellSources.of([([1], [1.0], math.nan, (0.0, 0.0))])
