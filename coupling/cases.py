@@ -22,7 +22,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # only), atmospheric_pressure_pa, substeps
     [[compartments]]       # zero or more boxes (name, x_min_m, x_max_m, y_min_m, y_max_m,
                            # floor_above_keel_m, ceiling_above_keel_m required; fill_depth_m,
-                           # air_pipe, model = "quasi-static" | "swe1d", cells, jet_inflow)
+                           # air_pipe, model = "quasi-static" | "swe1d" | "swe2d", cells,
+                           # cells_x, jet_inflow)
     [[openings]]           # zero or more (name, first, second, plane, center_y_m,
                            # center_z_above_keel_m required; shape and its sizes, center_x_m,
                            # side_angle_deg, discharge_coefficient)
@@ -158,7 +159,7 @@ DEFAULT_DISCHARGE_COEFFICIENT = 0.68
 # the waves; and the draining-bucket opening type 1 (3 cm x 3 cm square) of the seed, 0.694.
 DISCHARGE_PRESETS = {"inflow-only": 1.4, "both-sides": 0.8, "away-from-waves": 1.0,
                      "bucket-type-1": 0.694}
-COMPARTMENT_MODELS = ("quasi-static", "swe1d")
+COMPARTMENT_MODELS = ("quasi-static", "swe1d", "swe2d")
 
 
 @dataclass(frozen=True)
@@ -180,9 +181,10 @@ class CompartmentCase:
     ceiling_above_keel_m: float
     fill_depth_m: float = 0.0            # water at rest upright at the start
     air_pipe: bool = False               # vents to the atmosphere whatever its water does
-    model: str = "quasi-static"          # quasi-static | swe1d (water across the deck)
-    cells: int = 64                      # swe1d: cells across the compartment
-    jet_inflow: bool = True              # swe1d: inflow brings its jet speed across the deck
+    model: str = "quasi-static"          # quasi-static | swe1d (across the deck) | swe2d (its floor)
+    cells: int = 64                      # swe1d, swe2d: cells across the compartment (y)
+    cells_x: int = 8                     # swe2d: cells along it (x)
+    jet_inflow: bool = True              # swe1d, swe2d: inflow through a wall brings its jet speed
 
 
 @dataclass(frozen=True)
@@ -456,9 +458,14 @@ def _validate_flooding(case):
         if c.model not in COMPARTMENT_MODELS:
             raise CaseError(f"{where}.model = {c.model!r}: must be one of "
                             f"{', '.join(COMPARTMENT_MODELS)}")
-        if isinstance(c.cells, bool) or not isinstance(c.cells, int) \
-                or not 2 <= c.cells <= 100_000:
-            raise CaseError(f"{where}.cells = {c.cells!r}: must be an integer in 2..100000")
+        for key in ("cells", "cells_x"):
+            value = getattr(c, key)
+            if isinstance(value, bool) or not isinstance(value, int) \
+                    or not 2 <= value <= 100_000:
+                raise CaseError(f"{where}.{key} = {value!r}: must be an integer in 2..100000")
+        if c.model == "swe2d" and c.cells * c.cells_x > MAX_DECK_CELLS:
+            raise CaseError(f"{where}.cells_x = {c.cells_x!r}: cells_x * cells = "
+                            f"{c.cells * c.cells_x} must be at most {MAX_DECK_CELLS} (swe2d)")
     opening_names = set()
     for i, o in enumerate(case.openings):
         where = f"openings[{i}]"
@@ -478,14 +485,6 @@ def _validate_flooding(case):
             raise CaseError(f"{where}.second = {o.second!r}: must differ from first")
         _validate_opening(where, o, [names[n] for n in (o.first, o.second) if n in names],
                           o.first == SEA_NAME, ship)
-        swe = [n for n in (o.first, o.second) if n in names and names[n].model == "swe1d"]
-        if len(swe) == 2:
-            raise CaseError(f"{where}: joins two swe1d compartments ({swe[0]!r}, {swe[1]!r}); "
-                            "not modelled (one side must be the sea or quasi-static)")
-        if swe and o.plane != "side":
-            raise CaseError(f"{where}.plane = {o.plane!r}: the swe1d compartment {swe[0]!r} takes "
-                            "openings in its side walls only (plane = \"side\", on its y_min_m "
-                            "or y_max_m)")
 
 
 _PLANE_FACES = {   # plane: (centre key, compartment faces, hull faces, in-plane axes)

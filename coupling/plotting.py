@@ -72,11 +72,12 @@ def _flooding(variables):
     t = _values(variables, "time")
     names = [str(n) for n in variables["compartment"]["values"]]
     panels = 4 if "opening_flow" in variables else 3
-    surface = variables.get(COMPARTMENT_SURFACE)
+    surface = variables.get(COMPARTMENT_SURFACE, variables.get(COMPARTMENT_DEPTH))
     if surface is None or np.asarray(surface["values"]).shape[0] == 0:
         figure, axes = plt.subplots(panels, 1, figsize=(8, 2.3 * panels + 0.5), sharex=True)
     else:
-        # the swe1d compartment's depth across it at a few snapshots, under the time series
+        # the shallow-water compartment's depth across it at a few snapshots, under the time
+        # series
         figure = plt.figure(figsize=(8, 2.3 * (panels + 1) + 0.5))
         grid = figure.add_gridspec(panels + 1, 1)
         axes = [figure.add_subplot(grid[0])]
@@ -112,17 +113,23 @@ def _flooding(variables):
 
 RAO_NEEDS = ("roll_rao_deg_per_m", "heave_rao")
 COMPARTMENT_SURFACE = "compartment_surface"     # snapshots of a swe1d compartment's depth
+COMPARTMENT_DEPTH = "compartment_depth"         # ... of a swe2d compartment's (x, y) depth
 
 
 def _surfaces(variables, ax):
-    """Depth across the swe1d compartment at DEFAULT_MAPS evenly spaced snapshots."""
-    depth = _values(variables, COMPARTMENT_SURFACE)
+    """Depth across the shallow-water compartment at DEFAULT_MAPS evenly spaced snapshots (a
+    swe2d compartment's averaged along x)."""
     times = _values(variables, "time_snapshot")
-    y = _values(variables, "cell")
+    if COMPARTMENT_SURFACE in variables:
+        depth, y = _values(variables, COMPARTMENT_SURFACE), _values(variables, "cell")
+        what = "swe1d compartment"
+    else:
+        depth, y = _values(variables, COMPARTMENT_DEPTH).mean(axis=1), _values(variables, "y")
+        what = "swe2d compartment (mean along x)"
     for i in np.unique(np.round(np.linspace(0, times.size - 1,
                                             min(DEFAULT_MAPS, times.size))).astype(int)):
         ax.plot(y, depth[i], lw=1.2, label=f"t = {times[i]:.1f} s")
-    ax.set_xlabel("y across the swe1d compartment, ship axes (m, + to port)")
+    ax.set_xlabel(f"y across the {what}, ship axes (m, + to port)")
     ax.set_ylabel("depth above\nits floor (m)")
     ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)

@@ -24,8 +24,8 @@ from .archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Label
 from .cases import SEA_NAME, CaseError, with_overrides
 from .coupled import CoupledShip, simulate_coupled, tank_motion
 from .fluids import Tank, make_fluid
-from .flooding import (SEA, BoxCompartment, FloodingGraph, FloodWater, Opening, Pose, Shape,
-                       SweCompartment)
+from .flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater, Opening,
+                       Pose, Shape, SweCompartment)
 
 logger = logging.getLogger(__name__)
 
@@ -70,8 +70,8 @@ SNAPSHOT_VARIABLES = {
 FLOODING_VARIABLES = {
     "compartment_volume": Variable("m3", "water volume in the compartment", axis="compartment"),
     "compartment_level": Variable("m", "earth height of the compartment's free surface above "
-                                       "the calm waterline (its lowest point when empty; swe1d: "
-                                       "the mean level, of the plane holding its volume)",
+                                       "the calm waterline (its lowest point when empty; swe1d, "
+                                       "swe2d: the mean level, of the plane holding its volume)",
                                   axis="compartment"),
     "air_pressure": Variable("Pa", "gauge pressure of the compartment's air (0 while it vents; "
                                    "isothermal Boyle law while trapped)", axis="compartment"),
@@ -84,10 +84,15 @@ FLOODING_VARIABLES = {
                                axis="opening"),
 }
 FLOODING_LABELS = ("compartment name (from the case)", "opening name (from the case)")
-# Snapshots of a case's one swe1d compartment (when no tank has snapshots of its own).
-COMPARTMENT_SURFACE = ("compartment_surface",
-                       Variable("m", "water depth above the floor across the swe1d compartment "
-                                     "(cell centres, y from the centre line)"))
+# Snapshots of a case's one shallow-water compartment (when no tank has snapshots of its own).
+COMPARTMENT_SNAPSHOTS = {
+    "swe1d": ("compartment_surface",
+              Variable("m", "water depth above the floor across the swe1d compartment (cell "
+                            "centres, y from the centre line)")),
+    "swe2d": ("compartment_depth",
+              Variable("m", "water depth above the floor of the swe2d compartment on its grid "
+                            "(cell centres x, y, ship axes)")),
+}
 
 
 @dataclass
@@ -135,8 +140,13 @@ def flooding_of(case, reference_z, sea=None):
         box = (c.name, c.x_min_m, c.x_max_m, c.y_min_m, c.y_max_m,
                c.floor_above_keel_m - reference_z, c.ceiling_above_keel_m - reference_z,
                c.air_pipe, c.fill_depth_m * (c.x_max_m - c.x_min_m) * (c.y_max_m - c.y_min_m))
-        compartments.append(SweCompartment(*box, cells=c.cells, jet=c.jet_inflow)
-                            if c.model == "swe1d" else BoxCompartment(*box))
+        if c.model == "swe1d":
+            compartments.append(SweCompartment(*box, cells=c.cells, jet=c.jet_inflow))
+        elif c.model == "swe2d":
+            compartments.append(DeckCompartment(*box, cells=c.cells, cells_x=c.cells_x,
+                                                jet=c.jet_inflow))
+        else:
+            compartments.append(BoxCompartment(*box))
     openings = [Opening(o.name, SEA if o.first == SEA_NAME else index[o.first], index[o.second],
                         Shape(o.shape, width=o.width_m, height=o.height_m,
                               diameter=o.diameter_m, side_angle=math.radians(o.side_angle_deg)),
@@ -233,13 +243,7 @@ def _open_archive(case, output, attributes, snapshot_interval):
     if with_snapshots:
         snapshots = _snapshot_layout(case)
     elif snapshot_interval > 0 and len(_swe_compartments(case)) == 1:
-        # the one swe1d compartment's surface (one cross-section, cells across its breadth)
-        c = _swe_compartments(case)[0]
-        cell_y = Glimm1D(c.cells, c.y_max_m - c.y_min_m,
-                         center_y=0.5 * (c.y_min_m + c.y_max_m)).cell_y
-        snapshots = Snapshots(cell=cell_y, cell_long_name="cell-centre position y across the "
-                              f"swe1d compartment {c.name!r}, ship axes",
-                              variables=dict([COMPARTMENT_SURFACE]))
+        snapshots = _compartment_snapshot_layout(_swe_compartments(case)[0])
         with_snapshots = True
     variables = {**TIME_VARIABLES, **EXTRA_VARIABLES}
     if case.fluid.model == "swe2d" and case.tanks:
@@ -261,7 +265,25 @@ def _open_archive(case, output, attributes, snapshot_interval):
 
 
 def _swe_compartments(case):
-    return [c for c in case.compartments if c.model == "swe1d"]
+    return [c for c in case.compartments if c.model in COMPARTMENT_SNAPSHOTS]
+
+
+def _compartment_snapshot_layout(c):
+    """Snapshots of the one shallow-water compartment's depth: one cross-section (swe1d, cells
+    across its breadth) or its deck grid (swe2d)."""
+    breadth, center_y = c.y_max_m - c.y_min_m, 0.5 * (c.y_min_m + c.y_max_m)
+    variables = dict([COMPARTMENT_SNAPSHOTS[c.model]])
+    if c.model == "swe1d":
+        cell_y = Glimm1D(c.cells, breadth, center_y=center_y).cell_y
+        return Snapshots(cell=cell_y, cell_long_name="cell-centre position y across the "
+                         f"swe1d compartment {c.name!r}, ship axes", variables=variables)
+    deck = Glimm2D(c.cells_x, c.cells, c.x_max_m - c.x_min_m, breadth, center_y=center_y,
+                   center_x=0.5 * (c.x_min_m + c.x_max_m))
+    return Snapshots(variables=variables, axes={
+        "x": Axis(deck.cell_x, "m", f"cell-centre position x in the swe2d compartment "
+                                    f"{c.name!r}, ship axes (+ forward of G)"),
+        "y": Axis(deck.cell_y, "m", f"cell-centre position y in the swe2d compartment "
+                                    f"{c.name!r}, ship axes (+ to port of G)")})
 
 
 def _flooding_record(graph, t, pose):
@@ -326,8 +348,9 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                                            **{snapshot_name: fluids[0].surface()})
                 else:
                     k = flood.graph.swe[0]
+                    name = COMPARTMENT_SNAPSHOTS[flood.graph.compartments[k].model][0]
                     writer.append_snapshot(time_snapshot=t, **{
-                        COMPARTMENT_SURFACE[0]: flood.graph.swe_states[k][0].copy()})
+                        name: flood.graph.swe_states[k][0].copy()})
                 next_snapshot[0] += snapshot_interval
 
         history = simulate_coupled(coupled, duration, record_every, progress, on_record)

@@ -548,11 +548,13 @@ def _change_level(depth, level_change):
 def correct_volume(depth, velocity, cell_width, target_volume, total_depth=-1.0, n_wet=-1):
     """Restore the volume to ``target_volume`` (m^3 per m) by a uniform change of level over the
     wet cells (a level change keeps a surface that is in equilibrium in equilibrium). A lowering
-    that empties a cell is repeated over the cells still wet. ``total_depth`` (sum of the depths,
-    m) and ``n_wet`` may be given when the caller has just formed them. Returns the volume added
-    (m^3 per m)."""
+    that empties a cell is repeated over the cells still wet until the target is met: every
+    repetition empties at least one more cell, so there are at most as many as cells (a thin
+    layer spreading over a dry floor can need more than a few). ``total_depth`` (sum of the
+    depths, m) and ``n_wet`` may be given when the caller has just formed them. Returns the
+    volume added (m^3 per m)."""
     added = 0.0
-    for _ in range(4):
+    for _ in range(depth.shape[0] + 1):
         if n_wet < 0:
             total_depth = 0.0
             n_wet = 0

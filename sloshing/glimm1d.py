@@ -243,9 +243,10 @@ class Glimm1D:
             bad = int(np.flatnonzero(~np.isfinite(u))[0])
             raise ValueError(f"u0[{bad}] = {float(u[bad])!r}: velocities must be finite (m/s)")
         dry = h < self.dry_depth
+        dropped = float(np.sum(h[dry])) * self.cell_width
         h[dry] = 0.0
         u[dry] = 0.0
-        return h, u
+        return h, u, dropped
 
     def _warn_fill_ratio(self, h):
         if self._warned_fill_ratio or self._boundary_codes != _WALLS:
@@ -269,8 +270,12 @@ class Glimm1D:
         return motion_table(motion, t_start, t_end, spacing)
 
     # ---- time stepping -----------------------------------------------------------------------
-    def _advance(self, h, u, t_start, t_end, table, sources=None):
-        volume = k.volume_of(h, self.cell_width)
+    def _advance(self, h, u, t_start, t_end, table, sources=None, dropped=0.0):
+        # ``dropped``: the water of the cells below dry_depth that ``_state`` set dry (a state
+        # this solver handed back can hold some: a source's trickle onto a dry floor); it stays
+        # in the volume target, so the correction gives it back to the wet cells.
+        volume = k.volume_of(h, self.cell_width) + dropped
+        self._diagnostics[k.DIAG_CLIPPED_VOLUME] += dropped
         if sources is None:
             sources = CellSources.none()
         passed = np.zeros(sources.n_groups)
@@ -317,11 +322,11 @@ class Glimm1D:
         if t_end < t_start:
             raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
         sources = self._sources(sources, opening_flow)
-        h, u = self._state(h0, u0)
+        h, u, dropped = self._state(h0, u0)
         self._warn_fill_ratio(h)
         if t_end > t_start:
             self._advance(h, u, t_start, t_end, self._table(motion, t_start, t_end, h, u),
-                          sources)
+                          sources, dropped)
         else:
             self._source_passed = np.zeros(sources.n_groups)
         return h, u
@@ -371,7 +376,7 @@ class Glimm1D:
         if times.ndim != 1 or times.size < 1 or not np.all(np.isfinite(times)) \
                 or np.any(np.diff(times) <= 0.0):
             raise ValueError("output_times must be a finite, strictly increasing 1-D sequence (s)")
-        h, u = self._state(h0, u0)
+        h, u, dropped = self._state(h0, u0)
         self._warn_fill_ratio(h)
         table = self._table(motion, times[0], times[-1], h, u)
         n = times.size
@@ -381,7 +386,8 @@ class Glimm1D:
         volume = np.empty(n)
         for i, t in enumerate(times):
             if i > 0:
-                self._advance(h, u, times[i - 1], t, table)
+                self._advance(h, u, times[i - 1], t, table, dropped=dropped)
+                dropped = 0.0
             depth[i] = h
             velocity[i] = u
             loads[i] = self.loads(h, u, motion_at(motion, t))

@@ -114,3 +114,22 @@ def footprint_weights(low, high, cell_edges):
     overlap = np.clip(np.minimum(edges[1:], high) - np.maximum(edges[:-1], low), 0.0, None)
     cells = np.flatnonzero(overlap > 0.0)
     return cells, overlap[cells]
+
+
+def lower_level(depth, velocities, cell_size, volume):
+    """A layer's state with ``volume`` taken away by a uniform lowering of its level over the
+    wet cells (a level change keeps a surface in equilibrium in equilibrium; cells that empty
+    lose their velocity): for water an opening delivered that its other side could not give
+    after all. ``depth`` and ``velocities`` (a tuple of arrays shaped like it) are not changed;
+    ``cell_size`` as for the rates (cell width in 1-D, m, with volumes per metre; cell area in
+    2-D). Returns (depth, velocities, volume removed)."""
+    from ._kernels import correct_volume
+    flat = np.array(depth, dtype=float).ravel()
+    before = float(np.sum(flat)) * cell_size
+    scratch = np.zeros_like(flat)
+    correct_volume(flat, scratch, float(cell_size), max(before - float(volume), 0.0))
+    removed = before - float(np.sum(flat)) * cell_size
+    new_depth = flat.reshape(np.shape(depth))
+    dry = new_depth <= 0.0
+    new_velocities = tuple(np.where(dry, 0.0, v) for v in velocities)
+    return new_depth, new_velocities, removed

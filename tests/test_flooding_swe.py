@@ -197,16 +197,13 @@ def write_case(tmp_path, change):
 
 @pytest.mark.parametrize("change, message", [
     (lambda r: r["compartments"][0].update(model="swe3d"),
-     "compartments[0].model = 'swe3d': must be one of quasi-static, swe1d"),
+     "compartments[0].model = 'swe3d': must be one of quasi-static, swe1d, swe2d"),
     (lambda r: r["compartments"][0].update(cells=1),
      "compartments[0].cells = 1: must be an integer in 2..100000"),
     (lambda r: r["compartments"][0].update(cells=12.5),
      "compartments[0].cells"),
-    (lambda r: (r["compartments"][0].update(ceiling_above_keel_m=5.0),      # a deck hatch
-                r["openings"][0].update(plane="horizontal", center_y_m=0.0, width_m=1.0,
-                                        height_m=1.0, center_z_above_keel_m=5.0)),
-     "openings[0].plane = 'horizontal': the swe1d compartment 'tween deck' takes openings in "
-     "its side walls only"),
+    (lambda r: r["compartments"][0].update(model="swe2d", cells=1000, cells_x=1001),
+     "compartments[0].cells_x = 1001: cells_x * cells = 1001000 must be at most 1000000"),
 ])
 def test_bad_swe1d_input_is_one_line_and_exit_code_2(tmp_path, capsys, change, message):
     path = write_case(tmp_path, change)
@@ -216,11 +213,3 @@ def test_bad_swe1d_input_is_one_line_and_exit_code_2(tmp_path, capsys, change, m
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and message in err
     assert not (tmp_path / "x.h5").exists()
-
-
-def test_two_swe1d_compartments_joined_are_refused(tmp_path):
-    raw = raw_case("box-flooding")
-    for c in raw["compartments"]:
-        c["model"] = "swe1d"
-    with pytest.raises(CaseError, match="joins two swe1d compartments"):
-        parse_case(toml_of(raw))

@@ -126,9 +126,6 @@ class BoxCompartment:
         return volume / self.plan_area
 
 
-SWE_SIDES = ("y_min", "y_max")
-
-
 @dataclass(frozen=True)
 class SweCompartment(BoxCompartment):
     """A box compartment whose water moves across the deck: one Glimm1D cross-section over the
@@ -136,59 +133,238 @@ class SweCompartment(BoxCompartment):
     its length (x extent), exactly as ``coupling.fluids.SweWater`` treats a tank (its loads,
     volume and energy per metre times the length; the object is in ``water``).
 
-    Openings of such a compartment lie in its side walls (its y_min and y_max planes): their
-    flow enters or leaves the wall cell through ``Glimm1D.run(opening_flow=...)``. The inside
-    head at such an opening is the earth height of the wall cell's surface (its centre y and
-    floor plus local depth, at the heel), not a plane. ``level`` (the graph's mean level, as
-    archived) is the quasi-static plane holding the same volume.
+    Openings (any plane) feed or drain the cells next to them as cell sources
+    (``sloshing.sources``; ``footprint``): a side-wall opening its wall cell, an end-bulkhead or
+    floor / deck-head opening the cells under its extent across the ship (the section is the
+    same along the length, so the water spreads over it). The inside head at an opening is the
+    earth height of the water surface over those cells (``opening_level``), not a plane;
+    ``level`` (the graph's mean level, as archived) is the quasi-static plane holding the same
+    volume.
 
-    ``jet``: inflow brings the mean ideal jet speed (|Q| / (Cd x wetted area), i.e. the
-    area-mean of sqrt(2 g |dh|)) across the deck, pointing into the compartment; otherwise
-    none (v = 0)."""
+    The state the graph carries is a tuple (depth, velocity across) of the solver's cells.
+
+    ``jet``: inflow through a side wall brings the mean ideal jet speed (|Q| / (Cd x wetted
+    area), i.e. the area-mean of sqrt(2 g |dh|)) across the deck, pointing into the compartment;
+    through the floor, the deck head or an end bulkhead (a jet along the ship, which one
+    cross-section cannot carry), and with ``jet`` off, none (v = 0)."""
     cells: int = 64
     jet: bool = True
     model = "swe1d"
 
     def __post_init__(self):
         super().__post_init__()
-        if int(self.cells) != self.cells or not 2 <= self.cells <= 100_000:
-            raise CompartmentError(f"compartment {self.name!r}: cells = {self.cells!r} must be an "
-                                   "integer in 2..100000")
-        from ..fluids import SweWater, Tank
-        tank = Tank(breadth=self.breadth, length=self.length, height=self.height,
-                    floor_z=self.floor, fill_depth=self.depth_upright(self.initial_volume),
-                    center_y=0.5 * (self.y_min + self.y_max))
-        object.__setattr__(self, "water", SweWater(tank, n_cells=int(self.cells)))
-        self.water.velocity = np.zeros(int(self.cells))
+        self._check_cells("cells", self.cells)
+        from ..fluids import SweWater
+        object.__setattr__(self, "water", SweWater(self._tank(), n_cells=int(self.cells)))
+        object.__setattr__(self, "_footprints", {})
         self.start_water(0.0)
 
-    def start_water(self, roll):
-        """The water at rest in the heel ``roll`` holding the initial volume."""
-        if self.initial_volume > 0.0:
-            depth, velocity = self.water.solver.hydrostatic_state(
-                volume=self.initial_volume / self.length, motion=_tank_motion(roll))
-        else:
-            depth, velocity = np.zeros(int(self.cells)), np.zeros(int(self.cells))
-        self.water.depth, self.water.velocity = depth, velocity
+    def _check_cells(self, name, value):
+        if int(value) != value or not 2 <= value <= 100_000:
+            raise CompartmentError(f"compartment {self.name!r}: {name} = {value!r} must be an "
+                                   "integer in 2..100000")
+
+    def _tank(self):
+        from ..fluids import Tank
+        return Tank(breadth=self.breadth, length=self.length, height=self.height,
+                    floor_z=self.floor, fill_depth=self.depth_upright(self.initial_volume),
+                    center_y=0.5 * (self.y_min + self.y_max))
 
     @property
     def solver(self):
         return self.water.solver
 
-    def wall_cell(self, side):
-        return 0 if side == "y_min" else int(self.cells) - 1
+    def state(self):
+        """The water's state as the graph carries it: (depth, *velocities) of the solver."""
+        return (self.water.depth.copy(), *(v.copy() for v in self.water.velocities))
 
-    def wall_level(self, side, depth, roll):
-        """Earth height (relative to O) of the water surface over the wall cell at ``side``
-        (its floor when dry)."""
-        cell = self.wall_cell(side)
-        y = float(self.solver.cell_y[cell])
-        return y * math.sin(roll) + (self.floor + float(depth[cell])) * math.cos(roll)
+    def set_state(self, state):
+        self.water.depth, *velocities = state
+        self.water.velocities = tuple(velocities)
 
-    def side_of(self, opening):
-        """The side wall ("y_min" / "y_max") an opening lies in."""
-        y = opening.center[1]
-        return "y_min" if abs(y - self.y_min) <= abs(y - self.y_max) else "y_max"
+    def start_water(self, roll):
+        """The water at rest in the heel ``roll`` holding the initial volume."""
+        if self.initial_volume > 0.0:
+            depth, *velocities = self.solver.hydrostatic_state(
+                volume=self.initial_volume / self._per_length, motion=_tank_motion(roll))
+        else:
+            depth = np.zeros(self._grid_shape)
+            velocities = [np.zeros(self._grid_shape) for _ in range(self._n_velocities)]
+        self.set_state((depth, *velocities))
+
+    # ---- the shape of the solver's grid -------------------------------------------------------
+    _n_velocities = 1
+
+    @property
+    def _per_length(self):
+        """From the solver's volumes and rates to the compartment's (m3): its length."""
+        return self.length
+
+    @property
+    def _grid_shape(self):
+        return (int(self.cells),)
+
+    def _cell_edges_y(self):
+        return self.y_min + self.breadth * np.arange(int(self.cells) + 1) / int(self.cells)
+
+    def surface_heights(self, depth, roll):
+        """Earth height (relative to O) of the water surface over every cell (flat; its floor
+        where dry)."""
+        y = np.broadcast_to(self.water.column_y, depth.shape).ravel()
+        return y * math.sin(roll) + (self.floor + depth.ravel()) * math.cos(roll)
+
+    # ---- openings -----------------------------------------------------------------------------
+    def wall_of(self, opening):
+        """The wall an opening in a side or transverse plane lies in: "y_min" / "y_max" (side)
+        or "x_min" / "x_max" (transverse); the floor or the ceiling for a horizontal one."""
+        x, y, z = opening.center
+        if opening.plane == "side":
+            return "y_min" if abs(y - self.y_min) <= abs(y - self.y_max) else "y_max"
+        if opening.plane == "transverse":
+            return "x_min" if abs(x - self.x_min) <= abs(x - self.x_max) else "x_max"
+        return "floor" if abs(z - self.floor) <= abs(z - self.ceiling) else "ceiling"
+
+    def _spans(self, opening):
+        """(x span, y span) of the opening's bounding box on the compartment's boundary."""
+        x, y, _ = opening.center
+        half_u, half_v = opening.shape.half_extent
+        if opening.plane == "side":            # u along x
+            return (x - half_u, x + half_u), (y, y)
+        if opening.plane == "transverse":      # u along y
+            return (x, x), (y - half_u, y + half_u)
+        return (x - half_u, x + half_u), (y - half_v, y + half_v)    # horizontal: u x, v y
+
+    def _footprint(self, opening):
+        from sloshing.sources import footprint_weights
+        wall = self.wall_of(opening)
+        if wall in ("y_min", "y_max"):
+            return np.array([0 if wall == "y_min" else int(self.cells) - 1]), np.array([1.0])
+        _, (low, high) = self._spans(opening)
+        return footprint_weights(low, high, self._cell_edges_y())
+
+    def footprint(self, opening):
+        """(flat cells, weights summing to 1) the opening feeds: its bounding box's overlap with
+        the cells next to it (see the class docstring)."""
+        key = opening.name
+        if key not in self._footprints:
+            cells, weights = self._footprint(opening)
+            self._footprints[key] = (cells, weights / np.sum(weights))
+        return self._footprints[key]
+
+    def opening_level(self, opening, state, roll):
+        """Earth height (relative to O) of the water surface at the opening: the weighted mean
+        over the cells it feeds (their floor where dry)."""
+        cells, weights = self.footprint(opening)
+        return float(np.dot(weights, self.surface_heights(state[0], roll)[cells]))
+
+    def entry_velocity(self, opening, speed):
+        """(u, v) m/s of water entering through the opening at ``speed``: into the compartment,
+        normal to the wall it lies in (side walls only for one cross-section)."""
+        if not self.jet:
+            return (0.0, 0.0)
+        return {"y_min": (0.0, speed), "y_max": (0.0, -speed)}.get(self.wall_of(opening),
+                                                                   (0.0, 0.0))
+
+    def run(self, state, t_start, t_end, motion, groups):
+        """Advance ``state`` from t_start to t_end along ``motion`` with the openings' flows
+        held: ``groups`` a list of (opening, flow m3/s + into the compartment, entry velocity
+        (u, v)). Returns (new state, volume each group passed, m3, + in)."""
+        from sloshing.sources import CellSources
+        sources = CellSources.of(
+            (*self.footprint(opening), flow / self._per_length, velocity)
+            for opening, flow, velocity in groups)
+        depth, *velocities = state
+        new = self.solver.run(depth, *velocities, t_end, motion=motion, t_start=t_start,
+                              sources=sources)
+        return tuple(new), self.solver.source_passed * self._per_length
+
+    def withdraw(self, state, volume):
+        """(``state`` with ``volume`` m3 taken away by a uniform lowering of the level over its
+        wet cells, the volume taken m3): water an opening delivered that its other side could
+        not give after all (``sloshing.sources.lower_level``)."""
+        from sloshing.sources import lower_level
+        depth, *velocities = state
+        cell_size = self.water.column_area / self._per_length
+        depth, velocities, removed = lower_level(depth, velocities, cell_size,
+                                                 volume / self._per_length)
+        return (depth, *velocities), removed * self._per_length
+
+    def loads_of(self, state, motion):
+        """Loads of the water in ``state`` (earth axes, N, N, N m about G): what the water of
+        ``water`` in that state exerts (``coupling.fluids``)."""
+        return self.water.loads_of(*state, motion)
+
+
+@dataclass(frozen=True)
+class DeckCompartment(SweCompartment):
+    """A box compartment whose water moves over its whole floor: a Glimm2D deck of ``cells_x``
+    cells along the ship and ``cells`` across it (``coupling.fluids.DeckWater``, the solver's
+    loads and volumes are totals). Openings feed the cells next to them: a side-wall opening the
+    wall cells along its length, an end-bulkhead one the end cells across its breadth, a floor /
+    deck-head one the cells under it (its bounding box's overlap). ``jet``: inflow through a
+    wall brings its mean jet speed normal to that wall, into the compartment. The state is
+    (depth, u along x, v across y) on the (cells_x, cells) grid."""
+    cells_x: int = 8
+    model = "swe2d"
+
+    def __post_init__(self):
+        BoxCompartment.__post_init__(self)
+        self._check_cells("cells", self.cells)
+        self._check_cells("cells_x", self.cells_x)
+        from ..fluids import DeckWater
+        water = DeckWater(self._tank(), n_cells_x=int(self.cells_x), n_cells_y=int(self.cells),
+                          center_x=0.5 * (self.x_min + self.x_max))
+        object.__setattr__(self, "water", water)
+        object.__setattr__(self, "_footprints", {})
+        self.start_water(0.0)
+
+    _n_velocities = 2
+
+    @property
+    def _per_length(self):
+        return 1.0
+
+    @property
+    def _grid_shape(self):
+        return (int(self.cells_x), int(self.cells))
+
+    def _cell_edges_x(self):
+        return self.x_min + self.length * np.arange(int(self.cells_x) + 1) / int(self.cells_x)
+
+    def _footprint(self, opening):
+        from sloshing.sources import footprint_weights
+        wall = self.wall_of(opening)
+        (x_low, x_high), (y_low, y_high) = self._spans(opening)
+        nx, ny = int(self.cells_x), int(self.cells)
+        if wall in ("y_min", "y_max"):
+            i, wi = footprint_weights(x_low, x_high, self._cell_edges_x())
+            j, wj = np.array([0 if wall == "y_min" else ny - 1]), np.array([1.0])
+        elif wall in ("x_min", "x_max"):
+            i, wi = np.array([0 if wall == "x_min" else nx - 1]), np.array([1.0])
+            j, wj = footprint_weights(y_low, y_high, self._cell_edges_y())
+        else:
+            i, wi = footprint_weights(x_low, x_high, self._cell_edges_x())
+            j, wj = footprint_weights(y_low, y_high, self._cell_edges_y())
+        return (i[:, None] * ny + j[None, :]).ravel(), (wi[:, None] * wj[None, :]).ravel()
+
+    def entry_velocity(self, opening, speed):
+        if not self.jet:
+            return (0.0, 0.0)
+        return {"y_min": (0.0, speed), "y_max": (0.0, -speed), "x_min": (speed, 0.0),
+                "x_max": (-speed, 0.0)}.get(self.wall_of(opening), (0.0, 0.0))
+
+    def loads_of(self, state, motion):
+        from ..fluids import ship_to_earth
+        loads = self.solver.loads(*state, motion)
+        earth_y, earth_z = ship_to_earth(motion.roll, loads.force_y, loads.force_z)
+        return np.array([earth_y, earth_z, loads.roll_moment])
+
+
+SHALLOW_WATER_MODELS = ("swe1d", "swe2d")
+
+
+def is_shallow_water(compartment):
+    return getattr(compartment, "model", "quasi-static") in SHALLOW_WATER_MODELS
 
 
 def _tank_motion(roll):

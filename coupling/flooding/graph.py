@@ -24,21 +24,24 @@ in waves. The flow law is continuous in the levels (the square root makes it non
 equal heads, where a fixed step can chatter by about (Cd a sqrt(2 g) dt / A)^2, far below a
 millimetre for the built-in cases).
 
-Shallow-water (swe1d) compartments (``SweCompartment``) cannot take Runge-Kutta sub-stages:
-their water is a Glimm1D state advanced in time. The split: every opening touching a swe1d
-compartment is "held" (explicit). Over each sub-step of length h its flow is evaluated once,
-from the state at the sub-step's start (the inside head at the swe1d side is the earth height of
-the wall cell's surface, plus the air's gauge pressure; the outside the sea or the quasi-static
-plane), and passed to ``Glimm1D.run(opening_flow=...)`` as q = Q / length on the wall it lies
-in, with the entering water's across-deck velocity (``SweCompartment.jet``). What the solver
-reports as passed (its ``opening_volume`` difference times the length, outflow limiting
-included) is the opening's passed volume, and the other side receives exactly that: in the
-sub-step's RK4 of the rest of the graph the held openings carry the constant rate passed / h.
-So every compartment's volume change is still the sum of its openings' passed volumes to
-round-off, and the swe1d solver's own volume (its correction holds start + opening_volume)
-equals the graph's to round-off. If both side walls lose water and the solver limits the outflow
-in the same sub-step, the shortfall is shared between them in proportion to the flows asked
-(exact in total, approximate per opening).
+Shallow-water compartments (``SweCompartment``, swe1d; ``DeckCompartment``, swe2d) cannot
+take Runge-Kutta sub-stages: their water is a Glimm state advanced in time. The split: every
+opening touching one is "held" (explicit). Over each sub-step of length h its flow is evaluated
+once, from the state at the sub-step's start (the inside head at a shallow-water side is the
+earth height of the water surface over the cells the opening feeds, plus the air's gauge
+pressure; at the other side the sea, the quasi-static plane or the other shallow-water
+surface), and handed to the solver as a cell source (``sloshing.sources``: the opening's
+footprint cells, its flow, and the entering water's velocity, ``SweCompartment.jet``). What the
+solver reports as passed per opening (outflow limiting included) is the opening's passed
+volume, and the other side receives exactly that: in the sub-step's RK4 of the rest of the
+graph the held openings carry the constant rate passed / h. Between two shallow-water spaces
+both solvers run with the same flow; if the giver's solver found less water than asked for,
+the taker returns the difference by a uniform lowering of its level (``withdraw``), so the two
+agree (what could not be returned, never seen, is counted in ``shortfall``). So every
+compartment's volume change is still the sum of its openings' passed volumes to round-off, and
+every solver's own volume (its correction holds its start + what its sources passed) equals
+the graph's to round-off. A shallow-water compartment with no openings is still advanced with
+the ship.
 
 Stability limit of the held flows: an explicit step of the square-root law overshoots equal
 heads, and chatters about them by about (Cd a sqrt(2 g) h / A)^2 (a the opening's area, A the
@@ -47,8 +50,7 @@ plan area of the swe1d compartment, in series with the other side's if that is a
 h_max = sqrt(tol) A / (Cd a sqrt(2 g)), tol = SWE_CHATTER_TOLERANCE = 1e-5 m: the wall cell
 answers a held flow faster than the whole plan area, so the chatter measured is larger than the
 estimate (a 2 x 1 m opening into 30 m2 at a 0.2 s coupling step: 0.75 mm after settling, 15 mm
-with tol = 1e-3 m). Openings between two swe1d compartments, and swe1d openings that are not in
-its side walls (floor, deck, end bulkheads) are refused.
+with tol = 1e-3 m).
 
 Entrapped air is found after every step: an opening is an air path when its highest point
 lies above the water on both its sides (an empty compartment has no water); compartments
@@ -63,7 +65,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .compartments import SWE_SIDES
+from .compartments import is_shallow_water
 from .openings import wetted_area
 
 SEA = -1
@@ -111,28 +113,18 @@ class FloodingGraph:
         self.time = 0.0
         self.mean_flow = None        # flows averaged over the last step (m3/s), as integrated
         # Shallow-water compartments and the openings that touch them (held over a sub-step).
-        self.swe = [k for k, c in enumerate(self.compartments)
-                    if getattr(c, "model", "quasi-static") == "swe1d"]
+        self.swe = [k for k, c in enumerate(self.compartments) if is_shallow_water(c)]
         self.held = np.zeros(n_o, dtype=bool)
-        self.wall = {}                  # (opening, compartment) -> "y_min" | "y_max"
+        self.touching = {k: [] for k in self.swe}      # compartment -> its openings
         for j, opening in enumerate(self.openings):
-            sides = [k for k in (opening.side_a, opening.side_b) if k in self.swe]
-            if not sides:
-                continue
-            if len(sides) == 2:
-                raise ValueError(f"opening {opening.name!r}: joins two swe1d compartments "
-                                 "(not modelled: one side must be the sea or quasi-static)")
-            k = sides[0]
-            if opening.plane != "side":
-                raise ValueError(f"opening {opening.name!r}: a {opening.plane} opening of the "
-                                 f"swe1d compartment {self.compartments[k].name!r} (only side-wall "
-                                 "openings, on its y_min / y_max planes, are modelled)")
-            self.held[j] = True
-            self.wall[j, k] = self.compartments[k].side_of(opening)
-        self.swe_states = {k: (self.compartments[k].water.depth.copy(),
-                               self.compartments[k].water.velocity.copy()) for k in self.swe}
+            for k in (opening.side_a, opening.side_b):
+                if k in self.touching:
+                    self.held[j] = True
+                    self.touching[k].append(j)
+        self.swe_states = {k: self.compartments[k].state() for k in self.swe}
         self.pending_states = None
         self.chatter_tolerance = SWE_CHATTER_TOLERANCE
+        self.shortfall = 0.0     # m3 an opening between two shallow-water spaces could not balance
 
     # ---- heads ---------------------------------------------------------------------------------
     def levels(self, volume, roll):
@@ -158,12 +150,12 @@ class FloodingGraph:
         return pressure
 
     def side_level(self, j, k, levels, roll, states=None):
-        """Water level of compartment k at opening j: the wall cell's surface for a swe1d
-        compartment (``states``: its (depth, velocity), the committed ones by default), else
-        the plane's ``levels[k]``."""
-        if (j, k) in self.wall:
-            depth = (self.swe_states if states is None else states)[k][0]
-            return self.compartments[k].wall_level(self.wall[j, k], depth, roll)
+        """Water level of compartment k at opening j: the surface over the cells the opening
+        feeds for a shallow-water compartment (``states``: its states, the committed ones by
+        default), else the plane's ``levels[k]``."""
+        if k in self.touching:
+            state = (self.swe_states if states is None else states)[k]
+            return self.compartments[k].opening_level(self.openings[j], state, roll)
         return levels[k]
 
     def flows(self, t, volume, pose, states=None, only=None):
@@ -196,70 +188,76 @@ class FloodingGraph:
     # ---- the shallow-water compartments ---------------------------------------------------------
     def swe_substeps(self, dt):
         """Sub-steps of a coupling step dt for the held (explicit) flows: none longer than
-        h_max = sqrt(tol) A / (Cd a sqrt(2 g)) for any held opening (area a) of a swe1d
-        compartment of plan area A, the step at which the explicit square-root law chatters
+        h_max = sqrt(tol) A / (Cd a sqrt(2 g)) for any held opening (area a) of a
+        shallow-water compartment of plan area A, the step at which the explicit square-root law chatters
         about equal heads by ``chatter_tolerance`` (m)."""
         if not np.any(self.held):
             return 1
         h_max = math.inf
-        for (j, k) in self.wall:
-            opening = self.openings[j]
-            area = self.compartments[k].plan_area
-            other = opening.side_b if opening.side_a == k else opening.side_a
-            if other != SEA:                       # two finite areas in series
-                area = 1.0 / (1.0 / area + 1.0 / self.compartments[other].plan_area)
-            h_max = min(h_max, math.sqrt(self.chatter_tolerance) * area
-                        / (opening.cd * opening.shape.area * math.sqrt(2.0 * self.g)))
+        for k, touching in self.touching.items():
+            for j in touching:
+                h_max = min(h_max, self._held_step(j, k))
         return max(1, int(math.ceil(dt / h_max * (1.0 - 1e-12))))
 
+    def _held_step(self, j, k):
+        """h_max of opening j at the shallow-water compartment k (``swe_substeps``)."""
+        opening = self.openings[j]
+        area = self.compartments[k].plan_area
+        other = opening.side_b if opening.side_a == k else opening.side_a
+        if other != SEA:                           # two finite areas in series
+            area = 1.0 / (1.0 / area + 1.0 / self.compartments[other].plan_area)
+        return (math.sqrt(self.chatter_tolerance) * area
+                / (opening.cd * opening.shape.area * math.sqrt(2.0 * self.g)))
+
+    def _jet_speed(self, j, t, volume, pose, states, flow):
+        """Mean ideal jet speed |Q| / (Cd x wetted area) of the flow ``flow`` through opening j,
+        the wetted area below the upstream level."""
+        opening = self.openings[j]
+        eta0, gradient = opening.height(pose.roll)
+        wet = wetted_area(opening.shape, eta0, gradient,
+                          self.upstream_level(j, t, volume, pose, states, flow))
+        return abs(flow) / (opening.cd * wet) if wet > 0.0 else 0.0
+
     def _run_swe(self, t, h, motion, volume, pose, states):
-        """The held flows from the state at t, run through the swe1d compartments over [t, t + h]:
-        returns (new states, the volume passed through every held opening over h, m3, + from
-        its first side to its second)."""
+        """The held flows from the state at t, run through the shallow-water compartments over
+        [t, t + h]: returns (new states, the volume passed through every held opening over h,
+        m3, + from its first side to its second)."""
         flow = self.flows(t, volume, pose, states, only=self.held)
-        passed = np.zeros(len(self.openings))
         new_states = dict(states)
+        delivered = {}                     # (opening, compartment) -> m3 into the compartment
         for k in self.swe:
             c = self.compartments[k]
-            length = c.length
-            sides = {side: [0.0, 0.0, 0.0] for side in SWE_SIDES}   # q, q_in, q_in v
-            into = {}
-            for (j, kk), side in self.wall.items():
-                if kk != k:
-                    continue
-                q = self.incidence[k, j] * flow[j] / length           # + into k, m2/s
-                into[j] = q
-                sides[side][0] += q
-                if q > 0.0 and c.jet:
-                    opening = self.openings[j]
-                    eta0, gradient = opening.height(pose.roll)
-                    wet = wetted_area(opening.shape, eta0, gradient,
-                                      self.upstream_level(j, t, volume, pose, states, flow[j]))
-                    speed = abs(flow[j]) / (opening.cd * wet) if wet > 0.0 else 0.0
-                    direction = 1.0 if side == "y_min" else -1.0
-                    sides[side][1] += q
-                    sides[side][2] += q * direction * speed
-                elif q > 0.0:
-                    sides[side][1] += q
-            if not into:
-                continue
-            opening_flow = {side: (q, (qv / q_in) if q_in > 0.0 else 0.0)
-                            for side, (q, q_in, qv) in sides.items() if q != 0.0}
-            before = c.solver.opening_volume
-            depth, velocity = states[k]
-            depth, velocity = c.solver.run(depth, velocity, t + h, motion=motion, t_start=t,
-                                           opening_flow=opening_flow)
-            new_states[k] = (depth, velocity)
-            delta = (c.solver.opening_volume - before) * length      # m3 into k, as passed
-            requested = {j: q * h * length for j, q in into.items()}
-            deficit = delta - sum(requested.values())               # > 0: outflow limited
-            outflow = {j: -v for j, v in requested.items() if v < 0.0}
-            total_out = sum(outflow.values())
-            for j, v in requested.items():
-                if j in outflow and total_out > 0.0:
-                    v += deficit * outflow[j] / total_out
-                passed[j] = self.incidence[k, j] * v
-            # the volumes through k's openings sum to the solver's delta to round-off
+            groups = []
+            for j in self.touching[k]:
+                into = self.incidence[k, j] * flow[j]                # m3/s into k
+                velocity = (0.0, 0.0)
+                if into > 0.0:
+                    velocity = c.entry_velocity(
+                        self.openings[j], self._jet_speed(j, t, volume, pose, states, flow[j]))
+                groups.append((self.openings[j], into, velocity))
+            new_states[k], passed = c.run(states[k], t, t + h, motion, groups)
+            for j, value in zip(self.touching[k], passed):
+                delivered[j, k] = value
+        passed = np.zeros(len(self.openings))
+        for j in np.flatnonzero(self.held):
+            opening = self.openings[j]
+            a, b = opening.side_a, opening.side_b
+            if (j, a) not in delivered:             # the sea or a quasi-static space on a
+                passed[j] = delivered[j, b]         # takes what b's solver passed
+            elif (j, b) not in delivered:
+                passed[j] = -delivered[j, a]
+            else:
+                # Two shallow-water spaces: the giver's solver may have found less water than
+                # the flow asked for (outflow limiting), the taker got all of it; the taker
+                # gives the difference back by a uniform lowering of its level.
+                giver, taker = (a, b) if delivered[j, b] > 0.0 else (b, a)
+                given, got = -delivered[j, giver], delivered[j, taker]
+                if got - given > 1e-12 * got:       # limited (not the two sums' rounding)
+                    new_states[taker], removed = self.compartments[taker].withdraw(
+                        new_states[taker], got - given)
+                    self.shortfall += (got - given) - removed
+                    got -= removed
+                passed[j] = got if taker == b else -got
         return new_states, passed
 
     # ---- stepping ------------------------------------------------------------------------------
@@ -277,7 +275,7 @@ class FloodingGraph:
         rate = np.zeros(len(self.openings))
         for k in range(n):
             t = t0 + k * h
-            if np.any(held):
+            if self.swe:
                 states, source = self._run_swe(t, h, motion, volume, pose_at(t), states)
                 rate = source / h
 
@@ -313,9 +311,8 @@ class FloodingGraph:
         self.volume, self.passed, self.time = volume, passed, t
         if self.pending_states is not None:
             self.swe_states = self.pending_states
-            for k, (depth, velocity) in self.swe_states.items():
-                water = self.compartments[k].water
-                water.depth, water.velocity = depth, velocity
+            for k, state in self.swe_states.items():
+                self.compartments[k].set_state(state)
             self.pending_states = None
         self.update_air(t, pose)
 
@@ -374,7 +371,7 @@ class FloodingGraph:
         for k in self.swe:
             c = self.compartments[k]
             c.start_water(pose.roll)
-            self.swe_states[k] = (c.water.depth.copy(), c.water.velocity.copy())
+            self.swe_states[k] = c.state()
         self.mean_flow = None
         self.update_air(t, pose)
 

@@ -5,8 +5,9 @@ at the instantaneous centroid (the box clipped by the earth-horizontal plane hol
 and the reaction of its mass carried as a rigid block there, at every Runge-Kutta stage, the
 rigid inertia solved implicitly with the ship's (``coupling.fluids``). No free-surface GM
 correction is applied on top: the shift of the centroid with heel is the free-surface effect
-(README, conventions: mass bookkeeping). The momentum of the water entering or leaving is not
-applied to the ship.
+(README, conventions: mass bookkeeping). Shallow-water compartments (swe1d, swe2d) give the
+loads of their own solver, exchanged once a step as for a dynamic tank. The momentum of the
+water entering or leaving is not applied to the ship.
 
 Coupling step (``coupling.coupled.CoupledShip``), from t0 to t1 = t0 + dt:
 
@@ -26,6 +27,7 @@ from ship.dynamics import HEAVE, ROLL, SWAY
 from sloshing import TankMotion
 
 from ..fluids import point_energy, rigid_mass_matrix, rigid_static_loads, ship_to_earth
+from .compartments import is_shallow_water
 from .graph import FloodingStopped, Pose
 
 
@@ -44,7 +46,7 @@ class FloodWater:
         self._pending = None
         self.status = ""
         self.swe = list(graph.swe)
-        self._swe_start = np.zeros(3)        # swe1d loads (+ rigid mass x acceleration) at t0
+        self._swe_start = np.zeros(3)        # shallow-water loads (+ rigid mass x acceleration) at t0
         self._swe_end = np.zeros(3)          # ... at t0 + dt, predicted
 
     def pose(self, state):
@@ -58,9 +60,9 @@ class FloodWater:
             self.graph.swe_states, self.graph.volume, state,
             np.zeros(3) if acceleration is None else acceleration)
 
-    # ---- the swe1d compartments: dynamic water, exchanged once a step ---------------------------
+    # ---- the shallow-water compartments: dynamic water, exchanged once a step -------------------
     def _swe_rigid_mass(self, volumes, roll):
-        """Mass matrix of the swe1d compartments' water as blocks at their resting centroids
+        """Mass matrix of the shallow-water compartments' water as blocks at their resting centroids
         (``coupling.fluids.FluidModel.rigid_mass`` with the current mass)."""
         total = np.zeros((3, 3))
         for k in self.swe:
@@ -74,7 +76,7 @@ class FloodWater:
         return total
 
     def _swe_load(self, states, volumes, state, acceleration):
-        """Full loads of the swe1d water in ``states`` at the motion plus its rigid mass times
+        """Full loads of the shallow water in ``states`` at the motion plus its rigid mass times
         the accelerations it was given (the part the ship solves implicitly), as
         ``coupling.coupled.CoupledShip`` treats a dynamic tank."""
         if not self.swe:
@@ -85,8 +87,7 @@ class FloodWater:
                             heave_acc=acceleration[HEAVE])
         total = self._swe_rigid_mass(volumes, state[ROLL]) @ acceleration
         for k in self.swe:
-            depth, velocity = states[k]
-            total = total + self.graph.compartments[k].water.loads_of(depth, velocity, motion)
+            total = total + self.graph.compartments[k].loads_of(states[k], motion)
         return total
 
     # ---- the step ------------------------------------------------------------------------------
@@ -119,7 +120,7 @@ class FloodWater:
         self._start, self._end = self.graph.volume.copy(), volume
         self._pending = (volume, passed)
         if self.swe:
-            # the swe1d water's loads at t1 on the predicted motion
+            # the shallow water's loads at t1 on the predicted motion
             tau = dt
             predicted = np.concatenate([position + tau * velocity
                                         + 0.5 * tau * tau * acceleration,
@@ -131,7 +132,7 @@ class FloodWater:
     def commit(self, t, state, acceleration=None):
         """Take the step's integrated state (the ship's step succeeded); False (and
         ``status``) if the flooding cannot go on. ``acceleration``: the ship's at t (for the
-        swe1d water's loads that start the next step)."""
+        shallow water's loads that start the next step)."""
         volume, passed = self._pending
         self._pending = None
         try:
@@ -165,7 +166,7 @@ class FloodWater:
         compartment with water."""
         out = []
         for compartment, volume in zip(self.graph.compartments, volumes):
-            if volume <= 0.0 or getattr(compartment, "model", "") == "swe1d":
+            if volume <= 0.0 or is_shallow_water(compartment):
                 continue
             mass = self.rho * volume
             depth = compartment.depth_upright(volume)
