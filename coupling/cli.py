@@ -266,6 +266,9 @@ def _run_scenario(args):
         if output is not None and output.exists():
             from .archive import read_archive
             data = read_archive(output)["variables"]
+            if "trim" in data:
+                print(f"    final trim {math.degrees(data['trim']['values'][-1]):+.3f} deg (+ bow "
+                      "down, quasi-static)")
             for k, name in enumerate(data["compartment"]["values"]):
                 print(f"    {name}: {data['compartment_volume']['values'][-1, k]:.4f} m3, level "
                       f"{data['compartment_level']['values'][-1, k]:+.4f} m above calm water, "

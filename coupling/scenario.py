@@ -82,6 +82,8 @@ FLOODING_VARIABLES = {
     "opening_volume": Variable("m3", "volume passed through the opening since the start, + "
                                      "into the ship or towards the second compartment named",
                                axis="opening"),
+    "trim": Variable("rad", "quasi-static trim of the ship from the flood water's longitudinal "
+                            "moment, + bow down (0 for a ship held fixed)"),
 }
 FLOODING_LABELS = ("compartment name (from the case)", "opening name (from the case)")
 # Snapshots of a case's one shallow-water compartment (when no tank has snapshots of its own).
@@ -157,6 +159,13 @@ def flooding_of(case, reference_z, sea=None):
     f = case.flooding
     return FloodingGraph(compartments, openings, sea, rho=RHO_SEA, g=GRAVITY,
                          p_atm=f.atmospheric_pressure_pa, substeps=f.substeps)
+
+
+def trim_stiffness(model):
+    """Delta g GM_L (N m/rad) of the ship model at its loaded draft: the hydrostatic restoring
+    moment per radian of trim (the prismatic hull trims about its mid-length, x = 0)."""
+    upright = model.hull.upright(model.displacement, model.vcg, model.rho)
+    return model.displacement * model.g * upright["GML"]
 
 
 def prepare(case):
@@ -288,9 +297,9 @@ def _compartment_snapshot_layout(c):
 
 def _flooding_record(graph, t, pose):
     """The flooding variables of one archive row (earth heights above the calm waterline)."""
-    levels = graph.levels(graph.volume, pose.roll) + pose.height
+    levels = graph.levels(graph.volume, pose.roll, pose.trim) + pose.height
     row = dict(compartment_volume=graph.volume.copy(), compartment_level=levels,
-               air_pressure=graph.air_pressure())
+               air_pressure=graph.air_pressure(), trim=pose.trim)
     if graph.openings:
         # The flow as integrated over the last step (the instantaneous one at the start): near
         # equal heads a fixed step leaves the square-root law chattering about its root, the
@@ -318,7 +327,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         flood = None
         if case.floods:
             model = prepared.strip.model
-            flood = FloodWater(flooding_of(case, model.vcg, sea), model.vcg, model.draft)
+            flood = FloodWater(flooding_of(case, model.vcg, sea), model.vcg, model.draft,
+                               trim_stiffness=trim_stiffness(model))
         coupled = CoupledShip(prepared.strip.model, fluids, time_step, state, waves,
                               flooding=flood)
         longitudinal = [f for f in fluids if hasattr(f, "longitudinal_loads")]

@@ -113,7 +113,9 @@ class PrismaticHull:
         return out if np.ndim(heel) else float(out[0])
 
     def upright(self, displacement, vcg, rho=1025.0):
-        """Upright particulars: draft T, KB, BM, GM (m) and waterplane area (m2)."""
+        """Upright particulars: draft T, KB, BM, GM (m), the longitudinal BML and GML (m; the
+        waterplane's inertia about its mid-length, width L^3 / 12, over the volume) and the
+        waterplane area (m2)."""
         area = displacement / (rho * self.length)
         level = self._level_for(0.0, area)
         _, _, z_b = self._submerged(0.0, level)
@@ -125,6 +127,7 @@ class PrismaticHull:
         inertia = self.length * width ** 3 / 12.0
         volume = area * self.length
         bm = inertia / volume
-        return {"draft": level, "KB": z_b, "BM": bm, "GM": z_b + bm - vcg,
-                "waterplane_area": self.length * width}
+        bml = width * self.length ** 3 / 12.0 / volume
+        return {"draft": level, "KB": z_b, "BM": bm, "GM": z_b + bm - vcg, "BML": bml,
+                "GML": z_b + bml - vcg, "waterplane_area": self.length * width}
 

@@ -191,3 +191,25 @@ def test_air_vents_through_a_neighbour_with_an_air_pipe():
     # Boyle in the pocket: half the air volume doubles the absolute pressure
     volume = np.array([8.0, 0.5 * b.capacity])
     assert graph.pressures(volume)[1] == pytest.approx(graph.p_atm, rel=1e-12)
+
+
+@pytest.mark.parametrize("plane", ["side", "transverse", "horizontal"])
+def test_opening_heights_follow_heel_and_trim(plane):
+    """Under heel and trim an opening's centre height and its gradient over the plane give the
+    earth height of every point of its outline (reference: the attitude R_y(trim) R_x(roll),
+    coupling.flooding.geometry.earth_height), to rounding (atol 1e-12 m); its top is the
+    highest of them (the polygon's corners)."""
+    from coupling.flooding import Opening, Shape
+    from coupling.flooding.geometry import earth_height
+    from coupling.flooding.openings import PLANE_AXES
+    opening = Opening("o", -1, 0, Shape("trapezoidal", width=1.0, height=0.6), plane,
+                      (12.0, -4.0, 1.5), 0.68)
+    roll, trim = math.radians(7.0), math.radians(-2.5)
+    eta0, gradient = opening.height(roll, trim)
+    points = opening.points()
+    expected = earth_height(points[:, 0], points[:, 1], points[:, 2], roll, trim)
+    index = {"x": 0, "y": 1, "z": 2}
+    u, v = (points[:, index[a]] - opening.center[index[a]] for a in PLANE_AXES[plane])
+    np.testing.assert_allclose(eta0 + gradient[0] * u + gradient[1] * v, expected, rtol=0,
+                               atol=1e-12)
+    assert opening.top(roll, trim) == pytest.approx(expected.max(), abs=1e-12)

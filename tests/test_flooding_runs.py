@@ -8,6 +8,7 @@ surface 0.276 m2: 25 -> 20 -> 15 -> 10 -> 5 cm above the opening at 0, 10.89, 22
 equilibrium of the same hull with the final flood water (exact polygon hydrostatics).
 """
 import math
+import tomllib
 
 import numpy as np
 import pytest
@@ -19,6 +20,8 @@ from coupling.cases import load_case, parse_case, with_overrides
 from coupling.cli import main
 from coupling.scenario import run_scenario
 from ship import PrismaticHull
+
+from test_flooding_swe import toml_of
 
 G, RHO = 9.81, 1025.0
 PUBLISHED_LEVELS = np.array([0.20, 0.15, 0.10, 0.05])           # m above the opening
@@ -286,3 +289,65 @@ def test_discharge_presets_resolve_to_their_coefficient(preset, value):
                                   f'discharge_preset = "{preset}"', 1))
     assert case.openings[0].discharge_coefficient == value
     assert parse_case(case.to_toml()).openings[0].discharge_coefficient == value
+
+
+def fore_flooding_case(duration):
+    """box-flooding's barge with one full-breadth compartment forward (x from 10 to 18 m,
+    floor 0.5 m, air pipe) flooded through the side damage: it settles bow down, upright."""
+    raw = tomllib.loads(BOX)
+    raw["compartments"] = [dict(raw["compartments"][0], name="fore", x_min_m=10.0,
+                                x_max_m=18.0, y_min_m=-6.0, y_max_m=6.0)]
+    raw["openings"] = [dict(raw["openings"][0], second="fore", center_x_m=14.0)]
+    raw["run"]["duration_s"] = duration
+    return parse_case(toml_of(raw))
+
+
+def free_trim_of_the_box(case, volume):
+    """Reference: the exact free-trim equilibrium of the wall-sided box (no bilge) carrying
+    ``volume`` m3 in its forward compartment, upright. The hull displaces L B T under the
+    trimmed waterline (mean draft T at mid-length, T = total mass / (rho L B)); its centre of
+    buoyancy is at x_B = L^2 tan(t) / (12 T), z_B = (T^2 + L^2 tan^2(t) / 12) / (2 T) (ship
+    axes, keel origin); the water's centroid comes from the exact box hydrostatics under the
+    trim (coupling.flooding.geometry); the trim t puts the total G and B on one vertical:
+    X_G = X_B with X = x cos(t) + z sin(t)."""
+    from coupling.flooding.geometry import box_level, box_water
+    s, c = case.ship, case.compartments[0]
+    mass_water = RHO * volume
+    total = s.mass_kg + mass_water
+    draft = total / (RHO * s.length_m * s.breadth_m)
+    box = (c.x_min_m, c.x_max_m, c.y_min_m, c.y_max_m, c.floor_above_keel_m,
+           c.ceiling_above_keel_m)
+
+    def imbalance(t):
+        _, (x_w, _, z_w) = box_water(*box, box_level(volume, *box, 0.0, t), 0.0, t)
+        x_g = mass_water * x_w / total
+        z_g = (s.mass_kg * s.vcg_m + mass_water * z_w) / total
+        x_b = s.length_m ** 2 * math.tan(t) / (12.0 * draft)
+        z_b = (draft ** 2 + s.length_m ** 2 * math.tan(t) ** 2 / 12.0) / (2.0 * draft)
+        return (x_g - x_b) * math.cos(t) + (z_g - z_b) * math.sin(t)
+
+    return brentq(imbalance, -0.2, 0.2, xtol=1e-14)
+
+
+def test_flooding_forward_trims_the_ship_to_its_free_trim_equilibrium(tmp_path):
+    """The quasi-static trim (Delta g GM_L at the intact loaded draft, linear in the moment)
+    against the exact free-trim equilibrium of the same box with the final flood water: within
+    2 % of the angle (the linearisation and GM_L taken at the intact draft: the flooded mean
+    draft is 30 % deeper; measured 3.7515 deg against 3.7329 deg, 0.5 %). Upright (a full-breadth compartment): |heel| < 1e-4
+    deg. The compartment's level meets the sea at the opening (air pipe), the head that the
+    trim changes: within 1 mm."""
+    case = fore_flooding_case(200.0)
+    output = tmp_path / "fore.h5"
+    assert run_scenario(case, output).history.status == "done"
+    v = read_archive(output)["variables"]
+    trim, volume = v["trim"]["values"], v["compartment_volume"]["values"][:, 0]
+    assert v["trim"]["units"] == "rad"
+    assert np.ptp(trim[-50:]) < 1e-6 * abs(trim[-1])          # settled
+    expected = free_trim_of_the_box(case, volume[-1])
+    assert math.degrees(expected) > 1.0                     # bow down by more than a degree
+    assert trim[-1] == pytest.approx(expected, rel=0.02)
+    assert abs(math.degrees(v["roll"]["values"][-1])) < 1e-4
+    # the compartment's plane (earth height above calm water) at the sea's level
+    assert v["compartment_level"]["values"][-1, 0] == pytest.approx(0.0, abs=1e-3)
+    np.testing.assert_allclose(volume - volume[0], v["opening_volume"]["values"][:, 0],
+                               rtol=0, atol=1e-11)

@@ -21,6 +21,8 @@ from scipy.optimize import brentq
 
 from ship._kernels import submerged_section
 
+from .geometry import box_level, box_water, earth_height
+
 
 class CompartmentError(ValueError):
     """Compartment data that cannot describe a compartment."""
@@ -87,10 +89,16 @@ class BoxCompartment:
         y, z = self._section
         return submerged_section(y, z, 0.0, roll, 0.0, level)
 
-    def level(self, volume, roll):
+    def _box(self):
+        return (self.x_min, self.x_max, self.y_min, self.y_max, self.floor, self.ceiling)
+
+    def level(self, volume, roll, trim=0.0):
         """Earth height (relative to O, m) of the water's horizontal free surface for
-        ``volume`` m3 at ``roll`` rad: the lowest corner when empty (or below), the highest when
-        full (or above)."""
+        ``volume`` m3 at ``roll`` and ``trim`` rad: the lowest corner when empty (or below), the
+        highest when full (or above). Untrimmed, the section's 2-D clip (the same at every x);
+        trimmed, the box's (``geometry.box_level``)."""
+        if trim != 0.0:
+            return box_level(volume, *self._box(), roll, trim)
         key = (volume, roll)
         cached = self._cache.get("level")
         if cached is not None and cached[0] == key:
@@ -109,9 +117,13 @@ class BoxCompartment:
         self._cache["level"] = (key, value)
         return value
 
-    def centroid(self, volume, roll):
+    def centroid(self, volume, roll, trim=0.0):
         """Earth offset (Y, Z) from O (m) of the water's centroid for ``volume`` at ``roll``
-        (the section's centroid when full, its lowest corner when empty)."""
+        and ``trim`` (the section's centroid when full, its lowest corner when empty)."""
+        if trim != 0.0:
+            (x, y, z), _ = self._centroid_trimmed(volume, roll, trim)
+            return y * math.cos(roll) - z * math.sin(roll), float(earth_height(x, y, z, roll,
+                                                                               trim))
         if volume <= 0.0:
             heights = self.corner_heights(roll)
             y, z = self._section
@@ -120,6 +132,19 @@ class BoxCompartment:
         level = self.level(min(volume, self.capacity), roll)
         _, centroid_y, centroid_z = self._submerged(roll, level)
         return centroid_y, centroid_z
+
+    def _centroid_trimmed(self, volume, roll, trim):
+        """(ship-axes centroid (x, y, z), volume held) of ``volume`` at heel and trim."""
+        level = box_level(min(volume, self.capacity), *self._box(), roll, trim)
+        held, centroid = box_water(*self._box(), level, roll, trim)
+        return centroid, held
+
+    def centroid_x(self, volume, roll, trim=0.0):
+        """Ship-axes x (m, from O) of the water's centroid: the box's mid-length untrimmed (its
+        section is the same at every x), else where the trimmed surface puts it."""
+        if trim == 0.0 or volume <= 0.0:
+            return 0.5 * (self.x_min + self.x_max)
+        return self._centroid_trimmed(volume, roll, trim)[0][0]
 
     def depth_upright(self, volume):
         """Depth (m) of ``volume`` upright."""
@@ -207,11 +232,23 @@ class SweCompartment(BoxCompartment):
     def _cell_edges_y(self):
         return self.y_min + self.breadth * np.arange(int(self.cells) + 1) / int(self.cells)
 
-    def surface_heights(self, depth, roll):
+    def surface_heights(self, depth, roll, trim=0.0, x=None):
         """Earth height (relative to O) of the water surface over every cell (flat; its floor
-        where dry)."""
+        where dry), at heel and trim: the cells at ship-axes ``x`` (m; the cells' own for a
+        deck grid, the compartment's mid-length for one cross-section when not given)."""
         y = np.broadcast_to(self.water.column_y, depth.shape).ravel()
-        return y * math.sin(roll) + (self.floor + depth.ravel()) * math.cos(roll)
+        if x is None:
+            x = self._cell_x(depth.shape)
+        return -x * math.sin(trim) + math.cos(trim) * (
+            y * math.sin(roll) + (self.floor + depth.ravel()) * math.cos(roll))
+
+    def _cell_x(self, shape):
+        return 0.5 * (self.x_min + self.x_max)
+
+    def centroid_x_of(self, state):
+        """Ship-axes x (m) of the water's centroid in ``state``: the mid-length (one
+        cross-section holds the same water at every x)."""
+        return 0.5 * (self.x_min + self.x_max)
 
     # ---- openings -----------------------------------------------------------------------------
     def wall_of(self, opening):
@@ -251,11 +288,13 @@ class SweCompartment(BoxCompartment):
             self._footprints[key] = (cells, weights / np.sum(weights))
         return self._footprints[key]
 
-    def opening_level(self, opening, state, roll):
+    def opening_level(self, opening, state, roll, trim=0.0):
         """Earth height (relative to O) of the water surface at the opening: the weighted mean
-        over the cells it feeds (their floor where dry)."""
+        over the cells it feeds (their floor where dry); trimmed, one cross-section's surface
+        is taken at the opening's x."""
         cells, weights = self.footprint(opening)
-        return float(np.dot(weights, self.surface_heights(state[0], roll)[cells]))
+        x = opening.center[0] if self.model == "swe1d" else None
+        return float(np.dot(weights, self.surface_heights(state[0], roll, trim, x)[cells]))
 
     def entry_velocity(self, opening, speed):
         """(u, v) m/s of water entering through the opening at ``speed``: into the compartment,
@@ -265,18 +304,24 @@ class SweCompartment(BoxCompartment):
         return {"y_min": (0.0, speed), "y_max": (0.0, -speed)}.get(self.wall_of(opening),
                                                                    (0.0, 0.0))
 
-    def run(self, state, t_start, t_end, motion, groups):
+    def run(self, state, t_start, t_end, motion, groups, trim=0.0):
         """Advance ``state`` from t_start to t_end along ``motion`` with the openings' flows
         held: ``groups`` a list of (opening, flow m3/s + into the compartment, entry velocity
-        (u, v)). Returns (new state, volume each group passed, m3, + in)."""
+        (u, v)). ``trim`` (rad, held): one cross-section has no along-ship direction and
+        ignores it; a deck grid takes it as a steady pitch. Returns (new state, volume each
+        group passed, m3, + in)."""
         from sloshing.sources import CellSources
         sources = CellSources.of(
             (*self.footprint(opening), flow / self._per_length, velocity)
             for opening, flow, velocity in groups)
+        motion = self._trimmed(motion, trim)
         depth, *velocities = state
         new = self.solver.run(depth, *velocities, t_end, motion=motion, t_start=t_start,
                               sources=sources)
         return tuple(new), self.solver.source_passed * self._per_length
+
+    def _trimmed(self, motion, trim):
+        return motion
 
     def withdraw(self, state, volume):
         """(``state`` with ``volume`` m3 taken away by a uniform lowering of the level over its
@@ -346,6 +391,29 @@ class DeckCompartment(SweCompartment):
             i, wi = footprint_weights(x_low, x_high, self._cell_edges_x())
             j, wj = footprint_weights(y_low, y_high, self._cell_edges_y())
         return (i[:, None] * ny + j[None, :]).ravel(), (wi[:, None] * wj[None, :]).ravel()
+
+    def _cell_x(self, shape):
+        return np.broadcast_to(self.solver.cell_x[:, None], shape).ravel()
+
+    def centroid_x_of(self, state):
+        depth = state[0]
+        total = float(np.sum(depth))
+        if total <= 0.0:
+            return 0.5 * (self.x_min + self.x_max)
+        return float(np.sum(depth * self.solver.cell_x[:, None])) / total
+
+    def _trimmed(self, motion, trim):
+        """The ship's motion with the quasi-static trim as a steady pitch (DeckMotion)."""
+        if trim == 0.0:
+            return motion
+        from dataclasses import replace as with_fields
+        from sloshing import DeckMotion
+
+        def pitched(t):
+            m = motion(t) if callable(motion) else motion
+            deck = DeckMotion.from_tank_motion(m) if m is not None else DeckMotion()
+            return with_fields(deck, pitch=trim)
+        return pitched
 
     def entry_velocity(self, opening, speed):
         if not self.jet:

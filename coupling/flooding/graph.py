@@ -81,10 +81,11 @@ class FloodingStopped(Exception):
 @dataclass(frozen=True)
 class Pose:
     """Where the ship is: sway of O (earth Y, m), earth height of O above the calm water (m),
-    roll (rad)."""
+    roll (rad), trim (rad, + bow down; quasi-static, ``FloodWater``)."""
     sway: float = 0.0
     height: float = 0.0
     roll: float = 0.0
+    trim: float = 0.0
 
 
 class FloodingGraph:
@@ -127,8 +128,8 @@ class FloodingGraph:
         self.shortfall = 0.0     # m3 an opening between two shallow-water spaces could not balance
 
     # ---- heads ---------------------------------------------------------------------------------
-    def levels(self, volume, roll):
-        return np.array([c.level(v, roll) for c, v in zip(self.compartments, volume)])
+    def levels(self, volume, roll, trim=0.0):
+        return np.array([c.level(v, roll, trim) for c, v in zip(self.compartments, volume)])
 
     def sea_level(self, opening, t, pose):
         """Sea level at the opening: earth height relative to O (m)."""
@@ -149,19 +150,19 @@ class FloodingGraph:
             pressure[members] = self.p_atm * (normal / air - 1.0)
         return pressure
 
-    def side_level(self, j, k, levels, roll, states=None):
+    def side_level(self, j, k, levels, roll, states=None, trim=0.0):
         """Water level of compartment k at opening j: the surface over the cells the opening
         feeds for a shallow-water compartment (``states``: its states, the committed ones by
         default), else the plane's ``levels[k]``."""
         if k in self.touching:
             state = (self.swe_states if states is None else states)[k]
-            return self.compartments[k].opening_level(self.openings[j], state, roll)
+            return self.compartments[k].opening_level(self.openings[j], state, roll, trim)
         return levels[k]
 
     def flows(self, t, volume, pose, states=None, only=None):
         """Flow through every opening (m3/s, + from its first side to its second); ``only`` a
         boolean mask of the openings to evaluate (0 elsewhere)."""
-        levels = self.levels(volume, pose.roll)
+        levels = self.levels(volume, pose.roll, pose.trim)
         pressure = self.pressures(volume)
         out = np.zeros(len(self.openings))
         for j, opening in enumerate(self.openings):
@@ -170,11 +171,12 @@ class FloodingGraph:
             if opening.side_a == SEA:
                 level_a, p_a = self.sea_level(opening, t, pose), 0.0
             else:
-                level_a = self.side_level(j, opening.side_a, levels, pose.roll, states)
+                level_a = self.side_level(j, opening.side_a, levels, pose.roll, states,
+                                          pose.trim)
                 p_a = pressure[opening.side_a]
-            level_b = self.side_level(j, opening.side_b, levels, pose.roll, states)
+            level_b = self.side_level(j, opening.side_b, levels, pose.roll, states, pose.trim)
             out[j] = opening.flow(pose.roll, level_a, p_a, level_b, pressure[opening.side_b],
-                                  self.rho, self.g)
+                                  self.rho, self.g, trim=pose.trim)
         return out
 
     def upstream_level(self, j, t, volume, pose, states, flow):
@@ -183,7 +185,8 @@ class FloodingGraph:
         side = opening.side_a if flow > 0.0 else opening.side_b
         if side == SEA:
             return self.sea_level(opening, t, pose)
-        return self.side_level(j, side, self.levels(volume, pose.roll), pose.roll, states)
+        return self.side_level(j, side, self.levels(volume, pose.roll, pose.trim), pose.roll,
+                               states, pose.trim)
 
     # ---- the shallow-water compartments ---------------------------------------------------------
     def swe_substeps(self, dt):
@@ -213,7 +216,7 @@ class FloodingGraph:
         """Mean ideal jet speed |Q| / (Cd x wetted area) of the flow ``flow`` through opening j,
         the wetted area below the upstream level."""
         opening = self.openings[j]
-        eta0, gradient = opening.height(pose.roll)
+        eta0, gradient = opening.height(pose.roll, pose.trim)
         wet = wetted_area(opening.shape, eta0, gradient,
                           self.upstream_level(j, t, volume, pose, states, flow))
         return abs(flow) / (opening.cd * wet) if wet > 0.0 else 0.0
@@ -235,7 +238,7 @@ class FloodingGraph:
                     velocity = c.entry_velocity(
                         self.openings[j], self._jet_speed(j, t, volume, pose, states, flow[j]))
                 groups.append((self.openings[j], into, velocity))
-            new_states[k], passed = c.run(states[k], t, t + h, motion, groups)
+            new_states[k], passed = c.run(states[k], t, t + h, motion, groups, pose.trim)
             for j, value in zip(self.touching[k], passed):
                 delivered[j, k] = value
         passed = np.zeros(len(self.openings))
@@ -318,18 +321,20 @@ class FloodingGraph:
 
     def air_paths(self, t, pose):
         """Openings whose highest point lies above the water on both sides."""
-        levels = self.levels(self.volume, pose.roll)
+        levels = self.levels(self.volume, pose.roll, pose.trim)
         empty = self.volume <= 0.0
         paths = []
         for j, opening in enumerate(self.openings):
             b = opening.side_b
-            level_b = -math.inf if empty[b] else self.side_level(j, b, levels, pose.roll)
+            level_b = -math.inf if empty[b] else self.side_level(j, b, levels, pose.roll,
+                                                                  trim=pose.trim)
             if opening.side_a == SEA:
                 level_a = self.sea_level(opening, t, pose)
             else:
                 a = opening.side_a
-                level_a = -math.inf if empty[a] else self.side_level(j, a, levels, pose.roll)
-            paths.append(opening.top(pose.roll) > max(level_a, level_b))
+                level_a = -math.inf if empty[a] else self.side_level(j, a, levels, pose.roll,
+                                                                      trim=pose.trim)
+            paths.append(opening.top(pose.roll, pose.trim) > max(level_a, level_b))
         return paths
 
     def update_air(self, t, pose):

@@ -240,18 +240,21 @@ class Opening:
         if not (math.isfinite(self.cd) and 0.0 < self.cd <= 1.5):
             raise OpeningError(f"discharge_coefficient = {self.cd!r}: must lie in (0, 1.5]")
 
-    def height(self, roll):
+    def height(self, roll, trim=0.0):
         """(eta0, gradient): earth height of the centre relative to the reference point (m) and
-        its gradient over the in-plane (u, v), at heel ``roll`` (rad, no pitch): a point at ship
-        axes (x, y, z) is at eta = y sin(roll) + z cos(roll)."""
-        _, y, z = self.center
+        its gradient over the in-plane (u, v), at heel ``roll`` and trim ``trim`` (rad, + bow
+        down; roll applied after trim): a point at ship axes (x, y, z) is at
+        eta = -x sin(trim) + cos(trim) (y sin(roll) + z cos(roll))."""
+        x, y, z = self.center
         s, c = math.sin(roll), math.cos(roll)
-        gradient = {"side": (0.0, c), "transverse": (s, c), "horizontal": (0.0, s)}[self.plane]
-        return y * s + z * c, gradient
+        st, ct = math.sin(trim), math.cos(trim)
+        gradient = {"side": (-st, ct * c), "transverse": (ct * s, ct * c),
+                    "horizontal": (-st, ct * s)}[self.plane]
+        return -x * st + ct * (y * s + z * c), gradient
 
-    def top(self, roll):
+    def top(self, roll, trim=0.0):
         """Earth height of the opening's highest point relative to the reference point (m)."""
-        eta0, gradient = self.height(roll)
+        eta0, gradient = self.height(roll, trim)
         slope = math.hypot(*gradient)
         if slope == 0.0:
             return eta0
@@ -262,8 +265,9 @@ class Opening:
         _, y, z = self.center
         return y * math.cos(roll) - z * math.sin(roll)
 
-    def flow(self, roll, level_a, pressure_a, level_b, pressure_b, rho=1025.0, g=9.81):
-        eta0, gradient = self.height(roll)
+    def flow(self, roll, level_a, pressure_a, level_b, pressure_b, rho=1025.0, g=9.81,
+             trim=0.0):
+        eta0, gradient = self.height(roll, trim)
         return hydraulic_flow(self.shape, eta0, gradient, level_a, pressure_a, level_b,
                               pressure_b, self.cd, rho, g)
 

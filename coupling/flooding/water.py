@@ -17,6 +17,22 @@ Coupling step (``coupling.coupled.CoupledShip``), from t0 to t1 = t0 + dt:
 2. during the ship's own Runge-Kutta step the water's volumes are interpolated linearly between
    t0 and t1 (so the flooding enters the ship's equations as a smoothly growing mass);
 3. after the step the integrated state is committed and the air pockets are found again.
+
+Trim: the ship has no pitch degree of freedom; its trim is taken quasi-statically. After every
+step it is set to the trim at which the hydrostatic restoring moment balances the flood water's
+longitudinal moment about the centre of flotation,
+
+    trim = g rho sum_k V_k (x_k - x_F) / C55,   C55 = Delta g GM_L  (N m/rad, + bow down),
+
+with x_k the ship-axes x of compartment k's water at the previous trim (a quasi-static box's
+water runs towards the low end: the longitudinal free-surface effect; a swe2d deck's depth
+field; one swe1d cross-section's mid-length) and C55 from the intact hull at the loaded draft
+(``trim_stiffness``), linear in the moment (small trims). The trim enters every head (the
+openings' heights, the quasi-static planes, the shallow-water surfaces at the openings) and a
+swe2d compartment's forcing as a steady pitch; the roll, sway and heave equations see the
+water's loads as before. Pitch dynamics (the ship's pitch period is short next to flooding
+times) and the trim's effect on the hull's own buoyancy (a prism trimmed about its mid-length
+keeps its displacement to first order) are left out.
 """
 import math
 
@@ -34,10 +50,18 @@ from .graph import FloodingStopped, Pose
 class FloodWater:
     """The flooding graph's water on a ship whose G is the graph's reference point, ``vcg``
     m above the keel, floating at ``draft`` m (the calm equilibrium from which heave counts);
-    rho kg/m3 (the graph's)."""
+    rho kg/m3 (the graph's). ``trim_stiffness`` (N m/rad, Delta g GM_L; None: the ship stays
+    at even keel) and ``flotation_x`` (m, ship-axes x of the centre of flotation) set the
+    quasi-static trim (module docstring)."""
 
-    def __init__(self, graph, vcg, draft):
+    def __init__(self, graph, vcg, draft, trim_stiffness=None, flotation_x=0.0):
         self.graph = graph
+        if trim_stiffness is not None and not (math.isfinite(trim_stiffness)
+                                               and trim_stiffness > 0.0):
+            raise ValueError(f"trim_stiffness = {trim_stiffness!r} N m/rad: must be > 0")
+        self.trim_stiffness = trim_stiffness
+        self.flotation_x = float(flotation_x)
+        self.trim = 0.0
         self.offset = vcg - draft        # earth height of G above calm water at zero heave
         self.rho, self.g = graph.rho, graph.g
         self._t0, self._dt = 0.0, 0.0
@@ -50,10 +74,35 @@ class FloodWater:
         self._swe_end = np.zeros(3)          # ... at t0 + dt, predicted
 
     def pose(self, state):
-        return Pose(sway=state[SWAY], height=state[HEAVE] + self.offset, roll=state[ROLL])
+        return Pose(sway=state[SWAY], height=state[HEAVE] + self.offset, roll=state[ROLL],
+                    trim=self.trim)
+
+    def equilibrium_trim(self, roll):
+        """The quasi-static trim (rad) of the committed water (module docstring)."""
+        if self.trim_stiffness is None:
+            return 0.0
+        moment = 0.0
+        for k, (compartment, volume) in enumerate(zip(self.graph.compartments,
+                                                      self.graph.volume)):
+            if volume <= 0.0:
+                continue
+            if k in self.graph.touching:
+                x = compartment.centroid_x_of(self.graph.swe_states[k])
+            else:
+                x = compartment.centroid_x(volume, roll, self.trim)
+            moment += self.rho * self.g * volume * (x - self.flotation_x)
+        return moment / self.trim_stiffness
 
     def start(self, t, state, acceleration=None):
         self.graph.start(t, self.pose(state))
+        # the trim of the water on board at the start (a fixed point: the water's centroid
+        # moves with the trim), before the step's first heads are taken
+        for _ in range(50):
+            trim = self.equilibrium_trim(state[ROLL])
+            converged = abs(trim - self.trim) <= 1e-12 * max(abs(trim), 1e-9)
+            self.trim = trim
+            if converged:
+                break
         self._t0 = t
         self._start = self._end = self.graph.volume.copy()
         self._swe_start = self._swe_end = self._swe_load(
@@ -100,7 +149,8 @@ class FloodWater:
         def pose_at(t):
             tau = t - t0
             s = position + tau * velocity + 0.5 * tau * tau * acceleration
-            return Pose(sway=s[SWAY], height=s[HEAVE] + self.offset, roll=s[ROLL])
+            return Pose(sway=s[SWAY], height=s[HEAVE] + self.offset, roll=s[ROLL],
+                        trim=self.trim)
 
         def motion_at(t):
             tau = t - t0
@@ -140,6 +190,7 @@ class FloodWater:
         except FloodingStopped as error:
             self.status = str(error)
             return False
+        self.trim = self.equilibrium_trim(state[ROLL])
         self._start = self._end = self.graph.volume.copy()
         self._t0, self._dt = t, 0.0
         if self.swe:
@@ -171,7 +222,7 @@ class FloodWater:
             mass = self.rho * volume
             depth = compartment.depth_upright(volume)
             inertia = mass * (compartment.breadth ** 2 + depth ** 2) / 12.0
-            out.append((mass, compartment.centroid(volume, roll), inertia))
+            out.append((mass, compartment.centroid(volume, roll, self.trim), inertia))
         return out
 
     def static_loads(self, t, state):
