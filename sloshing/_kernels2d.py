@@ -4,7 +4,8 @@ the 1-D random-choice face solver over the deck plane.
 Cache: this module inlines (and links) kernels of ``_kernels.py`` (the bulk face path
 ``_solve_face_record`` with ``_star_faces`` and ``_face_solution``, ``_reconstruct_jump``,
 ``_sample_record``, ``_sampled_state``, ``_cell_sums``, ``van_der_corput_kernel``, ``_steps_to``,
-``correct_volume``, ``_wall_depth``, and the face record's rows FACE_*). numba's on-disk cache keys a function on its
+``correct_volume``, ``_wall_depth``, the face record's rows FACE_* and the source-velocity column
+SOURCE_VELOCITY_ACROSS). numba's on-disk cache keys a function on its
 own source file only, so a cached 2-D kernel would keep running stale copies of the 1-D kernels
 after an edit of ``_kernels.py``. ``KERNELS_1D_DIGEST`` below is the digest of the ``_kernels.py``
 these kernels were written against: while the file on disk has that digest the 2-D kernels are
@@ -58,8 +59,9 @@ from numba import njit, prange
 from ._kernels import (BOUNDARY_OPEN, BOUNDARY_WALL, FACE_AL, FACE_AR, FACE_G, FACE_HL,
                        FACE_HR, FACE_HS, FACE_LEFT_HI, FACE_LEFT_LO, FACE_RIGHT_HI,
                        FACE_RIGHT_LO, FACE_UL, FACE_UR, FACE_US, N_FACE_FIELDS,
-                       STATUS_NONFINITE_STATE, STATUS_NONPOSITIVE_NORMAL_GRAVITY, STATUS_OK,
-                       STATUS_STEP_LIMIT, TERM_CENTRIPETAL, TERM_CORIOLIS, TERM_HEEL_GRAVITY,
+                       SOURCE_VELOCITY_ACROSS, STATUS_NONFINITE_STATE,
+                       STATUS_NONPOSITIVE_NORMAL_GRAVITY, STATUS_OK, STATUS_STEP_LIMIT,
+                       TERM_CENTRIPETAL, TERM_CORIOLIS, TERM_HEEL_GRAVITY,
                        TERM_ROLL_ACC_NORMAL, TERM_ROLL_ACC_TANGENTIAL, TERM_TRANSLATION,
                        _cell_sums, _reconstruct_jump, _sample_record,
                        _sampled_state, _solve_face_record, _steps_to, _store_face, _wall_depth,
@@ -109,8 +111,12 @@ N_CELL2D_FIELDS = 5
 # Layout of the solver-state vector shared with the Python class.
 (DIAG2D_STEPS, DIAG2D_VOLUME_ADDED, DIAG2D_MAX_COURANT, DIAG2D_TIME, DIAG2D_LAST_DT,
  DIAG2D_STATUS, DIAG2D_BOUNDARY_INFLOW, DIAG2D_CLIPPED_VOLUME, DIAG2D_SPEED_X, DIAG2D_SPEED_Y,
- DIAG2D_RETRIES) = range(11)
-N_DIAGNOSTICS_2D = 11
+ DIAG2D_RETRIES, DIAG2D_OPENING_VOLUME) = range(12)
+N_DIAGNOSTICS_2D = 12
+
+# Column of the along-ship (x) component in the entry velocities of cell sources
+# (``sloshing.sources.CellSources``: (along x, across y); the other is SOURCE_VELOCITY_ACROSS).
+SOURCE_VELOCITY_ALONG = 0
 
 # Boundary codes per side, in this order.
 SIDE2D_X_MIN, SIDE2D_X_MAX, SIDE2D_Y_MIN, SIDE2D_Y_MAX = range(4)
@@ -785,6 +791,60 @@ def _zero_dry_velocity2d(depth, velocity):
                 velocity[i, j] = 0.0
 
 
+@njit(cache=CACHE_2D, inline="always")
+def _cell_source2d(h, u_n, u_t, discharge, entry_n, entry_t, dt, cell_area):
+    """The 1-D ``_opening_source`` with both velocity components: a cell's (depth, normal and
+    tangential velocity) after a source of ``discharge`` (m^3/s) over dt, and the volume that
+    passed (m^3, + in). Inflow brings the momentum of its entry velocity (entry_n, entry_t);
+    outflow leaves at the cell's own velocity and never takes more than the cell holds."""
+    volume = discharge * dt
+    if volume < -h * cell_area:
+        volume = -h * cell_area
+    depth = h + volume / cell_area
+    if depth <= 0.0:
+        return 0.0, 0.0, 0.0, volume
+    if volume > 0.0:
+        added = volume / cell_area
+        return (depth, (h * u_n + added * entry_n) / depth, (h * u_t + added * entry_t) / depth,
+                volume)
+    return depth, u_n, u_t, volume
+
+
+@njit(cache=CACHE_2D)
+def _apply_sources2d(depth, normal_velocity, tangential_velocity, y_lines, cells, weights,
+                     offsets, rates, entry_velocities, dt, cell_area, passed):
+    """The cell sources (``sloshing.sources``) over dt, group by group in order, on the state in
+    one layout: ``y_lines`` the (nx, ny) y-lines layout (normal v, tangential u), otherwise the
+    (ny, nx) x-lines layout (normal u, tangential v). The cells are flat indices i * ny + j of
+    the (nx, ny) deck either way. Adds each group's passed volume (m^3, + in) to ``passed`` and
+    returns the total."""
+    ny = depth.shape[1] if y_lines else depth.shape[0]
+    column_n = SOURCE_VELOCITY_ACROSS if y_lines else SOURCE_VELOCITY_ALONG
+    column_t = SOURCE_VELOCITY_ALONG if y_lines else SOURCE_VELOCITY_ACROSS
+    total = 0.0
+    for group in range(rates.shape[0]):
+        rate = rates[group]
+        if rate == 0.0:
+            continue
+        entry_n = entry_velocities[group, column_n]
+        entry_t = entry_velocities[group, column_t]
+        group_total = 0.0
+        for m in range(offsets[group], offsets[group + 1]):
+            i = cells[m] // ny
+            j = cells[m] - i * ny
+            line, k = (i, j) if y_lines else (j, i)
+            h, u_n, u_t, volume = _cell_source2d(depth[line, k], normal_velocity[line, k],
+                                                 tangential_velocity[line, k], rate * weights[m],
+                                                 entry_n, entry_t, dt, cell_area)
+            depth[line, k] = h
+            normal_velocity[line, k] = u_n
+            tangential_velocity[line, k] = u_t
+            group_total += volume
+        passed[group] += group_total
+        total += group_total
+    return total
+
+
 # --------------------------------------------------------------------------------------------
 # Time loop
 # --------------------------------------------------------------------------------------------
@@ -892,7 +952,8 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
                     cell_y, dx, dy, t_start, t_end, cfl, gravity, weights, motion_table,
                     boundaries, sequence_index, k1_x, k2_x, k1_y, k2_y, dry_depth,
                     target_volume, volume_correction, manning, parallel, max_steps,
-                    diagnostics):
+                    diagnostics, source_cells, source_weights, source_offsets, source_rates,
+                    source_velocities, source_passed):
     """Advance the deck from t_start to t_end in place (arrays nx x ny; glimm2d.py, module
     docstring, for the scheme). ``floor_elevation`` b (m above the floor plane) and
     ``floor_level`` = floor_z + b (m relative to G) are given per cell, ``solid`` as uint8,
@@ -901,7 +962,10 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
     theta_y = vdc(n; k1_y, k2_y). ``target_volume`` (m^3) is the volume at t_start; the water
     through open sides is added to it, and with ``volume_correction`` every step ends on that
     target. ``diagnostics`` (float64[N_DIAGNOSTICS_2D], DIAG2D_*) carries the counters, the last
-    time step and each direction's last exact wave speed from call to call.
+    time step and each direction's last exact wave speed from call to call. ``source_*``: the
+    cell sources (``sloshing.sources.CellSources.arrays``, cells i * ny + j), held over the
+    call, applied after every step's sweeps and friction (``_apply_sources2d``; each group's
+    passed volume is added to ``source_passed``) and added to the volume target.
     Returns (status, next sequence index)."""
     nx, ny = depth.shape
     # Layout per direction d (SWEEP2D_X: lines j, cells i; SWEEP2D_Y: lines i, cells j).
@@ -966,6 +1030,11 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
     added_volume = 0.0
     clipped_volume = 0.0
     inflow = 0.0
+    opening_volume = 0.0
+    has_sources = False
+    for group in range(source_rates.shape[0]):
+        if source_rates[group] != 0.0:
+            has_sources = True
     max_courant = diagnostics[DIAG2D_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
@@ -1082,13 +1151,20 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
             else:
                 _friction_serial2d(dt, manning2, h2, un2, ut2, lev2, sol2, along2, across2,
                                    sweep_rows[second])
+        if has_sources:
+            # The state is in the second sweep's layout.
+            opening_volume += _apply_sources2d(h2, un2, ut2, second == SWEEP2D_Y, source_cells,
+                                               source_weights, source_offsets, source_rates,
+                                               source_velocities, dt, cell_area, source_passed)
+            total_depth = -1.0          # the sums of the second sweep are out of date
+            n_wet = -1
         if volume_correction:
-            target = target_volume + inflow
-            lowering = target < total_depth * cell_area
-            added_volume += correct_volume(h2.reshape(h2.size), un2.reshape(un2.size),
-                                           cell_area, target, total_depth, n_wet)
-            if lowering:
-                # A lowering may empty cells: correct_volume zeroed their normal velocity.
+            added = correct_volume(h2.reshape(h2.size), un2.reshape(un2.size), cell_area,
+                                   target_volume + inflow + opening_volume, total_depth, n_wet)
+            added_volume += added
+            if added < 0.0:
+                # A lowering may have emptied cells: correct_volume zeroed their normal velocity.
+                # (Told by what it took, not by the sums, which sources leave out of date.)
                 _zero_dry_velocity2d(h2, ut2)
         sequence_index += 1
         steps += 1
@@ -1108,6 +1184,7 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
     diagnostics[DIAG2D_SPEED_X] = last_speed[SWEEP2D_X]
     diagnostics[DIAG2D_SPEED_Y] = last_speed[SWEEP2D_Y]
     diagnostics[DIAG2D_RETRIES] += retries
+    diagnostics[DIAG2D_OPENING_VOLUME] += opening_volume
     return status, sequence_index
 
 

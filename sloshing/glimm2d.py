@@ -52,7 +52,11 @@ Volume, boundaries, friction: "wall" or "open" (transmissive) per side; the wate
 sides is the exact face flux at x/t = 0 times dt (``boundary_inflow``); with
 ``volume_correction`` (default) every step ends on start volume + inflow by a uniform level
 change over the wet fluid cells. Manning friction is implicit, once per step after both sweeps:
-(u, v) <- (u, v) / (1 + dt G n^2 |U| / h^(4/3)).
+(u, v) <- (u, v) / (1 + dt G n^2 |U| / h^(4/3)). Openings (run's ``sources``, a
+``sloshing.sources.CellSources``: rates m^3/s into cells i * ny + j, entry velocities (u, v))
+feed or drain their cells once per step after the friction, as a mass and momentum source
+(outflow at the cell's own velocity, never more than the cell holds); what passed
+(``opening_volume``, per group ``source_passed``) is added to the volume correction's target.
 
 Threads: within a sweep the lines are independent; ``parallel=True`` runs them on numba's
 threads in fixed chunks of whole lines, and every sum is formed chunk by chunk in chunk order,
@@ -70,6 +74,7 @@ from . import _kernels2d as kd
 from ._checks import finite, non_negative, positive
 from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError
 from .motion import DeckMotion, ForcingTerms, TankMotion
+from .sources import CellSources
 
 logger = logging.getLogger(__name__)
 
@@ -291,6 +296,7 @@ class Glimm2D:
         self._diagnostics = np.zeros(kd.N_DIAGNOSTICS_2D)
         self._warned_volume = False
         self._warned_fill_ratio = False
+        self._source_passed = np.zeros(0)
 
     # ---- diagnostics -------------------------------------------------------------------------
     @property
@@ -307,6 +313,17 @@ class Glimm2D:
     def boundary_inflow(self):
         """Net volume (m^3) that came in through open sides so far (exact face fluxes)."""
         return float(self._diagnostics[kd.DIAG2D_BOUNDARY_INFLOW])
+
+    @property
+    def opening_volume(self):
+        """Net volume (m^3) that came in through run's ``sources`` so far (negative: went
+        out)."""
+        return float(self._diagnostics[kd.DIAG2D_OPENING_VOLUME])
+
+    @property
+    def source_passed(self):
+        """Volume (m^3, + in) each group of the last run's ``sources`` passed."""
+        return self._source_passed.copy()
 
     @property
     def clipped_volume(self):
@@ -403,14 +420,16 @@ class Glimm2D:
         return deck_motion_table(motion, t_start, t_end, spacing)
 
     # ---- time stepping -----------------------------------------------------------------------
-    def _advance(self, h, u, v, t_start, t_end, table):
+    def _advance(self, h, u, v, t_start, t_end, table, sources):
         volume = self.volume(h)
+        passed = np.zeros(sources.n_groups)
         status, self.sequence_index = kd.advance_glimm2d(
             h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
             self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
             self._weights, table, self._boundary_codes, self.sequence_index, self.k1, self.k2,
             self.k1_y, self.k2_y, self.dry_depth, volume, self.volume_correction, self.manning,
-            self.parallel, self.max_steps, self._diagnostics)
+            self.parallel, self.max_steps, self._diagnostics, *sources.arrays(), passed)
+        self._source_passed = passed
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES_2D[status]} at t = "
                                 f"{self._diagnostics[kd.DIAG2D_TIME]:.6g} s")
@@ -421,24 +440,46 @@ class Glimm2D:
                            100.0 * self.volume_added / volume)
             self._warned_volume = True
 
-    def run(self, h0, u0, v0, t_end, motion=None, t_start=0.0):
+    def run(self, h0, u0, v0, t_end, motion=None, t_start=0.0, sources=None):
         """Advance depths ``h0`` (m) and velocities ``u0`` (along x), ``v0`` (along y) (m/s),
         arrays (nx, ny), from ``t_start`` to ``t_end`` (s).
 
         ``motion``: None (fixed frame), a TankMotion or DeckMotion (held), or a callable
         t -> TankMotion/DeckMotion (or an object with a vectorised ``table``, as HarmonicRoll),
         tabulated at about the time step and interpolated linearly in compiled code.
+        ``sources``: None or a ``sloshing.sources.CellSources`` (openings in the floor, the deck
+        head or the sides), held over the call: rates m^3/s (+ into the water), cells
+        i * ny + j of fluid cells (i, j), entry velocities (u, v) m/s. Applied after every step
+        (module docstring, volume); what each group passed is in ``source_passed`` afterwards,
+        the running total in ``opening_volume``.
         Returns new arrays (h, u, v); the sequence index carries on from call to call."""
         t_start = finite("t_start", t_start, "s")
         t_end = finite("t_end", t_end, "s")
         if t_end < t_start:
             raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
+        sources = self._sources(sources)
         h, u, v = self._state(h0, u0, v0)
         self._warn_fill_ratio(h)
         if t_end > t_start:
             self._advance(h, u, v, t_start, t_end,
-                          self._table(motion, t_start, t_end, h, u, v))
+                          self._table(motion, t_start, t_end, h, u, v), sources)
+        else:
+            self._source_passed = np.zeros(sources.n_groups)
         return h, u, v
+
+    def _sources(self, sources):
+        """Run's ``sources`` checked: a CellSources (None: none) feeding fluid cells only."""
+        if sources is None:
+            return CellSources.none()
+        if not isinstance(sources, CellSources):
+            raise TypeError(f"sources = {sources!r}: must be a sloshing.sources.CellSources")
+        sources.check_cells(self.nx * self.ny)
+        in_solid = self.solid.reshape(-1)[sources.cells]
+        if np.any(in_solid):
+            i, j = divmod(int(sources.cells[np.argmax(in_solid)]), self.ny)
+            raise ValueError(f"source cell {i * self.ny + j} = (i, j) = ({i}, {j}) is a solid "
+                             "cell: solid cells hold no water")
+        return sources
 
     # ---- forcing and loads -------------------------------------------------------------------
     def forcing_coefficients(self, motion=None):
