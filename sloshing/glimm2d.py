@@ -385,10 +385,11 @@ class Glimm2D:
             raise ValueError(f"h0[{bad[0]}, {bad[1]}] = {float(h[bad])!r} in a solid cell: "
                              "solid cells hold no water (h0 must be 0 there)")
         dry = (h < self.dry_depth) | self.solid
+        dropped = float(np.sum(h[dry])) * self.cell_area
         h[dry] = 0.0
         u[dry] = 0.0
         v[dry] = 0.0
-        return h, u, v
+        return h, u, v, dropped
 
     def _warn_fill_ratio(self, h):
         """As Glimm1D: once, if the mean depth over a walled direction's length exceeds
@@ -420,8 +421,12 @@ class Glimm2D:
         return deck_motion_table(motion, t_start, t_end, spacing)
 
     # ---- time stepping -----------------------------------------------------------------------
-    def _advance(self, h, u, v, t_start, t_end, table, sources):
-        volume = self.volume(h)
+    def _advance(self, h, u, v, t_start, t_end, table, sources, dropped=0.0):
+        # ``dropped``: the water of cells below dry_depth that ``_state`` set dry (a state this
+        # solver handed back can hold some: a source's trickle onto a dry floor); it stays in
+        # the volume target, so the correction gives it back to the wet cells.
+        volume = self.volume(h) + dropped
+        self._diagnostics[kd.DIAG2D_CLIPPED_VOLUME] += dropped
         passed = np.zeros(sources.n_groups)
         status, self.sequence_index = kd.advance_glimm2d(
             h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
@@ -433,11 +438,14 @@ class Glimm2D:
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES_2D[status]} at t = "
                                 f"{self._diagnostics[kd.DIAG2D_TIME]:.6g} s")
-        if not self._warned_volume and volume > 0.0 \
-                and abs(self.volume_added) > VOLUME_WARNING_FRACTION * volume:
+        # Against the larger of the volumes before and after: a deck that starts dry and fills
+        # through an opening has none before.
+        reference = max(volume, self.volume(h))
+        if not self._warned_volume and reference > 0.0 \
+                and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
             logger.warning("the volume correction has handed back %.1f %% of the water volume "
                            "so far; Glimm2D.volume_added counts it",
-                           100.0 * self.volume_added / volume)
+                           100.0 * self.volume_added / reference)
             self._warned_volume = True
 
     def run(self, h0, u0, v0, t_end, motion=None, t_start=0.0, sources=None):
@@ -458,11 +466,11 @@ class Glimm2D:
         if t_end < t_start:
             raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
         sources = self._sources(sources)
-        h, u, v = self._state(h0, u0, v0)
+        h, u, v, dropped = self._state(h0, u0, v0)
         self._warn_fill_ratio(h)
         if t_end > t_start:
             self._advance(h, u, v, t_start, t_end,
-                          self._table(motion, t_start, t_end, h, u, v), sources)
+                          self._table(motion, t_start, t_end, h, u, v), sources, dropped)
         else:
             self._source_passed = np.zeros(sources.n_groups)
         return h, u, v

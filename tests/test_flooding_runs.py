@@ -351,3 +351,22 @@ def test_flooding_forward_trims_the_ship_to_its_free_trim_equilibrium(tmp_path):
     assert v["compartment_level"]["values"][-1, 0] == pytest.approx(0.0, abs=1e-3)
     np.testing.assert_allclose(volume - volume[0], v["opening_volume"]["values"][:, 0],
                                rtol=0, atol=1e-11)
+
+
+def test_a_swe2d_forward_compartment_trims_the_ship_as_the_quasi_static_one(tmp_path):
+    """The same forward flooding with the compartment as a swe2d deck (12 x 24 cells): its
+    water runs forward under the trim (a steady pitch in its forcing) and the trim from its
+    depth field's centroid meets the exact free-trim equilibrium within 1 % of the angle after
+    200 s (measured 3.7405 deg against 3.7256 deg, 0.4 %, still settling by 0.01 deg over the
+    last 10 s as the deck water's sloshing dies out)."""
+    raw = tomllib.loads(fore_flooding_case(200.0).to_toml())
+    raw["compartments"][0].update(model="swe2d", cells=24, cells_x=12)
+    case = parse_case(toml_of(raw))
+    output = tmp_path / "fore2.h5"
+    assert run_scenario(case, output).history.status == "done"
+    v = read_archive(output)["variables"]
+    volume = v["compartment_volume"]["values"][:, 0]
+    expected = free_trim_of_the_box(case, volume[-1])
+    assert v["trim"]["values"][-1] == pytest.approx(expected, rel=0.01)
+    np.testing.assert_allclose(volume - volume[0], v["opening_volume"]["values"][:, 0],
+                               rtol=0, atol=1e-11)

@@ -115,7 +115,8 @@ def solver_volume(compartment):
 
 
 @pytest.mark.parametrize("aft, fore", [("swe1d", "swe1d"), ("swe1d", "quasi-static"),
-                                       ("quasi-static", "swe1d")])
+                                       ("quasi-static", "swe1d"), ("swe2d", "swe1d"),
+                                       ("swe2d", "swe2d")])
 def test_floor_hatch_and_door_balance_mass_in_a_rolling_ship(aft, fore):
     """Sea -> floor hatch -> aft -> door in the end bulkhead -> fore, the rig rolling 4 deg at
     6 s: every compartment's volume change equals its openings' passed volumes (atol 1e-11 m3:
