@@ -68,7 +68,7 @@ FLOODING = "compartment_volume"
 
 def _flooding(variables):
     """Flooding run: compartment levels (and the sea's calm level), opening flows, air pressure
-    and heel against time."""
+    and heel and trim against time."""
     t = _values(variables, "time")
     names = [str(n) for n in variables["compartment"]["values"]]
     panels = 4 if "opening_flow" in variables else 3
@@ -103,8 +103,13 @@ def _flooding(variables):
         axes[row].plot(t, pressure[:, k], lw=1.2, label=name)
     axes[row].set_ylabel("air gauge\npressure (kPa)")
     axes[row].legend(loc="best", fontsize=8)
-    axes[row + 1].plot(t, np.degrees(_values(variables, "roll")), lw=1.0)
-    axes[row + 1].set_ylabel("heel (deg)\n+ starboard down")
+    axes[row + 1].plot(t, np.degrees(_values(variables, "roll")), lw=1.0,
+                       label="heel, + starboard down")
+    if "trim" in variables:
+        axes[row + 1].plot(t, np.degrees(_values(variables, "trim")), lw=1.0,
+                           label="trim, + bow down (quasi-static)")
+        axes[row + 1].legend(loc="best", fontsize=8)
+    axes[row + 1].set_ylabel("heel, trim (deg)")
     axes[-1].set_xlabel("time (s)")
     for ax in axes:
         ax.grid(alpha=0.3)
