@@ -1,0 +1,192 @@
+"""Equivalent hulls of the seed ships, as offsets (stations x section polygons).
+
+Neither seed publishes its lines. Each hull here is a smooth parametric form on the published
+main dimensions whose free parameters are solved so that the discrete hull (the stations and
+polygons returned, integrated as ``ship.offsets.StationHull`` does: exact polygon sections,
+trapezoidal rule along x) meets the published displacement and metacentric height exactly.
+Everything else about the form is an assumption, stated in ``ASSUMPTIONS`` and written into
+every archive that uses the hull.
+
+The form (both ships). Stations at x from -L/2 (aft perpendicular) to +L/2 (forward), ``n``
+of them, cosine-clustered towards the ends where the form changes fastest. With
+xi = clip((|x| - p L/2) / (L/2 - p L/2), 0, 1) (0 over a parallel middle body of length p L, 1
+at the perpendiculars):
+
+* waterline half-breadth b(x) = (B/2) (1 - xi^n_wl), held at 0.4 % of B/2 at the
+  perpendiculars so that the end stations are polygons (their area is 0.4 % of the midship's
+  times the section fullness there);
+* section below the design waterline: half-breadth y(z) = b(x) (1 - (1 - z/T)^q(x)) (z from
+  the keel: a keel point at the centre line, the section's area fullness q / (q + 1)), with
+  q(x) = q_end + (q_mid - q_end) (1 - xi^m);
+* above the waterline, wall-sided (half-breadth b(x)) up to the deck at D; no sheer, camber or
+  bulwark.
+
+The two parameters solved for are listed per ship in ``ASSUMPTIONS`` (the others are chosen).
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import fsolve
+
+from ._kernels import submerged_section
+
+RHO_SEA = 1025.0
+END_BREADTH_FRACTION = 0.004
+SECTION_POINTS = 24          # polygon points on each side below the waterline
+
+
+@dataclass(frozen=True)
+class FormParameters:
+    length: float                # m, Lpp
+    breadth: float               # m
+    draft: float                 # m, the design waterline the form is built on
+    depth: float                 # m, keel to deck
+    parallel_fraction: float     # p: parallel middle body, fraction of L
+    waterline_exponent: float    # n_wl
+    section_mid: float           # q over the parallel middle body
+    section_end: float           # q at the perpendiculars
+    fullness_exponent: float     # m
+    stations: int = 41
+
+
+def station_positions(length, count):
+    """Cosine-clustered stations from -L/2 to +L/2 (m)."""
+    return -0.5 * length * np.cos(np.linspace(0.0, math.pi, count))
+
+
+def section_polygon(half_breadth, draft, depth, fullness):
+    """The section (y, z) polygon, counter-clockwise from the keel point: the curve
+    y = b (1 - (1 - z/T)^q) on each side up to the waterline, then wall-sided to the deck."""
+    zeta = 1.0 - np.cos(np.linspace(0.0, 0.5 * math.pi, SECTION_POINTS + 1))[1:]   # (0, 1]
+    z = draft * zeta
+    y = half_breadth * (1.0 - (1.0 - zeta) ** fullness)
+    starboard = np.column_stack([y, z])
+    side = np.vstack([[0.0, 0.0], starboard, [half_breadth, depth]])
+    port = side[:0:-1] * np.array([-1.0, 1.0])
+    return np.vstack([side, port])
+
+
+def form_offsets(form):
+    """(stations x m, list of section polygons) of the form."""
+    x = station_positions(form.length, form.stations)
+    half_length = 0.5 * form.length
+    body = form.parallel_fraction * half_length
+    xi = np.clip((np.abs(x) - body) / (half_length - body), 0.0, 1.0)
+    half_breadth = 0.5 * form.breadth * np.maximum(1.0 - xi ** form.waterline_exponent,
+                                                   END_BREADTH_FRACTION)
+    fullness = form.section_end + (form.section_mid - form.section_end) \
+        * (1.0 - xi ** form.fullness_exponent)
+    sections = [section_polygon(b, form.draft, form.depth, q)
+                for b, q in zip(half_breadth, fullness)]
+    return x, sections
+
+
+def design_hydrostatics(x, sections, draft):
+    """Upright hydrostatics at the design draft of the offsets (exact polygons, trapezoidal
+    along x): (volume m3, KB m, BM m, waterplane area m2) - used to solve the form; the hull's
+    own ``hydrostatics`` gives the same (tests)."""
+    area, z_moment, breadth, inertia = (np.empty(len(x)) for _ in range(4))
+    for k, section in enumerate(sections):
+        y, z = np.ascontiguousarray(section[:, 0]), np.ascontiguousarray(section[:, 1])
+        a, _, zc = submerged_section(y, z, 0.0, 0.0, 0.0, draft)
+        area[k], z_moment[k] = a, a * zc
+        half = float(np.max(np.abs(y[np.isclose(z, draft)])))
+        breadth[k], inertia[k] = 2.0 * half, (2.0 * half) ** 3 / 12.0
+    volume = np.trapezoid(area, x)
+    return (volume, np.trapezoid(z_moment, x) / volume, np.trapezoid(inertia, x) / volume,
+            np.trapezoid(breadth, x))
+
+
+def solve_form(base, unknowns, volume, metacentre):
+    """``base`` with the two FormParameters fields ``unknowns`` set so that the offsets meet
+    ``volume`` (m3) and KM = ``metacentre`` (m) at the design draft."""
+    from dataclasses import replace
+
+    def residual(values):
+        form = replace(base, **dict(zip(unknowns, values)))
+        v, kb, bm, _ = design_hydrostatics(*form_offsets(form), base.draft)
+        return [v / volume - 1.0, (kb + bm) / metacentre - 1.0]
+
+    start = [getattr(base, name) for name in unknowns]
+    values, _, flag, message = fsolve(residual, start, full_output=True, xtol=1e-13)
+    if flag != 1 or max(abs(r) for r in residual(values)) > 1e-10:
+        raise RuntimeError(f"equivalent hull: {message}")
+    return replace(base, **dict(zip(unknowns, values)))
+
+
+# ---- the de Kat (1996) MARIN tanker ------------------------------------------------------------
+DEKAT_PUBLISHED = {"length": 310.20, "breadth": 47.20, "draft": 16.00, "depth": 26.07,
+                   "displacement": 202.6e6, "kg": 10.0, "gm": 9.50}
+DEKAT_FORM = FormParameters(length=310.20, breadth=47.20, draft=16.00, depth=26.07,
+                            parallel_fraction=0.5, waterline_exponent=3.5, section_mid=23.0,
+                            section_end=1.2, fullness_exponent=2.0)
+
+
+def dekat_tanker_form():
+    """The tanker's form, n_wl and q_mid solved for its displacement and KM = KG + GM."""
+    p = DEKAT_PUBLISHED
+    return solve_form(DEKAT_FORM, ("waterline_exponent", "section_mid"),
+                      p["displacement"] / RHO_SEA, p["kg"] + p["gm"])
+
+
+# ---- the numerical Ro-Ro of Vassalos & Letizia -------------------------------------------------
+RORO_PUBLISHED = {"length": 126.1, "breadth": 22.7, "draft": 5.625, "depth": 12.6,
+                  "displacement": 8.807e6, "km": 11.62, "block_coefficient": 0.53,
+                  "double_bottom": 1.2, "damaged_freeboard": 0.7}
+RORO_FORM = FormParameters(length=126.1, breadth=22.7, draft=5.625, depth=12.6,
+                           parallel_fraction=0.1, waterline_exponent=2.56, section_mid=19.0,
+                           section_end=0.3, fullness_exponent=0.115)
+# The vehicle deck lies 0.7 m above the damaged waterline; the published draft 5.625 m is taken
+# as that waterline (the condition the seed simulates), so the deck is 6.325 m above the keel.
+RORO_VEHICLE_DECK = RORO_PUBLISHED["draft"] + RORO_PUBLISHED["damaged_freeboard"]
+
+
+def vassalos_roro_form():
+    """The Ro-Ro's form, n_wl and m solved for its displacement and KM."""
+    p = RORO_PUBLISHED
+    return solve_form(RORO_FORM, ("waterline_exponent", "fullness_exponent"),
+                      p["displacement"] / RHO_SEA, p["km"])
+
+
+def form_lines(form, solved):
+    """Assumption lines of a solved form: the chosen and solved parameters and what the
+    offsets give at the design draft."""
+    x, sections = form_offsets(form)
+    volume, kb, bm, waterplane = design_hydrostatics(x, sections, form.draft)
+    cb = volume / (form.length * form.breadth * form.draft)
+    values = {"parallel_fraction": f"parallel middle body {form.parallel_fraction:.0%} of Lpp",
+              "waterline_exponent": f"waterline exponent n_wl = {form.waterline_exponent:.5f}",
+              "section_mid": f"midship section q = {form.section_mid:.4f} (fullness "
+                             f"{form.section_mid / (form.section_mid + 1.0):.4f})",
+              "section_end": f"end sections q = {form.section_end:g}",
+              "fullness_exponent": f"fullness exponent m = {form.fullness_exponent:.5f}"}
+    chosen = [text for name, text in values.items() if name not in solved]
+    found = [text for name, text in values.items() if name in solved]
+    return [f"form (ship.seed_hulls): {form.stations} stations, sections b (1 - (1 - z/T)^q), "
+            f"wall-sided above the waterline, no sheer or camber",
+            "chosen (assumed): " + "; ".join(chosen),
+            "solved for the published displacement and KM: " + "; ".join(found),
+            f"gives at T = {form.draft:g} m: volume {volume:.1f} m3, Cb {cb:.4f}, "
+            f"waterplane coefficient {waterplane / (form.length * form.breadth):.4f}, "
+            f"KB {kb:.3f} m, BM {bm:.3f} m, KM {kb + bm:.3f} m"]
+
+
+def dekat_assumptions(form):
+    p = DEKAT_PUBLISHED
+    return [f"de Kat (1996), MARIN tanker: Lpp {p['length']:.2f} m, B {p['breadth']:.2f} m, "
+            f"T {p['draft']:.2f} m, D {p['depth']:.2f} m, displacement {p['displacement'] / 1e3:,.0f} "
+            f"t, KG {p['kg']:.1f} m, GM {p['gm']:.2f} m (so KM {p['kg'] + p['gm']:.2f} m); "
+            "Cb about 0.84 (published); lines not published",
+            *form_lines(form, ("waterline_exponent", "section_mid"))]
+
+
+def roro_assumptions(form):
+    p = RORO_PUBLISHED
+    return [f"Vassalos & Letizia, numerical Ro-Ro: Lpp {p['length']} m, B {p['breadth']} m, "
+            f"T {p['draft']} m, depth to the uppermost deck {p['depth']} m, displacement "
+            f"{p['displacement'] / 1e3:,.0f} t, KM {p['km']} m, Cb {p['block_coefficient']}, "
+            f"double bottom {p['double_bottom']} m; lines not published",
+            *form_lines(form, ("waterline_exponent", "fullness_exponent")),
+            f"vehicle deck {RORO_VEHICLE_DECK:.3f} m above the keel: {p['damaged_freeboard']} m "
+            f"above the damaged waterline, taken as the published draft {p['draft']} m"]

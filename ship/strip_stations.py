@@ -1,0 +1,73 @@
+"""Strip theory over a hull's stations: the 2-D BEM on every station's wetted section, summed
+along the length.
+
+For each station the section below the upright waterline is solved by ``ship.radiation``
+(Frank close-fit, irregular frequencies removed), giving per metre of hull the added mass and
+radiation damping (sway, heave, roll and their couplings, about the roll axis at
+``reference_z`` above the keel) and the beam-sea excitation (Froude-Krylov plus diffraction,
+from the Haskind relations). The whole-ship values are the trapezoidal integrals of these over
+the station positions x (zero speed, beam seas: the strips do not interact, no end
+corrections). The excitation of beam waves is the same at every x (the crest line runs along
+the ship), so it integrates like the coefficients.
+
+Stations narrower at the waterline than ``MIN_BREADTH_FRACTION`` of the widest one are taken
+as contributing nothing (the end stations of the built-in forms are slivers; a plate of the
+ship's draft still has sway added mass, so the cut-off is kept small and its effect is a
+trapezoid panel at each end).
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .radiation import section_hydrodynamics
+
+MIN_BREADTH_FRACTION = 0.01
+
+
+@dataclass(frozen=True)
+class StripCoefficients:
+    """Whole-ship hydrodynamic coefficients (SI): ``omega`` (n,) rad/s; ``added_mass``,
+    ``damping`` (n, 3, 3) about the roll axis (kg, kg m, kg m2; N s/m, N s, N m s/rad);
+    ``excitation`` (n, 3) complex, N and N m per m of wave amplitude (``ship.radiation``
+    conventions); ``stations`` the x (m) of the stations that contributed."""
+    omega: np.ndarray
+    added_mass: np.ndarray
+    damping: np.ndarray
+    excitation: np.ndarray
+    stations: np.ndarray
+
+
+def waterline_breadth(section, draft):
+    """Breadth (m) of a section polygon at the height ``draft`` (its extent in y there)."""
+    y, z = section[:, 0], section[:, 1]
+    crossings = []
+    for k in range(len(y)):
+        y0, z0, y1, z1 = y[k - 1], z[k - 1], y[k], z[k]
+        if (z0 - draft) * (z1 - draft) <= 0.0 and z0 != z1:
+            crossings.append(y0 + (draft - z0) / (z1 - z0) * (y1 - y0))
+        elif z0 == z1 == draft:
+            crossings += [y0, y1]
+    return max(crossings) - min(crossings) if crossings else 0.0
+
+
+def strip_coefficients(stations, sections, draft, omega, reference_z, rho=1025.0, g=9.81,
+                       panels=64):
+    """``StripCoefficients`` of the hull given by ``stations`` (x, m, increasing) and their
+    section polygons, upright at ``draft`` (m above the keel), at the frequencies ``omega``."""
+    x = np.asarray(stations, dtype=float)
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    breadths = np.array([waterline_breadth(np.asarray(s, dtype=float), draft)
+                         for s in sections])
+    active = breadths >= MIN_BREADTH_FRACTION * breadths.max()
+    n = omega.size
+    added = np.zeros((len(x), n, 3, 3))
+    damping = np.zeros((len(x), n, 3, 3))
+    excitation = np.zeros((len(x), n, 3), dtype=complex)
+    for k in np.flatnonzero(active):
+        result = section_hydrodynamics(np.asarray(sections[k], dtype=float), draft, omega,
+                                       reference_z, rho, g, panels=panels)
+        added[k], damping[k], excitation[k] = (result.added_mass, result.damping,
+                                               result.excitation)
+    return StripCoefficients(omega, np.trapezoid(added, x, axis=0),
+                             np.trapezoid(damping, x, axis=0),
+                             np.trapezoid(excitation, x, axis=0), x[active])

@@ -1,0 +1,93 @@
+"""The seed ships' equivalent hulls (ship.seed_hulls) and strip theory over stations
+(ship.strip_stations).
+
+References: the published particulars (de Kat 1996: Lpp 310.2 m, B 47.2 m, T 16 m, Delta
+202,600 t, KG 10 m, GM 9.50 m, Cb about 0.84; Vassalos & Letizia's numerical Ro-Ro: Lpp
+126.1 m, B 22.7 m, T 5.625 m, Delta 8,807 t, KM 11.62 m, Cb 0.53), which the forms are solved
+to meet; for the strips, the prismatic hull's own single-section coefficients times its length.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from ship import PrismaticHull
+from ship.radiation import section_hydrodynamics
+from ship.seed_hulls import (DEKAT_PUBLISHED, RORO_PUBLISHED, RORO_VEHICLE_DECK,
+                             design_hydrostatics, dekat_assumptions, dekat_tanker_form,
+                             form_offsets, roro_assumptions, vassalos_roro_form)
+from ship.strip_stations import strip_coefficients, waterline_breadth
+
+RHO = 1025.0
+
+
+def test_the_tanker_meets_its_published_particulars():
+    """Volume 202,600 t / 1.025 t/m3 and KM = KG + GM = 19.50 m to 1e-9 (the solve's
+    tolerance); Cb 0.8437 (published 'about 0.84', to 0.005)."""
+    form = dekat_tanker_form()
+    volume, kb, bm, waterplane = design_hydrostatics(*form_offsets(form), form.draft)
+    p = DEKAT_PUBLISHED
+    assert volume == pytest.approx(p["displacement"] / RHO, rel=1e-9)
+    assert kb + bm == pytest.approx(p["kg"] + p["gm"], rel=1e-9)
+    assert volume / (p["length"] * p["breadth"] * p["draft"]) == pytest.approx(0.84, abs=0.005)
+    # the de Kat compartment (82.5 m amidships) lies in the parallel middle body
+    assert form.parallel_fraction * p["length"] >= 82.5
+    assert any("GM 9.50 m" in line for line in dekat_assumptions(form))
+
+
+def test_the_roro_meets_its_published_particulars():
+    """Volume 8,807 t / 1.025 t/m3 and KM 11.62 m to 1e-9; Cb 0.53 to 0.005 (the published
+    value has two digits); its vehicle deck 0.7 m above the published draft."""
+    form = vassalos_roro_form()
+    volume, kb, bm, waterplane = design_hydrostatics(*form_offsets(form), form.draft)
+    p = RORO_PUBLISHED
+    assert volume == pytest.approx(p["displacement"] / RHO, rel=1e-9)
+    assert kb + bm == pytest.approx(p["km"], rel=1e-9)
+    assert volume / (p["length"] * p["breadth"] * p["draft"]) == pytest.approx(0.53, abs=0.005)
+    assert RORO_VEHICLE_DECK == pytest.approx(6.325)
+    # a box of the same breadth and draft could not: KM = T/2 + B^2/(12 T) = 10.45 m
+    box_km = p["draft"] / 2 + p["breadth"] ** 2 / (12.0 * p["draft"])
+    assert box_km == pytest.approx(10.45, abs=0.005) and kb + bm > box_km + 1.0
+    assert any("vehicle deck 6.325 m" in line for line in roro_assumptions(form))
+
+
+def test_sections_are_counter_clockwise_polygons_with_the_waterline_breadth():
+    """Every station's polygon encloses a positive area (shoelace) and is the form's
+    half-breadth b(x) wide at the waterline (exact: the side is wall-sided there)."""
+    form = vassalos_roro_form()
+    x, sections = form_offsets(form)
+    for section in sections:
+        y, z = section[:, 0], section[:, 1]
+        assert 0.5 * np.sum(y * np.roll(z, -1) - np.roll(y, -1) * z) > 0.0
+    middle = sections[len(sections) // 2]
+    assert waterline_breadth(middle, form.draft) == pytest.approx(form.breadth, rel=1e-12)
+
+
+def test_strips_of_a_prism_are_its_section_times_its_length():
+    """Two identical stations L apart: the trapezoid gives L times the section's coefficients
+    exactly (rel 1e-12, rounding)."""
+    hull = PrismaticHull.box(100.0, 20.0, 12.0, bilge_radius=2.0)
+    omega = np.array([0.5, 0.8])
+    strips = strip_coefficients([-50.0, 50.0], [hull.section, hull.section], 6.0, omega, 5.0,
+                                panels=32)
+    section = section_hydrodynamics(hull.section, 6.0, omega, 5.0, panels=32)
+    np.testing.assert_allclose(strips.added_mass, 100.0 * section.added_mass, rtol=1e-12,
+                               atol=1e-9 * np.abs(section.added_mass).max() * 100.0)
+    np.testing.assert_allclose(strips.damping, 100.0 * section.damping, rtol=1e-12,
+                               atol=1e-9 * np.abs(section.damping).max() * 100.0)
+    np.testing.assert_allclose(strips.excitation, 100.0 * section.excitation, rtol=1e-12,
+                               atol=1e-9 * np.abs(section.excitation).max() * 100.0)
+
+
+def test_tanker_strips_converge_with_the_station_spacing():
+    """Strip theory over the tanker form's 41 stations against every other one (21): the
+    trapezoidal sums of sway, heave and roll added mass and damping at 10 s agree within 1 %
+    (measured 0.3-0.6 %: the sum converges with the spacing)."""
+    form = dekat_tanker_form()
+    x, sections = form_offsets(form)
+    omega = np.array([2.0 * math.pi / 10.0])
+    fine = strip_coefficients(x, sections, form.draft, omega, 10.0, panels=32)
+    coarse = strip_coefficients(x[::2], sections[::2], form.draft, omega, 10.0, panels=32)
+    for name in ("added_mass", "damping"):
+        np.testing.assert_allclose(np.diag(getattr(coarse, name)[0]),
+                                   np.diag(getattr(fine, name)[0]), rtol=0.01)
