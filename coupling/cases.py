@@ -404,12 +404,64 @@ def _validate(case):
     for name in ("period_s", "peak_period_s"):
         _require(0.5 <= getattr(waves, name) <= 60.0, f"waves.{name}", getattr(waves, name), "s",
                  "must lie between 0.5 and 60 s")
+    if waves.kind == "regular":
+        _require(steepness(waves.height_m, waves.period_s) <= BREAKING_STEEPNESS,
+                 "waves.period_s", waves.period_s, "s",
+                 f"the {waves.height_m:g} m wave would be steeper than breaking (H/lambda = "
+                 f"{steepness(waves.height_m, waves.period_s):.3f} > 1/7); the shortest period "
+                 f"for that height is {breaking_period(waves.height_m):.2f} s")
     _require(1.0 <= waves.gamma <= 7.0, "waves.gamma", waves.gamma, "", "must lie in [1, 7]")
     _require(waves.seed >= 0, "waves.seed", waves.seed, "", "must be >= 0")
     _require(1 <= waves.components <= 10_000, "waves.components", waves.components, "",
              "must lie in 1..10000")
     _validate_flooding(case)
+    _validate_no_overlap(case)
     return case
+
+
+# Regular waves steeper than this (height over deep-water length) break (Michell's limit,
+# about 0.142); the linear excitation and the undisturbed incident wave mean nothing there.
+BREAKING_STEEPNESS = 1.0 / 7.0
+
+
+def breaking_period(height, g=9.81):
+    """The shortest period (s) at which a regular deep-water wave of ``height`` (m) does not
+    break: H / (g T^2 / 2 pi) = BREAKING_STEEPNESS."""
+    return math.sqrt(2.0 * math.pi * height / (g * BREAKING_STEEPNESS))
+
+
+def steepness(height, period, g=9.81):
+    """H / lambda of a regular deep-water wave (lambda = g T^2 / 2 pi)."""
+    return height / (g * period ** 2 / (2.0 * math.pi))
+
+
+def _spaces(case):
+    """(where, its key to name, box (x, y, z ranges, m from G's x / the centre line / the
+    keel)) of every tank and compartment: tanks are centred on G's x."""
+    out = []
+    for i, t in enumerate(case.tanks):
+        out.append((f"tanks[{i}]", "center_y_m",
+                    ((-0.5 * t.length_m, 0.5 * t.length_m),
+                     (t.center_y_m - 0.5 * t.breadth_m, t.center_y_m + 0.5 * t.breadth_m),
+                     (t.floor_above_keel_m, t.floor_above_keel_m + t.height_m))))
+    for i, c in enumerate(case.compartments):
+        out.append((f"compartments[{i}]", "y_min_m",
+                    ((c.x_min_m, c.x_max_m), (c.y_min_m, c.y_max_m),
+                     (c.floor_above_keel_m, c.ceiling_above_keel_m))))
+    return out
+
+
+def _validate_no_overlap(case):
+    """Tanks and compartments may touch but not share volume (1 mm tolerance)."""
+    spaces = _spaces(case)
+    for j, (where_j, key_j, box_j) in enumerate(spaces):
+        for where_i, _, box_i in spaces[:j]:
+            if all(min(a[1], b[1]) - max(a[0], b[0]) > 1e-3 for a, b in zip(box_i, box_j)):
+                value = getattr(case.tanks[int(where_j[6:-1])] if where_j.startswith("tanks")
+                                else case.compartments[int(where_j[13:-1])], key_j)
+                raise CaseError(f"{where_j}.{key_j} = {value!r} m: the space overlaps "
+                                f"{where_i} (tanks lie centred on G's x; spaces may touch, "
+                                "not overlap)")
 
 
 def _validate_flooding(case):

@@ -304,7 +304,18 @@ def _rao(args):
     if args.wave_height is not None and not args.wave_height > 0:
         raise InputError(f"--wave-height = {args.wave_height:g} m: must be > 0")
     case = load_case(args.case)
-    case = with_overrides(case, fluid__model=args.fluid, waves__height_m=args.wave_height)
+    from .cases import BREAKING_STEEPNESS, breaking_period, steepness
+    height = case.waves.height_m if args.wave_height is None else args.wave_height
+    if steepness(height, min(periods)) > BREAKING_STEEPNESS:
+        raise InputError(f"--periods = {args.periods!r}: at {min(periods):g} s the {height:g} m "
+                         f"wave would be steeper than breaking (H/lambda = "
+                         f"{steepness(height, min(periods)):.3f} > 1/7); the shortest period for "
+                         f"that height is {breaking_period(height):.2f} s")
+    # The sweep sets every point's period; the case's own wave period only has to be valid.
+    period = min(periods) if steepness(height, case.waves.period_s) > BREAKING_STEEPNESS \
+        else None
+    case = with_overrides(case, fluid__model=args.fluid, waves__height_m=args.wave_height,
+                          waves__period_s=period)
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers = {args.workers}: must be >= 1")
     output = _output_path(args, case, "rao")

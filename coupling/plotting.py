@@ -18,6 +18,9 @@ def _title(data):
     name = next((line.split("=", 1)[1].strip().strip('"') for line in case.splitlines()
                  if line.startswith("name")), "case")
     status = attributes.get("status", "complete" if data["complete"] else "incomplete")
+    failed = failed_points(data["variables"])
+    if failed:
+        status += f", {failed} failed point{'s' if failed > 1 else ''}"
     return f"{name}, fluid model {attributes.get('fluid_model', '?')} ({status})"
 
 
@@ -232,16 +235,32 @@ def _deck_maps(variables, snapshots, figure):
 
 
 def _rao(variables):
+    """Roll and heave RAOs against the period: the points whose status is "done" as values;
+    failed points (no steady response, capsize, ...) only as marks on the period axis, never as
+    values."""
     period = _values(variables, "period")
+    status = [str(x) for x in variables["status"]["values"]] if "status" in variables \
+        else ["done"] * period.size
+    done = np.array([s.startswith("done") for s in status], dtype=bool)
     figure, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    axes[0].plot(period, _values(variables, "roll_rao_deg_per_m"), "o-")
-    axes[0].set_ylabel("roll RAO (deg/m)")
-    axes[1].plot(period, _values(variables, "heave_rao"), "o-")
-    axes[1].set_ylabel("heave RAO (m/m)")
-    axes[1].set_xlabel("wave period (s)")
-    for ax in axes:
+    for ax, name, label in ((axes[0], "roll_rao_deg_per_m", "roll RAO (deg/m)"),
+                            (axes[1], "heave_rao", "heave RAO (m/m)")):
+        ax.plot(period[done], _values(variables, name)[done], "o-", label="steady response")
+        if not np.all(done):
+            ax.plot(period[~done], np.zeros(int(np.sum(~done))), "x", color="tab:red",
+                    clip_on=False, label="failed (see the archive's status)")
+            ax.legend(loc="best", fontsize=8)
+        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+    axes[1].set_xlabel("wave period (s)")
     return figure
+
+
+def failed_points(variables):
+    """Number of RAO points whose status is not "done" (0 for time series)."""
+    if "period" not in variables or "status" not in variables:
+        return 0
+    return sum(not str(x).startswith("done") for x in variables["status"]["values"])
 
 
 __all__ = ["plot_archive"]

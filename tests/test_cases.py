@@ -69,6 +69,15 @@ def test_missing_case_file_is_named(tmp_path):
                   'builtin = "dekat-tanker"\ncoefficient_period_s = 0.001'),
      "ship.coefficient_period_s = 0.001"),
     (TANK + "[waves]\nperiod_s = 100.0\n", "waves.period_s = 100"),
+    # H/lambda = 6 / (9.81 x 5^2 / 2 pi) = 0.154 > 1/7: the wave breaks
+    (TANK + "[waves]\nkind = \"regular\"\nheight_m = 6.0\nperiod_s = 5.0\n",
+     "waves.period_s = 5 s: the 6 m wave would be steeper than breaking"),
+    # a second tank on top of the first (tanks are centred on G's x)
+    (TANK + TANK[TANK.index("[[tanks]]"):].split("[fluid]")[0],
+     "tanks[1].center_y_m = 0.0 m: the space overlaps tanks[0]"),
+    (TANK + "[[compartments]]\nname = \"c\"\nx_min_m = -10.0\nx_max_m = 10.0\n"
+     "y_min_m = -5.0\ny_max_m = 5.0\nfloor_above_keel_m = 6.0\nceiling_above_keel_m = 9.0\n",
+     "compartments[0].y_min_m = -5.0 m: the space overlaps tanks[0]"),
 ])
 def test_more_bad_cases_are_named(change, field):
     with pytest.raises(CaseError) as error:

@@ -158,6 +158,10 @@ def test_rao_sweep_writes_the_period_archive(tmp_path, capsys):
     (["rao", "dekat-4m", "--periods", "x"], "--periods = 'x'"),
     (["rao", "dekat-4m", "--wave-height", "-2"], "--wave-height = -2 m"),
     (["rao", "dekat-4m", "--workers", "0"], "--workers = 0"),
+    # beyond breaking (H/lambda > 1/7, deep water): 2 m at 0.5 s is 5.1; 40 m at 8 s is 0.40
+    (["rao", "dekat-4m", "--periods", "0.5"], "H/lambda = 5.124 > 1/7"),
+    (["rao", "dekat-4m", "--periods", "8:10:1", "--wave-height", "40"],
+     "the shortest period for that height is 13.39 s"),
 ])
 def test_rao_bad_input_is_one_line(argv, field, capsys):
     assert main(argv) == 2
@@ -191,3 +195,20 @@ def test_bad_ship_leaves_no_file(tmp_path, capsys):
     assert main(["decay", str(case), "-o", str(tmp_path / "heavy.h5")]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert list(tmp_path.glob("heavy.h5*")) == []
+
+
+def test_rao_plot_draws_failed_points_as_marks_not_values(tmp_path, capsys):
+    """A sweep whose points all fail (a 40 m wave lifts the tanker clear of the water; the
+    steepness is allowed at 14 s) plots no values, only marks, and its title counts them."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from coupling import plotting
+    output = tmp_path / "rao.h5"
+    assert main(["rao", "dekat-4m", "--fluid", "quasi-static", "--periods", "14", "--no-refine",
+                 "--wave-height", "40", "--workers", "1", "-o", str(output)]) == 0
+    data = read_archive(output)
+    assert str(data["variables"]["status"]["values"][0]).startswith("failed")
+    assert "1 failed point" in plotting._title(data)
+    figure = plotting._rao(data["variables"])
+    values, marks = figure.axes[0].lines
+    assert values.get_xdata().size == 0 and list(marks.get_xdata()) == [14.0]
