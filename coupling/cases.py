@@ -388,6 +388,10 @@ def _validate(case):
                  "must lie in (0, 1e6]")
         _require(0.0 < section.time_step_s <= 1.0, f"{title}.time_step_s", section.time_step_s,
                  "s", "must lie in (0, 1]")
+        _require(section.duration_s >= section.time_step_s, f"{title}.duration_s",
+                 section.duration_s, "s",
+                 f"must be at least one time step ({title}.time_step_s = "
+                 f"{section.time_step_s:g} s)")
         _require(section.record_every >= 1, f"{title}.record_every", section.record_every, "",
                  "must be >= 1")
     _require(0.0 < abs(case.decay.roll0_deg) <= 60.0, "decay.roll0_deg", case.decay.roll0_deg,

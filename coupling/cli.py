@@ -229,7 +229,7 @@ def _decay(args):
     case, output, result, wall = _timed(args, "decay", run_decay)
     history = result.history
     print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, fluid model "
-          f"{case.fluid.model}, {history.time[-1]:.0f} s simulated, status: {history.status}")
+          f"{case.fluid.model}, {history.time[-1]:.6g} s simulated, status: {history.status}")
     for tank in case.tanks:
         print(f"  tank {tank.breadth_m:g} m x {tank.length_m:g} m, fill {tank.fill_depth_m:g} m "
               f"(h/b = {tank.fill_depth_m / tank.breadth_m:.3f}, "
@@ -255,7 +255,7 @@ def _run_scenario(args):
     history = result.history
     roll = history.state[:, 2]
     print(f"{case.name}: {case.waves.kind} waves, fluid model {case.fluid.model}, "
-          f"{history.time[-1]:.0f} s simulated, status: {history.status}")
+          f"{history.time[-1]:.6g} s simulated, status: {history.status}")
     print(f"  largest roll {math.degrees(abs(roll).max()):.2f} deg, largest heave "
           f"{abs(history.state[:, 1]).max():.3f} m")
     if case.floods:

@@ -438,6 +438,10 @@ def run_decay(case, output=None, progress=None):
                   "time_step_s": float(d.time_step_s)}
     history = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None, output,
                    attributes, d.snapshot_every_s, progress)
+    if history.time.size < 5:
+        return RunResult(history, output, None,
+                         f"{history.time[-1]:.3g} s recorded in {history.time.size} samples: a "
+                         "decay analysis needs at least 4 roll peaks, about two roll periods")
     try:
         decay = analyse_decay(history.time, history.state[:, 2])
         return RunResult(history, output, decay)

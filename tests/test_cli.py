@@ -91,6 +91,8 @@ def test_same_case_twice_gives_bit_identical_datasets(tmp_path):
     (["decay", "nonexistent-case"], "not a built-in case"),
     (["decay", "dekat-4m", "--fluid", "magic"], "--fluid"),
     (["decay", "dekat-4m", "--duration", "-5"], "--duration = -5"),
+    (["decay", "dekat-4m", "--duration", "0.01"],
+     "--duration = 0.01 s: must be at least one time step (decay.time_step_s = 0.05 s)"),
     (["decay", "dekat-4m", "-o", "/nonexistent-folder/out.h5"], "does not exist"),
     (["plot", "/nonexistent-folder/out.h5"], "no such file"),
     ("fill_depth_m = -1.0", "tanks[0].fill_depth_m = -1"),
@@ -212,3 +214,11 @@ def test_rao_plot_draws_failed_points_as_marks_not_values(tmp_path, capsys):
     figure = plotting._rao(data["variables"])
     values, marks = figure.axes[0].lines
     assert values.get_xdata().size == 0 and list(marks.get_xdata()) == [14.0]
+
+
+def test_a_decay_too_short_to_analyse_says_so_in_user_terms(tmp_path, capsys):
+    assert main(["decay", "dekat-4m", "--duration", "0.1", "-o", str(tmp_path / "d.h5")]) == 0
+    out = capsys.readouterr().out
+    assert "0.1 s simulated" in out
+    assert "needs at least 4 roll peaks, about two roll periods" in out
+    assert "1-D arrays" not in out
