@@ -43,6 +43,8 @@ def _finite(text):
 
 def _parser():
     parser = _Parser(prog="sloshroll", description="Water sloshing inside a rolling ship.")
+    from .archive import creator
+    parser.add_argument("--version", action="version", version=creator())
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     slosh = commands.add_parser(
         "slosh", help="roll the de Kat (1996) compartment harmonically and report the roll moment "

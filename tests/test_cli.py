@@ -222,3 +222,12 @@ def test_a_decay_too_short_to_analyse_says_so_in_user_terms(tmp_path, capsys):
     assert "0.1 s simulated" in out
     assert "needs at least 4 roll peaks, about two roll periods" in out
     assert "1-D arrays" not in out
+
+
+def test_version_and_bare_command(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--version"])
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out.startswith("sloshroll ")
+    assert main([]) == 0
+    assert "COMMAND" in capsys.readouterr().out
