@@ -726,18 +726,16 @@ class ArchiveWriter:
 
 
 def _open_for_reading(path):
+    """(the open file, whether it had to be opened in SWMR mode)."""
     try:
-        return h5py.File(path, "r")
+        return h5py.File(path, "r"), False
     except OSError as error:
         try:
             # A SWMR writer, running or killed, leaves the file marked "open for SWMR writing";
             # a running one also holds its lock (ArchiveWriter's flock).
-            archive = h5py.File(path, "r", swmr=True, locking=False)
+            return h5py.File(path, "r", swmr=True, locking=False), True
         except OSError:
             raise ArchiveError(f"cannot read archive {path} ({error})") from None
-        logger.warning("%s is marked open by a writer (a running or killed run); read in SWMR "
-                       "mode", path)
-        return archive
 
 
 def _python_value(value):
@@ -760,39 +758,55 @@ def read_archive(path) -> dict:
     path = Path(os.fspath(path))
     if not path.is_file():
         raise ArchiveError(f"archive {path} does not exist or is not a file")
-    with _open_for_reading(path) as archive:
-        attributes = {name: _python_value(value) for name, value in archive.attrs.items()}
-        datasets = {}
-        for name, dataset in archive.items():
-            if not isinstance(dataset, h5py.Dataset):
-                continue
-            if dataset.is_scale:
-                dims = (name,)
-            else:
-                dims = tuple(next(iter(dim.keys()), f"phony_dim_{axis}")
-                             for axis, dim in enumerate(dataset.dims))
-            datasets[name] = (dataset, dims)
-        lengths = {}
-        for name, (dataset, dims) in datasets.items():
-            if dims:
-                lengths.setdefault(dims[0], []).append(dataset.shape[0])
-        dimensions = {dim: min(values) for dim, values in lengths.items()}
-        for dim, values in lengths.items():
-            if max(values) != min(values):
-                logger.warning("%s: variables along %s have %d to %d rows; using the first %d",
-                               path, dim, min(values), max(values), min(values))
-        variables = {}
-        for name, (dataset, dims) in datasets.items():
-            selection = (slice(0, dimensions[dims[0]]),) if dims else ()
-            if h5py.check_string_dtype(dataset.dtype) is not None:
-                values = np.array(dataset.asstr()[selection], dtype=str)
-            else:
-                values = dataset[selection]
-            variables[name] = {"values": values,
-                               "units": _python_value(dataset.attrs.get("units", "")),
-                               "long_name": _python_value(dataset.attrs.get("long_name", "")),
-                               "dims": dims}
-    return {"path": str(path), "attributes": attributes,
-            "complete": bool(attributes.get("complete", 0)),
+    try:
+        archive, swmr = _open_for_reading(path)
+        with archive:
+            data = _read_archive(archive)
+        if swmr:
+            # said only once the file has been read (a damaged one fails the same way)
+            logger.warning("%s is marked open by a writer (a running or killed run); read in "
+                           "SWMR mode", path)
+        data["path"] = str(path)
+        return data
+    except (OSError, RuntimeError, KeyError, ValueError) as error:
+        # h5py's errors for a damaged file (a truncated copy, a disk full mid-write)
+        raise ArchiveError(f"cannot read archive {path}: damaged or truncated ({error})") \
+            from None
+
+
+def _read_archive(archive):
+    """The contents of an open archive (``read_archive``; its "path" is added there)."""
+    attributes = {name: _python_value(value) for name, value in archive.attrs.items()}
+    datasets = {}
+    for name, dataset in archive.items():
+        if not isinstance(dataset, h5py.Dataset):
+            continue
+        if dataset.is_scale:
+            dims = (name,)
+        else:
+            dims = tuple(next(iter(dim.keys()), f"phony_dim_{axis}")
+                         for axis, dim in enumerate(dataset.dims))
+        datasets[name] = (dataset, dims)
+    lengths = {}
+    for name, (dataset, dims) in datasets.items():
+        if dims:
+            lengths.setdefault(dims[0], []).append(dataset.shape[0])
+    dimensions = {dim: min(values) for dim, values in lengths.items()}
+    for dim, values in lengths.items():
+        if max(values) != min(values):
+            logger.warning("%s: variables along %s have %d to %d rows; using the first %d",
+                           archive.filename, dim, min(values), max(values), min(values))
+    variables = {}
+    for name, (dataset, dims) in datasets.items():
+        selection = (slice(0, dimensions[dims[0]]),) if dims else ()
+        if h5py.check_string_dtype(dataset.dtype) is not None:
+            values = np.array(dataset.asstr()[selection], dtype=str)
+        else:
+            values = dataset[selection]
+        variables[name] = {"values": values,
+                           "units": _python_value(dataset.attrs.get("units", "")),
+                           "long_name": _python_value(dataset.attrs.get("long_name", "")),
+                           "dims": dims}
+    return {"attributes": attributes, "complete": bool(attributes.get("complete", 0)),
             "dimensions": {dim: length for dim, length in dimensions.items()},
             "variables": variables}

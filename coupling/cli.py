@@ -423,7 +423,11 @@ def _plot(args):
                          f"{', '.join('.' + f for f in formats)}")
     if not output.parent.is_dir():
         raise InputError(f"-o {args.output}: folder {output.parent} does not exist")
-    plot_archive(source, output, _map_times(args.times))
+    try:
+        plot_archive(source, output, _map_times(args.times))
+    except OSError as error:
+        raise InputError(f"-o {output}: cannot write the figure ({error.strerror or error})") \
+            from None
     print(f"figure: {output}")
     return 0
 

@@ -89,9 +89,11 @@ class _Executor:
             else:
                 try:
                     self._client = Client(self.scheduler, timeout=10)
-                except (OSError, TimeoutError) as error:
+                except (OSError, TimeoutError, ValueError) as error:
+                    # ValueError: not an address (e.g. no port)
                     raise SweepError(f"--scheduler {self.scheduler}: cannot connect "
-                                     f"({error})") from None
+                                     f"({error}); give the scheduler's address as "
+                                     "tcp://host:port") from None
                 self._own_client = True
         elif self.workers > 1:
             saved = {name: os.environ.get(name) for name in THREAD_VARIABLES}

@@ -231,3 +231,22 @@ def test_version_and_bare_command(capsys):
     assert capsys.readouterr().out.startswith("sloshroll ")
     assert main([]) == 0
     assert "COMMAND" in capsys.readouterr().out
+
+
+def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_path, capsys):
+    """Each used to end in a traceback: a figure to a place that cannot be written, an archive
+    cut short (a truncated copy), a scheduler address without a port."""
+    archive = tmp_path / "d.h5"
+    assert main(["decay", "dekat-intact", "--duration", "30", "-o", str(archive)]) == 0
+    truncated = tmp_path / "t.h5"
+    truncated.write_bytes(archive.read_bytes()[:50_000])
+    capsys.readouterr()
+    for argv, field in ((["plot", str(archive), "-o", "/proc/x.png"], "cannot write the figure"),
+                        (["plot", str(truncated)], "damaged or truncated"),
+                        (["rao", "dekat-intact", "--periods", "9,10", "--scheduler",
+                          "notanaddress", "-o", str(tmp_path / "s.h5")],
+                         "--scheduler notanaddress: cannot connect")):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        lines = [line for line in err.strip().splitlines() if "sloshroll:" in line]
+        assert len(lines) == 1 and field in lines[0] and "Traceback" not in err, err
