@@ -425,6 +425,14 @@ class _Group:
         self.pending_rows = 0
 
 
+def abandon_status(error):
+    """The ``status`` of an archive left by ``error``: "interrupted" for Ctrl-C, else
+    "failed: <the error>"."""
+    if isinstance(error, KeyboardInterrupt):
+        return "interrupted"
+    return f"failed: {type(error).__name__}: {error}"
+
+
 class ArchiveWriter:
     """Writes one archive append-as-you-go (see the module docstring for layout and policies).
 
@@ -673,8 +681,9 @@ class ArchiveWriter:
         logger.info("archive %s complete: %d rows", self.path, self.rows)
         return self.path
 
-    def abandon(self):
-        """Write what is buffered and close, leaving the partial file (``complete = 0``)."""
+    def abandon(self, status="abandoned"):
+        """Write what is buffered and close, leaving the partial file (``complete = 0``) with
+        the root attribute ``status`` (e.g. "interrupted" after Ctrl-C, "failed: ...")."""
         if self._file is None:
             return
         try:
@@ -690,8 +699,15 @@ class ArchiveWriter:
                 pass
             self._unlock()
             return
+        try:
+            # Reopened normally: the status, and the SWMR writer's mark cleared, so plain h5py
+            # (and xarray) read the partial file.
+            with h5py.File(self.partial_path, "r+", libver=LIBVER, locking=False) as archive:
+                archive.attrs["status"] = _attribute_value("status", str(status))
+        except OSError as error:
+            logger.error("could not mark %s as %s (%s)", self.partial_path, status, error)
         self._unlock()
-        logger.warning("run abandoned: incomplete archive left at %s (complete = 0)",
+        logger.warning("run %s: incomplete archive left at %s (complete = 0)", status,
                        self.partial_path)
 
     def _close_quietly(self):

@@ -22,6 +22,10 @@ from .forced_tank import (DEKAT_COMPARTMENT, forced_roll_run, linear_first_mode_
 EXIT_BAD_INPUT = 2
 
 
+# 128 + SIGINT, as a shell reports a process stopped by Ctrl-C
+EXIT_INTERRUPTED = 130
+
+
 class InputError(ValueError):
     """Bad input from the user: reported on one line, exit code 2."""
 
@@ -190,11 +194,43 @@ def _case_for(args, section):
         raise CaseError(text) from None
 
 
-def _progress_bar(total_seconds, label):
-    """A tqdm bar on stderr over simulated seconds, shown for runs of more than a few seconds."""
+class _LineProgress:
+    """Progress for a stderr that is not a terminal (a log file, a pipe): a plain line at every
+    tenth of the way, no carriage returns."""
+
+    def __init__(self, total, unit, desc):
+        self.total, self.unit, self.desc = total, unit, desc
+        self.n = 0
+        self._reported = 0
+
+    def refresh(self):
+        if not self.total:
+            return
+        tenth = int(10 * self.n / self.total)
+        if tenth > self._reported:
+            self._reported = tenth
+            print(f"sloshroll: {self.desc}: {10 * tenth} % ({self.n:g} of {self.total:g} "
+                  f"{self.unit})", file=sys.stderr, flush=True)
+
+    def update(self, count):
+        self.n += count
+        self.refresh()
+
+    def close(self):
+        pass
+
+
+def _bar(total, unit, desc, **options):
+    """A tqdm bar on a terminal's stderr, else ``_LineProgress``."""
+    if not sys.stderr.isatty():
+        return _LineProgress(total, unit, desc)
     from tqdm import tqdm
-    bar = tqdm(total=round(total_seconds), unit="sim s", desc=label, leave=False,
-               file=sys.stderr, mininterval=0.5, delay=2.0)
+    return tqdm(total=total, unit=unit, desc=desc, leave=False, file=sys.stderr, **options)
+
+
+def _progress_bar(total_seconds, label):
+    """Progress over simulated seconds (a bar shown for runs of more than a few seconds)."""
+    bar = _bar(round(total_seconds), "sim s", label, mininterval=0.5, delay=2.0)
     state = {"done": 0}
 
     def update(fraction):
@@ -321,9 +357,7 @@ def _rao(args):
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers = {args.workers}: must be >= 1")
     output = _output_path(args, case, "rao")
-    from tqdm import tqdm
-    bar = tqdm(total=len(periods), unit="period", desc=f"{case.name} RAO ({case.fluid.model})",
-               file=sys.stderr, leave=False)
+    bar = _bar(len(periods), "periods", f"{case.name} RAO ({case.fluid.model})")
 
     def progress(done, total):
         bar.total = total
@@ -449,6 +483,11 @@ def main(argv=None):
         # leave the floor): a consequence of the input, so reported like bad input.
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("sloshroll: interrupted: what was computed is kept in the .partial archive named "
+              "above (complete = 0, status \"interrupted\"); an RAO sweep resumes from it when "
+              "run again with the same -o, a decay or run starts again", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ from ship.strip import strip_theory_ship
 from sloshing import Glimm1D, Glimm2D
 
 from .archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels, Snapshots,
-                      Variable)
+                      Variable, abandon_status)
 from .cases import SEA_NAME, CaseError, with_overrides
 from .coupled import CoupledShip, simulate_coupled, tank_motion
 from .fluids import Tank, make_fluid
@@ -364,9 +364,9 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                 next_snapshot[0] += snapshot_interval
 
         history = simulate_coupled(coupled, duration, record_every, progress, on_record)
-    except BaseException:
+    except BaseException as error:
         if writer is not None:
-            writer.abandon()
+            writer.abandon(abandon_status(error))
         raise
     if writer is not None:
         writer.finish({"status": history.status})
@@ -417,9 +417,9 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         history = CoupledHistory(np.array([r[0] for r in rows]), np.zeros((len(rows), 6)),
                                  np.array([r[1] for r in rows]), np.array([r[2] for r in rows]),
                                  np.array([r[3] for r in rows]), status)
-    except BaseException:
+    except BaseException as error:
         if writer is not None:
-            writer.abandon()
+            writer.abandon(abandon_status(error))
         raise
     if writer is not None:
         writer.finish({"status": status})

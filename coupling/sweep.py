@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from .archive import (PARTIAL_SUFFIX, PERIOD_DIMENSION, RESERVED_ATTRIBUTES, ArchiveError,
-                      ArchiveWriter, read_archive)
+                      ArchiveWriter, abandon_status, read_archive)
 
 logger = logging.getLogger(__name__)
 
@@ -200,8 +200,8 @@ def run_sweep(point, periods, output, *, variables, case, fluid_model, sequence_
                             if p not in rows]
                     total += len(todo)
                     rounds += 1
-    except BaseException:
-        writer.abandon()
+    except BaseException as error:
+        writer.abandon(abandon_status(error))
         raise
     writer.finish()
     ordered = sorted(rows.values(), key=lambda r: r["period"])

@@ -250,3 +250,37 @@ def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_pa
         err = capsys.readouterr().err
         lines = [line for line in err.strip().splitlines() if "sloshroll:" in line]
         assert len(lines) == 1 and field in lines[0] and "Traceback" not in err, err
+
+
+def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
+    """SIGINT (Ctrl-C) mid-decay: exit code 130, no traceback, one line saying what was kept;
+    the partial archive has status "interrupted", complete = 0, and opens with plain h5py (no
+    SWMR mode needed)."""
+    output = tmp_path / "i.h5"
+    partial = tmp_path / "i.h5.partial"
+    process = subprocess.Popen([sys.executable, "-m", "coupling.cli", "decay", "dekat-1m",
+                                "--duration", "100000", "-o", str(output)],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 90
+    while time.time() < deadline and not (partial.exists() and partial.stat().st_size > 50_000):
+        time.sleep(0.5)
+    time.sleep(1.0)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130
+    assert "Traceback" not in err and "sloshroll: interrupted:" in err
+    assert not output.exists()
+    with h5py.File(partial, "r") as archive:
+        assert archive.attrs["status"] == "interrupted" and archive.attrs["complete"] == 0
+        assert archive["roll"].shape[0] > 0
+
+
+def test_progress_without_a_terminal_is_plain_lines(tmp_path):
+    """stderr to a file (not a terminal): progress as whole lines at every tenth, no carriage
+    returns."""
+    result = subprocess.run([sys.executable, "-m", "coupling.cli", "decay", "dekat-intact",
+                             "--duration", "60", "-o", str(tmp_path / "d.h5")],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0
+    assert "\r" not in result.stderr
+    assert "dekat-intact decay (swe1d): 100 % (60 of 60 sim s)" in result.stderr
