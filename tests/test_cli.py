@@ -138,6 +138,11 @@ def test_killed_run_leaves_no_corrupt_archive(tmp_path):
     rows = {len(v["values"]) for n, v in data["variables"].items() if v["dims"] == ("time",)}
     assert len(rows) == 1 and rows.pop() > 0
     assert np.all(np.isfinite(data["variables"]["roll"]["values"]))
+    # the README's recipe for a killed run's partial file: h5py in SWMR mode, xarray through it
+    import xarray
+    with h5py.File(partial, "r", swmr=True, locking=False) as archive:
+        dataset = xarray.open_dataset(archive, engine="h5netcdf", phony_dims="sort")
+        assert dataset["roll"].attrs["units"] == "rad" and dataset.sizes["time"] > 0
 
 
 def test_rao_sweep_writes_the_period_archive(tmp_path, capsys):
