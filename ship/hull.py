@@ -19,6 +19,41 @@ class HullError(ValueError):
     """Hull data that cannot describe a floating ship (the message names the field)."""
 
 
+@dataclass(frozen=True)
+class Hydrostatics:
+    """Upright, even-keel hydrostatics at one draft (SI). Heights kb, km, kml above the keel;
+    lcb, lcf from amidships (+ forward); tcb to port; bm = I_T / volume with I_T the
+    waterplane's transverse inertia about its centre line of flotation, bml = I_L / volume
+    about the LCF; km = kb + bm, kml = kb + bml."""
+    draft: float             # m
+    volume: float            # m3
+    lcb: float               # m
+    kb: float                # m
+    bm: float                # m
+    km: float                # m
+    waterplane_area: float   # m2
+    lcf: float               # m
+    bml: float               # m
+    kml: float               # m
+    tcb: float               # m
+
+
+def waterline_chords(section_y, section_z, level):
+    """Width (m), first moment (m2) and second moment (m3) about y = 0 of the cut of the
+    section polygon (counter-clockwise (y, z)) by the line z = level: the integrals of 1, y and
+    y^2 dy over the waterline chords (several for a non-convex section). From the clipped
+    polygon's edges lying on the level (counter-clockwise, the cut runs towards -y)."""
+    clipped_y, clipped_z = clip_below(np.ascontiguousarray(section_y, dtype=float),
+                                      np.ascontiguousarray(section_z, dtype=float), level)
+    if clipped_y.size < 2:
+        return 0.0, 0.0, 0.0
+    on = clipped_z == level
+    start = np.flatnonzero(on & np.roll(on, -1))
+    ya, yb = clipped_y[start], clipped_y[(start + 1) % clipped_y.size]
+    return (float(np.sum(ya - yb)), float(np.sum(ya ** 2 - yb ** 2)) / 2.0,
+            float(np.sum(ya ** 3 - yb ** 3)) / 3.0)
+
+
 def _area_centroid(points):
     """Area and centroid of a simple polygon (counter-clockwise positive)."""
     return submerged_section(points[:, 0], points[:, 1], 0.0, 0.0, 0.0, math.inf)
@@ -99,9 +134,22 @@ class PrismaticHull:
         """Upright equilibrium draft (m) for a mass ``displacement`` (kg)."""
         return self._level_for(0.0, displacement / (rho * self.length))
 
-    def gz(self, heel, displacement, vcg, rho=1025.0):
+    def gz(self, heel, displacement, vcg, lcg=None, rho=1025.0):
         """Righting lever GZ (m, positive when righting) at the heel angles (rad), at constant
-        displacement (kg), G at height ``vcg`` (m) above the keel on the centre line."""
+        displacement (kg), G at height ``vcg`` (m) above the keel on the centre line.
+
+        ``lcg`` (m from mid-length): None or 0 - the prism is fore-aft symmetric, so it floats
+        at even keel at every heel and this is the exact 2-D section computation; any other lcg
+        trims the prism, and the free-trim GZ of ``as_stations()`` is returned (the same
+        signature as ``StationHull.gz``)."""
+        if lcg is not None:
+            if isinstance(lcg, bool) or not isinstance(lcg, (int, float, np.integer,
+                                                              np.floating)) \
+                    or not (math.isfinite(lcg) and abs(lcg) < 0.5 * self.length):
+                raise HullError(f"lcg = {lcg!r} m: must be a finite number within half the "
+                                f"length ({0.5 * self.length:g} m) of mid-length")
+            if lcg != 0.0:
+                return self.as_stations().gz(heel, displacement, vcg, lcg=lcg, rho=rho)
         heel_array = np.atleast_1d(np.asarray(heel, dtype=float))
         area = displacement / (rho * self.length)
         out = np.empty_like(heel_array)
@@ -131,3 +179,32 @@ class PrismaticHull:
         return {"draft": level, "KB": z_b, "BM": bm, "GM": z_b + bm - vcg, "BML": bml,
                 "GML": z_b + bml - vcg, "waterplane_area": self.length * width}
 
+    def hydrostatics(self, draft):
+        """Upright, even-keel ``Hydrostatics`` at ``draft`` (m above the keel): volume L A,
+        lcb = lcf = 0 (mid-length), KB, BM about the waterline's centre line of flotation,
+        BML = w L^3 / (12 V) (w the waterline width), tcb (port +)."""
+        if isinstance(draft, bool) or not isinstance(draft, (int, float, np.integer,
+                                                              np.floating)) \
+                or not math.isfinite(draft):
+            raise HullError(f"draft = {draft!r} m: must be a finite number")
+        draft = float(draft)
+        low, high = float(self.section[:, 1].min()), float(self.section[:, 1].max())
+        if not low < draft < high:
+            raise HullError(f"draft = {draft!r} m: must lie between the section's lowest "
+                            f"({low:g} m) and highest ({high:g} m) points")
+        area, y_b, z_b = self._submerged(0.0, draft)
+        width, first, second = waterline_chords(self.section[:, 0], self.section[:, 1], draft)
+        volume = area * self.length
+        tcf = first / width if width > 0.0 else 0.0
+        bm = self.length * (second - width * tcf ** 2) / volume
+        bml = width * self.length ** 3 / 12.0 / volume
+        return Hydrostatics(draft=draft, volume=volume, lcb=0.0, kb=z_b, bm=bm, km=z_b + bm,
+                            waterplane_area=self.length * width, lcf=0.0, bml=bml,
+                            kml=z_b + bml, tcb=y_b)
+
+    def as_stations(self, name=""):
+        """The same hull as a ``StationHull``: two identical stations at -L/2 and +L/2 (exact,
+        the section properties being constant along the length)."""
+        from .offsets import StationHull
+        half = 0.5 * self.length
+        return StationHull([-half, half], [self.section, self.section], name=name)
