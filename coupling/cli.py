@@ -173,6 +173,9 @@ def _slosh(args):
     print(f"steps {result.steps}, largest Courant number {result.max_courant:.3f}, volume "
           f"correction {result.volume_added:+.3e} m3/m "
           f"({100.0 * result.volume_added / result.volume:+.3f} % of the volume)")
+    from .trust import Trust
+    for reason in Trust(abs(result.volume_added) / result.volume).reasons():
+        print(f"UNRELIABLE: {reason}")
     print(f"wall time {result.wall_time:.2f} s for {result.simulated_time:.0f} s simulated "
           f"(real-time factor {result.simulated_time / result.wall_time:.0f})")
     return 0
@@ -267,7 +270,7 @@ def _decay(args):
     case, output, result, wall = _timed(args, "decay", run_decay)
     history = result.history
     print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, fluid model "
-          f"{case.fluid.model}, {history.time[-1]:.6g} s simulated, status: {history.status}")
+          f"{case.fluid.model}, {history.time[-1]:.6g} s simulated, status: {result.status}")
     for tank in case.tanks:
         print(f"  tank {tank.breadth_m:g} m x {tank.length_m:g} m, fill {tank.fill_depth_m:g} m "
               f"(h/b = {tank.fill_depth_m / tank.breadth_m:.3f}, "
@@ -282,6 +285,8 @@ def _decay(args):
               f"{decay.b:.4f} /rad (zeta = {decay.damping_ratio:.4f})")
         print(f"  amplitude after two cycles: {math.degrees(amplitude_after_cycles(decay)):.2f} "
               "deg")
+    if case.tanks:
+        print("\n".join(result.trust.summary_lines()))
     print(f"  archive: {output}  (wall time {wall:.1f} s, real-time factor "
           f"{history.time[-1] / wall:.0f})")
     return 0
@@ -293,9 +298,11 @@ def _run_scenario(args):
     history = result.history
     roll = history.state[:, 2]
     print(f"{case.name}: {case.waves.kind} waves, fluid model {case.fluid.model}, "
-          f"{history.time[-1]:.6g} s simulated, status: {history.status}")
+          f"{history.time[-1]:.6g} s simulated, status: {result.status}")
     print(f"  largest roll {math.degrees(abs(roll).max()):.2f} deg, largest heave "
           f"{abs(history.state[:, 1]).max():.3f} m")
+    if case.tanks or any(c.model != "quasi-static" for c in case.compartments):
+        print("\n".join(result.trust.summary_lines()))
     if case.floods:
         fixed = " (ship held fixed)" if case.ship_fixed else ""
         print(f"  flooding{fixed}: final heel {math.degrees(roll[-1]):.3f} deg (+ starboard "
@@ -381,11 +388,11 @@ def _rao(args):
     print(f"{case.name}: RAOs in regular beam waves H = {case.waves.height_m:g} m, fluid model "
           f"{case.fluid.model}, {len(rows)} periods ({wall:.0f} s wall)")
     print(f"  {'period s':>8s} {'roll deg/m':>10s} {'roll/slope':>10s} {'heave m/m':>9s} "
-          f"{'H/lambda':>8s}  status")
+          f"{'H/lambda':>8s} {'vol. corr. %':>12s}  status")
     for row in rows:
         print(f"  {row['period']:8.3f} {row['roll_rao_deg_per_m']:10.3f} "
               f"{row['roll_rao_per_slope']:10.3f} {row['heave_rao']:9.3f} "
-              f"{row['steepness']:8.4f}  {row['status']}")
+              f"{row['steepness']:8.4f} {100 * row['volume_correction']:12.2f}  {row['status']}")
     print(f"  archive: {output}")
     return 0
 

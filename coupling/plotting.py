@@ -18,9 +18,11 @@ def _title(data):
     name = next((line.split("=", 1)[1].strip().strip('"') for line in case.splitlines()
                  if line.startswith("name")), "case")
     status = attributes.get("status", "complete" if data["complete"] else "incomplete")
-    failed = failed_points(data["variables"])
+    failed, unreliable = failed_points(data["variables"])
     if failed:
         status += f", {failed} failed point{'s' if failed > 1 else ''}"
+    if unreliable:
+        status += f", {unreliable} unreliable"
     return f"{name}, fluid model {attributes.get('fluid_model', '?')} ({status})"
 
 
@@ -235,17 +237,24 @@ def _deck_maps(variables, snapshots, figure):
 
 
 def _rao(variables):
-    """Roll and heave RAOs against the period: the points whose status is "done" as values;
-    failed points (no steady response, capsize, ...) only as marks on the period axis, never as
-    values."""
+    """Roll and heave RAOs against the period: the points whose status is "done" as values,
+    those marked unreliable (volume correction, lid contact) ringed hollow in red; failed points
+    (no steady response, capsize, ...) only as marks on the period axis, never as values."""
     period = _values(variables, "period")
     status = [str(x) for x in variables["status"]["values"]] if "status" in variables \
         else ["done"] * period.size
     done = np.array([s.startswith("done") for s in status], dtype=bool)
+    unreliable = np.array(["unreliable" in s for s in status], dtype=bool)
     figure, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for ax, name, label in ((axes[0], "roll_rao_deg_per_m", "roll RAO (deg/m)"),
                             (axes[1], "heave_rao", "heave RAO (m/m)")):
-        ax.plot(period[done], _values(variables, name)[done], "o-", label="steady response")
+        values = _values(variables, name)
+        ax.plot(period[done], values[done], "o-", label="steady response")
+        if np.any(unreliable):
+            ax.plot(period[unreliable], values[unreliable], "o", markerfacecolor="white",
+                    markeredgecolor="tab:red",
+                    label="unreliable (safeguards carried weight, see status)")
+            ax.legend(loc="best", fontsize=8)
         if not np.all(done):
             ax.plot(period[~done], np.zeros(int(np.sum(~done))), "x", color="tab:red",
                     clip_on=False, label="failed (see the archive's status)")
@@ -257,10 +266,12 @@ def _rao(variables):
 
 
 def failed_points(variables):
-    """Number of RAO points whose status is not "done" (0 for time series)."""
+    """Numbers of RAO points (failed, unreliable) by their status ((0, 0) for time series)."""
     if "period" not in variables or "status" not in variables:
-        return 0
-    return sum(not str(x).startswith("done") for x in variables["status"]["values"])
+        return 0, 0
+    status = [str(x) for x in variables["status"]["values"]]
+    return (sum(not s.startswith("done") for s in status),
+            sum("unreliable" in s for s in status))
 
 
 __all__ = ["plot_archive"]

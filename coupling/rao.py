@@ -20,6 +20,7 @@ from .archive import RAO_VARIABLES, Variable
 from .cases import parse_case, with_overrides
 from .coupled import CoupledShip, simulate_coupled
 from .scenario import fluids_for, prepare
+from .trust import LidWatch, Trust, volume_correction_fraction
 
 RAO_EXTRA_VARIABLES = {
     "roll_amplitude": Variable("rad", "steady roll amplitude"),
@@ -69,8 +70,10 @@ def _rao_point(case, period, wave_height, block_periods, min_periods, max_period
     coupled = CoupledShip(prepared.strip.model, fluids, time_step, ShipState(), waves)
     pieces, status, fit = [], "", None
     run = 0
+    lid = LidWatch()
     while True:
-        history = simulate_coupled(coupled, block_periods * period)
+        history = simulate_coupled(coupled, block_periods * period,
+                                   on_record=lambda t, *_: lid.check(t, fluids))
         pieces.append(history if not pieces else _drop_first(history))
         run += block_periods
         if history.status != "done":
@@ -92,10 +95,11 @@ def _rao_point(case, period, wave_height, block_periods, min_periods, max_period
             break
     time = np.concatenate([p.time for p in pieces])
     state = np.concatenate([p.state for p in pieces])
+    trust = Trust(volume_correction_fraction(fluids), lid.describe())
     row = {"period": float(period), "wave_height": float(wave_height),
            "wavenumber": float(sea.wavenumbers[0]), "steepness": sea.steepness,
-           "periods_run": float(run), "status": status,
-           "volume_correction": _volume_correction(fluids)}
+           "periods_run": float(run), "status": trust.status(status),
+           "volume_correction": trust.volume_correction}
     if time[-1] - time[0] >= 10.0 * period:
         roll = harmonic_response(time, state[:, 2], period, tolerance=tolerance)
         heave = harmonic_response(time, state[:, 1], period, tolerance=tolerance)
@@ -112,13 +116,6 @@ def _rao_point(case, period, wave_height, block_periods, min_periods, max_period
                      "window_change"):
             row[name] = math.nan
     return row
-
-
-def _volume_correction(fluids):
-    handed_back = sum(abs(f.volume_handed_back()) for f in fluids
-                      if hasattr(f, "volume_handed_back"))
-    volume = sum(f.tank.volume for f in fluids)
-    return handed_back / volume if volume else 0.0
 
 
 def _drop_first(history):

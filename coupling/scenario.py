@@ -23,6 +23,7 @@ from .archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Label
                       Variable, abandon_status)
 from .cases import SEA_NAME, CaseError, with_overrides
 from .coupled import CoupledShip, simulate_coupled, tank_motion
+from .trust import LidWatch, Trust, volume_correction_fraction
 from .fluids import Tank, make_fluid
 from .flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater, Opening,
                        Pose, Shape, SweCompartment)
@@ -222,6 +223,12 @@ class RunResult:
     output: object             # path of the archive, or None
     decay: object = None       # ship.DecayAnalysis of a decay, or None if it could not be fitted
     decay_error: str = ""
+    trust: object = None       # coupling.trust.Trust: the safeguards that carried weight
+
+    @property
+    def status(self):
+        """The run's status, marked unreliable when a safeguard carried weight."""
+        return self.trust.status(self.history.status) if self.trust else self.history.status
 
 
 def _snapshot_layout(case):
@@ -334,8 +341,10 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         longitudinal = [f for f in fluids if hasattr(f, "longitudinal_loads")]
         snapshot_name = SNAPSHOT_VARIABLES.get(case.fluid.model, ("",))[0]
         next_snapshot = [0.0]
+        lid = LidWatch()
 
         def on_record(t, s, loads, volume, energy):
+            lid.check(t, fluids)
             if writer is None:
                 return
             extra = {}
@@ -364,13 +373,14 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                 next_snapshot[0] += snapshot_interval
 
         history = simulate_coupled(coupled, duration, record_every, progress, on_record)
+        trust = Trust(volume_correction_fraction(fluids, flood), lid.describe())
     except BaseException as error:
         if writer is not None:
             writer.abandon(abandon_status(error))
         raise
     if writer is not None:
-        writer.finish({"status": history.status})
-    return history
+        writer.finish(trust.attributes(history.status))
+    return history, trust
 
 
 def _run_fixed(case, duration, time_step, record_every, sea, output, attributes, progress):
@@ -417,13 +427,14 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         history = CoupledHistory(np.array([r[0] for r in rows]), np.zeros((len(rows), 6)),
                                  np.array([r[1] for r in rows]), np.array([r[2] for r in rows]),
                                  np.array([r[3] for r in rows]), status)
+        trust = Trust(volume_correction_fraction([], flood))
     except BaseException as error:
         if writer is not None:
             writer.abandon(abandon_status(error))
         raise
     if writer is not None:
-        writer.finish({"status": status})
-    return history
+        writer.finish(trust.attributes(status))
+    return history, trust
 
 
 def run_decay(case, output=None, progress=None):
@@ -436,17 +447,18 @@ def run_decay(case, output=None, progress=None):
     state = ShipState(roll=math.radians(d.roll0_deg))
     attributes = {"scenario": "decay", "roll0_deg": float(d.roll0_deg),
                   "time_step_s": float(d.time_step_s)}
-    history = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None, output,
-                   attributes, d.snapshot_every_s, progress)
+    history, trust = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None,
+                          output, attributes, d.snapshot_every_s, progress)
     if history.time.size < 5:
         return RunResult(history, output, None,
                          f"{history.time[-1]:.3g} s recorded in {history.time.size} samples: a "
-                         "decay analysis needs at least 4 roll peaks, about two roll periods")
+                         "decay analysis needs at least 4 roll peaks, about two roll periods",
+                         trust)
     try:
         decay = analyse_decay(history.time, history.state[:, 2])
-        return RunResult(history, output, decay)
+        return RunResult(history, output, decay, trust=trust)
     except ValueError as error:
-        return RunResult(history, output, None, str(error))
+        return RunResult(history, output, None, str(error), trust)
 
 
 def run_scenario(case, output=None, progress=None):
@@ -458,9 +470,9 @@ def run_scenario(case, output=None, progress=None):
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    history = _run(case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea,
-                   output, attributes, r.snapshot_every_s, progress)
-    return RunResult(history, output)
+    history, trust = _run(case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea,
+                          output, attributes, r.snapshot_every_s, progress)
+    return RunResult(history, output, trust=trust)
 
 
 def amplitude_after_cycles(decay, cycles=2):
