@@ -69,7 +69,7 @@ from ._kernels import submerged_section
 from .hull import HullError, Hydrostatics, PrismaticHull, waterline_chords
 
 __all__ = ["FloatingPosition", "Hydrostatics", "StationHull", "builtin_hull", "builtin_hulls",
-           "read_offsets", "register_hull", "wigley_hull", "write_offsets"]
+           "read_offsets", "wigley_hull", "write_offsets"]
 
 _EPS = np.finfo(float).eps
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(3)
@@ -108,11 +108,13 @@ class StationHull:
     per station, an (n_i, 2) array of (y, z) in m, z from the keel, counter-clockwise, n_i >= 3
     (deck edge and bulwark simply part of the polygon). A section of zero area (all vertices on a
     line: a stem or stern post) is allowed; a clockwise one is not. ``rule``: "trapezoidal" or
-    "simpson" (odd number of stations)."""
+    "simpson" (odd number of stations). ``assumptions``: lines saying where the hull's numbers
+    come from (the built-in equivalent hulls give them; archives record them)."""
 
-    def __init__(self, stations, sections, name="", rule="trapezoidal"):
+    def __init__(self, stations, sections, name="", rule="trapezoidal", assumptions=()):
         if not isinstance(name, str):
             raise HullError(f"name = {name!r}: must be a string")
+        self.assumptions = tuple(str(line) for line in assumptions)
         if rule not in _RULES:
             raise HullError(f"rule = {rule!r}: must be one of {', '.join(_RULES)}")
         try:
@@ -825,23 +827,23 @@ def _box_barge():
     return PrismaticHull.box(length=40.0, breadth=12.0, depth=5.0).as_stations(name="box-barge")
 
 
-# name -> factory (no arguments, returns a StationHull). Register a hull with one line:
-#     register_hull("dekat-tanker", my_factory)      (or add it to this dict)
+def _dekat_tanker():
+    from .seed_hulls import dekat_tanker_hull
+    return dekat_tanker_hull()
+
+
+def _vassalos_roro():
+    from .seed_hulls import vassalos_roro_hull
+    return vassalos_roro_hull()
+
+
+# name -> factory (no arguments, returns a StationHull): a fixed table, no run-time registry.
 _BUILTIN = {
     "wigley": wigley_hull,
     "box-barge": _box_barge,
+    "dekat-tanker": _dekat_tanker,
+    "vassalos-roro": _vassalos_roro,
 }
-
-
-def register_hull(name, factory, replace=False):
-    """Make ``builtin_hull(name)`` return ``factory()``; an existing name needs replace=True."""
-    if not (isinstance(name, str) and name):
-        raise HullError(f"name = {name!r}: must be a non-empty string")
-    if not callable(factory):
-        raise HullError(f"factory = {factory!r}: must be callable (no arguments)")
-    if name in _BUILTIN and not replace:
-        raise HullError(f"name = {name!r}: already registered (pass replace=True)")
-    _BUILTIN[name] = factory
 
 
 def builtin_hulls():

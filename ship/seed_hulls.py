@@ -190,3 +190,29 @@ def roro_assumptions(form):
             *form_lines(form, ("waterline_exponent", "fullness_exponent")),
             f"vehicle deck {RORO_VEHICLE_DECK:.3f} m above the keel: {p['damaged_freeboard']} m "
             f"above the damaged waterline, taken as the published draft {p['draft']} m"]
+
+
+def dekat_tanker_hull():
+    """The de Kat tanker's equivalent hull (``ship.builtin_hull("dekat-tanker")``); its
+    ``assumptions`` list the source of every number."""
+    from .offsets import StationHull
+    form = dekat_tanker_form()
+    return StationHull(*form_offsets(form), name="dekat-tanker",
+                       assumptions=dekat_assumptions(form))
+
+
+def vassalos_roro_hull():
+    """The numerical Ro-Ro's equivalent hull (``ship.builtin_hull("vassalos-roro")``); its
+    vehicle deck is RORO_VEHICLE_DECK m above the keel."""
+    from .offsets import StationHull
+    form = vassalos_roro_form()
+    return StationHull(*form_offsets(form), name="vassalos-roro",
+                       assumptions=roro_assumptions(form))
+
+
+# The published loading conditions of the seed ships (draft m, displacement kg, KG m).
+DESIGN_CONDITIONS = {
+    "dekat-tanker": (DEKAT_PUBLISHED["draft"], DEKAT_PUBLISHED["displacement"],
+                     DEKAT_PUBLISHED["kg"]),
+    "vassalos-roro": (RORO_PUBLISHED["draft"], RORO_PUBLISHED["displacement"], 9.86),
+}

@@ -10,7 +10,7 @@ from coupling.flooding.geometry import box_water
 from ship import (HullError, Hydrostatics, PrismaticHull, StationHull, builtin_hull,
                   read_offsets)
 from ship import offsets
-from ship.offsets import register_hull, wigley_hull, write_offsets
+from ship.offsets import builtin_hulls, wigley_hull, write_offsets
 
 RHO = 1025.0
 
@@ -361,15 +361,10 @@ def test_box_barge_is_the_box_flooding_barge():
     assert len(hull.hydrostatics_table([1.0, 2.0, 3.0])) == 3
 
 
-def test_builtin_registry(monkeypatch):
-    monkeypatch.setattr(offsets, "_BUILTIN", dict(offsets._BUILTIN))
-    with pytest.raises(HullError, match="box-barge, wigley") as error:
-        builtin_hull("dekat-tanker")
-    assert "dekat-tanker" in str(error.value)
-    register_hull("test-prism", lambda: PrismaticHull.box(10.0, 4.0, 2.0).as_stations())
-    assert builtin_hull("test-prism").length == 10.0
-    with pytest.raises(HullError, match="already registered"):
-        register_hull("wigley", wigley_hull)
+def test_builtin_hulls_are_listed_and_unknown_names_refused():
+    assert builtin_hulls() == ["box-barge", "dekat-tanker", "vassalos-roro", "wigley"]
+    with pytest.raises(HullError, match="box-barge, dekat-tanker, vassalos-roro, wigley"):
+        builtin_hull("titanic")
 
 
 # ---- offsets files ----------------------------------------------------------------------------

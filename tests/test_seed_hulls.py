@@ -91,3 +91,27 @@ def test_tanker_strips_converge_with_the_station_spacing():
     for name in ("added_mass", "damping"):
         np.testing.assert_allclose(np.diag(getattr(coarse, name)[0]),
                                    np.diag(getattr(fine, name)[0]), rtol=0.01)
+
+
+@pytest.mark.parametrize("name", ["dekat-tanker", "vassalos-roro"])
+def test_builtin_seed_hulls_float_at_their_published_condition(name):
+    """ship.builtin_hull: at the published displacement the hull floats at the published draft
+    (rel 1e-9, the form's solve) upright and at even keel (LCG at the LCB: trim < 1e-12 rad);
+    the tanker's GM at KG 10 m is 9.50 m, the Ro-Ro's KM 11.62 m (rel 1e-9); the free-trim GZ
+    rises from 0 with slope GM: GZ(0.1 deg) / sin(0.1 deg) within 0.1 % of GM (measured:
+    tanker 2e-6; Ro-Ro -7.5e-4, approaching GM linearly in the angle, -0.67 % at 1 deg, as
+    its fine end sections narrow right below the waterline)."""
+    from ship import builtin_hull
+    from ship.seed_hulls import DESIGN_CONDITIONS
+    hull = builtin_hull(name)
+    draft, displacement, kg = DESIGN_CONDITIONS[name]
+    assert hull.draft(displacement, RHO) == pytest.approx(draft, rel=1e-9)
+    hydrostatics = hull.hydrostatics(draft)
+    expected_km = 19.5 if name == "dekat-tanker" else 11.62
+    assert hydrostatics.km == pytest.approx(expected_km, rel=1e-9)
+    _, trim = hull.equilibrium(displacement, kg, rho=RHO)
+    assert abs(trim) < 1e-12
+    gm = hydrostatics.km - kg
+    gz = hull.gz(math.radians(0.1), displacement, kg, rho=RHO)
+    assert gz / math.sin(math.radians(0.1)) == pytest.approx(gm, rel=1e-3)
+    assert hull.assumptions and "lines not published" in hull.assumptions[0]
