@@ -110,6 +110,19 @@ def _parser():
                           help="folder for archives and figures (default validation-output)")
     validate.add_argument("--workers", type=int, default=None, metavar="N",
                           help="local worker processes for the RAO sweeps (default: all cores)")
+    hull = commands.add_parser("hull", help="a built-in hull's hydrostatics table and its GZ "
+                                            "curve with free trim (dekat-tanker, vassalos-roro, "
+                                            "wigley, box-barge)")
+    hull.add_argument("name", metavar="NAME")
+    hull.add_argument("--drafts", metavar="A:B:STEP", help="drafts of the table, m (default: "
+                                                          "20 to 120 % of the design draft)")
+    hull.add_argument("--kg", type=_finite, metavar="M", help="KG above the keel, m, for the GZ "
+                                                             "curve (default: the hull's design "
+                                                             "condition)")
+    hull.add_argument("--displacement-t", type=_finite, metavar="T",
+                      help="displacement, t, for the GZ curve (default: the design condition)")
+    hull.add_argument("-o", "--output", metavar="FILE.png",
+                      help="also draw the hydrostatic curves and the GZ curve")
     plot = commands.add_parser("plot", help="plot an archive (time series or RAOs; for swe2d "
                                             "also deck depth maps; for flooding runs levels, "
                                             "flows, air pressure and heel) to PNG")
@@ -425,6 +438,46 @@ def _validate(args):
     return 0 if unexpected == 0 else 1
 
 
+def _hull(args):
+    import numpy as np
+    from .hull_report import hull_report, plot_report, report_lines
+    drafts = None
+    if args.drafts is not None:
+        try:
+            start, stop, step = (float(x) for x in args.drafts.split(":"))
+            if not (step > 0 and stop >= start > 0):
+                raise ValueError
+        except ValueError:
+            raise InputError(f"--drafts = {args.drafts!r}: must be A:B:STEP (m) with "
+                             "0 < A <= B and STEP > 0") from None
+        drafts = np.arange(start, stop + 0.5 * step, step)
+    if (args.kg is None) != (args.displacement_t is None):
+        raise InputError("--kg and --displacement-t: give both, or neither for the design "
+                         "condition")
+    if args.kg is not None and not (args.kg > 0 and args.displacement_t > 0):
+        raise InputError(f"--kg = {args.kg:g} m, --displacement-t = {args.displacement_t:g} t: "
+                         "both must be > 0")
+    try:
+        report = hull_report(args.name, drafts, args.kg,
+                             None if args.displacement_t is None else 1e3 * args.displacement_t)
+    except HullError as error:
+        raise InputError(str(error)) from None
+    if not report["table"]:
+        raise InputError(f"--drafts = {args.drafts!r}: no draft between the keel and the deck "
+                         f"({report['hull'].depth:g} m)")
+    print("\n".join(report_lines(report)))
+    if args.output:
+        output = Path(args.output)
+        if not output.parent.is_dir():
+            raise InputError(f"-o {args.output}: folder {output.parent} does not exist")
+        try:
+            plot_report(report, output)
+        except (OSError, ValueError) as error:
+            raise InputError(f"-o {args.output}: cannot write the figure ({error})") from None
+        print(f"figure: {output}")
+    return 0
+
+
 def _cases(args):
     for name in builtin_cases():
         case = load_case(name)
@@ -481,7 +534,8 @@ def main(argv=None):
             _parser().print_help()
             return 0
         return {"slosh": _slosh, "cases": _cases, "decay": _decay, "run": _run_scenario,
-                "rao": _rao, "validate": _validate, "plot": _plot}[args.command](args)
+                "rao": _rao, "validate": _validate, "plot": _plot,
+                "hull": _hull}[args.command](args)
     except (InputError, CaseError, ArchiveError, HullError, WaveError, SweepError) as error:
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

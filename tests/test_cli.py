@@ -289,3 +289,22 @@ def test_progress_without_a_terminal_is_plain_lines(tmp_path):
     assert result.returncode == 0
     assert "\r" not in result.stderr
     assert "dekat-intact decay (swe1d): 100 % (60 of 60 sim s)" in result.stderr
+
+
+def test_hull_prints_the_hydrostatics_and_gz_of_a_builtin_hull(tmp_path, capsys):
+    """sloshroll hull NAME: the table at the published draft meets the published particulars
+    (tanker: 202,600 t at 16 m, KM 19.50 m, GM 9.50 m at KG 10 m), the GZ row starts at 0; bad
+    input is one line."""
+    figure = tmp_path / "hull.png"
+    assert main(["hull", "dekat-tanker", "-o", str(figure)]) == 0
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if line.strip().startswith("16.000"))
+    assert "202600.0" in row and "19.500" in row
+    assert "GM 9.500 m" in out and "lines not published" in out
+    assert figure.stat().st_size > 10_000
+    for argv, field in ((["hull", "titanic"], "builtin hull = 'titanic': unknown"),
+                        (["hull", "wigley", "--kg", "3"], "--kg and --displacement-t"),
+                        (["hull", "wigley", "--drafts", "5:1:1"], "--drafts = '5:1:1'")):
+        assert main(argv) == 2
+        lines = capsys.readouterr().err.strip().splitlines()
+        assert len(lines) == 1 and field in lines[0], lines
