@@ -9,6 +9,20 @@ added mass and damping about G (kg, kg m, kg m^2 and N s/m, N s, N m s/rad; cons
 values at the frequency of interest, which is what a regular-wave or decay run needs);
 B44q (N m s^2/rad^2) the quadratic (viscous) roll damping.
 
+Radiation memory (``memory``, a ``ship.memory.RadiationMemory``, optional): the Cummins form
+
+    (M + A_inf) x_dd + B_extra x_d + [0, 0, B44q phi_d |phi_d|] = F_hydrostatic + F_wave
+                                                     + F_external + mu(t),
+    mu(t) = -integral_0^t K(t - tau) x_d(tau) dtau,
+
+with A_inf the memory's infinite-frequency added mass (``added_mass`` is A_inf: leave it None)
+and ``damping`` any linear damping beyond radiation (B_extra, none by default: ``ship.strip``
+has only the quadratic viscous term). The memory force needs the velocity history, so it is the
+integrator's: ``ShipIntegrator`` stores the velocities of its accepted steps and adds mu to the
+loads at every RK stage (``ship.memory.MemoryConvolution``); ``accelerations`` called directly
+takes whatever loads it is given. Without memory the equations are the constant-coefficient
+ones above, unchanged.
+
 Hydrostatics (``restoring``):
 * "hull" (default): buoyancy and its moment about G from the hull section clipped at the calm
   waterline at the instantaneous heave and roll, exact to any angle, heave-roll coupled;
@@ -29,6 +43,7 @@ from ._checks import finite_positive
 from ._kernels import submerged_section
 from .hull import HullError
 from .integrate import rk4_step, step_count
+from .memory import MemoryConvolution
 from .roll import GZCurve, capsize_status
 
 SWAY, HEAVE, ROLL = 0, 1, 2
@@ -74,6 +89,7 @@ class ShipModel:
     draft: float = None               # m, upright calm-water equilibrium draft
     rho: float = 1025.0               # kg/m^3
     g: float = 9.81                   # m/s^2
+    memory: object = None             # ship.memory.RadiationMemory or None
     _mass_matrix_inverse: np.ndarray = field(init=False, repr=False, compare=False)
     _total_mass: np.ndarray = field(init=False, repr=False, compare=False)
     _section: tuple = field(init=False, repr=False, compare=False)
@@ -95,7 +111,21 @@ class ShipModel:
             raise HullError(f"draft = {draft!r} m: must lie between 0 and the depth "
                             f"{depth:g} m (above it the deck is under water)")
         object.__setattr__(self, "draft", float(draft))
-        added = _matrix("added_mass", self.added_mass, "kg, kg m, kg m2")
+        if self.memory is None:
+            added = _matrix("added_mass", self.added_mass, "kg, kg m, kg m2")
+        else:
+            infinite = getattr(self.memory, "infinite_added_mass", None)
+            if infinite is None or not hasattr(self.memory, "retardation"):
+                raise HullError(f"memory = {self.memory!r}: must be a ship.memory."
+                                "RadiationMemory or None")
+            infinite = _matrix("memory.infinite_added_mass", infinite, "kg, kg m, kg m2")
+            if self.added_mass is None:
+                added = infinite.copy()
+            else:
+                added = _matrix("added_mass", self.added_mass, "kg, kg m, kg m2")
+                if not np.allclose(added, infinite, rtol=1e-12, atol=0.0):
+                    raise HullError("added_mass: with memory it is the memory's infinite-"
+                                    "frequency added mass A_inf; leave it None")
         damping = _matrix("damping", self.damping, "N s/m, N s, N m s/rad")
         if not np.allclose(added, added.T, rtol=1e-9, atol=0.0):
             raise HullError("added_mass: must be symmetric (zero-speed radiation)")
@@ -169,13 +199,43 @@ class ShipModel:
         (no tank water: see ``stiffness``)."""
         index = {"heave": HEAVE, "roll": ROLL}[mode]
         inertia = self._total_mass[index, index]
+        if self.memory is not None:
+            rigid = inertia - self.added_mass[index, index]
+
+            def period_at(omega):
+                added = self.added_mass[index, index] if math.isinf(omega) else \
+                    self.memory.added_mass_from_kernel(omega)[0, index, index]
+                return 2.0 * math.pi * math.sqrt((rigid + added) / self.stiffness[index, index])
+            return self._memory_period(period_at)
         return 2.0 * math.pi * math.sqrt(inertia / self.stiffness[index, index])
+
+    def _memory_period(self, period_at, iterations=50):
+        """With memory, the period T = period_at(2 pi / T) (coefficients at the response's own
+        frequency, the memory's back-transforms), by fixed-point iteration from A_inf."""
+        period = period_at(math.inf)
+        for _ in range(iterations):
+            previous, period = period, period_at(2.0 * math.pi / period)
+            if abs(period - previous) <= 1e-10 * period:
+                break
+        return period
 
     def damped_roll_period(self):
         """Period (s) of the roll mode of the linearised coupled sway-heave-roll equations of the
         ship alone (no tank water) with the linear damping (the quadratic term left out): 2 pi / Im(lambda) of the eigenvalue
         whose mode has the largest roll share, lambda from the state matrix
-        [[0, I], [-(M + A)^-1 C, -(M + A)^-1 B]]."""
+        [[0, I], [-(M + A)^-1 C, -(M + A)^-1 B]]. With memory, A and B are the memory's
+        A(omega) and B(omega) (back-transforms, plus ``damping``) at the period's own frequency
+        (fixed-point iteration)."""
+        if self.memory is not None:
+            rigid = self._total_mass - self.added_mass
+
+            def period_at(omega):
+                if math.isinf(omega):
+                    return damped_roll_period(self._total_mass, self.damping, self.stiffness)
+                return damped_roll_period(
+                    rigid + self.memory.added_mass_from_kernel(omega)[0],
+                    self.memory.damping_from_kernel(omega)[0] + self.damping, self.stiffness)
+            return self._memory_period(period_at)
         inverse = self._mass_matrix_inverse
         state_matrix = np.block([[np.zeros((3, 3)), np.eye(3)],
                                  [-inverse @ self.stiffness, -inverse @ self.damping]])
@@ -220,7 +280,8 @@ class ShipModel:
 
     def accelerations(self, state, loads, extra_mass=None):
         """(Y_dd, Z_dd, phi_dd) at the state vector under ``loads`` (N, N, N m, earth axes):
-        everything except damping, hydrostatics included. ``extra_mass`` (3 x 3, same units as
+        everything except damping, hydrostatics included (and, with memory, the memory force:
+        ``ShipIntegrator`` adds it to the loads). ``extra_mass`` (3 x 3, same units as
         the mass matrix) is inertia carried on board whose reaction the caller has left out of
         ``loads``, e.g. tank water moving with the ship; it is solved for implicitly."""
         velocity = state[3:]
@@ -260,7 +321,12 @@ class ShipIntegrator:
     given, returns inertia carried on board (3 x 3) whose reaction ``external`` leaves out
     (``ShipModel.accelerations``). Capsize (|roll| beyond the angle of
     vanishing stability) or leaving the hydrostatic range (sunk or lifted clear) sets
-    ``status`` and stops stepping; no exception reaches the caller."""
+    ``status`` and stops stepping; no exception reaches the caller.
+
+    A model with radiation memory: the velocities of the accepted steps are stored (from the
+    start state on; ``rewind`` takes the last back) and the memory force mu at every RK stage is
+    added to the loads in ``derivative`` (``ship.memory.MemoryConvolution``); ``memory_force``
+    gives it at any (t, state) of the current step."""
 
     def __init__(self, model, time_step, state=None, time=0.0, waves=None, external=None,
                  extra_mass=None):
@@ -274,6 +340,9 @@ class ShipIntegrator:
         self.extra_mass = extra_mass
         self.status = "running"
         self.steps = 0
+        memory = getattr(model, "memory", None)
+        self._memory = None if memory is None else MemoryConvolution(memory, self.time_step,
+                                                                     self.state[3:])
 
     def loads(self, t, state):
         """Every load but damping and inertia at (t, state): hydrostatics + waves + external."""
@@ -287,16 +356,30 @@ class ShipIntegrator:
             total = total + np.asarray(self.external(t, state), dtype=float)
         return total
 
+    def memory_force(self, t, state):
+        """The radiation memory force mu (N, N, N m) at t in the current step [time, time +
+        time_step] with the stage ``state`` (zero without memory)."""
+        if self._memory is None:
+            return np.zeros(3)
+        return self._memory.force((t - self.time) / self.time_step, state[3:])
+
     def derivative(self, t, state):
         extra = None if self.extra_mass is None else self.extra_mass(t, state)
+        if self._memory is not None:
+            loads = self.loads(t, state) + self._memory.force((t - self.time) / self.time_step,
+                                                              state[3:])
+            return np.concatenate([state[3:], self.model.accelerations(state, loads, extra)])
         return np.concatenate([state[3:], self.model.accelerations(state, self.loads(t, state),
                                                                    extra)])
 
     def rewind(self, time, state):
-        """Go back to an earlier (time, state) to repeat the last step (a predictor-corrector)."""
+        """Go back to an earlier (time, state) to repeat the last step (a predictor-corrector);
+        with memory, the last step's stored velocity is dropped."""
         self.time = float(time)
         self.state = np.array(state, dtype=float)
         self.steps -= 1
+        if self._memory is not None:
+            self._memory.pop(self.state[3:])
 
     def step(self):
         """Advance one step; returns False (and sets ``status``) once the run has ended."""
@@ -310,6 +393,8 @@ class ShipIntegrator:
         self.time += self.time_step
         self.steps += 1
         self.state = new_state
+        if self._memory is not None:
+            self._memory.push(new_state[3:])
         if not np.all(np.isfinite(new_state)):
             self.status = f"non-finite state at t = {self.time:.3f} s"
             return False

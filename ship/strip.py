@@ -18,6 +18,23 @@ decrement, build the ``ShipModel`` and the wave excitation table:
   a property of the hull, so a loaded ship keeps the intact value;
 * with water on board (``carried_mass``), the hull floats at the draft of ship plus water, and
   its added mass, damping and excitation are those at that draft.
+
+``radiation`` chooses the radiation model:
+
+* "single-period" (default): constant A and B at ``coefficient_period``, as above;
+* "memory": the Cummins equation (``ship.memory``): the BEM is solved once on the frequency
+  table ``ship.memory.memory_frequencies`` (77 frequencies for the de Kat box, 0.024 to 1.93
+  rad/s; measured 2.4 s at 64 panels, 0.03 s a frequency, and 0.4 s more for the transform) at
+  the model's draft, cleaned as the single-period coefficients (heave decoupled, damping
+  positive semi-definite), and turned into a ``RadiationMemory``: the model's mass matrix has
+  A_inf and its radiation damping is the memory force; ``damping`` stays zero (no linear
+  damping beyond radiation) and the quadratic viscous term is kept. The table is cached per (section, draft, G, rho, g, panels, grid), so
+  building the ship again costs the transform only. The rigid roll inertia is still sized with
+  the single-period coefficients at the roll period (the intact ship's damped roll period of
+  the linearised equations at that period is the given one; with memory the linearised ship's
+  A(omega), B(omega) at its own roll frequency are the same numbers to the back-transform's
+  accuracy, ``ShipModel.damped_roll_period``). ``coefficient_period`` then only names the
+  period of the excitation kept at hand.
 """
 import math
 from dataclasses import dataclass
@@ -27,6 +44,9 @@ from scipy.optimize import brentq
 
 from .dynamics import HEAVE, ROLL, SWAY, ShipModel, damped_roll_period
 from .hull import HullError
+from ._kernels import clip_below
+from .memory import RadiationMemory
+from .memory import memory_frequencies as default_memory_frequencies
 from .radiation import section_hydrodynamics
 from .waves import ExcitationTable
 
@@ -37,6 +57,7 @@ class StripShip:
     coefficient_period: float         # s, where the model's added mass and damping are taken
     coefficient_excitation: np.ndarray  # (3,) complex, whole-ship excitation at that period
     panels: int = 64
+    radiation: str = "single-period"  # or "memory" (model.memory holds it)
 
     def excitation(self, periods):
         """Wave excitation table (whole ship, per m of wave amplitude) at ``periods`` (s,
@@ -57,8 +78,13 @@ def _symmetric_section_coefficients(hull, draft, omega, vcg, rho, g, panels):
     (a symmetric section: the BEM leaves rounding-level cross terms)."""
     result = section_hydrodynamics(hull.section, draft, np.array([omega]), vcg, rho, g,
                                    panels=panels)
-    added = hull.length * result.added_mass[0]
-    damping = hull.length * result.damping[0]
+    added, damping = _cleaned(hull.length * result.added_mass[0],
+                              hull.length * result.damping[0])
+    return added, damping, hull.length * result.excitation[0]
+
+
+def _cleaned(added, damping):
+    """Whole-ship A and B symmetric, heave exactly decoupled, B positive semi-definite."""
     # In 2-D, sway and roll radiate the same antisymmetric wave, so their damping block is rank
     # one (B_ij proportional to R_i R_j*, R the radiated amplitudes): positive semi-definite
     # but singular. The panel solution misses symmetry by ~1 %, which leaves an eigenvalue of
@@ -68,16 +94,64 @@ def _symmetric_section_coefficients(hull, draft, omega, vcg, rho, g, panels):
     for i, j in ((SWAY, HEAVE), (HEAVE, ROLL)):
         added[i, j] = added[j, i] = 0.0
         damping[i, j] = damping[j, i] = 0.0
-    return (0.5 * (added + added.T), 0.5 * (damping + damping.T),
-            hull.length * result.excitation[0])
+    return 0.5 * (added + added.T), 0.5 * (damping + damping.T)
+
+
+# The memory's BEM tables already solved, per (section, draft, vcg, rho, g, panels, grid).
+_TABLES = {}
+_TABLES_KEPT = 8
+
+
+def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels):
+    """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) on ``frequencies``."""
+    key = (hull.section.tobytes(), float(hull.length), float(draft), float(vcg), float(rho),
+           float(g), int(panels), np.asarray(frequencies, dtype=float).tobytes())
+    table = _TABLES.get(key)
+    if table is None:
+        result = section_hydrodynamics(hull.section, draft, frequencies, vcg, rho, g,
+                                       panels=panels)
+        pairs = [_cleaned(hull.length * a, hull.length * b)
+                 for a, b in zip(result.added_mass, result.damping)]
+        table = (np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
+        if len(_TABLES) >= _TABLES_KEPT:
+            _TABLES.pop(next(iter(_TABLES)))
+        _TABLES[key] = table
+    return table
+
+
+def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=None):
+    """The ``RadiationMemory`` of the hull at ``draft`` (whole ship, about G at ``vcg``) from the
+    2-D BEM on ``frequencies`` (rad/s; default ``ship.memory.memory_frequencies`` for the
+    waterline beam and the draft)."""
+    if frequencies is None:
+        frequencies = default_memory_frequencies(_waterline_beam(hull, draft), draft, g)
+    frequencies = np.asarray(frequencies, dtype=float)
+    added, damping = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels)
+    return RadiationMemory.from_coefficients(
+        frequencies, added, damping,
+        source=f"2-D BEM (ship.radiation, {panels} panels) x L = {hull.length:g} m on "
+               f"{frequencies.size} frequencies {frequencies[0]:.4g}..{frequencies[-1]:.4g} "
+               "rad/s")
+
+
+def _waterline_beam(hull, draft):
+    """Width (m) of the upright section at the waterline ``draft`` (m above the keel)."""
+    y, z = clip_below(np.ascontiguousarray(hull.section[:, 0]),
+                      np.ascontiguousarray(hull.section[:, 1]), float(draft))
+    on = z == float(draft)
+    return float(y[on].max() - y[on].min())
 
 
 def strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period=10.0,
                       viscous_decrement_per_deg=0.0, carried_mass=0.0, panels=64, rho=1025.0,
-                      g=9.81):
+                      g=9.81, radiation="single-period", memory_frequencies=None):
     """The ship (mass kg and KG ``vcg`` m without tank water; intact roll period s) with
     ``carried_mass`` kg of tank water on board, as ``StripShip`` (its excitation table is made
-    on demand, ``StripShip.excitation(periods)``)."""
+    on demand, ``StripShip.excitation(periods)``). ``radiation``: "single-period" (constant
+    coefficients at ``coefficient_period``) or "memory" (the Cummins equation on the frequency
+    table ``memory_frequencies``, rad/s, default ``ship.memory.memory_frequencies``)."""
+    if radiation not in ("single-period", "memory"):
+        raise HullError(f"radiation = {radiation!r}: must be 'single-period' or 'memory'")
     # The rigid inertia is the ship's own: sized with the intact coefficients at the roll
     # period, whatever period the model's coefficients are evaluated at.
     intact_draft = hull.draft(mass, rho)
@@ -109,6 +183,13 @@ def strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period=10.0,
     if carried_mass or coefficient_period != roll_period:
         added, damping, excitation = _symmetric_section_coefficients(
             hull, draft, 2.0 * math.pi / coefficient_period, vcg, rho, g, panels)
+    if radiation == "memory":
+        memory = ship_memory(hull, draft, vcg, rho, g, panels, memory_frequencies)
+        model = ShipModel(hull=hull, mass=mass, vcg=vcg, roll_inertia=roll_inertia,
+                          roll_quadratic_damping=quadratic, restoring="hull", draft=draft,
+                          rho=rho, g=g, memory=memory)
+        return StripShip(model, decrement_b, float(coefficient_period), excitation, panels,
+                         radiation)
     model = ShipModel(hull=hull, mass=mass, vcg=vcg, roll_inertia=roll_inertia,
                       added_mass=added, damping=damping, roll_quadratic_damping=quadratic,
                       restoring="hull", draft=draft, rho=rho, g=g)
