@@ -13,6 +13,7 @@ import math
 from functools import partial
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ship import Sea, ShipState, WaveForcing, harmonic_response, rao_point as normalise
 
@@ -55,8 +56,12 @@ def rao_point(case_toml, period, wave_height, block_periods=10, min_periods=20,
     level = solver_log.level
     solver_log.setLevel(logging.ERROR)
     try:
-        return _rao_point(case, period, wave_height, block_periods, min_periods, max_periods,
-                          tolerance)
+        # One BLAS thread in whatever process runs the point (this one, a local worker, a dask
+        # worker): a multithreaded LAPACK solve (the BEM's) rounds differently, which made rows
+        # differ by ~1e-14 between one worker and several.
+        with threadpool_limits(limits=1, user_api="blas"):
+            return _rao_point(case, period, wave_height, block_periods, min_periods,
+                              max_periods, tolerance)
     finally:
         solver_log.setLevel(level)
 

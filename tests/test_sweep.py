@@ -96,3 +96,20 @@ def test_refinement_resolves_the_peak(tmp_path):
     assert abs(best["period"] - natural) < 0.1
     assert best["roll_amplitude"] == pytest.approx(MOMENT / STIFFNESS / (2 * ZETA), rel=0.03)
     assert len(rows) > 4
+
+
+def test_rao_rows_are_bit_identical_whatever_the_worker_count(tmp_path):
+    """The coupled RAO point run in this process (1 worker) and in a spawned worker (2): the
+    same bits (a multithreaded BLAS in the parent used to change the BEM solve's rounding:
+    1.8e-14 deg/m in the roll RAO)."""
+    from coupling.cases import load_case
+    from coupling.rao import SWEEP_VARIABLES, rao_point_function
+    case = load_case("dekat-intact")
+    point = rao_point_function(case, case.waves.height_m, min_periods=10, max_periods=10)
+    outputs = []
+    for workers in (1, 2):
+        output = tmp_path / f"w{workers}.h5"
+        run_sweep(point, [9.5], output, variables=SWEEP_VARIABLES, case=case.to_toml(),
+                  fluid_model=case.fluid.model, workers=workers)
+        outputs.append(output)
+    assert_same_archive_data(*outputs)
