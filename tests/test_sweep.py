@@ -104,12 +104,12 @@ def test_rao_rows_are_bit_identical_whatever_the_worker_count(tmp_path):
     1.8e-14 deg/m in the roll RAO)."""
     from coupling.cases import load_case
     from coupling.rao import SWEEP_VARIABLES, rao_point_function
-    case = load_case("dekat-intact")
+    case = load_case("dekat-1m")
     point = rao_point_function(case, case.waves.height_m, min_periods=10, max_periods=10)
     outputs = []
     for workers in (1, 2):
         output = tmp_path / f"w{workers}.h5"
-        run_sweep(point, [9.5], output, variables=SWEEP_VARIABLES, case=case.to_toml(),
+        run_sweep(point, [9.0], output, variables=SWEEP_VARIABLES, case=case.to_toml(),
                   fluid_model=case.fluid.model, workers=workers)
         outputs.append(output)
     assert_same_archive_data(*outputs)
