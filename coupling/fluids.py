@@ -47,7 +47,7 @@ class Tank:
 
     breadth: across the ship (y); length: along it (x); height: floor to lid; floor_z: height of
     the floor relative to G (negative below G); center_y: the tank's centre line (+ to port);
-    fill_depth: water depth at rest upright; density: kg/m3."""
+    fill_depth: water depth at rest upright; density: kg/m3; name: how log messages call it."""
     breadth: float
     length: float
     height: float
@@ -55,6 +55,7 @@ class Tank:
     fill_depth: float
     center_y: float = 0.0
     density: float = 1025.0
+    name: str = ""
 
     @property
     def volume(self):
@@ -299,7 +300,7 @@ class SweWater(ShallowWater):
         solver = Glimm1D(n_cells, tank.breadth, g=g, cfl=cfl, boundary="wall",
                          floor_z=tank.floor_z, center_y=tank.center_y,
                          sequence_start=sequence_start, density=tank.density,
-                         manning=manning, laminar_viscosity=laminar_viscosity)
+                         manning=manning, laminar_viscosity=laminar_viscosity, label=tank.name)
         self.per_length = tank.length
         super().__init__(tank, g, solver, tank.length * solver.cell_width, solver.cell_y)
 
@@ -345,7 +346,7 @@ class DeckWater(ShallowWater):
         solver = Glimm2D(n_cells_x, n_cells_y, tank.length, tank.breadth, g=g, cfl=cfl,
                          boundary="wall", floor_z=tank.floor_z, center_y=tank.center_y,
                          center_x=center_x, sequence_start=sequence_start,
-                         density=tank.density, manning=manning)
+                         density=tank.density, manning=manning, label=tank.name)
         column_y = np.broadcast_to(solver.cell_y, (solver.nx, solver.ny))
         super().__init__(tank, g, solver, solver.cell_area, column_y)
 

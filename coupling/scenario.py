@@ -125,7 +125,9 @@ def tanks_of(case):
     ship = case.ship
     return [Tank(breadth=t.breadth_m, length=t.length_m, height=t.height_m,
                  floor_z=t.floor_above_keel_m - ship.vcg_m, fill_depth=t.fill_depth_m,
-                 center_y=t.center_y_m, density=t.density_kg_m3) for t in case.tanks]
+                 center_y=t.center_y_m, density=t.density_kg_m3,
+                 name=f"tanks[{i}]" if len(case.tanks) > 1 else "")
+            for i, t in enumerate(case.tanks)]
 
 
 def initial_flood_mass(case):
@@ -256,6 +258,10 @@ def _open_archive(case, output, attributes, snapshot_interval):
     snapshots = None
     with_snapshots = (snapshot_interval > 0 and len(case.tanks) == 1
                       and case.fluid.model in SNAPSHOT_VARIABLES)
+    if snapshot_interval > 0 and len(case.tanks) > 1 and case.fluid.model in SNAPSHOT_VARIABLES:
+        logger.warning("depth snapshots are written for a case with one tank only; this one "
+                       "has %d, so none are kept (the loads and volumes of all are)",
+                       len(case.tanks))
     if with_snapshots:
         snapshots = _snapshot_layout(case)
     elif snapshot_interval > 0 and len(_swe_compartments(case)) == 1:

@@ -125,6 +125,7 @@ class Glimm1D:
     laminar_viscosity : kinematic viscosity nu (m2/s) of a laminar film drag 3 nu v / h^2 (thin
         layers at model scale; water at 20 C: 1.0e-6); 0 (default) is off.
     k1, k2 : the van der Corput sequence parameters.
+    label : names the solver's water in its log messages (e.g. "tanks[1]"); default none.
     parallel : run each step over numba's threads (NUMBA_NUM_THREADS), with results
         bit-identical to one thread. Off by default: it pays from about 2000 cells on an idle
         machine (dam break, 2000 cells, 2 cores: 0.55 s against 0.67 s), but numba's OpenMP
@@ -135,7 +136,7 @@ class Glimm1D:
     def __init__(self, n_cells, length, g=9.81, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
                  center_y=0.0, sequence_start=1, *, density=1025.0, terms=None,
                  dry_depth=1e-9, volume_correction=True, manning=0.0, laminar_viscosity=0.0,
-                 k1=5, k2=3, parallel=False, max_steps=100_000_000):
+                 k1=5, k2=3, parallel=False, max_steps=100_000_000, label=""):
         if int(n_cells) != n_cells or n_cells < 2:
             raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
         self.n_cells = int(n_cells)
@@ -170,6 +171,7 @@ class Glimm1D:
             raise ValueError(f"parallel = {parallel!r}: must be True or False")
         self.parallel = parallel
         self.max_steps = int(max_steps)
+        self.label = str(label)
         self.cell_width = self.length / self.n_cells
         self.cell_y = self.center_y + (np.arange(self.n_cells) + 0.5) * self.cell_width \
             - 0.5 * self.length
@@ -178,6 +180,11 @@ class Glimm1D:
         self._warned_fill_ratio = False
         self._warned_volume = False
         self._source_passed = np.zeros(0)
+
+    @property
+    def _prefix(self):
+        """Log messages start with the solver's label (which tank), when it has one."""
+        return f"{self.label}: " if self.label else ""
 
     # ---- diagnostics -------------------------------------------------------------------------
     @property
@@ -257,10 +264,10 @@ class Glimm1D:
             swe = 2.0 * self.length / math.sqrt(self.g * mean_depth)
             omega2 = math.pi * self.g / self.length * math.tanh(math.pi * mean_depth / self.length)
             linear = 2.0 * math.pi / math.sqrt(omega2)
-            logger.warning("fill ratio h/b = %.3f > %.2f: shallow-water sloshing has no "
+            logger.warning("%sfill ratio h/b = %.3f > %.2f: shallow-water sloshing has no "
                            "dispersion; its first-mode period %.2f s is shorter than the linear "
                            "%.2f s (use the oscillator model for deep fills)",
-                           ratio, SHALLOW_FILL_RATIO_LIMIT, swe, linear)
+                           self._prefix, ratio, SHALLOW_FILL_RATIO_LIMIT, swe, linear)
         self._warned_fill_ratio = True
 
     def _table(self, motion, t_start, t_end, h, u):
@@ -294,9 +301,10 @@ class Glimm1D:
         reference = max(volume, k.volume_of(h, self.cell_width))
         if not self._warned_volume and reference > 0.0 \
                 and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
-            logger.warning("the volume correction has handed back %.1f %% of the water volume "
+            logger.warning("%sthe volume correction has handed back %.1f %% of the water volume "
                            "so far (random-choice sampling of strong bores or thin layers); "
-                           "Glimm1D.volume_added counts it", 100.0 * self.volume_added / reference)
+                           "Glimm1D.volume_added counts it", self._prefix,
+                           100.0 * self.volume_added / reference)
             self._warned_volume = True
 
     def run(self, h0, u0, t_end, motion=None, t_start=0.0, opening_flow=None, sources=None):

@@ -213,6 +213,7 @@ class Glimm2D:
     solid : (nx, ny) bool, cells that hold no water (casings, pillars); their faces are walls.
     manning : Manning's n, s/m^(1/3) (0: frictionless).
     volume_correction : restore start volume + boundary inflow after every step (default on).
+    label : names the deck's water in its log messages (e.g. "tanks[0]"); default none.
     k1, k2 : van der Corput parameters of the x-sweeps; k1_y, k2_y those of the y-sweeps
         (bases k1 and k1_y coprime).
     terms : ForcingTerms. density : kg/m3 (loads only). dry_depth : depths below it (m) are
@@ -223,7 +224,7 @@ class Glimm2D:
                  floor_z=0.0, center_y=0.0, sequence_start=1, *, center_x=0.0,
                  floor_elevation=None, solid=None, manning=0.0, volume_correction=True, k1=5,
                  k2=3, k1_y=7, k2_y=3, terms=None, density=1025.0, dry_depth=1e-9,
-                 parallel=False, max_steps=100_000_000):
+                 parallel=False, max_steps=100_000_000, label=""):
         self.nx = _grid_count("nx", nx)
         self.ny = _grid_count("ny", ny)
         self.length_x = positive("length_x", length_x, "m")
@@ -286,6 +287,7 @@ class Glimm2D:
             raise ValueError(f"parallel = {parallel!r}: must be True or False")
         self.parallel = bool(parallel)
         self.max_steps = int(max_steps)
+        self.label = str(label)
         self.dx = self.length_x / self.nx
         self.dy = self.length_y / self.ny
         self.cell_area = self.dx * self.dy
@@ -297,6 +299,11 @@ class Glimm2D:
         self._warned_volume = False
         self._warned_fill_ratio = False
         self._source_passed = np.zeros(0)
+
+    @property
+    def _prefix(self):
+        """Log messages start with the solver's label (which tank), when it has one."""
+        return f"{self.label}: " if self.label else ""
 
     # ---- diagnostics -------------------------------------------------------------------------
     @property
@@ -408,11 +415,11 @@ class Glimm2D:
                 swe = 2.0 * length / math.sqrt(self.g * mean_depth)
                 omega2 = math.pi * self.g / length * math.tanh(math.pi * mean_depth / length)
                 linear = 2.0 * math.pi / math.sqrt(omega2)
-                logger.warning("fill ratio h/L_%s = %.3f > %.2f: shallow-water sloshing has no "
+                logger.warning("%sfill ratio h/L_%s = %.3f > %.2f: shallow-water sloshing has no "
                                "dispersion; its first-mode period along %s %.2f s is shorter "
                                "than the linear %.2f s (use the oscillator model for deep "
-                               "fills)", axis, ratio, SHALLOW_FILL_RATIO_LIMIT, axis, swe,
-                               linear)
+                               "fills)", self._prefix, axis, ratio, SHALLOW_FILL_RATIO_LIMIT,
+                               axis, swe, linear)
 
     def _table(self, motion, t_start, t_end, h, u, v):
         speed = float(np.max(np.maximum(np.abs(u), np.abs(v)) + np.sqrt(self.g * h)))
@@ -443,8 +450,8 @@ class Glimm2D:
         reference = max(volume, self.volume(h))
         if not self._warned_volume and reference > 0.0 \
                 and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
-            logger.warning("the volume correction has handed back %.1f %% of the water volume "
-                           "so far; Glimm2D.volume_added counts it",
+            logger.warning("%sthe volume correction has handed back %.1f %% of the water volume "
+                           "so far; Glimm2D.volume_added counts it", self._prefix,
                            100.0 * self.volume_added / reference)
             self._warned_volume = True
 

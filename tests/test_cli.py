@@ -308,3 +308,19 @@ def test_hull_prints_the_hydrostatics_and_gz_of_a_builtin_hull(tmp_path, capsys)
         assert main(argv) == 2
         lines = capsys.readouterr().err.strip().splitlines()
         assert len(lines) == 1 and field in lines[0], lines
+
+
+def test_two_tanks_name_themselves_in_warnings_and_say_why_no_snapshots(tmp_path, caplog):
+    """Two swe1d tanks: the snapshots they cannot share are not dropped silently, and each
+    solver's warnings say which tank they are about."""
+    text = DEKAT_4M_CASE.replace("fill_depth_m = 4.0", "fill_depth_m = 0.5")
+    text = text.replace("breadth_m = 31.76", "breadth_m = 15.0\ncenter_y_m = -8.0")
+    text += text[text.index("[[tanks]]"):].replace("center_y_m = -8.0", "center_y_m = 8.0")
+    path = tmp_path / "two.toml"
+    path.write_text(text)
+    assert main(["decay", str(path), "--duration", "60", "-o", str(tmp_path / "two.h5")]) == 0
+    messages = [r.getMessage() for r in caplog.records]
+    assert any("depth snapshots are written for a case with one tank only" in m
+               for m in messages)
+    assert any(m.startswith("tanks[0]: ") for m in messages) \
+        and any(m.startswith("tanks[1]: ") for m in messages)
