@@ -41,6 +41,8 @@ from dataclasses import asdict, dataclass, fields, replace
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
+
 from sloshing.glimm1d import DEFAULT_CFL
 
 from .fluids import FLUID_MODELS
@@ -82,6 +84,14 @@ class ShipCase:
     coefficient_period_s: float = 10.0   # where added mass and damping are evaluated
     viscous_decrement_per_deg: float = 0.0   # Bertin N: half-cycle decrement N phi_m^2 (deg)
     panels: int = 64                     # BEM panels on the wetted section
+    # radiation: "single-period" (added mass and damping at coefficient_period_s) or "memory"
+    # (the Cummins equation: infinite-frequency added mass and retardation functions from the
+    # BEM over a frequency table, ship.memory)
+    radiation: str = "single-period"
+    # hull: "" - the box of length_m x breadth_m x depth_m (bilge_radius_m); or a built-in hull
+    # (ship.builtin_hull: dekat-tanker, vassalos-roro, wigley, box-barge) or an offsets file
+    # (.csv / .toml, ship.read_offsets), whose length, breadth and depth then replace those keys
+    hull: str = ""
 
 
 @dataclass(frozen=True)
@@ -160,6 +170,7 @@ DEFAULT_DISCHARGE_COEFFICIENT = 0.68
 DISCHARGE_PRESETS = {"inflow-only": 1.4, "both-sides": 0.8, "away-from-waves": 1.0,
                      "bucket-type-1": 0.694}
 COMPARTMENT_MODELS = ("quasi-static", "swe1d", "swe2d")
+RADIATION_MODELS = ("single-period", "memory")
 
 
 @dataclass(frozen=True)
@@ -328,6 +339,9 @@ def _validate(case):
     _require(ship.viscous_decrement_per_deg >= 0.0, "ship.viscous_decrement_per_deg",
              ship.viscous_decrement_per_deg, "1/deg", "must be >= 0")
     _require(16 <= ship.panels <= 400, "ship.panels", ship.panels, "", "must lie in 16..400")
+    if ship.radiation not in RADIATION_MODELS:
+        raise CaseError(f"ship.radiation = {ship.radiation!r}: must be one of "
+                        f"{', '.join(RADIATION_MODELS)}")
     for name in ("roll_period_s", "coefficient_period_s") if dynamic else \
             ("coefficient_period_s",):
         _require(0.5 <= getattr(ship, name) <= 60.0, f"ship.{name}", getattr(ship, name), "s",
@@ -605,6 +619,38 @@ def _validate_opening(where, o, compartments, to_sea, ship):
                             f"{hull[hull_axis][1]:g} m)")
 
 
+def hull_of(name):
+    """The hull a ``ship.hull`` value names: a built-in hull or an offsets file."""
+    from ship import HullError, builtin_hull, read_offsets
+    if not isinstance(name, str):
+        raise CaseError(f"ship.hull = {name!r}: must be a string (a built-in hull or a file)")
+    try:
+        if name.lower().endswith((".csv", ".toml")):
+            return read_offsets(name)
+        return builtin_hull(name)
+    except HullError as error:
+        raise CaseError(f"ship.hull = {name!r}: {error}") from None
+
+
+def _hull_dimensions(name, ship_raw):
+    """length_m, breadth_m and depth_m of the hull ``name``; CaseError if the case gives other
+    values for them itself."""
+    hull = hull_of(name)
+    sections = hull.sections if hasattr(hull, "sections") else [hull.section]
+    dimensions = {"length_m": float(hull.length),
+                  "breadth_m": float(max(np.ptp(np.asarray(s)[:, 0]) for s in sections)),
+                  "depth_m": float(hull.depth if hasattr(hull, "depth")
+                                   else np.max(hull.section[:, 1]))}
+    builtin = BUILTIN_SHIPS.get(ship_raw.get("builtin", ""), {})
+    for key, value in dimensions.items():
+        given = ship_raw.get(key)
+        if given is not None and given != builtin.get(key) and \
+                not math.isclose(float(given), value, rel_tol=1e-9):
+            raise CaseError(f"ship.{key} = {given!r}: the hull {name!r} has {value:.6g} m "
+                            "(leave it out: the hull gives it)")
+    return dimensions
+
+
 def parse_case(text, source="case"):
     """A Case from TOML text; CaseError names the first bad field."""
     try:
@@ -628,6 +674,8 @@ def parse_case(text, source="case"):
             raise CaseError(f"ship.builtin = {builtin!r}: must be one of "
                             f"{', '.join(BUILTIN_SHIPS)}")
         ship_raw = {**BUILTIN_SHIPS[builtin], **ship_raw}
+    if ship_raw.get("hull"):
+        ship_raw = {**ship_raw, **_hull_dimensions(ship_raw["hull"], ship_raw)}
     tanks_raw = raw.get("tanks", [])
     if not isinstance(tanks_raw, list):
         raise CaseError("tanks: must be an array of tables ([[tanks]])")

@@ -21,7 +21,7 @@ from sloshing import Glimm1D, Glimm2D
 
 from .archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels, Snapshots,
                       Variable, abandon_status)
-from .cases import SEA_NAME, CaseError, with_overrides
+from .cases import SEA_NAME, CaseError, hull_of, with_overrides
 from .coupled import CoupledShip, simulate_coupled, tank_motion
 from .trust import LidWatch, Trust, volume_correction_fraction
 from .fluids import Tank, make_fluid
@@ -118,7 +118,8 @@ def ship_description(prepared):
                 f"{prepared.case.flooding.sea_level_above_keel_m:g} m above the keel (a "
                 "flooding rig: no ship dynamics)")
     from ship.dekat import assumption_lines
-    return "\n".join(assumption_lines(prepared.strip, prepared.case.ship.builtin))
+    hull_lines = list(getattr(prepared.strip.model.hull, "assumptions", ()))
+    return "\n".join(hull_lines + assumption_lines(prepared.strip, prepared.case.ship.builtin))
 
 
 def tanks_of(case):
@@ -175,15 +176,15 @@ def prepare(case):
     """The ship (its own mass, the tank and flood water carried at the loaded draft) and its
     tanks; for a fixed ship (flooding rig) no ship model (``strip`` None)."""
     s = case.ship
-    hull = PrismaticHull.box(length=s.length_m, breadth=s.breadth_m, depth=s.depth_m,
-                             bilge_radius=s.bilge_radius_m)
+    hull = hull_of(s.hull) if s.hull else PrismaticHull.box(
+        length=s.length_m, breadth=s.breadth_m, depth=s.depth_m, bilge_radius=s.bilge_radius_m)
     tanks = tanks_of(case)
     if case.ship_fixed:
         return Prepared(case, None, tanks)
     carried = sum(t.mass for t in tanks) + initial_flood_mass(case)
     strip = strip_theory_ship(hull, s.mass_kg, s.vcg_m, s.roll_period_s, s.coefficient_period_s,
                               s.viscous_decrement_per_deg, carried_mass=carried, panels=s.panels,
-                              rho=RHO_SEA, g=GRAVITY)
+                              rho=RHO_SEA, g=GRAVITY, radiation=s.radiation)
     return Prepared(case, strip, tanks)
 
 

@@ -101,3 +101,25 @@ def clip_below(section_y, section_z, level):
             out_z[count] = z1
             count += 1
     return out_y[:count].copy(), out_z[:count].copy()
+
+
+@njit(cache=True)
+def stations_submerged(all_y, all_z, offsets, weights, pivot_z, heel, lift, level):
+    """``submerged_section`` of a hull of stations, at even keel: the sections (their vertices
+    ``all_y``, ``all_z`` one after another, station k owning offsets[k]:offsets[k + 1]) each
+    clipped as ``submerged_section`` does, their areas and first moments summed with the
+    integration ``weights`` along x. Returns (volume, centroid_y, centroid_z) in the same earth
+    axes; volume 0 (and centroid 0, 0) if nothing is submerged."""
+    volume = 0.0
+    moment_y = 0.0
+    moment_z = 0.0
+    for k in range(weights.shape[0]):
+        area, cy, cz = submerged_section(all_y[offsets[k]:offsets[k + 1]],
+                                         all_z[offsets[k]:offsets[k + 1]], pivot_z, heel,
+                                         lift, level)
+        volume += weights[k] * area
+        moment_y += weights[k] * area * cy
+        moment_z += weights[k] * area * cz
+    if volume <= 0.0:
+        return 0.0, 0.0, 0.0
+    return volume, moment_y / volume, moment_z / volume

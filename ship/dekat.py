@@ -112,15 +112,23 @@ def assumptions(strip, builtin=""):
     tanker with the sources of its assumptions."""
     model = strip.model
     added, damping = model.added_mass, model.damping
-    dekat = builtin == "dekat-tanker"
-    at = (f"2-D BEM on the section at T = {strip.coefficient_period:g} s, x L = "
-          f"{model.hull.length} m")
+    stations = hasattr(model.hull, "stations")
+    dekat = builtin == "dekat-tanker" and not stations       # the equivalent box
+    memory = getattr(strip, "radiation", "single-period") == "memory"
+    where = (f"strip theory over the {len(model.hull.stations)} stations of hull "
+             f"{model.hull.name!r}" if stations else f"the section x L = {model.hull.length} m")
+    at = (f"2-D BEM, {where}, infinite-frequency added mass (radiation memory: the Cummins "
+          "equation, retardation functions from the BEM damping)" if memory else
+          f"2-D BEM at T = {strip.coefficient_period:g} s, {where}")
     return (
         Assumption("hull_length", model.hull.length, "m",
+                   f"hull {model.hull.name!r} from offsets (its assumption lines above)"
+                   if stations else
                    "equivalent prismatic box: displacement / (rho B T) (validation README); "
                    "Lpp 310.2 m in de Kat (1996)" if dekat else "case"),
         Assumption("bilge_radius", 0.0 if dekat else math.nan, "m",
-                   "assumed square bilges (no lines published)" if dekat else "case"),
+                   "assumed square bilges (no lines published)" if dekat else
+                   "the offsets'" if stations else "case"),
         Assumption("draft", model.draft, "m", "hull floating the ship plus its tank water "
                    "(202,600 t alone: 15.996 m; published 16.00 m)" if dekat else
                    "hull floating the ship plus its tank water"),
@@ -139,13 +147,14 @@ def assumptions(strip, builtin=""):
         Assumption("damping_sway", damping[0, 0], "N s/m", at),
         Assumption("damping_heave", damping[1, 1], "N s/m", at),
         Assumption("damping_roll_linear", damping[2, 2], "N m s/rad",
+                   "none beyond the radiation memory" if memory else
                    at + " (wave radiation only)"),
         Assumption("damping_sway_roll", damping[0, 2], "N s", at),
         Assumption("damping_roll_quadratic", model.roll_quadratic_damping, "N m s2/rad2",
                    f"B2 = (3/4) b (I + A), b = N 180/pi = {strip.decrement_b:.4g}/rad"
                    + ("; " + BILGE_DECREMENT_SOURCE if dekat else " (case viscous_decrement)")),
-        Assumption("wave_excitation", math.nan, "-", "2-D BEM on the section (Frank close-fit "
-                   "sources, Haskind relations) x hull length, deep water"),
+        Assumption("wave_excitation", math.nan, "-", f"2-D BEM (Frank close-fit sources, "
+                   f"Haskind relations), {where}, deep water"),
     )
 
 

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import finite_positive
-from ._kernels import submerged_section
+from ._kernels import stations_submerged, submerged_section
 from .hull import HullError
 from .integrate import rk4_step, step_count
 from .memory import MemoryConvolution
@@ -93,6 +93,7 @@ class ShipModel:
     _mass_matrix_inverse: np.ndarray = field(init=False, repr=False, compare=False)
     _total_mass: np.ndarray = field(init=False, repr=False, compare=False)
     _section: tuple = field(init=False, repr=False, compare=False)
+    _stations: tuple = field(init=False, repr=False, compare=False, default=None)
     _gz: object = field(init=False, repr=False, compare=False)
     _hydrostatics: tuple = field(init=False, repr=False, compare=False)
 
@@ -101,7 +102,8 @@ class ShipModel:
         _finite_positive("roll_inertia", self.roll_inertia, "kg m2")
         _finite_positive("rho", self.rho, "kg/m3")
         _finite_positive("g", self.g, "m/s2")
-        depth = float(self.hull.section[:, 1].max())
+        stations = hasattr(self.hull, "stations")        # a StationHull, else a prism
+        depth = float(self.hull.depth if stations else self.hull.section[:, 1].max())
         if not (math.isfinite(self.vcg) and 0.0 < self.vcg < depth):
             raise HullError(f"vcg = {self.vcg!r} m: must lie between the keel (0) and the "
                             f"deck ({depth:g} m)")
@@ -144,12 +146,24 @@ class ShipModel:
         object.__setattr__(self, "damping", damping)
         object.__setattr__(self, "_mass_matrix_inverse", np.linalg.inv(total))
         object.__setattr__(self, "_total_mass", total)
-        object.__setattr__(self, "_section", (np.ascontiguousarray(self.hull.section[:, 0]),
-                                              np.ascontiguousarray(self.hull.section[:, 1])))
-        area, _, _ = submerged_section(*self._section, 0.0, 0.0, 0.0, self.draft)
-        displacement = self.rho * self.hull.length * area
+        if stations:
+            sections = [np.asarray(p, dtype=float) for p in self.hull.sections]
+            offsets = np.cumsum([0] + [p.shape[0] for p in sections]).astype(np.int64)
+            object.__setattr__(self, "_section", None)
+            object.__setattr__(self, "_stations", (
+                np.ascontiguousarray(np.concatenate([p[:, 0] for p in sections])),
+                np.ascontiguousarray(np.concatenate([p[:, 1] for p in sections])), offsets,
+                np.ascontiguousarray(self.hull.even_keel_weights)))
+            displacement = self.rho * self.hull.hydrostatics(self.draft).volume
+        else:
+            object.__setattr__(self, "_section",
+                               (np.ascontiguousarray(self.hull.section[:, 0]),
+                                np.ascontiguousarray(self.hull.section[:, 1])))
+            area, _, _ = submerged_section(*self._section, 0.0, 0.0, 0.0, self.draft)
+            displacement = self.rho * self.hull.length * area
         upright = self.hull.upright(displacement, self.vcg, self.rho)
-        object.__setattr__(self, "_hydrostatics", (displacement, upright))
+        capacity = self.hull.capacity if stations else self.hull.section_area * self.hull.length
+        object.__setattr__(self, "_hydrostatics", (displacement, upright, capacity))
         gm = self.upright["GM"] if isinstance(self.restoring, str) else None
         if gm is not None and not gm > 0.0:
             raise HullError(f"GM = {gm:.4g} m (KB + BM - KG with KG = vcg = {self.vcg:g} m): "
@@ -251,11 +265,10 @@ class ShipModel:
         Returns None once the hull has left the water or gone under (no hydrostatic state)."""
         weight = self.mass * self.g
         if self.restoring == "hull":
-            area, centroid_y, _ = submerged_section(
-                *self._section, self.vcg, roll, self.vcg - self.draft + heave, 0.0)
-            if area <= 0.0 or area >= self.hull.section_area * (1.0 - 1e-12):
+            volume, centroid_y, _ = self._submerged(heave, roll)
+            if volume <= 0.0 or volume >= self._hydrostatics[2] * (1.0 - 1e-12):
                 return None
-            buoyancy = self.rho * self.g * self.hull.length * area
+            buoyancy = self.rho * self.g * volume
             return np.array([0.0, buoyancy - weight, buoyancy * centroid_y])
         heave_stiffness = self.rho * self.g * self._hydrostatics[1]["waterplane_area"]
         return np.array([0.0, self.displacement * self.g - weight - heave_stiffness * heave,
@@ -270,9 +283,20 @@ class ShipModel:
             return (-(self.displacement - self.mass) * self.g * heave
                     + 0.5 * heave_stiffness * heave ** 2
                     + self.displacement * self.g * self._gz.integral(roll))
-        area, _, centroid_z = submerged_section(
-            *self._section, self.vcg, roll, self.vcg - self.draft + heave, 0.0)
-        return self.mass * self.g * heave - self.rho * self.g * self.hull.length * area * centroid_z
+        volume, _, centroid_z = self._submerged(heave, roll)
+        return self.mass * self.g * heave - self.rho * self.g * volume * centroid_z
+
+
+    def _submerged(self, heave, roll):
+        """(volume m3, Y, Z) of the hull below the calm water at ``heave`` (m) and ``roll``
+        (rad): the centroid in earth axes, Y from G, Z from the calm water. A station hull
+        is taken at even keel (the ship has no pitch)."""
+        lift = self.vcg - self.draft + heave           # earth height of G above the water
+        if self._section is not None:
+            area, centroid_y, centroid_z = submerged_section(*self._section, self.vcg, roll,
+                                                             lift, 0.0)
+            return self.hull.length * area, centroid_y, centroid_z
+        return stations_submerged(*self._stations, self.vcg, roll, lift, 0.0)
 
     def kinetic_energy(self, state):
         velocity = state[3:]

@@ -395,6 +395,12 @@ class StationHull:
         yb, zb = my / volume, mz / volume          # heeled section axes
         return volume, (mx / volume, yb * c + zb * s, -yb * s + zb * c)
 
+    @property
+    def even_keel_weights(self):
+        """Integration weights (m) of the stations at even keel: any section property P at a
+        common waterline integrates to sum_k w_k P_k along the length (the rule's)."""
+        return self._weights[0].copy()
+
     # ---- upright hydrostatics -------------------------------------------------------------------
     def _even_keel_volume(self, level):
         return float(self._weights[0] @ [submerged_section(y, z, 0.0, 0.0, 0.0, level)[0]

@@ -44,10 +44,9 @@ from scipy.optimize import brentq
 
 from .dynamics import HEAVE, ROLL, SWAY, ShipModel, damped_roll_period
 from .hull import HullError
-from ._kernels import clip_below
 from .memory import RadiationMemory
 from .memory import memory_frequencies as default_memory_frequencies
-from .radiation import section_hydrodynamics
+from .strip_stations import hull_hydrodynamics, hull_key, hull_waterline_beam
 from .waves import ExcitationTable
 
 @dataclass(frozen=True)
@@ -64,23 +63,24 @@ class StripShip:
         increasing) from the BEM at the model's draft; a BEM solve costs ~0.1 s a period, so
         ask for the periods a run needs (the coefficient period's is already at hand)."""
         periods = np.atleast_1d(np.asarray(periods, dtype=float))
-        source = "2-D BEM (ship.radiation, Haskind relations) x hull length"
+        source = ("2-D BEM (ship.radiation, Haskind relations) per station, strip theory"
+                  if hasattr(self.model.hull, "stations") else
+                  "2-D BEM (ship.radiation, Haskind relations) x hull length")
         if periods.size == 1 and periods[0] == self.coefficient_period:
             return ExcitationTable(periods, self.coefficient_excitation[None, :], source)
         m = self.model
-        waves = section_hydrodynamics(m.hull.section, m.draft, 2.0 * math.pi / periods, m.vcg,
-                                      m.rho, m.g, panels=self.panels)
-        return ExcitationTable(periods, m.hull.length * waves.excitation, source)
+        _, _, excitation = hull_hydrodynamics(m.hull, m.draft, 2.0 * math.pi / periods, m.vcg,
+                                              m.rho, m.g, panels=self.panels)
+        return ExcitationTable(periods, excitation, source)
 
 
 def _symmetric_section_coefficients(hull, draft, omega, vcg, rho, g, panels):
     """Whole-ship added mass, damping and excitation at one frequency; heave exactly decoupled
     (a symmetric section: the BEM leaves rounding-level cross terms)."""
-    result = section_hydrodynamics(hull.section, draft, np.array([omega]), vcg, rho, g,
-                                   panels=panels)
-    added, damping = _cleaned(hull.length * result.added_mass[0],
-                              hull.length * result.damping[0])
-    return added, damping, hull.length * result.excitation[0]
+    added, damping, excitation = hull_hydrodynamics(hull, draft, np.array([omega]), vcg, rho,
+                                                    g, panels=panels)
+    added, damping = _cleaned(added[0], damping[0])
+    return added, damping, excitation[0]
 
 
 def _cleaned(added, damping):
@@ -104,14 +104,13 @@ _TABLES_KEPT = 8
 
 def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels):
     """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) on ``frequencies``."""
-    key = (hull.section.tobytes(), float(hull.length), float(draft), float(vcg), float(rho),
-           float(g), int(panels), np.asarray(frequencies, dtype=float).tobytes())
+    key = (hull_key(hull), float(draft), float(vcg), float(rho), float(g), int(panels),
+           np.asarray(frequencies, dtype=float).tobytes())
     table = _TABLES.get(key)
     if table is None:
-        result = section_hydrodynamics(hull.section, draft, frequencies, vcg, rho, g,
-                                       panels=panels)
-        pairs = [_cleaned(hull.length * a, hull.length * b)
-                 for a, b in zip(result.added_mass, result.damping)]
+        added, damping, _ = hull_hydrodynamics(hull, draft, frequencies, vcg, rho, g,
+                                               panels=panels)
+        pairs = [_cleaned(a, b) for a, b in zip(added, damping)]
         table = (np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
         if len(_TABLES) >= _TABLES_KEPT:
             _TABLES.pop(next(iter(_TABLES)))
@@ -124,22 +123,14 @@ def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=Non
     2-D BEM on ``frequencies`` (rad/s; default ``ship.memory.memory_frequencies`` for the
     waterline beam and the draft)."""
     if frequencies is None:
-        frequencies = default_memory_frequencies(_waterline_beam(hull, draft), draft, g)
+        frequencies = default_memory_frequencies(hull_waterline_beam(hull, draft), draft, g)
     frequencies = np.asarray(frequencies, dtype=float)
     added, damping = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels)
     return RadiationMemory.from_coefficients(
         frequencies, added, damping,
-        source=f"2-D BEM (ship.radiation, {panels} panels) x L = {hull.length:g} m on "
+        source=f"2-D BEM (ship.radiation, {panels} panels) over L = {hull.length:g} m on "
                f"{frequencies.size} frequencies {frequencies[0]:.4g}..{frequencies[-1]:.4g} "
                "rad/s")
-
-
-def _waterline_beam(hull, draft):
-    """Width (m) of the upright section at the waterline ``draft`` (m above the keel)."""
-    y, z = clip_below(np.ascontiguousarray(hull.section[:, 0]),
-                      np.ascontiguousarray(hull.section[:, 1]), float(draft))
-    on = z == float(draft)
-    return float(y[on].max() - y[on].min())
 
 
 def strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period=10.0,

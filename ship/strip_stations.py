@@ -71,3 +71,32 @@ def strip_coefficients(stations, sections, draft, omega, reference_z, rho=1025.0
     return StripCoefficients(omega, np.trapezoid(added, x, axis=0),
                              np.trapezoid(damping, x, axis=0),
                              np.trapezoid(excitation, x, axis=0), x[active])
+
+
+def hull_hydrodynamics(hull, draft, omega, reference_z, rho=1025.0, g=9.81, panels=64):
+    """Whole-ship (added mass (n, 3, 3), damping (n, 3, 3), excitation (n, 3) complex) at the
+    frequencies ``omega``: a prism's one section times its length, or strip theory over a
+    ``StationHull``'s stations (``strip_coefficients``)."""
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    if hasattr(hull, "stations"):
+        strips = strip_coefficients(hull.stations, hull.sections, draft, omega, reference_z,
+                                    rho, g, panels)
+        return strips.added_mass, strips.damping, strips.excitation
+    result = section_hydrodynamics(hull.section, draft, omega, reference_z, rho, g,
+                                   panels=panels)
+    return (hull.length * result.added_mass, hull.length * result.damping,
+            hull.length * result.excitation)
+
+
+def hull_key(hull):
+    """Bytes that identify a hull's geometry (for caching its hydrodynamic tables)."""
+    if hasattr(hull, "stations"):
+        return np.asarray(hull.stations, dtype=float).tobytes() + b"".join(
+            np.asarray(s, dtype=float).tobytes() for s in hull.sections)
+    return hull.section.tobytes() + np.float64(hull.length).tobytes()
+
+
+def hull_waterline_beam(hull, draft):
+    """The largest waterline breadth (m) of the hull upright at ``draft``."""
+    sections = hull.sections if hasattr(hull, "stations") else [hull.section]
+    return max(waterline_breadth(np.asarray(s, dtype=float), draft) for s in sections)
