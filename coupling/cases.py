@@ -10,7 +10,9 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
 
     name = "dekat-4m"
     description = "..."
-    [ship]                 # builtin = "dekat-tanker" fills every ship key; any key overrides it
+    [ship]                 # builtin = "dekat-tanker" fills every ship key; any key overrides it;
+                           # hull = a built-in hull or an offsets file (its dimensions replace
+                           # length_m, breadth_m, depth_m); radiation = "single-period" | "memory"
     [[tanks]]              # zero or more; breadth_m, length_m, height_m, floor_above_keel_m and
                            # fill_depth_m required
     [fluid]                # model, cells, cells_x, cells_y, cfl, sequence_start,
