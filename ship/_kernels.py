@@ -123,3 +123,82 @@ def stations_submerged(all_y, all_z, offsets, weights, pivot_z, heel, lift, leve
     if volume <= 0.0:
         return 0.0, 0.0, 0.0
     return volume, moment_y / volume, moment_z / volume
+
+
+@njit(cache=True)
+def _rectangle_moments(rect_y, rect_z, s, c, heel, level):
+    """Area and first moments (ship axes, about the rectangle's centre) of the part of the
+    rectangle with y sin(heel) + z cos(heel) <= level (``submerged_section`` at the heel,
+    its earth-axes centroid turned back into the section's axes)."""
+    area, earth_y, earth_z = submerged_section(rect_y, rect_z, 0.0, heel, 0.0, level)
+    return area, area * (earth_y * c + earth_z * s), area * (-earth_y * s + earth_z * c)
+
+
+@njit(cache=True)
+def box_integrals(x_min, x_max, y_min, y_max, floor, ceiling, level, roll, trim):
+    """Volume and first moments (x, y, z; about the box's centre, ship axes) of the part of a
+    box (ship axes relative to a reference point) below the earth height ``level`` at heel
+    ``roll`` and trim ``trim`` (coupling.flooding.geometry: the section clipped at every x by
+    the inclined waterline, Simpson's rule exact between the x where it passes a corner)."""
+    sr = math.sin(roll)
+    cr = math.cos(roll)
+    st = math.sin(trim)
+    ct = math.cos(trim)
+    xc = 0.5 * (x_min + x_max)
+    yc = 0.5 * (y_min + y_max)
+    zc = 0.5 * (floor + ceiling)
+    half_l = 0.5 * (x_max - x_min)
+    half_b = 0.5 * (y_max - y_min)
+    half_h = 0.5 * (ceiling - floor)
+    # l(x) about the section's centre, xi = x - xc: l = l0 + slope xi.
+    l0 = (level + xc * st) / ct - (yc * sr + zc * cr)
+    slope = st / ct
+    cuts = np.empty(6)
+    cuts[0] = -half_l
+    n = 1
+    if slope != 0.0:
+        for k in range(4):
+            corner = (half_b if k & 1 else -half_b) * sr + (half_h if k & 2 else -half_h) * cr
+            xi = (corner - l0) / slope
+            if -half_l < xi < half_l:
+                cuts[n] = xi
+                n += 1
+    cuts[n] = half_l
+    n += 1
+    for i in range(2, n - 1):            # insertion sort of the interior cuts
+        v = cuts[i]
+        j = i - 1
+        while j >= 1 and cuts[j] > v:
+            cuts[j + 1] = cuts[j]
+            j -= 1
+        cuts[j + 1] = v
+    volume = 0.0
+    moment_x = 0.0
+    moment_y = 0.0
+    moment_z = 0.0
+    # the section about its centre; y s + z c <= l is submerged_section's clip at the heel
+    rect_y = np.array([-half_b, half_b, half_b, -half_b])
+    rect_z = np.array([-half_h, -half_h, half_h, half_h])
+    a = cuts[0]
+    area_a, my_a, mz_a = _rectangle_moments(rect_y, rect_z, sr, cr, roll, l0 + slope * a)
+    for i in range(1, n):
+        b = cuts[i]
+        if b <= a:
+            continue
+        m = 0.5 * (a + b)
+        area_m, my_m, mz_m = _rectangle_moments(rect_y, rect_z, sr, cr, roll, l0 + slope * m)
+        area_b, my_b, mz_b = _rectangle_moments(rect_y, rect_z, sr, cr, roll, l0 + slope * b)
+        w = (b - a) / 6.0
+        volume += w * (area_a + 4.0 * area_m + area_b)
+        moment_x += w * (a * area_a + 4.0 * m * area_m + b * area_b)
+        moment_y += w * (my_a + 4.0 * my_m + my_b)
+        moment_z += w * (mz_a + 4.0 * mz_m + mz_b)
+        a, area_a, my_a, mz_a = b, area_b, my_b, mz_b
+    return volume, moment_x, moment_y, moment_z
+
+
+@njit(cache=True)
+def box_volume_residual(level, x_min, x_max, y_min, y_max, floor, ceiling, roll, trim, volume):
+    return box_integrals(x_min, x_max, y_min, y_max, floor, ceiling, level, roll, trim)[0] - volume
+
+
