@@ -123,6 +123,11 @@ def _parser():
                       help="displacement, t, for the GZ curve (default: the design condition)")
     hull.add_argument("-o", "--output", metavar="FILE.png",
                       help="also draw the hydrostatic curves and the GZ curve")
+    export = commands.add_parser("export", help="write an archive's records (time series or "
+                                                "an RAO table) as CSV with a units header")
+    export.add_argument("archive", metavar="FILE.h5")
+    export.add_argument("--csv", required=True, metavar="DIR",
+                        help="folder for the CSV files (created if missing)")
     plot = commands.add_parser("plot", help="plot an archive (time series or RAOs; for swe2d "
                                             "also deck depth maps; for flooding runs levels, "
                                             "flows, air pressure and heel) to PNG")
@@ -478,6 +483,25 @@ def _hull(args):
     return 0
 
 
+def _export(args):
+    from .export import export_csv
+    source = Path(args.archive)
+    if not source.is_file():
+        raise InputError(f"archive {str(source)!r}: no such file")
+    folder = Path(args.csv)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"--csv {args.csv}: exists and is not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        written = export_csv(source, folder)
+    except OSError as error:
+        raise InputError(f"--csv {args.csv}: cannot write ({error.strerror or error})") \
+            from None
+    for path in written:
+        print(f"csv: {path}")
+    return 0
+
+
 def _cases(args):
     for name in builtin_cases():
         case = load_case(name)
@@ -535,7 +559,7 @@ def main(argv=None):
             return 0
         return {"slosh": _slosh, "cases": _cases, "decay": _decay, "run": _run_scenario,
                 "rao": _rao, "validate": _validate, "plot": _plot,
-                "hull": _hull}[args.command](args)
+                "hull": _hull, "export": _export}[args.command](args)
     except (InputError, CaseError, ArchiveError, HullError, WaveError, SweepError) as error:
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

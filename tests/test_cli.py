@@ -324,3 +324,19 @@ def test_two_tanks_name_themselves_in_warnings_and_say_why_no_snapshots(tmp_path
                for m in messages)
     assert any(m.startswith("tanks[0]: ") for m in messages) \
         and any(m.startswith("tanks[1]: ") for m in messages)
+
+
+def test_export_writes_records_as_csv_with_units(tmp_path, capsys):
+    """sloshroll export: the time series as CSV, names and units in two header rows, every
+    value exactly the archive's (floats written as repr); pandas reads it back."""
+    import pandas
+    archive = tmp_path / "d.h5"
+    assert main(["decay", "dekat-intact", "--duration", "30", "-o", str(archive)]) == 0
+    assert main(["export", str(archive), "--csv", str(tmp_path / "csv")]) == 0
+    assert "csv: " in capsys.readouterr().out
+    table = pandas.read_csv(tmp_path / "csv" / "d-time.csv", comment="#", header=[0, 1])
+    assert ("roll", "rad") in table.columns and ("time", "s") in table.columns
+    roll = read_archive(archive)["variables"]["roll"]["values"]
+    assert np.array_equal(table[("roll", "rad")].to_numpy(), roll)
+    assert main(["export", str(archive), "--csv", str(archive)]) == 2
+    assert "exists and is not a folder" in capsys.readouterr().err
