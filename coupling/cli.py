@@ -298,9 +298,18 @@ def _decay(args):
         print(f"  decay analysis: not possible ({result.decay_error})")
     else:
         periods = ", ".join(f"{p:.2f}" for p in decay.periods[:5])
-        print(f"  natural period {decay.period:.3f} s (first cycles: {periods} s)")
+        print(f"  period of the first two cycles {decay.first_period:.3f} s (cycles: {periods} "
+              f"s; mean over all {decay.periods.size}: {decay.period:.3f} s)")
+        if decay.mean_heel:
+            print(f"  analysed about the final mean heel {math.degrees(decay.mean_heel):+.3f} "
+                  "deg (+ starboard down)")
         print(f"  decrement fit dphi = a phi_m + b phi_m^2: a = {decay.a:.4f}, b = "
-              f"{decay.b:.4f} /rad (zeta = {decay.damping_ratio:.4f})")
+              f"{decay.b:.4f} /rad (zeta = {decay.damping_ratio:.4f}); p-q form (deg): p = "
+              f"{decay.p:.4f}, q = {decay.q_per_degree:.5f} /deg")
+        if decay.negative_damping:
+            print("  NOTE: negative damping in the fit (a or b < 0): the decay is not that of "
+                  "one damped mode (beats, energy handed back by the water); read a and b with "
+                  "care")
         print(f"  amplitude after two cycles: {math.degrees(amplitude_after_cycles(decay)):.2f} "
               "deg")
     if case.tanks:

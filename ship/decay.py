@@ -17,14 +17,34 @@ class DecayError(ValueError):
     """A roll record that cannot be analysed as a decay (the message says why)."""
 
 
+# A final mean heel smaller than this fraction of the first peak is taken as none (the record
+# of a symmetric ship then is analysed about 0, bit for bit as before).
+MEAN_HEEL_FRACTION = 0.01
+# Without three extrema, the final mean heel is the record's mean over its last quarter.
+MEAN_HEEL_TAIL = 0.25
+
+
 @dataclass(frozen=True)
 class DecayAnalysis:
     period: float                 # s, mean of the full periods between up-crossings
     periods: np.ndarray           # s, each full period (between successive up-crossings)
     peak_times: np.ndarray        # s
-    peaks: np.ndarray             # rad, absolute values of the half-cycle extrema
+    peaks: np.ndarray             # rad, absolute values of the half-cycle extrema about the heel
     a: float                      # linear decrement coefficient (-)
     b: float                      # quadratic decrement coefficient (1/rad)
+    mean_heel: float = 0.0        # rad, the final mean heel the record is analysed about
+
+    @property
+    def first_period(self):
+        """Mean of the first two full periods (s): the period of the large-amplitude start,
+        which a record with a slow tail (a sloshing mode) can differ from ``period``."""
+        return float(np.mean(self.periods[:2]))
+
+    @property
+    def negative_damping(self):
+        """True if the fit's linear or quadratic term is negative: the decay is not that of one
+        damped mode (beats, energy handed back by the water); a and b need care."""
+        return self.a < 0.0 or self.b < 0.0
 
     @property
     def damping_ratio(self):
@@ -64,9 +84,27 @@ def _crossings(time, signal):
     return time[up] - signal[up] * (time[up + 1] - time[up]) / (signal[up + 1] - signal[up])
 
 
+def _final_mean(t, phi):
+    """The record's final mean heel from its last three extrema p1, p2, p3 (alternating):
+    (p1 + 2 p2 + p3) / 4, in which a geometric decay of ratio r leaves (1 - r)^2 / 4 of the
+    last amplitude (the plain mid-point of two extrema leaves (1 - r) / 2); the plain mean of
+    the last quarter when the record has fewer than three extrema."""
+    slope = np.sign(np.diff(phi))
+    turns = np.flatnonzero(slope[:-1] * slope[1:] < 0.0) + 1
+    if turns.size < 3:
+        tail = t >= t[0] + (1.0 - MEAN_HEEL_TAIL) * (t[-1] - t[0])
+        return float(np.mean(phi[tail]))
+    p1, p2, p3 = phi[turns[-3:]]
+    return float(0.25 * (p1 + 2.0 * p2 + p3))
+
+
 def analyse_decay(time, roll, min_peaks=4):
     """Analyse a free roll decay: ``time`` (s) and ``roll`` (rad), equally or unequally spaced,
-    at least a few cycles. Raises DecayError if fewer than ``min_peaks`` half-cycle peaks exist."""
+    at least a few cycles. The record is analysed about its final mean heel (from its last three
+    extrema, ``_final_mean``; a ship with an off-centre weight settles at a list) when that
+    exceeds
+    MEAN_HEEL_FRACTION of the first peak, else about 0. Raises DecayError if fewer than
+    ``min_peaks`` half-cycle peaks exist."""
     t = np.asarray(time, dtype=float)
     phi = np.asarray(roll, dtype=float)
     if t.ndim != 1 or t.shape != phi.shape or t.size < 5:
@@ -75,6 +113,10 @@ def analyse_decay(time, roll, min_peaks=4):
         raise DecayError("time and roll must be finite")
     if np.any(np.diff(t) <= 0.0):
         raise DecayError("time must increase strictly")
+    mean_heel = _final_mean(t, phi)
+    if abs(mean_heel) <= MEAN_HEEL_FRACTION * float(np.max(np.abs(phi))):
+        mean_heel = 0.0
+    phi = phi - mean_heel
     # Half cycles lie between zero crossings; each peak is refined by a parabola through the
     # largest sample of its half cycle and its two neighbours.
     sign = np.signbit(phi)
@@ -111,4 +153,4 @@ def analyse_decay(time, roll, min_peaks=4):
     basis = np.column_stack([mean_amplitude, mean_amplitude ** 2])
     (a, b), *_ = np.linalg.lstsq(basis, decrement, rcond=None)
     return DecayAnalysis(period=float(np.mean(periods)), periods=periods, peak_times=peak_times,
-                         peaks=peaks, a=float(a), b=float(b))
+                         peaks=peaks, a=float(a), b=float(b), mean_heel=mean_heel)

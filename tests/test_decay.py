@@ -54,3 +54,37 @@ def test_too_short_a_record_is_refused():
         analyse_decay(t, 0.1 * np.cos(2 * math.pi * t / 10.0))
     with pytest.raises(DecayError, match="finite"):
         analyse_decay(t, np.full_like(t, np.nan))
+
+
+def test_a_listed_decay_is_analysed_about_its_final_heel():
+    """The linear decay of the first test about a list of 0.5 deg (an off-centre weight): the
+    analysis finds the list (from the record's last three extrema, where the swing has decayed
+    to 2 % of its start: (1 - r)^2 / 4 of it remains, within 2e-3 deg of 0.5 deg) and the same
+    period (rel 1e-3) and a (rel 3e-3: the residual heel shifts the late, small peaks by
+    +-delta, their decrements by 2 delta / phi_m; measured 1.5e-3)."""
+    omega, zeta = 2 * math.pi / 10.0, 0.05
+    damped = omega * math.sqrt(1 - zeta ** 2)
+    t = np.arange(0.0, 120.0, 0.005)
+    swing = math.radians(10.0) * np.exp(-zeta * omega * t) * np.cos(damped * t)
+    about_zero = analyse_decay(t, swing)
+    listed = analyse_decay(t, swing + math.radians(0.5))
+    assert math.degrees(listed.mean_heel) == pytest.approx(0.5, abs=2e-3)
+    assert about_zero.mean_heel == 0.0
+    assert listed.period == pytest.approx(about_zero.period, rel=1e-3)
+    assert listed.a == pytest.approx(about_zero.a, rel=3e-3)
+
+
+def test_first_cycles_and_negative_damping_are_reported():
+    """A growing oscillation (zeta = -0.01) is flagged; the period of the first two cycles of a
+    record whose later cycles are slower is that of the start (reference: the chirp's own
+    cycle lengths, 10 s then 14 s: first_period 10 s within 1e-3)."""
+    omega = 2 * math.pi / 10.0
+    t = np.arange(0.0, 100.0, 0.005)
+    growing = math.radians(2.0) * np.exp(0.01 * omega * t) * np.cos(omega * t)
+    assert analyse_decay(t, growing).negative_damping
+    # 4 cycles of 10 s, then cycles of 14 s, decaying
+    phase = np.where(t < 40.0, omega * t, 8 * math.pi + 2 * math.pi / 14.0 * (t - 40.0))
+    chirp = math.radians(10.0) * np.exp(-0.01 * t) * np.cos(phase)
+    d = analyse_decay(t, chirp)
+    assert d.first_period == pytest.approx(10.0, rel=1e-3)
+    assert d.period > 11.0 and d.mean_heel == 0.0
