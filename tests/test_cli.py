@@ -65,7 +65,7 @@ def test_decay_writes_a_complete_archive_and_reports_units(tmp_path, capsys):
     output = tmp_path / "decay.h5"
     assert main(["decay", "dekat-1m", "--duration", "40", "-o", str(output)]) == 0
     out = capsys.readouterr().out
-    assert "natural period" in out and " s " in out and "deg" in out
+    assert "period of the first two cycles" in out and " s " in out and "deg" in out
     data = read_archive(output)
     assert data["complete"] and data["attributes"]["fluid_model"] == "swe1d"
     assert 'fill_depth_m = 1.0' in data["attributes"]["case"]
