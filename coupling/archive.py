@@ -1,4 +1,4 @@
-"""Result archives: one HDF5 file per run or sweep, written as the run goes (README, archives).
+"""Result archives: one HDF5 file per run or sweep, written as the run goes (docs/archives.md).
 
 Layout (netCDF4-compatible, so ``h5py`` alone and ``xarray.open_dataset(path, engine="h5netcdf")``
 both read it)::
@@ -39,7 +39,7 @@ Use::
     # and append_snapshot(time_snapshot=t, depth=h) with h of shape (len(x), len(y))
 
 ``TIME_DIMENSION``/``TIME_VARIABLES`` and ``PERIOD_DIMENSION``/``RAO_VARIABLES`` are the layouts of
-README, archives; any other name -> :class:`Variable` mapping works the same way.
+docs/archives.md; any other name -> :class:`Variable` mapping works the same way.
 
 Lifecycle. The constructor checks the output path and raises :class:`ArchiveError` (naming the
 path and the problem) before any computation starts; it creates ``out.h5.partial`` in the same
@@ -217,7 +217,7 @@ class Snapshots:
         return tuple(values.size for _, values, _ in self._axes)
 
 
-# The standard layouts (README, archives; read-only; extend with {**TIME_VARIABLES, ...}).
+# The standard layouts (docs/archives.md; read-only; extend with {**TIME_VARIABLES, ...}).
 TIME_DIMENSION = ("time", "s", "time")
 TIME_VARIABLES = MappingProxyType({
     "roll": Variable("rad", "roll angle, + lifts the port side"),
@@ -440,7 +440,7 @@ class ArchiveWriter:
     dimension: (name, units, long_name) of the dimension coordinate, e.g. ("time", "s", "time")
         or ("period", "s", "wave period").
     variables: name -> Variable for the 1-D data variables along the dimension.
-    case, fluid_model, sequence_start: root attributes (README, archives).
+    case, fluid_model, sequence_start: root attributes (docs/archives.md).
     attributes: extra root attributes (strings, numbers, 1-D sequences of numbers).
     snapshots: optional :class:`Snapshots` (variables such as ``surface`` across a tank or
         ``depth`` on a deck grid).

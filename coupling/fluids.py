@@ -1,4 +1,4 @@
-"""The fluid-model ladder (README, model ladder): five ways to treat the water in one tank, one
+"""The fluid-model ladder (docs/model-ladder.md): five ways to treat the water in one tank, one
 interface, so every case runs under every model and the runs compare side by side.
 
 Every model gives the loads of its water on the ship in earth axes (force Y, force Z, N; roll
@@ -412,7 +412,7 @@ class OscillatorWater(FluidModel):
     (``impulsive_roll_inertia``): at high frequency the slider stays put, so the fixed part
     alone must carry J_O. The slider obeys
     m_1 (x_dd - f_y) = -k_1 x - c_1 x_d with f_y the apparent acceleration along the deck at its
-    position (README, conventions) and k_1 = m_1 omega_1^2; c_1 = 2 zeta_1 m_1 omega_1.
+    position (docs/conventions.md) and k_1 = m_1 omega_1^2; c_1 = 2 zeta_1 m_1 omega_1.
     Valid for deep fills (h/b > ~0.15), where plain shallow water has no dispersion."""
     name = "oscillator"
     instantaneous = False
@@ -436,7 +436,7 @@ class OscillatorWater(FluidModel):
 
     def _apparent(self, motion, y, z, velocity=0.0):
         """(along, normal) apparent acceleration at ship-frame (y, z) for a mass moving at
-        ``velocity`` along the deck (README, conventions): the water model's own kernel, every
+        ``velocity`` along the deck (docs/conventions.md): the water model's own kernel, every
         term on, the Coriolis term 2 phi_d v included (the slider's is real)."""
         return apparent_acceleration(y, z, velocity, motion.roll, motion.roll_rate,
                                      motion.roll_acc, motion.sway_acc, motion.heave_acc, self.g,

@@ -257,7 +257,7 @@ def sloshing_checks(rows):
     return [Check("Glimm solver rings at the shallow-water first-mode period 2b/sqrt(gh)",
                   f"largest difference {100 * worst:.2f} % over h/b "
                   f"{rows[0]['fill_ratio']:g}-{deep['fill_ratio']:g}", worst < 0.02),
-            Check("the shallow-water solver rings too fast for deep fills (README, model ladder): "
+            Check("the shallow-water solver rings too fast for deep fills (docs/model-ladder.md): "
                   "the reason for the oscillator model",
                   f"h/b {deep['fill_ratio']:g}: solver {deep['solver_s']:.2f} s, linear theory "
                   f"{deep['linear_s']:.2f} s", deep["solver_s"] < 0.9 * deep["linear_s"])]

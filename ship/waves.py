@@ -1,6 +1,6 @@
 """Beam-sea waves and the linear wave excitation of a prismatic hull.
 
-Conventions (README, conventions): earth axes Y across (to port), Z up, calm water at Z = 0;
+Conventions (docs/conventions.md): earth axes Y across (to port), Z up, calm water at Z = 0;
 a wave component is zeta(Y, t) = a cos(omega t - k Y + epsilon), i.e. it travels towards +Y
 (coming from starboard). Complex amplitudes use the time factor e^{i omega t}: a force with
 complex amplitude X per metre of wave amplitude is F(t) = Re[X a e^{i(omega t + epsilon)}],

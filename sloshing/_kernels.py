@@ -362,7 +362,7 @@ def sample_many_kernel(hl, ul, hr, ur, xi, gravity, depth_out, velocity_out):
 
 
 # --------------------------------------------------------------------------------------------
-# Apparent accelerations in the ship-fixed frame (README, conventions)
+# Apparent accelerations in the ship-fixed frame (docs/conventions.md)
 # --------------------------------------------------------------------------------------------
 @njit(cache=True)
 def interpolate_motion(table, time, row_hint):

@@ -68,7 +68,7 @@ from ._kernels import (BOUNDARY_OPEN, BOUNDARY_WALL, FACE_AL, FACE_AR, FACE_G, F
                        correct_volume, van_der_corput_kernel)
 
 # See "Cache" above; tests/test_glimm2d.py prints the new value when _kernels.py has changed.
-KERNELS_1D_DIGEST = "811cb8dc5f75ca9c"
+KERNELS_1D_DIGEST = "595fdfeffb65ba18"
 
 
 def kernels_1d_digest():

@@ -30,7 +30,7 @@ def _finite_fields(record):
 
 @dataclass(frozen=True)
 class TankMotion:
-    """Instantaneous motion of the ship carrying the tank (README, conventions).
+    """Instantaneous motion of the ship carrying the tank (docs/conventions.md).
 
     roll (rad), roll_rate (rad/s), roll_acc (rad/s2): roll of the ship, positive lifting port (+y).
     sway_acc, heave_acc (m/s2): acceleration of G in earth axes (Y across, Z up).
@@ -50,7 +50,7 @@ class TankMotion:
 
 @dataclass(frozen=True)
 class DeckMotion:
-    """Instantaneous motion of the ship carrying a deck or long compartment (README, conventions),
+    """Instantaneous motion of the ship carrying a deck or long compartment (docs/conventions.md),
     for the 2-D solver ``Glimm2D``.
 
     roll (rad), roll_rate (rad/s), roll_acc (rad/s2): roll, positive lifting port (+y).

@@ -1,4 +1,4 @@
-"""Result archives (coupling/archive.py, README, archives): layout read back with h5py and
+"""Result archives (coupling/archive.py, docs/archives.md): layout read back with h5py and
 with xarray, atomic finish, the abandon path, a SIGKILLed writer, determinism, bad paths."""
 import datetime
 import math

@@ -148,7 +148,7 @@ def test_steady_roll_rate_paraboloid_stays_at_rest():
 
 
 def test_column_balance_with_gravity_varying_across_the_tank():
-    # README, conventions: at rest with f_y = 0 the column balance makes G h^2 uniform. Isolate
+    # docs/conventions.md: at rest with f_y = 0 the column balance makes G h^2 uniform. Isolate
     # the normal Euler term: G = g + roll_acc * y (roll_acc held; tangential term off).
     terms = ForcingTerms(roll_acceleration=False, centripetal=False)
     solver = Glimm1D(100, DEKAT_BREADTH, g=GRAVITY, terms=terms)

@@ -1,7 +1,7 @@
 """Tests of Glimm's sampling numbers, the generalised van der Corput sequence (sloshing.sequence).
 
 Reference: Toro (2001) "Shock-capturing methods for free-surface shallow flows", section 7.3, and
-README, conventions: with (k1, k2) = (5, 3) the base-5 digits of n are each multiplied by 3
+docs/conventions.md: with (k1, k2) = (5, 3) the base-5 digits of n are each multiplied by 3
 (mod 5) and mirrored about the radix point, theta_1..5 = 0.6, 0.2, 0.8, 0.4, 0.12.
 All comparisons here are exact (the values are rationals with a power-of-k1 denominator, and a
 single correctly rounded division yields the float nearest to them).
@@ -30,7 +30,7 @@ def reference(n, k1=5, k2=3):
 
 
 def test_first_five_numbers():
-    # README, conventions.  Exact equality: the kernel divides an integer numerator by an
+    # docs/conventions.md.  Exact equality: the kernel divides an integer numerator by an
     # integer power of 5 once, so the result is the float nearest to 3/5, 1/5, ... -- the same
     # float the literals 0.6, 0.2, ... denote.
     assert [van_der_corput(n) for n in range(1, 6)] == [0.6, 0.2, 0.8, 0.4, 0.12]

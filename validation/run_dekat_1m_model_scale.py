@@ -37,8 +37,8 @@ built-in case ``dekat-1m`` (swe1d, inviscid) gives 9.7-10.0 s from the first cyc
     roll frequency) shows where friction leads: to the water locked to the tank, the frozen
     model.
 (b) the loading condition. The library adds the water to the ship's own 202,600 t at KG 10 m
-    (``FluidCase``/``ShipCase``: ship.mass_kg is the ship without tank water; README,
-    conventions), so the loaded ship displaces 205,290 t and floats at 16.21 m. Here the
+    (``FluidCase``/``ShipCase``: ship.mass_kg is the ship without tank water;
+    docs/conventions.md), so the loaded ship displaces 205,290 t and floats at 16.21 m. Here the
     alternative: de Kat's 202,600 t INCLUDES the water (2,686 t at 1 m), and his KG 10 m is the
     loaded ship's with the water counted as solid. So the ship's own mass is 202,600 t - 2,686 t
     = 199,914 t and its own KG is (202,600 t x 10 m - 2,686 t x 5.7 m) / 199,914 t = 10.058 m

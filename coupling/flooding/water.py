@@ -5,7 +5,7 @@ at the instantaneous centroid (the box clipped by the earth-horizontal plane hol
 and the reaction of its mass carried as a rigid block there, at every Runge-Kutta stage, the
 rigid inertia solved implicitly with the ship's (``coupling.fluids``). No free-surface GM
 correction is applied on top: the shift of the centroid with heel is the free-surface effect
-(README, conventions: mass bookkeeping). Shallow-water compartments (swe1d, swe2d) give the
+(docs/conventions.md: mass bookkeeping). Shallow-water compartments (swe1d, swe2d) give the
 loads of their own solver, exchanged once a step as for a dynamic tank. The momentum of the
 water entering or leaving is not applied to the ship.
 
