@@ -162,6 +162,9 @@ class WavesCase:
 
 
 SEA_NAME = "sea"
+# The fewest components of a JONSWAP sea (waves.components, see _validate: the record's
+# frequencies repeat after 2 pi / d_omega = components x Tp / 4.8, about 10 Tp at 50).
+JONSWAP_MIN_COMPONENTS = 50
 # The seed's four measured opening types lie between 0.669 and 0.694 (type 1, a 3 cm x 3 cm
 # square: 0.694); the default is the middle of that range.
 DEFAULT_DISCHARGE_COEFFICIENT = 0.68
@@ -434,6 +437,20 @@ def _validate(case):
     _require(waves.seed >= 0, "waves.seed", waves.seed, "", "must be >= 0")
     _require(1 <= waves.components <= 10_000, "waves.components", waves.components, "",
              "must lie in 1..10000")
+    if waves.kind == "jonswap":
+        # The components share 0.2..5 omega_p in equal bins d_omega = 4.8 omega_p / components.
+        # Equally spaced frequencies would repeat the record after 2 pi / d_omega =
+        # components Tp / 4.8; the random offset of each frequency inside its bin breaks the
+        # exact repetition but adds no resolution, so a record longer than that holds no new
+        # frequencies and a lightly damped roll resonance sees only the few lines inside it.
+        # Fewer than JONSWAP_MIN_COMPONENTS (50: about 10 peak periods) is refused.
+        _require(waves.components >= JONSWAP_MIN_COMPONENTS, "waves.components",
+                 waves.components, "",
+                 f"a JONSWAP sea needs {JONSWAP_MIN_COMPONENTS}..10000 components (fewer repeat "
+                 f"the record too soon: equally spaced components repeat after 2 pi / d_omega = "
+                 f"components x Tp / 4.8 = {waves.components * waves.peak_period_s / 4.8:.3g} s "
+                 f"here, {JONSWAP_MIN_COMPONENTS * waves.peak_period_s / 4.8:.3g} s at "
+                 f"{JONSWAP_MIN_COMPONENTS}, and the jitter inside each bin adds no frequencies)")
     _validate_flooding(case)
     _validate_no_overlap(case)
     return case

@@ -2,12 +2,16 @@
 axis, the case and fluid model in the title; with deck depth snapshots (swe2d), a top view of
 the deck water at a few times below the time series; for flooding runs (``compartment_volume``)
 the water level of every compartment, the flow through every opening, the air pressures and the
-heel."""
+heel; for runs in waves (``wave_elevation``), below the time series, the wave elevation trace and
+the spectra of the wave, the roll and the heave against frequency (``ship.statistics``, the
+archive's analysis window and segments when it has them)."""
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+
+from ship.statistics import record_statistics  # noqa: E402
 
 from .archive import ArchiveError, read_archive  # noqa: E402
 
@@ -46,21 +50,27 @@ def plot_archive(path, output, times=None):
     if times is not None and not has_maps:
         raise ArchiveError(f"archive {path}: --times needs deck depth snapshots ({DECK_DEPTH}, "
                            "written by swe2d runs)")
-    if has_maps:
-        snapshots = _snapshot_indices(variables, times, path)
-        # About 2.3 inches per row of maps (a deck about 2.6 times as long as it is wide, two
-        # maps abreast) under the 7 inches of the time series.
-        map_height = 2.3 * _map_rows(len(snapshots))
-        figure = plt.figure(figsize=(9, 7.5 + map_height), layout="constrained")
-        series, maps = figure.subfigures(2, 1, height_ratios=(7.0, map_height))
-        _time_series(variables, series)
-        _deck_maps(variables, snapshots, maps)
+    has_waves = kind == "time" and WAVE_ELEVATION in variables and FLOODING not in variables
+    if has_maps or has_waves:
+        # Rows of subfigures under the 7 inches of the time series: the waves' 5 inches (trace
+        # and spectra), about 2.3 inches per row of maps (a deck about 2.6 times as long as it
+        # is wide, two maps abreast).
+        snapshots = _snapshot_indices(variables, times, path) if has_maps else None
+        heights = [7.0] + ([WAVE_HEIGHT] if has_waves else []) \
+            + ([2.3 * _map_rows(len(snapshots))] if has_maps else [])
+        figure = plt.figure(figsize=(9, sum(heights) + 0.5), layout="constrained")
+        parts = list(figure.subfigures(len(heights), 1, height_ratios=heights))
+        _time_series(variables, parts.pop(0))
+        if has_waves:
+            _waves(variables, data["attributes"], parts.pop(0))
+        if has_maps:
+            _deck_maps(variables, snapshots, parts.pop(0))
     elif kind == "time" and FLOODING in variables:
         figure = _flooding(variables)
     else:
         figure = _time_series(variables) if kind == "time" else _rao(variables)
     figure.suptitle(_title(data), fontsize=10)
-    if not has_maps:                       # the constrained layout places the maps' figure
+    if not (has_maps or has_waves):        # the constrained layout places the subfigures
         figure.tight_layout()
     figure.savefig(output, dpi=110)
     plt.close(figure)
@@ -168,6 +178,65 @@ def _time_series(variables, figure=None):
     for ax in axes:
         ax.grid(alpha=0.3)
     return figure
+
+
+WAVE_ELEVATION = "wave_elevation"
+WAVE_HEIGHT = 5.0              # inches of the waves' rows
+
+
+def _waves(variables, attributes, figure):
+    """The incident wave elevation at G's calm position against time, and the one-sided
+    spectra of the wave elevation, the roll and the heave against frequency, each on its own
+    axis (their units differ), over the archive's analysis window (``statistics_start_s``,
+    ``statistics_segment_s`` of a JONSWAP run) or the default of ``ship.statistics``."""
+    t = _values(variables, "time")
+    wave = _values(variables, WAVE_ELEVATION)
+    grid = figure.add_gridspec(2, 3, height_ratios=(1.0, 1.5))
+    trace = figure.add_subplot(grid[0, :])
+    trace.plot(t, wave, lw=0.8)
+    trace.set_ylabel("wave elevation\nat G (m)")
+    trace.set_xlabel("time (s)")
+    trace.grid(alpha=0.3)
+    options = {}
+    if "statistics_start_s" in attributes:
+        options = dict(transient=float(attributes["statistics_start_s"]) - float(t[0]),
+                       segment_duration=float(attributes["statistics_segment_s"]))
+    keep = _uniform(t)
+    records = ((WAVE_ELEVATION, wave, "wave elevation", "m"),
+               ("roll", np.degrees(_values(variables, "roll")), "roll", "deg"),
+               ("heave", _values(variables, "heave"), "heave", "m"))
+    for column, (name, values, label, units) in enumerate(records):
+        ax = figure.add_subplot(grid[1, column])
+        ax.set_xlabel("frequency (rad/s)")
+        ax.set_ylabel(f"{label} spectrum ({units}² s/rad)")
+        ax.grid(alpha=0.3)
+        try:
+            stats = record_statistics(t[:keep], values[:keep], label, units, **options)
+        except ValueError as error:
+            ax.text(0.5, 0.5, f"no spectrum:\n{error}", ha="center", va="center", fontsize=7,
+                    wrap=True, transform=ax.transAxes)
+            continue
+        ax.plot(stats.omega, stats.spectrum, lw=1.0)
+        ax.set_xlim(0.0, min(float(stats.omega[-1]), 3.0))
+        ax.set_title(f"{label}\nsignificant height 4 sqrt(m0) = {stats.significant_height:.3g} "
+                     f"{units}" if column == 0 else
+                     f"{label}\nsignificant amplitude 2 sqrt(m0) = "
+                     f"{stats.significant_amplitude:.3g} {units}", fontsize=7)
+        if column == 0:
+            trace.axvspan(stats.start, stats.start + stats.duration, color="0.9", zorder=0,
+                          label="analysed")
+            trace.legend(loc="upper right", fontsize=8)
+    figure.suptitle("incident wave and response spectra (one-sided, Welch)", fontsize=9)
+
+
+def _uniform(t):
+    """Rows of ``t`` on its first sampling interval's grid (the last row of a run whose
+    duration is not a whole number of records falls between)."""
+    if t.size < 3:
+        return t.size
+    interval = t[1] - t[0]
+    on_grid = np.abs(t - t[0] - interval * np.round((t - t[0]) / interval)) <= 1e-6 * interval
+    return int(np.sum(on_grid))
 
 
 DECK_DEPTH = "depth"           # snapshot variable (time_snapshot, x, y) of swe2d archives

@@ -8,6 +8,11 @@ A case with compartments floods (``coupling.flooding``): its graph is built on G
 and coupled with the ship (``FloodWater``), or, with ``flooding.ship_motion = "fixed"``, run
 alone with the ship held upright at rest and the sea at ``sea_level_above_keel_m``
 (``_run_fixed``; the reference point is then on the keel at the centre line).
+
+A run in waves records the incident elevation at G's calm position (``wave_elevation``); in a
+JONSWAP sea the run also gives the statistics of roll (deg) and heave (m) against that record
+(``ship.statistics``: significant amplitude 2 sqrt(m0), maximum, RAO estimate), stored as root
+attributes of the archive (``STATISTICS_ATTRIBUTES``) and in ``RunResult.statistics``.
 """
 import logging
 import math
@@ -16,6 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ship import PrismaticHull, Sea, ShipState, WaveForcing, analyse_decay
+from ship.statistics import (SIGNIFICANT_FRACTION, TRANSIENT_FRACTION, TRANSIENT_PERIODS,
+                             response_statistics)
 from ship.strip import strip_theory_ship
 from sloshing import Glimm1D, Glimm2D
 
@@ -58,6 +65,29 @@ LONGITUDINAL_VARIABLES = {
                                         "earth Z axis, + turns the bow to port; not fed back "
                                         "(no yaw)"),
 }
+# Runs with waves (regular or JONSWAP; not calm runs, not decays).
+WAVE_VARIABLES = {
+    "wave_elevation": Variable("m", "incident wave elevation at G's calm position (earth Y = 0), "
+                                    "undisturbed"),
+}
+# Root attributes of a JONSWAP run's archive (``irregular_attributes``), from the records after
+# the start-up transient; every one a float in the unit its name ends with.
+STATISTICS_ATTRIBUTES = {
+    "wave_significant_height_m": "4 sqrt(m0) of the wave_elevation record (double amplitude)",
+    "wave_max_m": "largest |wave_elevation| in the analysed record",
+    "roll_significant_amplitude_deg": "2 sqrt(m0) of the roll record (single amplitude; the "
+                                      "significant double amplitude is twice it)",
+    "roll_max_deg": "largest |roll| in the analysed record",
+    "roll_rao_peak_deg_per_m": "largest sqrt(S_roll / S_wave) where the wave spectrum is "
+                               "significant",
+    "roll_rao_peak_omega_rad_s": "frequency of that largest roll RAO estimate",
+    "heave_significant_amplitude_m": "2 sqrt(m0) of the heave record (single amplitude)",
+    "heave_max_m": "largest |heave| in the analysed record",
+    "statistics_start_s": "first time analysed (the start-up transient before it is dropped)",
+    "statistics_segment_s": "Welch segment length of the spectra",
+}
+
+
 # Snapshot variables of the models that resolve the water's depth (one tank only).
 SNAPSHOT_VARIABLES = {
     "swe1d": ("surface", Variable("m", "water depth across the tank (cell centres, y from G)")),
@@ -227,6 +257,11 @@ class RunResult:
     decay: object = None       # ship.DecayAnalysis of a decay, or None if it could not be fitted
     decay_error: str = ""
     trust: object = None       # coupling.trust.Trust: the safeguards that carried weight
+    # A JONSWAP run: {"wave", "roll", "heave"} -> ship.statistics.RecordStatistics (roll in deg,
+    # heave and wave elevation in m; roll and heave with their RAO estimate against the wave),
+    # or None (regular waves, calm, decays, or the record too short: see statistics_error).
+    statistics: object = None
+    statistics_error: str = ""
 
     @property
     def status(self):
@@ -250,10 +285,10 @@ def _snapshot_layout(case):
         "y": Axis(deck.cell_y, "m", "cell-centre position y, ship axes (+ to port of G)")})
 
 
-def _open_archive(case, output, attributes, snapshot_interval):
+def _open_archive(case, output, attributes, snapshot_interval, waves=False):
     """The archive writer (None without ``output``), opened before any computation so a bad path
     fails at once; depth snapshots when one swe1d or swe2d tank is modelled; the flooding
-    variables when the case has compartments."""
+    variables when the case has compartments; the wave elevation with ``waves``."""
     if output is None:
         return None, False
     snapshots = None
@@ -269,6 +304,8 @@ def _open_archive(case, output, attributes, snapshot_interval):
         snapshots = _compartment_snapshot_layout(_swe_compartments(case)[0])
         with_snapshots = True
     variables = {**TIME_VARIABLES, **EXTRA_VARIABLES}
+    if waves:
+        variables.update(WAVE_VARIABLES)
     if case.fluid.model == "swe2d" and case.tanks:
         variables.update(LONGITUDINAL_VARIABLES)
     labels = None
@@ -332,7 +369,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
     # The ship first (a fraction of a second): bad ship data must fail before any file exists.
     prepared = prepare(case)
     attributes = {**attributes, "ship_model": ship_description(prepared)}
-    writer, with_snapshots = _open_archive(case, output, attributes, snapshot_interval)
+    writer, with_snapshots = _open_archive(case, output, attributes, snapshot_interval,
+                                           waves=sea is not None)
     try:
         waves = None
         if sea is not None:
@@ -363,6 +401,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                              fluid_yaw_moment=yaw)
             if flood is not None:
                 extra.update(_flooding_record(flood.graph, t, flood.pose(s)))
+            if sea is not None:
+                extra["wave_elevation"] = float(sea.elevation(0.0, t))
             writer.append(time=t, roll=s[2], roll_rate=s[5], sway=s[0], heave=s[1],
                           fluid_roll_moment=loads[2], fluid_volume=volume,
                           sway_velocity=s[3], heave_velocity=s[4], fluid_force_y=loads[0],
@@ -381,13 +421,74 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
 
         history = simulate_coupled(coupled, duration, record_every, progress, on_record)
         trust = Trust(volume_correction_fraction(fluids, flood), lid.describe())
+        statistics, statistics_error = None, ""
+        if sea is not None and not sea.is_regular:
+            statistics, statistics_error = irregular_statistics(history, sea,
+                                                                case.waves.peak_period_s)
     except BaseException as error:
         if writer is not None:
             writer.abandon(abandon_status(error))
         raise
     if writer is not None:
-        writer.finish(trust.attributes(history.status))
-    return history, trust
+        final = trust.attributes(history.status)
+        if sea is not None and not sea.is_regular:
+            final.update(irregular_attributes(statistics, statistics_error))
+        writer.finish(final)
+    return history, trust, statistics, statistics_error
+
+
+def irregular_statistics(history, sea, peak_period):
+    """Statistics of roll (deg) and heave (m) of a run against the incident wave elevation at
+    G's calm position (``ship.statistics``, its default transient and segments): ({"wave",
+    "roll", "heave"} -> RecordStatistics, "") or (None, the reason they cannot be computed)."""
+    time = np.asarray(history.time, dtype=float)
+    if time.size > 2:
+        # The last row falls at the end of the run, off the record grid when the duration is
+        # not a whole number of records: the spectra need uniform samples.
+        interval = time[1] - time[0]
+        time = time[:int(np.sum(np.abs(time - time[0] - interval * np.round(
+            (time - time[0]) / interval)) <= 1e-6 * interval))]
+    rows = time.size
+    wave = sea.elevation(0.0, time)
+    try:
+        roll, wave_statistics = response_statistics(
+            time, np.degrees(history.state[:rows, 2]), wave, "roll", "deg",
+            peak_period=peak_period)
+        heave, _ = response_statistics(time, history.state[:rows, 1], wave, "heave", "m",
+                                       peak_period=peak_period)
+    except ValueError as error:
+        return None, f"not computed: {error}"
+    return {"wave": wave_statistics, "roll": roll, "heave": heave}, ""
+
+
+def irregular_attributes(statistics, error=""):
+    """The root attributes of a JONSWAP run (``STATISTICS_ATTRIBUTES``), with the text
+    attribute ``statistics`` saying how they were found (or why they were not)."""
+    if statistics is None:
+        return {"statistics": error or "not computed"}
+    wave, roll, heave = statistics["wave"], statistics["roll"], statistics["heave"]
+    with np.errstate(invalid="ignore"):
+        peak = int(np.nanargmax(roll.rao)) if np.any(np.isfinite(roll.rao)) else None
+    return {
+        "statistics": (f"from t = {wave.start:.6g} s (the longer of the first "
+                       f"{100 * TRANSIENT_FRACTION:g} % and {TRANSIENT_PERIODS:g} peak periods "
+                       f"dropped as start-up transient) to "
+                       f"{wave.start + wave.duration:.6g} s; one-sided Welch spectra per rad/s, Hann segments of "
+                       f"{wave.segment_duration:.6g} s half overlapping; significant height "
+                       "4 sqrt(m0) (double amplitude), significant amplitude 2 sqrt(m0); "
+                       "maximum the largest |x|; RAO estimate sqrt(S_response / S_wave) where "
+                       f"S_wave is above {100 * SIGNIFICANT_FRACTION:g} % of its peak"),
+        "wave_significant_height_m": wave.significant_height,
+        "wave_max_m": wave.maximum,
+        "roll_significant_amplitude_deg": roll.significant_amplitude,
+        "roll_max_deg": roll.maximum,
+        "roll_rao_peak_deg_per_m": float(roll.rao[peak]) if peak is not None else math.nan,
+        "roll_rao_peak_omega_rad_s": float(roll.omega[peak]) if peak is not None else math.nan,
+        "heave_significant_amplitude_m": heave.significant_amplitude,
+        "heave_max_m": heave.maximum,
+        "statistics_start_s": wave.start,
+        "statistics_segment_s": wave.segment_duration,
+    }
 
 
 def _run_fixed(case, duration, time_step, record_every, sea, output, attributes, progress):
@@ -397,7 +498,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
     from ship.integrate import step_count
     from .coupled import CoupledHistory
     attributes = {**attributes, "ship_model": ship_description(prepare(case))}
-    writer, _ = _open_archive(case, output, attributes, 0.0)
+    writer, _ = _open_archive(case, output, attributes, 0.0, waves=sea is not None)
     try:
         flood = FloodWater(flooding_of(case, 0.0, sea), 0.0, case.flooding.sea_level_above_keel_m)
         still = np.zeros(6)
@@ -412,12 +513,13 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
             energy = (0.0, flood.energy(still), 0.0)
             rows.append((t, loads, volume, energy))
             if writer is not None:
+                waves = {} if sea is None else {"wave_elevation": float(sea.elevation(0.0, t))}
                 writer.append(time=t, roll=0.0, roll_rate=0.0, sway=0.0, heave=0.0,
                               fluid_roll_moment=loads[2], fluid_volume=volume,
                               sway_velocity=0.0, heave_velocity=0.0, fluid_force_y=loads[0],
                               fluid_force_z=loads[1], ship_energy=0.0, system_energy=energy[1],
                               fluid_sloshing_energy=0.0,
-                              **_flooding_record(flood.graph, t, flood.pose(still)))
+                              **_flooding_record(flood.graph, t, flood.pose(still)), **waves)
 
         record(0.0)
         for k in range(n):
@@ -441,7 +543,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         raise
     if writer is not None:
         writer.finish(trust.attributes(status))
-    return history, trust
+    return history, trust, None, ""
 
 
 def run_decay(case, output=None, progress=None):
@@ -454,8 +556,8 @@ def run_decay(case, output=None, progress=None):
     state = ShipState(roll=math.radians(d.roll0_deg))
     attributes = {"scenario": "decay", "roll0_deg": float(d.roll0_deg),
                   "time_step_s": float(d.time_step_s)}
-    history, trust = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None,
-                          output, attributes, d.snapshot_every_s, progress)
+    history, trust, _, _ = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None,
+                                output, attributes, d.snapshot_every_s, progress)
     if history.time.size < 5:
         return RunResult(history, output, None,
                          f"{history.time[-1]:.3g} s recorded in {history.time.size} samples: a "
@@ -470,16 +572,19 @@ def run_decay(case, output=None, progress=None):
 
 def run_scenario(case, output=None, progress=None):
     """The case's own scenario: its waves (or calm water) from rest for run.duration_s. In a
-    regular wave the added mass and damping are taken at the wave period."""
+    regular wave the added mass and damping are taken at the wave period. In a JONSWAP sea the
+    result holds the statistics of roll and heave against the wave record (``statistics``)."""
     r = case.run
     sea = sea_of(case)
     if sea is not None and sea.is_regular:
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    history, trust = _run(case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea,
-                          output, attributes, r.snapshot_every_s, progress)
-    return RunResult(history, output, trust=trust)
+    history, trust, statistics, error = _run(case, ShipState(), r.duration_s, r.time_step_s,
+                                             r.record_every, sea, output, attributes,
+                                             r.snapshot_every_s, progress)
+    return RunResult(history, output, trust=trust, statistics=statistics,
+                     statistics_error=error)
 
 
 def amplitude_after_cycles(decay, cycles=2):
