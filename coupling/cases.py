@@ -30,7 +30,7 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # center_z_above_keel_m required; shape and its sizes, center_x_m,
                            # side_angle_deg, discharge_coefficient)
 
-Flooding (``coupling.flooding``, README, flooding): compartments are boxes in ship axes (x from
+Flooding (``coupling.flooding``, docs/flooding.md): compartments are boxes in ship axes (x from
 G, + forward; y from the centre line, + to port; heights above the keel), openings lie on their
 boundaries, ``first`` -> ``second`` is the positive flow direction and the sea, when it is a
 side, is ``first`` (positive into the ship). ``ship_motion = "fixed"`` holds the ship upright at
@@ -117,8 +117,7 @@ class FluidCase:
     cells: int = 128                     # swe1d: cells across the tank
     # swe2d: cells along the ship (x) and across it (y). Across, the 1-D default; along, coarse:
     # the sway-heave-roll ship forces every x alike, so the water stays uniform along x and the
-    # x-sweeps solve trivial problems (each cell along x costs a full y-row; README, model
-    # ladder).
+    # x-sweeps solve trivial problems (each cell along x costs a full y-row; docs/model-ladder.md).
     cells_x: int = 8
     cells_y: int = 128
     cfl: float = DEFAULT_CFL             # random-choice Courant number, (0, 0.5]
