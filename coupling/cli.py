@@ -328,6 +328,15 @@ def _run_scenario(args):
           f"{history.time[-1]:.6g} s simulated, status: {result.status}")
     print(f"  largest roll {math.degrees(abs(roll).max()):.2f} deg, largest heave "
           f"{abs(history.state[:, 1]).max():.3f} m")
+    if result.statistics is not None:
+        wave, roll_stats, heave = (result.statistics[k] for k in ("wave", "roll", "heave"))
+        print(f"  irregular sea, from t = {wave.start:.0f} s: measured Hs "
+              f"{wave.significant_height:.2f} m (4 sqrt(m0)); significant amplitude (2 sqrt(m0)) "
+              f"roll {roll_stats.significant_amplitude:.2f} deg, heave "
+              f"{heave.significant_amplitude:.3f} m; largest roll {roll_stats.maximum:.2f} deg, "
+              f"heave {heave.maximum:.3f} m")
+    elif result.statistics_error:
+        print(f"  irregular-sea statistics: {result.statistics_error}")
     if case.tanks or any(c.model != "quasi-static" for c in case.compartments):
         print("\n".join(result.trust.summary_lines()))
     if case.floods:

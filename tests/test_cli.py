@@ -340,3 +340,16 @@ def test_export_writes_records_as_csv_with_units(tmp_path, capsys):
     assert np.array_equal(table[("roll", "rad")].to_numpy(), roll)
     assert main(["export", str(archive), "--csv", str(archive)]) == 2
     assert "exists and is not a folder" in capsys.readouterr().err
+
+
+def test_run_summary_gives_the_irregular_sea_statistics(tmp_path, capsys):
+    """A JONSWAP run's summary: the measured Hs and the significant amplitudes (the method and
+    its check against the spectral prediction are in tests/test_irregular.py)."""
+    path = tmp_path / "js.toml"
+    path.write_text('name = "js"\n[ship]\nbuiltin = "dekat-tanker"\n[waves]\nkind = "jonswap"\n'
+                    'significant_height_m = 2.0\npeak_period_s = 10.0\ncomponents = 100\n'
+                    '[run]\nduration_s = 300.0\n')
+    assert main(["run", str(path), "-o", str(tmp_path / "js.h5")]) == 0
+    out = capsys.readouterr().out
+    assert "irregular sea, from t = " in out and "measured Hs " in out
+    assert "significant amplitude (2 sqrt(m0)) roll " in out
