@@ -123,6 +123,15 @@ def _parser():
                       help="displacement, t, for the GZ curve (default: the design condition)")
     hull.add_argument("-o", "--output", metavar="FILE.png",
                       help="also draw the hydrostatic curves and the GZ curve")
+    animate = commands.add_parser("animate", help="animate a swe1d decay or run archive: the "
+                                                  "ship's section rolling with the water in its "
+                                                  "tank, a time cursor on the roll trace")
+    animate.add_argument("archive", metavar="FILE.h5")
+    animate.add_argument("-o", "--output", metavar="FILE.gif",
+                         help="FILE.gif (Pillow) or FILE.mp4 (needs ffmpeg); default FILE.gif")
+    animate.add_argument("--fps", type=_finite, default=10.0, help="frames per second (default 10)")
+    animate.add_argument("--every", type=int, default=1, metavar="N",
+                         help="use every N-th snapshot (default 1)")
     export = commands.add_parser("export", help="write an archive's records (time series or "
                                                 "an RAO table) as CSV with a units header")
     export.add_argument("archive", metavar="FILE.h5")
@@ -501,6 +510,24 @@ def _hull(args):
     return 0
 
 
+def _animate(args):
+    from .animation import AnimationError, animate_archive
+    source = Path(args.archive)
+    if not source.is_file():
+        raise InputError(f"archive {str(source)!r}: no such file")
+    output = Path(args.output) if args.output else source.with_suffix(".gif")
+    if not output.parent.is_dir():
+        raise InputError(f"-o {args.output}: folder {output.parent} does not exist")
+    try:
+        frames = animate_archive(source, output, fps=args.fps, every=args.every)
+    except AnimationError as error:
+        raise InputError(str(error)) from None
+    except OSError as error:
+        raise InputError(f"-o {output}: cannot write ({error.strerror or error})") from None
+    print(f"animation: {output} ({frames} frames at {args.fps:g} per second)")
+    return 0
+
+
 def _export(args):
     from .export import export_csv
     source = Path(args.archive)
@@ -577,7 +604,7 @@ def main(argv=None):
             return 0
         return {"slosh": _slosh, "cases": _cases, "decay": _decay, "run": _run_scenario,
                 "rao": _rao, "validate": _validate, "plot": _plot,
-                "hull": _hull, "export": _export}[args.command](args)
+                "hull": _hull, "export": _export, "animate": _animate}[args.command](args)
     except (InputError, CaseError, ArchiveError, HullError, WaveError, SweepError) as error:
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

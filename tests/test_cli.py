@@ -353,3 +353,13 @@ def test_run_summary_gives_the_irregular_sea_statistics(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "irregular sea, from t = " in out and "measured Hs " in out
     assert "significant amplitude (2 sqrt(m0)) roll " in out
+
+
+def test_animate_writes_a_gif_and_refuses_what_it_cannot_draw(tmp_path, capsys):
+    archive = tmp_path / "d.h5"
+    assert main(["decay", "dekat-4m", "--duration", "3", "-o", str(archive)]) == 0
+    assert main(["animate", str(archive), "--every", "2"]) == 0
+    assert "(4 frames" in capsys.readouterr().out             # snapshots at 0, 0.5, ..., 3 s
+    assert (tmp_path / "d.gif").stat().st_size > 10_000
+    assert main(["animate", str(archive), "-o", str(tmp_path / "d.avi")]) == 2
+    assert "allowed suffixes are .gif, .mp4" in capsys.readouterr().err
