@@ -315,6 +315,13 @@ def _decay(args):
         print(f"  decrement fit dphi = a phi_m + b phi_m^2: a = {decay.a:.4f}, b = "
               f"{decay.b:.4f} /rad (zeta = {decay.damping_ratio:.4f}); p-q form (deg): p = "
               f"{decay.p:.4f}, q = {decay.q_per_degree:.5f} /deg")
+        damping = result.roll_damping
+        if damping is not None:
+            from .scenario import EQUIVALENT_DAMPING_AMPLITUDE_DEG
+            print(f"  roll damping for I + A44 = {damping['inertia']:.4g} kg m2: B1 = "
+                  f"{damping['B1']:.4g} N m s/rad, B2 = {damping['B2']:.4g} N m s2/rad2, "
+                  f"equivalent linear B44 = {damping['Be']:.4g} N m s/rad at "
+                  f"{EQUIVALENT_DAMPING_AMPLITUDE_DEG:g} deg")
         if decay.negative_damping:
             print("  NOTE: negative damping in the fit (a or b < 0): the decay is not that of "
                   "one damped mode (beats, energy handed back by the water); read a and b with "

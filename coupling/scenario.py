@@ -262,6 +262,9 @@ class RunResult:
     # or None (regular waves, calm, decays, or the record too short: see statistics_error).
     statistics: object = None
     statistics_error: str = ""
+    # A decay: the roll damping its fit implies, {"inertia" kg m2 (I + A44), "B1" N m s/rad,
+    # "B2" N m s2/rad2, "Be" N m s/rad at EQUIVALENT_DAMPING_AMPLITUDE_DEG}, or None.
+    roll_damping: dict = None
 
     @property
     def status(self):
@@ -362,7 +365,10 @@ def _flooding_record(graph, t, pose):
 
 
 def _run(case, state, duration, time_step, record_every, sea, output, attributes,
-         snapshot_interval, progress):
+         snapshot_interval, progress, analyse=None):
+    """The coupled run; ``analyse(history, prepared) -> (result, attributes)``, if given, runs
+    before the archive is finished (its attributes join the archive's) and its result is
+    returned last: (history, trust, statistics, statistics error, result)."""
     if case.ship_fixed:
         return _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
                           progress)
@@ -429,12 +435,15 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if writer is not None:
             writer.abandon(abandon_status(error))
         raise
+    analysis, analysis_attributes = (None, {}) if analyse is None else \
+        analyse(history, prepared)
     if writer is not None:
         final = trust.attributes(history.status)
         if sea is not None and not sea.is_regular:
             final.update(irregular_attributes(statistics, statistics_error))
+        final.update(analysis_attributes)
         writer.finish(final)
-    return history, trust, statistics, statistics_error
+    return history, trust, statistics, statistics_error, analysis
 
 
 def irregular_statistics(history, sea, peak_period):
@@ -543,7 +552,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         raise
     if writer is not None:
         writer.finish(trust.attributes(status))
-    return history, trust, None, ""
+    return history, trust, None, "", None
 
 
 def run_decay(case, output=None, progress=None):
@@ -556,18 +565,46 @@ def run_decay(case, output=None, progress=None):
     state = ShipState(roll=math.radians(d.roll0_deg))
     attributes = {"scenario": "decay", "roll0_deg": float(d.roll0_deg),
                   "time_step_s": float(d.time_step_s)}
-    history, trust, _, _ = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None,
-                                output, attributes, d.snapshot_every_s, progress)
+    history, trust, _, _, (decay, error, damping) = _run(
+        case, state, d.duration_s, d.time_step_s, d.record_every, None, output, attributes,
+        d.snapshot_every_s, progress, analyse=_decay_analysis)
+    return RunResult(history, output, decay, error, trust, roll_damping=damping)
+
+
+# The roll amplitude at which decay summaries give the equivalent linear damping.
+EQUIVALENT_DAMPING_AMPLITUDE_DEG = 5.0
+
+
+def _decay_analysis(history, prepared):
+    """((DecayAnalysis or None, why not, roll damping dict or None), archive attributes) of a
+    decay record: the fit, and the damping it implies for the ship's roll inertia I + A44."""
     if history.time.size < 5:
-        return RunResult(history, output, None,
-                         f"{history.time[-1]:.3g} s recorded in {history.time.size} samples: a "
-                         "decay analysis needs at least 4 roll peaks, about two roll periods",
-                         trust)
+        return (None, f"{history.time[-1]:.3g} s recorded in {history.time.size} samples: a "
+                      "decay analysis needs at least 4 roll peaks, about two roll periods",
+                None), {"decay_analysis": "not possible: record too short"}
     try:
         decay = analyse_decay(history.time, history.state[:, 2])
-        return RunResult(history, output, decay, trust=trust)
     except ValueError as error:
-        return RunResult(history, output, None, str(error), trust)
+        return (None, str(error), None), {"decay_analysis": f"not possible: {error}"}
+    model = prepared.strip.model
+    inertia = model.roll_inertia + float(model.added_mass[2, 2])
+    amplitude = math.radians(EQUIVALENT_DAMPING_AMPLITUDE_DEG)
+    damping = {"inertia": inertia, "B1": decay.linear_damping(inertia),
+               "B2": decay.quadratic_damping(inertia),
+               "Be": decay.equivalent_linear_damping(inertia, amplitude)}
+    attributes = {"decay_analysis": "half-cycle decrement fit dphi = a phi_m + b phi_m^2 about "
+                                    "the final mean heel; B1 = 2 zeta omega (I + A44), "
+                                    "B2 = (3/4) b (I + A44), Be = B1 + 8/(3 pi) omega phi_a B2 "
+                                    f"at phi_a = {EQUIVALENT_DAMPING_AMPLITUDE_DEG:g} deg",
+                  "decay_period_first_s": decay.first_period, "decay_period_mean_s": decay.period,
+                  "decay_a": decay.a, "decay_b_per_rad": decay.b, "decay_p": decay.p,
+                  "decay_q_per_deg": decay.q_per_degree,
+                  "decay_mean_heel_deg": math.degrees(decay.mean_heel),
+                  "roll_inertia_with_added_kg_m2": inertia,
+                  "roll_damping_linear_N_m_s": damping["B1"],
+                  "roll_damping_quadratic_N_m_s2": damping["B2"],
+                  "roll_damping_equivalent_N_m_s": damping["Be"]}
+    return (decay, "", damping), attributes
 
 
 def run_scenario(case, output=None, progress=None):
@@ -580,9 +617,9 @@ def run_scenario(case, output=None, progress=None):
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    history, trust, statistics, error = _run(case, ShipState(), r.duration_s, r.time_step_s,
-                                             r.record_every, sea, output, attributes,
-                                             r.snapshot_every_s, progress)
+    history, trust, statistics, error, _ = _run(case, ShipState(), r.duration_s,
+                                                r.time_step_s, r.record_every, sea, output,
+                                                attributes, r.snapshot_every_s, progress)
     return RunResult(history, output, trust=trust, statistics=statistics,
                      statistics_error=error)
 

@@ -1,4 +1,5 @@
 """The sloshroll command line: the built-in sloshing run and one-line errors with exit code 2."""
+import math
 import subprocess
 import sys
 
@@ -363,3 +364,22 @@ def test_animate_writes_a_gif_and_refuses_what_it_cannot_draw(tmp_path, capsys):
     assert (tmp_path / "d.gif").stat().st_size > 10_000
     assert main(["animate", str(archive), "-o", str(tmp_path / "d.avi")]) == 2
     assert "allowed suffixes are .gif, .mp4" in capsys.readouterr().err
+
+
+def test_decay_archive_holds_the_fit_and_the_roll_damping(tmp_path, capsys):
+    """The decay's fit and the damping it implies go into the archive (reference: the
+    roll-decay relations a = pi zeta, b = (4/3) B2 / (I + A), B_e = B1 + (8 / 3 pi) omega phi_a
+    B2 with omega = 2 pi / the mean period; rel 1e-12, the same arithmetic)."""
+    output = tmp_path / "d.h5"
+    assert main(["decay", "dekat-4m", "--duration", "120", "-o", str(output)]) == 0
+    assert "equivalent linear B44 = " in capsys.readouterr().out
+    a = read_archive(output)["attributes"]
+    inertia = a["roll_inertia_with_added_kg_m2"]
+    omega = 2 * math.pi / a["decay_period_mean_s"]
+    b1 = 2 * (a["decay_a"] / math.pi) * omega * inertia
+    b2 = 0.75 * a["decay_b_per_rad"] * inertia
+    assert a["roll_damping_linear_N_m_s"] == pytest.approx(b1, rel=1e-12)
+    assert a["roll_damping_quadratic_N_m_s2"] == pytest.approx(b2, rel=1e-12)
+    assert a["roll_damping_equivalent_N_m_s"] == pytest.approx(
+        b1 + 8 / (3 * math.pi) * omega * math.radians(5.0) * b2, rel=1e-12)
+    assert a["decay_q_per_deg"] == pytest.approx(a["decay_b_per_rad"] * math.pi / 180, rel=1e-12)
