@@ -517,14 +517,29 @@ def _hull(args):
     return 0
 
 
-def _animate(args):
-    from .animation import AnimationError, animate_archive
-    source = Path(args.archive)
+def _archive_argument(text):
+    """The FILE.h5 argument as a Path; InputError unless it names an existing file."""
+    source = Path(text)
+    if source.is_dir():
+        raise InputError(f"archive {str(source)!r}: is a folder, not a file")
     if not source.is_file():
         raise InputError(f"archive {str(source)!r}: no such file")
-    output = Path(args.output) if args.output else source.with_suffix(".gif")
+    return source
+
+
+def _output_argument(text, source, suffix):
+    """The -o argument (default: the archive's name with ``suffix``); InputError unless its
+    folder exists."""
+    output = Path(text) if text else source.with_suffix(suffix)
     if not output.parent.is_dir():
-        raise InputError(f"-o {args.output}: folder {output.parent} does not exist")
+        raise InputError(f"-o {text}: folder {output.parent} does not exist")
+    return output
+
+
+def _animate(args):
+    from .animation import AnimationError, animate_archive
+    source = _archive_argument(args.archive)
+    output = _output_argument(args.output, source, ".gif")
     try:
         frames = animate_archive(source, output, fps=args.fps, every=args.every)
     except AnimationError as error:
@@ -537,9 +552,7 @@ def _animate(args):
 
 def _export(args):
     from .export import export_csv
-    source = Path(args.archive)
-    if not source.is_file():
-        raise InputError(f"archive {str(source)!r}: no such file")
+    source = _archive_argument(args.archive)
     folder = Path(args.csv)
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--csv {args.csv}: exists and is not a folder")
@@ -581,18 +594,13 @@ def _map_times(text):
 
 def _plot(args):
     from .plotting import plot_archive
-    source = Path(args.archive)
-    if source.is_dir():
-        raise InputError(f"archive {str(source)!r}: is a folder, not a file")
-    if not source.is_file():
-        raise InputError(f"archive {str(source)!r}: no such file")
+    source = _archive_argument(args.archive)
     output = Path(args.output) if args.output else source.with_suffix(".png")
     formats = ("png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp")
     if output.suffix.lstrip(".").lower() not in formats:
         raise InputError(f"-o {args.output}: the figure format comes from the suffix; allowed: "
                          f"{', '.join('.' + f for f in formats)}")
-    if not output.parent.is_dir():
-        raise InputError(f"-o {args.output}: folder {output.parent} does not exist")
+    output = _output_argument(args.output, source, ".png")
     try:
         plot_archive(source, output, _map_times(args.times))
     except OSError as error:
