@@ -746,6 +746,12 @@ def _open_for_reading(path):
     try:
         return h5py.File(path, "r"), False
     except OSError as error:
+        if not any(mark in str(error) for mark in ("already open for write", "unable to lock file",
+                                                   "file locking flag")):
+            # not a writer's mark or lock but a damaged file (truncated, not HDF5): opening it
+            # in SWMR mode would make HDF5 retry its metadata reads for minutes
+            raise ArchiveError(f"cannot read archive {path}: damaged or truncated ({error})") \
+                from None
         try:
             # A SWMR writer, running or killed, leaves the file marked "open for SWMR writing";
             # a running one also holds its lock (ArchiveWriter's flock).
@@ -784,6 +790,8 @@ def read_archive(path) -> dict:
                            "SWMR mode", path)
         data["path"] = str(path)
         return data
+    except ArchiveError:
+        raise
     except (OSError, RuntimeError, KeyError, ValueError) as error:
         # h5py's errors for a damaged file (a truncated copy, a disk full mid-write)
         raise ArchiveError(f"cannot read archive {path}: damaged or truncated ({error})") \

@@ -247,6 +247,12 @@ def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_pa
     truncated = tmp_path / "t.h5"
     truncated.write_bytes(archive.read_bytes()[:50_000])
     capsys.readouterr()
+    # cut anywhere: one line at once (HDF5's SWMR reader would retry a damaged file's
+    # metadata for minutes, so a damaged file is never opened that way)
+    for cut in (2_000, 20_000, 100_000):
+        (tmp_path / "cut.h5").write_bytes(archive.read_bytes()[:cut])
+        assert main(["plot", str(tmp_path / "cut.h5")]) == 2
+        assert "damaged or truncated" in capsys.readouterr().err
     for argv, field in ((["plot", str(archive), "-o", "/proc/x.png"], "cannot write the figure"),
                         (["plot", str(truncated)], "damaged or truncated"),
                         (["rao", "dekat-intact", "--periods", "9,10", "--scheduler",
