@@ -97,12 +97,15 @@ class BoxCompartment:
         ``volume`` m3 at ``roll`` and ``trim`` rad: the lowest corner when empty (or below), the
         highest when full (or above). Untrimmed, the section's 2-D clip (the same at every x);
         trimmed, the box's (``geometry.box_level``)."""
-        if trim != 0.0:
-            return box_level(volume, *self._box(), roll, trim)
-        key = (volume, roll)
+        # The same stage asks for the level, the centroid and the trim's moment: solve once.
+        key = (volume, roll, trim)
         cached = self._cache.get("level")
         if cached is not None and cached[0] == key:
             return cached[1]
+        if trim != 0.0:
+            value = box_level(volume, *self._box(), roll, trim)
+            self._cache["level"] = (key, value)
+            return value
         heights = self.corner_heights(roll)
         low, high = float(heights.min()), float(heights.max())
         area = volume / self.length
@@ -135,7 +138,7 @@ class BoxCompartment:
 
     def _centroid_trimmed(self, volume, roll, trim):
         """(ship-axes centroid (x, y, z), volume held) of ``volume`` at heel and trim."""
-        level = box_level(min(volume, self.capacity), *self._box(), roll, trim)
+        level = self.level(min(volume, self.capacity), roll, trim)
         held, centroid = box_water(*self._box(), level, roll, trim)
         return centroid, held
 
