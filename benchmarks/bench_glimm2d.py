@@ -80,10 +80,10 @@ def load():
 def coupling_grid():
     """(cells_x, cells_y, where from): the swe2d grid of coupling's FluidCase defaults."""
     try:
-        from coupling.cases import FluidCase
+        from coupling.app.cases import FluidCase
         defaults = {f.name: f.default for f in dataclasses.fields(FluidCase)}
         return int(defaults["cells_x"]), int(defaults["cells_y"]), \
-            "coupling.cases.FluidCase defaults"
+            "coupling.app.cases.FluidCase defaults"
     except (ImportError, KeyError, TypeError, ValueError):
         return (*COUPLING_GRID_FALLBACK, "coupling has no swe2d grid defaults: assumed")
 
@@ -426,11 +426,11 @@ def bench_realtime(quick):
 
 def bench_cli(quick):
     """The coupled decay the CLI runs (``sloshroll decay dekat-4m --fluid MODEL``), through the
-    Python API the CLI uses (coupling.scenario.run_decay, no archive)."""
+    Python API the CLI uses (coupling.app.scenario.run_decay, no archive)."""
     try:
-        from coupling.cases import load_case, with_overrides
-        from coupling.fluids import FLUID_MODELS
-        from coupling.scenario import run_decay
+        from coupling.app.cases import load_case, with_overrides
+        from coupling.dynamics.fluids import FLUID_MODELS
+        from coupling.app.scenario import run_decay
         case = load_case("dekat-4m")
     except Exception as error:                                  # noqa: BLE001 - report it
         print(f"\n3b. sloshroll decay dekat-4m --fluid swe2d: not available ({error}).")
@@ -461,7 +461,7 @@ def bench_cli(quick):
         f"3b. sloshroll decay dekat-4m --fluid MODEL: the coupled roll decay (best of {repeats})",
         ["fluid", "cells", "sim s", "ship dt s", "wall s", "real-time x", "roll period s"],
         rows,
-        ["Timed through coupling.scenario.run_decay (what the CLI calls), no archive written, "
+        ["Timed through coupling.app.scenario.run_decay (what the CLI calls), no archive written, "
          "after a 2 s warm-up run; the ship",
          "integrator, the water and the coupling per ship step. "
          f"Load average {load_before} before, {load()} after."])

@@ -7,9 +7,9 @@ import matplotlib.animation as manimation
 import pytest
 from PIL import Image
 
-from coupling.animation import AnimationError, animate_archive
-from coupling.archive import read_archive
-from coupling.cli import main
+from coupling.results.animation import AnimationError, animate_archive
+from coupling.results.archive import read_archive
+from coupling.app.cli import main
 
 SNAPSHOTS = 13          # 6 s at the decay's default snapshot_every_s = 0.5 s, both ends
 

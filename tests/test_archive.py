@@ -1,4 +1,4 @@
-"""Result archives (coupling/archive.py, docs/archives.md): layout read back with h5py and
+"""Result archives (coupling/results/archive.py, docs/archives.md): layout read back with h5py and
 with xarray, atomic finish, the abandon path, a SIGKILLed writer, determinism, bad paths."""
 import datetime
 import math
@@ -13,8 +13,8 @@ import h5py
 import numpy as np
 import pytest
 
-from coupling import archive as archive_module
-from coupling.archive import (PERIOD_DIMENSION, RAO_VARIABLES, TIME_DIMENSION, TIME_VARIABLES,
+from coupling.results import archive as archive_module
+from coupling.results.archive import (PERIOD_DIMENSION, RAO_VARIABLES, TIME_DIMENSION, TIME_VARIABLES,
                               ArchiveError, ArchiveWriter, Axis, Snapshots, Variable,
                               read_archive)
 
@@ -228,7 +228,7 @@ def test_buffered_rows_reach_the_file_on_flush(tmp_path):
 KILLED_WRITER = textwrap.dedent("""
     import sys
     import numpy as np
-    from coupling.archive import ArchiveWriter, Variable
+    from coupling.results.archive import ArchiveWriter, Variable
     names = ["roll", "roll_rate", "sway", "heave", "fluid_roll_moment", "fluid_volume"]
     variables = {name: Variable("1", name) for name in names}
     variables["status"] = Variable("", "row label", kind="str")

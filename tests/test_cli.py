@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from coupling.cli import main
+from coupling.app.cli import main
 
 
 def test_slosh_runs_and_reports_units(capsys):
@@ -36,7 +36,7 @@ def test_bad_input_is_one_line_and_exit_code_2(argv, field, capsys):
 
 
 def test_console_entry_point_exit_code():
-    result = subprocess.run([sys.executable, "-m", "coupling.cli", "slosh", "--fill", "-2"],
+    result = subprocess.run([sys.executable, "-m", "coupling.app.cli", "slosh", "--fill", "-2"],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
@@ -51,7 +51,7 @@ import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
 from conftest import DEKAT_4M_CASE  # noqa: E402
-from coupling.archive import read_archive  # noqa: E402
+from coupling.results.archive import read_archive  # noqa: E402
 
 
 
@@ -120,7 +120,7 @@ def test_killed_run_leaves_no_corrupt_archive(tmp_path):
     # readable and marked incomplete, with the rows written so far.
     output = tmp_path / "killed.h5"
     partial = tmp_path / "killed.h5.partial"
-    process = subprocess.Popen([sys.executable, "-m", "coupling.cli", "decay", "dekat-1m",
+    process = subprocess.Popen([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-1m",
                                 "--duration", "100000", "-o", str(output)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
@@ -210,7 +210,7 @@ def test_rao_plot_draws_failed_points_as_marks_not_values(tmp_path, capsys):
     steepness is allowed at 14 s) plots no values, only marks, and its title counts them."""
     import matplotlib
     matplotlib.use("Agg")
-    from coupling import plotting
+    from coupling.results import plotting
     output = tmp_path / "rao.h5"
     assert main(["rao", "dekat-4m", "--fluid", "quasi-static", "--periods", "14", "--no-refine",
                  "--wave-height", "40", "--workers", "1", "-o", str(output)]) == 0
@@ -270,7 +270,7 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
     SWMR mode needed)."""
     output = tmp_path / "i.h5"
     partial = tmp_path / "i.h5.partial"
-    process = subprocess.Popen([sys.executable, "-m", "coupling.cli", "decay", "dekat-1m",
+    process = subprocess.Popen([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-1m",
                                 "--duration", "100000", "-o", str(output)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 90
@@ -290,7 +290,7 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
 def test_progress_without_a_terminal_is_plain_lines(tmp_path):
     """stderr to a file (not a terminal): progress as whole lines at every tenth, no carriage
     returns."""
-    result = subprocess.run([sys.executable, "-m", "coupling.cli", "decay", "dekat-intact",
+    result = subprocess.run([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-intact",
                              "--duration", "60", "-o", str(tmp_path / "d.h5")],
                             capture_output=True, text=True, timeout=300)
     assert result.returncode == 0

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from coupling.coupled import CoupledShip, simulate_coupled
-from coupling.fluids import Tank, make_fluid
+from coupling.dynamics.coupled import CoupledShip, simulate_coupled
+from coupling.dynamics.fluids import Tank, make_fluid
 from ship import PrismaticHull, ShipModel, ShipState, simulate_ship
 
 G = 9.81
@@ -163,7 +163,7 @@ def test_impulsive_roll_inertia_tends_to_the_columns_riding_the_floor():
     # Shallow limit of the Stokes-Joukowski inertia with a free surface (Phi = 0 there): each
     # column moves vertically with the floor, J -> m b^2 / 12. The first correction is O(h/b):
     # at h/b = 0.01 within 0.2 % (measured 0.12 %), at 0.001 within 0.02 %.
-    from coupling.fluids import impulsive_roll_inertia
+    from coupling.dynamics.fluids import impulsive_roll_inertia
     for ratio, tolerance in ((0.01, 2e-3), (0.001, 2e-4)):
         mass = ratio * 1.0
         inertia = impulsive_roll_inertia(1.0, ratio, 1.0, 1.0)

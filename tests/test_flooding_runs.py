@@ -15,10 +15,10 @@ import pytest
 from scipy import integrate
 from scipy.optimize import brentq
 
-from coupling.archive import read_archive
-from coupling.cases import load_case, parse_case, with_overrides
-from coupling.cli import main
-from coupling.scenario import run_scenario
+from coupling.results.archive import read_archive
+from coupling.app.cases import load_case, parse_case, with_overrides
+from coupling.app.cli import main
+from coupling.app.scenario import run_scenario
 from ship import PrismaticHull
 
 from test_flooding_swe import toml_of

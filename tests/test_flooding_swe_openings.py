@@ -12,10 +12,10 @@ import math
 import numpy as np
 import pytest
 
-from coupling.archive import read_archive
-from coupling.cases import parse_case
+from coupling.results.archive import read_archive
+from coupling.app.cases import parse_case
 from coupling.flooding import FloodWater
-from coupling.scenario import flooding_of, run_scenario
+from coupling.app.scenario import flooding_of, run_scenario
 
 RIG = """
 name = "two-space-rig"

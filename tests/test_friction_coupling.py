@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.cases import CaseError, FluidCase, parse_case, with_overrides
-from coupling.fluids import SweWater, Tank, make_fluid
-from coupling.scenario import fluids_for, prepare
+from coupling.app.cases import CaseError, FluidCase, parse_case, with_overrides
+from coupling.dynamics.fluids import SweWater, Tank, make_fluid
+from coupling.app.scenario import fluids_for, prepare
 from sloshing.glimm1d import DEFAULT_CFL
 
 G = 9.81

@@ -192,7 +192,7 @@ def _roll(history):
 # ---- 3. the integrator's history ---------------------------------------------------------------
 
 def test_rewind_discards_the_last_step_of_the_history(memory_ship):
-    # A predictor-corrector (coupling.coupled) steps, rewinds and steps again from the same
+    # A predictor-corrector (coupling.dynamics.coupled) steps, rewinds and steps again from the same
     # state: with the history's last record dropped on rewind, the run is bit for bit the plain
     # run's.
     model = memory_ship.model
@@ -353,14 +353,14 @@ def test_added_mass_other_than_a_inf_is_refused_with_memory(single_ship):
 
 
 def test_coupled_predictor_corrector_stays_second_order_with_memory(memory_ship, hull):
-    # coupling.coupled steps the ship twice a step (predictor, rewind, corrector); the memory's
+    # coupling.dynamics.coupled steps the ship twice a step (predictor, rewind, corrector); the memory's
     # history must drop the predictor's record. With the oscillator tank model (16 m fill in de
     # Kat's compartment) on the memory ship, halving the step divides the largest roll error
     # over 60 s (against dt = 0.0125 s) by ~4, as without memory (tests/test_coupling.py):
     # measured 3.96 and 4.16, more than 3.5 required. (The trapezoid convolution is second
     # order itself.)
-    from coupling.coupled import CoupledShip, simulate_coupled
-    from coupling.fluids import Tank, make_fluid
+    from coupling.dynamics.coupled import CoupledShip, simulate_coupled
+    from coupling.dynamics.fluids import Tank, make_fluid
     tank = Tank(breadth=31.76, length=82.5, height=20.87, floor_z=-4.8, fill_depth=16.0)
     model = dataclasses.replace(memory_ship.model, draft=hull.draft(MASS + tank.mass))
     runs = {}

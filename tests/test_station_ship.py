@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.archive import read_archive
-from coupling.cases import CaseError, parse_case
-from coupling.cli import main
-from coupling.scenario import prepare
+from coupling.results.archive import read_archive
+from coupling.app.cases import CaseError, parse_case
+from coupling.app.cli import main
+from coupling.app.scenario import prepare
 from ship import PrismaticHull
 from ship.dynamics import ShipModel
 from ship.strip import strip_theory_ship

@@ -1,4 +1,4 @@
-"""The swe2d fluid model (coupling.fluids.DeckWater on sloshing.Glimm2D): its loads, volume and
+"""The swe2d fluid model (coupling.dynamics.fluids.DeckWater on sloshing.Glimm2D): its loads, volume and
 energies against swe1d for water uniform along x, the coupled de Kat 4 m decay against swe1d,
 the deck depth snapshots and their plot, and bad grid keys."""
 import math
@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from conftest import DEKAT_4M_CASE, GRAVITY
-from coupling.archive import read_archive
-from coupling.cases import CaseError, FluidCase, load_case, parse_case, with_overrides
-from coupling.cli import main
-from coupling.fluids import DeckWater, SweWater, Tank
-from coupling.scenario import amplitude_after_cycles, fluids_for, prepare, run_decay
+from coupling.results.archive import read_archive
+from coupling.app.cases import CaseError, FluidCase, load_case, parse_case, with_overrides
+from coupling.app.cli import main
+from coupling.dynamics.fluids import DeckWater, SweWater, Tank
+from coupling.app.scenario import amplitude_after_cycles, fluids_for, prepare, run_decay
 from sloshing import TankMotion
 
 # The de Kat compartment (conftest: floor 4.80 m below G), 4 m fill.

@@ -6,9 +6,9 @@ from functools import partial
 import h5py
 import pytest
 
-from coupling.archive import read_archive
-from coupling.rao import LINEAR_ROLL_VARIABLES, linear_roll_point
-from coupling.sweep import run_sweep
+from coupling.results.archive import read_archive
+from coupling.app.rao import LINEAR_ROLL_VARIABLES, linear_roll_point
+from coupling.app.sweep import run_sweep
 
 INERTIA, STIFFNESS, ZETA, MOMENT = 1e6, 2e6, 0.05, 2e3
 DAMPING = 2 * ZETA * math.sqrt(STIFFNESS * INERTIA)
@@ -102,8 +102,8 @@ def test_rao_rows_are_bit_identical_whatever_the_worker_count(tmp_path):
     """The coupled RAO point run in this process (1 worker) and in a spawned worker (2): the
     same bits (a multithreaded BLAS in the parent used to change the BEM solve's rounding:
     1.8e-14 deg/m in the roll RAO)."""
-    from coupling.cases import load_case
-    from coupling.rao import SWEEP_VARIABLES, rao_point_function
+    from coupling.app.cases import load_case
+    from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
     case = load_case("dekat-1m")
     point = rao_point_function(case, case.waves.height_m, min_periods=10, max_periods=10)
     outputs = []

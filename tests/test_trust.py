@@ -1,16 +1,16 @@
-"""Runs whose numerical safeguards carried real weight say so (coupling.trust): in the
+"""Runs whose numerical safeguards carried real weight say so (coupling.dynamics.trust): in the
 summary, in the archive's status and attributes, in RAO rows and their plot.
 
 References: the tank's own height (water deeper than the tank is high cannot be, the lid is
 not modelled), and the volume-correction threshold VOLUME_CORRECTION_LIMIT (documented in
-coupling/trust.py with the values measured on the de Kat cases).
+coupling/dynamics/trust.py with the values measured on the de Kat cases).
 """
 import h5py
 import pytest
 
-from coupling.archive import read_archive
-from coupling.cli import main
-from coupling.trust import VOLUME_CORRECTION_LIMIT, Trust
+from coupling.results.archive import read_archive
+from coupling.app.cli import main
+from coupling.dynamics.trust import VOLUME_CORRECTION_LIMIT, Trust
 
 TANK = """
 name = "{name}"

@@ -1,5 +1,5 @@
 """sloshroll validate --quick: the whole validation suite on short runs, inside the test suite."""
-from coupling.cli import main
+from coupling.app.cli import main
 
 
 def test_validate_quick_passes_and_prints_the_table(tmp_path, capsys):

@@ -8,7 +8,7 @@ Run:  python validation/plot_dekat_decays.py [-i validation/output/dekat_decays]
 """
 import argparse
 
-from coupling.validation_figures import decay_figure
+from coupling.validation.figures import decay_figure
 
 
 def main():

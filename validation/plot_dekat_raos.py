@@ -11,7 +11,7 @@ import argparse
 import json
 from pathlib import Path
 
-from coupling.validation_figures import rao_figure
+from coupling.validation.figures import rao_figure
 
 
 def main():

@@ -17,7 +17,7 @@ import argparse
 import logging
 from pathlib import Path
 
-from coupling.validation import DECAY_RUNS, decay_checks, run_decays
+from coupling.validation.suite import DECAY_RUNS, decay_checks, run_decays
 
 
 def main():

@@ -16,7 +16,7 @@ import argparse
 import logging
 from pathlib import Path
 
-from coupling.validation import RAO_RUNS, rao_checks, run_raos
+from coupling.validation.suite import RAO_RUNS, rao_checks, run_raos
 
 
 def main():

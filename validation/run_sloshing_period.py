@@ -10,8 +10,8 @@ Run:  python validation/run_sloshing_period.py [-o validation/figures/sloshing_p
 import argparse
 from pathlib import Path
 
-from coupling.validation import run_sloshing_periods, sloshing_checks
-from coupling.validation_figures import sloshing_figure
+from coupling.validation.suite import run_sloshing_periods, sloshing_checks
+from coupling.validation.figures import sloshing_figure
 
 
 def main():

@@ -4,7 +4,7 @@ A ``BoxCompartment`` is a box in ship axes relative to the graph's reference poi
 coupled run): x from ``x_min`` to ``x_max`` (forward), y from ``y_min`` to ``y_max`` (to port),
 z from ``floor`` to ``ceiling`` (up). Its water has a quasi-static free surface: at every
 instant a plane horizontal in earth axes holding the water's volume, exactly as
-``coupling.fluids.QuasiStaticWater`` treats a tank (the box's section clipped by the plane,
+``coupling.dynamics.fluids.QuasiStaticWater`` treats a tank (the box's section clipped by the plane,
 exact polygon hydrostatics; the ship has no pitch, so the section is the same at every x).
 Heights returned are earth heights relative to O (eta = y sin(roll) + z cos(roll) for a ship
 point), the datum on which the openings' heads are taken.
@@ -158,7 +158,7 @@ class BoxCompartment:
 class SweCompartment(BoxCompartment):
     """A box compartment whose water moves across the deck: one Glimm1D cross-section over the
     box's breadth (``cells`` cells, centred at its y centre, floor at its floor), the same along
-    its length (x extent), exactly as ``coupling.fluids.SweWater`` treats a tank (its loads,
+    its length (x extent), exactly as ``coupling.dynamics.fluids.SweWater`` treats a tank (its loads,
     volume and energy per metre times the length; the object is in ``water``).
 
     Openings (any plane) feed or drain the cells next to them as cell sources
@@ -182,7 +182,7 @@ class SweCompartment(BoxCompartment):
     def __post_init__(self):
         super().__post_init__()
         self._check_cells("cells", self.cells)
-        from ..fluids import SweWater
+        from coupling.dynamics.fluids import SweWater
         object.__setattr__(self, "water", SweWater(self._tank(), n_cells=int(self.cells)))
         object.__setattr__(self, "_footprints", {})
         self.start_water(0.0)
@@ -193,7 +193,7 @@ class SweCompartment(BoxCompartment):
                                    "integer in 2..100000")
 
     def _tank(self):
-        from ..fluids import Tank
+        from coupling.dynamics.fluids import Tank
         return Tank(breadth=self.breadth, length=self.length, height=self.height,
                     floor_z=self.floor, fill_depth=self.depth_upright(self.initial_volume),
                     center_y=0.5 * (self.y_min + self.y_max))
@@ -339,14 +339,14 @@ class SweCompartment(BoxCompartment):
 
     def loads_of(self, state, motion):
         """Loads of the water in ``state`` (earth axes, N, N, N m about G): what the water of
-        ``water`` in that state exerts (``coupling.fluids``)."""
+        ``water`` in that state exerts (``coupling.dynamics.fluids``)."""
         return self.water.loads_of(*state, motion)
 
 
 @dataclass(frozen=True)
 class DeckCompartment(SweCompartment):
     """A box compartment whose water moves over its whole floor: a Glimm2D deck of ``cells_x``
-    cells along the ship and ``cells`` across it (``coupling.fluids.DeckWater``, the solver's
+    cells along the ship and ``cells`` across it (``coupling.dynamics.fluids.DeckWater``, the solver's
     loads and volumes are totals). Openings feed the cells next to them: a side-wall opening the
     wall cells along its length, an end-bulkhead one the end cells across its breadth, a floor /
     deck-head one the cells under it (its bounding box's overlap). ``jet``: inflow through a
@@ -359,7 +359,7 @@ class DeckCompartment(SweCompartment):
         BoxCompartment.__post_init__(self)
         self._check_cells("cells", self.cells)
         self._check_cells("cells_x", self.cells_x)
-        from ..fluids import DeckWater
+        from coupling.dynamics.fluids import DeckWater
         water = DeckWater(self._tank(), n_cells_x=int(self.cells_x), n_cells_y=int(self.cells),
                           center_x=0.5 * (self.x_min + self.x_max))
         object.__setattr__(self, "water", water)
@@ -425,7 +425,7 @@ class DeckCompartment(SweCompartment):
                 "x_max": (-speed, 0.0)}.get(self.wall_of(opening), (0.0, 0.0))
 
     def loads_of(self, state, motion):
-        from ..fluids import ship_to_earth
+        from coupling.dynamics.fluids import ship_to_earth
         loads = self.solver.loads(*state, motion)
         earth_y, earth_z = ship_to_earth(motion.roll, loads.force_y, loads.force_z)
         return np.array([earth_y, earth_z, loads.roll_moment])

@@ -3,13 +3,13 @@
 Each compartment's water acts on the ship as ``QuasiStaticWater`` acts for a tank: its weight
 at the instantaneous centroid (the box clipped by the earth-horizontal plane holding its volume)
 and the reaction of its mass carried as a rigid block there, at every Runge-Kutta stage, the
-rigid inertia solved implicitly with the ship's (``coupling.fluids``). No free-surface GM
+rigid inertia solved implicitly with the ship's (``coupling.dynamics.fluids``). No free-surface GM
 correction is applied on top: the shift of the centroid with heel is the free-surface effect
 (docs/conventions.md: mass bookkeeping). Shallow-water compartments (swe1d, swe2d) give the
 loads of their own solver, exchanged once a step as for a dynamic tank. The momentum of the
 water entering or leaving is not applied to the ship.
 
-Coupling step (``coupling.coupled.CoupledShip``), from t0 to t1 = t0 + dt:
+Coupling step (``coupling.dynamics.coupled.CoupledShip``), from t0 to t1 = t0 + dt:
 
 1. the graph is integrated over the step along the ship's pose predicted from its state and
    accelerations at t0 (second-order Taylor in sway, heave and roll: the flows see the motion
@@ -42,7 +42,7 @@ from ship.dynamics import HEAVE, ROLL, SWAY
 
 from sloshing import TankMotion
 
-from ..fluids import point_energy, rigid_mass_matrix, rigid_static_loads, ship_to_earth
+from coupling.dynamics.fluids import point_energy, rigid_mass_matrix, rigid_static_loads, ship_to_earth
 from .compartments import is_shallow_water
 from .graph import FloodingStopped, Pose
 
@@ -112,7 +112,7 @@ class FloodWater:
     # ---- the shallow-water compartments: dynamic water, exchanged once a step -------------------
     def _swe_rigid_mass(self, volumes, roll):
         """Mass matrix of the shallow-water compartments' water as blocks at their resting centroids
-        (``coupling.fluids.FluidModel.rigid_mass`` with the current mass)."""
+        (``coupling.dynamics.fluids.FluidModel.rigid_mass`` with the current mass)."""
         total = np.zeros((3, 3))
         for k in self.swe:
             c = self.graph.compartments[k]
@@ -127,7 +127,7 @@ class FloodWater:
     def _swe_load(self, states, volumes, state, acceleration):
         """Full loads of the shallow water in ``states`` at the motion plus its rigid mass times
         the accelerations it was given (the part the ship solves implicitly), as
-        ``coupling.coupled.CoupledShip`` treats a dynamic tank."""
+        ``coupling.dynamics.coupled.CoupledShip`` treats a dynamic tank."""
         if not self.swe:
             return np.zeros(3)
         acceleration = np.asarray(acceleration, dtype=float)

@@ -5,6 +5,7 @@ Exit codes: 0 ok, 2 bad input (one line on stderr, no traceback), 1 internal err
 import argparse
 import logging
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -12,11 +13,11 @@ from pathlib import Path
 from ship import HullError, WaveError
 from sloshing import SloshingError
 
-from .archive import ArchiveError
-from .cases import CaseError, builtin_cases, load_case, with_overrides
-from .fluids import FLUID_MODELS
-from .sweep import SweepError
-from .forced_tank import (DEKAT_COMPARTMENT, forced_roll_run, linear_first_mode_period,
+from coupling.results.archive import ArchiveError
+from coupling.app.cases import CaseError, builtin_cases, load_case, with_overrides
+from coupling.dynamics.fluids import FLUID_MODELS
+from coupling.app.sweep import SweepError
+from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, forced_roll_run, linear_first_mode_period,
                           swe_first_mode_period)
 
 EXIT_BAD_INPUT = 2
@@ -47,7 +48,7 @@ def _finite(text):
 
 def _parser():
     parser = _Parser(prog="sloshroll", description="Water sloshing inside a rolling ship.")
-    from .archive import creator
+    from coupling.results.archive import creator
     parser.add_argument("--version", action="version", version=creator())
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     slosh = commands.add_parser(
@@ -200,7 +201,7 @@ def _slosh(args):
     print(f"steps {result.steps}, largest Courant number {result.max_courant:.3f}, volume "
           f"correction {result.volume_added:+.3e} m3/m "
           f"({100.0 * result.volume_added / result.volume:+.3f} % of the volume)")
-    from .trust import Trust
+    from coupling.dynamics.trust import Trust
     for reason in Trust(abs(result.volume_added) / result.volume).reasons():
         print(f"UNRELIABLE: {reason}")
     print(f"wall time {result.wall_time:.2f} s for {result.simulated_time:.0f} s simulated "
@@ -293,7 +294,7 @@ def _timed(args, section, runner):
 
 
 def _decay(args):
-    from .scenario import amplitude_after_cycles, run_decay
+    from coupling.app.scenario import amplitude_after_cycles, run_decay
     case, output, result, wall = _timed(args, "decay", run_decay)
     history = result.history
     print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, fluid model "
@@ -317,7 +318,7 @@ def _decay(args):
               f"{decay.p:.4f}, q = {decay.q_per_degree:.5f} /deg")
         damping = result.roll_damping
         if damping is not None:
-            from .scenario import EQUIVALENT_DAMPING_AMPLITUDE_DEG
+            from coupling.app.scenario import EQUIVALENT_DAMPING_AMPLITUDE_DEG
             print(f"  roll damping for I + A44 = {damping['inertia']:.4g} kg m2: B1 = "
                   f"{damping['B1']:.4g} N m s/rad, B2 = {damping['B2']:.4g} N m s2/rad2, "
                   f"equivalent linear B44 = {damping['Be']:.4g} N m s/rad at "
@@ -336,7 +337,7 @@ def _decay(args):
 
 
 def _run_scenario(args):
-    from .scenario import run_scenario
+    from coupling.app.scenario import run_scenario
     case, output, result, wall = _timed(args, "run", run_scenario)
     history = result.history
     roll = history.state[:, 2]
@@ -361,7 +362,7 @@ def _run_scenario(args):
               f"down), heave {history.state[-1, 1]:.4f} m, water on board "
               f"{history.fluid_volume[-1]:.4f} m3")
         if output is not None and output.exists():
-            from .archive import read_archive
+            from coupling.results.archive import read_archive
             data = read_archive(output)["variables"]
             if "trim" in data:
                 print(f"    final trim {math.degrees(data['trim']['values'][-1]):+.3f} deg (+ bow "
@@ -395,13 +396,13 @@ def _periods(text):
 
 
 def _rao(args):
-    from .rao import SWEEP_VARIABLES, rao_point_function
-    from .sweep import run_sweep
+    from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
+    from coupling.app.sweep import run_sweep
     periods = _periods(args.periods)
     if args.wave_height is not None and not args.wave_height > 0:
         raise InputError(f"--wave-height = {args.wave_height:g} m: must be > 0")
     case = load_case(args.case)
-    from .cases import BREAKING_STEEPNESS, breaking_period, steepness
+    from coupling.app.cases import BREAKING_STEEPNESS, breaking_period, steepness
     height = case.waves.height_m if args.wave_height is None else args.wave_height
     if steepness(height, min(periods)) > BREAKING_STEEPNESS:
         raise InputError(f"--periods = {args.periods!r}: at {min(periods):g} s the {height:g} m "
@@ -450,7 +451,7 @@ def _rao(args):
 
 
 def _validate(args):
-    from .validation import validate
+    from coupling.validation.suite import validate
     folder = Path(args.output)
     if folder.exists() and not folder.is_dir():
         raise InputError(f"-o {args.output}: exists and is not a folder")
@@ -479,7 +480,7 @@ def _validate(args):
 
 def _hull(args):
     import numpy as np
-    from .hull_report import hull_report, plot_report, report_lines
+    from coupling.app.hull_report import hull_report, plot_report, report_lines
     drafts = None
     if args.drafts is not None:
         try:
@@ -537,7 +538,7 @@ def _output_argument(text, source, suffix):
 
 
 def _animate(args):
-    from .animation import AnimationError, animate_archive
+    from coupling.results.animation import AnimationError, animate_archive
     source = _archive_argument(args.archive)
     output = _output_argument(args.output, source, ".gif")
     try:
@@ -551,7 +552,7 @@ def _animate(args):
 
 
 def _export(args):
-    from .export import export_csv
+    from coupling.results.export import export_csv
     source = _archive_argument(args.archive)
     folder = Path(args.csv)
     if folder.exists() and not folder.is_dir():
@@ -577,7 +578,7 @@ def _cases(args):
 
 def _map_times(text):
     """The --times of ``plot``: None, or 1 to MAX_MAPS finite times (s)."""
-    from .plotting import MAX_MAPS
+    from coupling.results.plotting import MAX_MAPS
     if text is None:
         return None
     try:
@@ -593,7 +594,7 @@ def _map_times(text):
 
 
 def _plot(args):
-    from .plotting import plot_archive
+    from coupling.results.plotting import plot_archive
     source = _archive_argument(args.archive)
     output = Path(args.output) if args.output else source.with_suffix(".png")
     formats = ("png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp")
@@ -633,6 +634,11 @@ def main(argv=None):
               "above (complete = 0, status \"interrupted\"); an RAO sweep resumes from it when "
               "run again with the same -o, a decay or run starts again", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # Output piped into a reader that stopped early (`sloshroll cases | head`): not an error
+        # of the run; stdout is pointed at devnull so the interpreter's final flush stays quiet.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

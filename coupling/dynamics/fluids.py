@@ -33,7 +33,7 @@ from sloshing import Glimm1D, Glimm2D, TankMotion
 from sloshing._kernels import N_TERMS, apparent_acceleration
 from sloshing.glimm1d import DEFAULT_CFL
 
-from .forced_tank import linear_first_mode_period
+from coupling.dynamics.forced_tank import linear_first_mode_period
 
 logger = logging.getLogger(__name__)
 

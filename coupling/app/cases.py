@@ -47,7 +47,7 @@ import numpy as np
 
 from sloshing.glimm1d import DEFAULT_CFL
 
-from .fluids import FLUID_MODELS
+from coupling.dynamics.fluids import FLUID_MODELS
 
 
 MAX_DECK_CELLS = 1_000_000          # swe2d grid, cells_x * cells_y
@@ -586,7 +586,7 @@ _COMPARTMENT_RANGE = {"x": ("x_min_m", "x_max_m"), "y": ("y_min_m", "y_max_m"),
 
 
 def _validate_opening(where, o, compartments, to_sea, ship):
-    from .flooding.openings import PLANES, SHAPES, OpeningError, Shape
+    from coupling.flooding.openings import PLANES, SHAPES, OpeningError, Shape
     if o.plane not in PLANES:
         raise CaseError(f"{where}.plane = {o.plane!r}: must be one of {', '.join(PLANES)}")
     if o.shape not in SHAPES:
@@ -754,14 +754,14 @@ def _array(raw, key, cls, required):
 
 def builtin_cases():
     """Names of the built-in cases (the .toml files shipped in coupling/cases)."""
-    folder = resources.files("coupling") / "cases"
+    folder = resources.files("coupling.app") / "cases"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
 def load_case(name_or_path):
     """A built-in case by name, or a case file by path."""
     if name_or_path in builtin_cases():
-        text = (resources.files("coupling") / "cases" / f"{name_or_path}.toml").read_text()
+        text = (resources.files("coupling.app") / "cases" / f"{name_or_path}.toml").read_text()
         return parse_case(text, f"{name_or_path}.toml")
     path = Path(name_or_path)
     if not path.suffix and not path.exists():

@@ -13,7 +13,7 @@ Scheme (one water solve per ship step, second order in the step):
 4. the water's load at t_n+1 is re-evaluated with the corrected motion for the next step.
 
 The water's rigid-body inertia is on the ship's side of the equation, solved implicitly (see
-``coupling.fluids``); instantaneous models (frozen, quasi-static) are evaluated at every RK stage
+``coupling.dynamics.fluids``); instantaneous models (frozen, quasi-static) are evaluated at every RK stage
 and need no predictor. Accelerations passed to the water are those of the ship's equations at
 the same instant.
 
@@ -35,7 +35,7 @@ from ship.dynamics import (HEAVE, ROLL, SWAY, ShipIntegrator, ShipLeftHydrostati
 from ship.integrate import step_count
 from sloshing import TankMotion
 
-from .fluids import FluidModel
+from coupling.dynamics.fluids import FluidModel
 
 logger = logging.getLogger(__name__)
 
@@ -78,7 +78,7 @@ class CoupledHistory:
 
 
 class CoupledShip:
-    """A ship with water in its tanks. ``fluids`` are ``coupling.fluids`` models; ``waves`` a
+    """A ship with water in its tanks. ``fluids`` are ``coupling.dynamics.fluids`` models; ``waves`` a
     ``ship.WaveForcing`` or None; ``external(t, state)`` any further load (earth axes);
     ``flooding`` a ``coupling.flooding.FloodWater`` or None."""
 

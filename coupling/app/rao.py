@@ -17,11 +17,11 @@ from threadpoolctl import threadpool_limits
 
 from ship import Sea, ShipState, WaveForcing, harmonic_response, rao_point as normalise
 
-from .archive import RAO_VARIABLES, Variable
-from .cases import parse_case, with_overrides
-from .coupled import CoupledShip, simulate_coupled
-from .scenario import fluids_for, prepare
-from .trust import LidWatch, Trust, volume_correction_fraction
+from coupling.results.archive import RAO_VARIABLES, Variable
+from coupling.app.cases import parse_case, with_overrides
+from coupling.dynamics.coupled import CoupledShip, simulate_coupled
+from coupling.app.scenario import fluids_for, prepare
+from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
 
 RAO_EXTRA_VARIABLES = {
     "roll_amplitude": Variable("rad", "steady roll amplitude"),

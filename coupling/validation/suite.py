@@ -21,11 +21,11 @@ import numpy as np
 
 from sloshing import Glimm1D
 
-from .cases import load_case, with_overrides
-from .forced_tank import DEKAT_COMPARTMENT, linear_first_mode_period, swe_first_mode_period
-from .rao import SWEEP_VARIABLES, rao_point_function
-from .scenario import amplitude_after_cycles, run_decay
-from .sweep import run_sweep
+from coupling.app.cases import load_case, with_overrides
+from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, linear_first_mode_period, swe_first_mode_period
+from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
+from coupling.app.scenario import amplitude_after_cycles, run_decay
+from coupling.app.sweep import run_sweep
 
 logger = logging.getLogger(__name__)
 
@@ -266,7 +266,7 @@ def sloshing_checks(rows):
 # ---- everything -----------------------------------------------------------------------------
 def validate(folder, quick=False, workers=None):
     """Run the suite into ``folder``, write the figures, return the list of Checks."""
-    from .validation_figures import decay_figure, rao_figure, sloshing_figure
+    from coupling.validation.figures import decay_figure, rao_figure, sloshing_figure
     folder = Path(folder)
     if quick:
         decays = run_decays(folder / "decays", QUICK_DECAY_RUNS, duration=60.0)

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 from ship.statistics import record_statistics  # noqa: E402
 
-from .archive import ArchiveError, read_archive  # noqa: E402
+from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
 
 
 def _title(data):

@@ -2,7 +2,7 @@
 
 ``prepare(case)`` builds the strip-theory ship floating at the draft of ship plus water, one fluid
 model per tank, and the sea; ``run_decay`` and ``run_scenario`` integrate it with the coupled
-loop and write the archive as they go (``coupling.archive``).
+loop and write the archive as they go (``coupling.results.archive``).
 
 A case with compartments floods (``coupling.flooding``): its graph is built on G (``flooding_of``)
 and coupled with the ship (``FloodWater``), or, with ``flooding.ship_motion = "fixed"``, run
@@ -26,13 +26,13 @@ from ship.statistics import (SIGNIFICANT_FRACTION, TRANSIENT_FRACTION, TRANSIENT
 from ship.strip import strip_theory_ship
 from sloshing import Glimm1D, Glimm2D
 
-from .archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels, Snapshots,
+from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels, Snapshots,
                       Variable, abandon_status)
-from .cases import SEA_NAME, CaseError, hull_of, with_overrides
-from .coupled import CoupledShip, simulate_coupled, tank_motion
-from .trust import LidWatch, Trust, volume_correction_fraction
-from .fluids import Tank, make_fluid
-from .flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater, Opening,
+from coupling.app.cases import SEA_NAME, CaseError, hull_of, with_overrides
+from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
+from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
+from coupling.dynamics.fluids import Tank, make_fluid
+from coupling.flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater, Opening,
                        Pose, Shape, SweCompartment)
 
 logger = logging.getLogger(__name__)
@@ -132,7 +132,7 @@ COMPARTMENT_SNAPSHOTS = {
 class Prepared:
     case: object
     strip: object              # ship.strip.StripShip
-    tanks: list                # coupling.fluids.Tank
+    tanks: list                # coupling.dynamics.fluids.Tank
 
     @property
     def fluid_model(self):
@@ -252,11 +252,11 @@ def excitation_periods(sea, points=40):
 
 @dataclass(frozen=True)
 class RunResult:
-    history: object            # coupling.coupled.CoupledHistory
+    history: object            # coupling.dynamics.coupled.CoupledHistory
     output: object             # path of the archive, or None
     decay: object = None       # ship.DecayAnalysis of a decay, or None if it could not be fitted
     decay_error: str = ""
-    trust: object = None       # coupling.trust.Trust: the safeguards that carried weight
+    trust: object = None       # coupling.dynamics.trust.Trust: the safeguards that carried weight
     # A JONSWAP run: {"wave", "roll", "heave"} -> ship.statistics.RecordStatistics (roll in deg,
     # heave and wave elevation in m; roll and heave with their RAO estimate against the wave),
     # or None (regular waves, calm, decays, or the record too short: see statistics_error).
@@ -505,7 +505,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
     reference point O on the keel at the centre line, the calm sea at
     ``sea_level_above_keel_m``; the water's loads (about O) are recorded, not applied."""
     from ship.integrate import step_count
-    from .coupled import CoupledHistory
+    from coupling.dynamics.coupled import CoupledHistory
     attributes = {**attributes, "ship_model": ship_description(prepare(case))}
     writer, _ = _open_archive(case, output, attributes, 0.0, waves=sea is not None)
     try:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .archive import ArchiveError, read_archive
+from coupling.results.archive import ArchiveError, read_archive
 
 RECORD_DIMENSIONS = ("time", "period")
 

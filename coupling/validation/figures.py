@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .archive import read_archive  # noqa: E402
+from coupling.results.archive import read_archive  # noqa: E402
 
 DECAY_OBSERVED = {
     "dekat-intact": "intact: decay well predicted, period ~10 s",

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .archive import (PARTIAL_SUFFIX, PERIOD_DIMENSION, RESERVED_ATTRIBUTES, ArchiveError,
+from coupling.results.archive import (PARTIAL_SUFFIX, PERIOD_DIMENSION, RESERVED_ATTRIBUTES, ArchiveError,
                       ArchiveWriter, abandon_status, read_archive)
 
 logger = logging.getLogger(__name__)
