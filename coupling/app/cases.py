@@ -2,7 +2,7 @@
 
 A case names the ship, its tanks and their water, the fluid model and the scenarios (a roll
 decay, and the ``run`` scenario: waves or calm). Units are in the key names (``_m``, ``_s``,
-``_deg``, ``_kg``). Built-in cases live in ``coupling/cases/*.toml``; any other CASE is a path.
+``_deg``, ``_kg``). Built-in cases live in ``coupling/app/cases/*.toml``; any other CASE is a path.
 ``Case.to_toml()`` gives the fully resolved case (every default filled in), which every archive
 stores, so a run can be repeated from its archive alone.
 
