@@ -138,14 +138,16 @@ def _parser():
     export.add_argument("archive", metavar="FILE.h5")
     export.add_argument("--csv", required=True, metavar="DIR",
                         help="folder for the CSV files (created if missing)")
-    plot = commands.add_parser("plot", help="plot an archive (time series or RAOs; for swe2d "
-                                            "also deck depth maps; for flooding runs levels, "
-                                            "flows, air pressure and heel) to PNG")
+    plot = commands.add_parser("plot", help="plot an archive (time series or RAOs; for swe1d "
+                                            "also the tank water surface, for swe2d deck depth "
+                                            "maps; for flooding runs levels, flows, air "
+                                            "pressure and heel) to PNG")
     plot.add_argument("archive", metavar="FILE.h5")
     plot.add_argument("-o", "--output", metavar="FILE.png", help="default: FILE.png")
     plot.add_argument("--times", metavar="T1,T2,...",
-                      help="swe2d archives: times (s) of the deck depth maps, each at the "
-                           "nearest snapshot (default: 4 evenly spaced snapshots)")
+                      help="archives with snapshots: times (s) of the tank surface curves "
+                           "(swe1d) or of the deck depth maps (swe2d), each at the nearest "
+                           "snapshot (default: 4 evenly spaced snapshots)")
     return parser
 
 
@@ -577,7 +579,8 @@ def _cases(args):
 
 
 def _map_times(text):
-    """The --times of ``plot``: None, or 1 to MAX_MAPS finite times (s)."""
+    """The --times of ``plot``: None, or 1 to MAX_MAPS finite times (s) of the snapshots shown
+    (tank surface curves or deck depth maps)."""
     from coupling.results.plotting import MAX_MAPS
     if text is None:
         return None
@@ -589,7 +592,8 @@ def _map_times(text):
     if not all(math.isfinite(t) for t in times):
         raise InputError(f"--times = {text!r}: every time must be a finite number of s")
     if len(times) > MAX_MAPS:
-        raise InputError(f"--times = {text!r}: {len(times)} times, at most {MAX_MAPS} maps")
+        raise InputError(f"--times = {text!r}: {len(times)} times, at most {MAX_MAPS} "
+                         "snapshots")
     return times
 
 

@@ -4,7 +4,9 @@ the deck water at a few times below the time series; for flooding runs (``compar
 the water level of every compartment, the flow through every opening, the air pressures and the
 heel; for runs in waves (``wave_elevation``), below the time series, the wave elevation trace and
 the spectra of the wave, the roll and the heave against frequency (``ship.statistics``, the
-archive's analysis window and segments when it has them)."""
+archive's analysis window and segments when it has them); with tank free-surface snapshots
+(``surface``, swe1d decays and runs), the water surface across the tank in the ship-fixed frame
+at a few instants, each labelled with its time and roll angle."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -13,6 +15,7 @@ import numpy as np  # noqa: E402
 
 from ship.statistics import record_statistics  # noqa: E402
 
+from coupling.app.cases import CaseError, parse_case  # noqa: E402
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
 
 
@@ -32,8 +35,19 @@ def _title(data):
 
 def plot_archive(path, output, times=None):
     """Write a figure of the archive at ``path`` to ``output`` (format from its suffix).
-    ``times`` (s): the instants of the deck depth maps, each shown at the nearest snapshot
-    (default: DEFAULT_MAPS evenly spaced snapshots); only for archives with ``depth``."""
+    ``times`` (s): the instants of the deck depth maps (swe2d) or of the tank surface curves
+    (swe1d), each shown at the nearest snapshot (default: DEFAULT_MAPS evenly spaced
+    snapshots); only for archives with such snapshots."""
+    figure = archive_figure(path, times)
+    try:
+        figure.savefig(output, dpi=110)
+    finally:
+        plt.close(figure)
+    return output
+
+
+def archive_figure(path, times=None):
+    """The figure ``plot_archive`` writes, as a matplotlib Figure (the caller closes it)."""
     data = read_archive(path)
     variables = data["variables"]
     kind, needed = (("time", TIME_SERIES_NEEDS) if "time" in variables else
@@ -45,19 +59,24 @@ def plot_archive(path, output, times=None):
     if missing:
         raise ArchiveError(f"archive {path}: no {missing[0]} variable, which the {kind} plot "
                            "needs")
-    has_maps = kind == "time" and DECK_DEPTH in variables \
-        and variables[DECK_DEPTH]["values"].shape[0] > 0
-    if times is not None and not has_maps:
+    has_maps = kind == "time" and _has_snapshots(variables, DECK_DEPTH)
+    has_surface = kind == "time" and not has_maps and _has_snapshots(variables, TANK_SURFACE) \
+        and "cell" in variables
+    if times is not None and not (has_maps or has_surface):
         raise ArchiveError(f"archive {path}: --times needs deck depth snapshots ({DECK_DEPTH}, "
-                           "written by swe2d runs)")
+                           f"written by swe2d runs) or tank surface snapshots ({TANK_SURFACE}, "
+                           "written by swe1d runs)")
     has_waves = kind == "time" and WAVE_ELEVATION in variables and FLOODING not in variables
-    if has_maps or has_waves:
+    if has_maps or has_waves or has_surface:
         # Rows of subfigures under the 7 inches of the time series: the waves' 5 inches (trace
         # and spectra), about 2.3 inches per row of maps (a deck about 2.6 times as long as it
-        # is wide, two maps abreast).
-        snapshots = _snapshot_indices(variables, times, path) if has_maps else None
+        # is wide, two maps abreast), the tank surface's SURFACE_HEIGHT.
+        what = "depth" if has_maps else "surface"
+        snapshots = _snapshot_indices(variables, times, path, what) \
+            if has_maps or has_surface else None
         heights = [7.0] + ([WAVE_HEIGHT] if has_waves else []) \
-            + ([2.3 * _map_rows(len(snapshots))] if has_maps else [])
+            + ([2.3 * _map_rows(len(snapshots))] if has_maps else []) \
+            + ([SURFACE_HEIGHT] if has_surface else [])
         figure = plt.figure(figsize=(9, sum(heights) + 0.5), layout="constrained")
         parts = list(figure.subfigures(len(heights), 1, height_ratios=heights))
         _time_series(variables, parts.pop(0))
@@ -65,16 +84,91 @@ def plot_archive(path, output, times=None):
             _waves(variables, data["attributes"], parts.pop(0))
         if has_maps:
             _deck_maps(variables, snapshots, parts.pop(0))
+        if has_surface:
+            _tank_surface(variables, data["attributes"], snapshots, parts.pop(0))
     elif kind == "time" and FLOODING in variables:
         figure = _flooding(variables)
     else:
         figure = _time_series(variables) if kind == "time" else _rao(variables)
     figure.suptitle(_title(data), fontsize=10)
-    if not (has_maps or has_waves):        # the constrained layout places the subfigures
+    if not (has_maps or has_waves or has_surface):   # the constrained layout places subfigures
         figure.tight_layout()
-    figure.savefig(output, dpi=110)
-    plt.close(figure)
-    return output
+    return figure
+
+
+def _has_snapshots(variables, name):
+    return name in variables and np.asarray(variables[name]["values"]).shape[0] > 0
+
+
+TANK_SURFACE = "surface"       # snapshot variable (time_snapshot, cell) of swe1d tank archives
+SURFACE_HEIGHT = 4.5           # inches of the tank surface panel
+SURFACE_PANEL_TITLE = "tank water surface, ship-fixed frame"
+
+
+def _archive_tanks(attributes):
+    """The tanks of the archive's case (``TankCase``), or () when its case cannot be read."""
+    try:
+        return parse_case(attributes.get("case", ""), "archive case").tanks
+    except CaseError:
+        return ()
+
+
+def _tank_of(tanks, cell):
+    """(index, tank) of the tank whose breadth spans the cell centres ``cell`` (m, y from the
+    centre line), or (None, None)."""
+    for index, tank in enumerate(tanks):
+        half = 0.5 * tank.breadth_m
+        if np.all(np.abs(cell - tank.center_y_m) <= half + 1e-9):
+            return index, tank
+    return None, None
+
+
+def _tank_surface(variables, attributes, snapshots, figure):
+    """The tank water's free surface across the tank at the chosen snapshots, ship-fixed
+    frame: y (m, + to port) against the height above the keel (m) of floor + depth (the depth
+    is the solver's, normal to the floor), the tank's floor, walls and lid drawn, each curve
+    labelled with its time and the roll angle then (interpolated in the roll record). Without
+    the case's tank (an archive whose case cannot be read) the height is above the tank floor
+    and the walls are the grid's ends."""
+    cell = _values(variables, "cell")
+    depth = _values(variables, TANK_SURFACE)[snapshots]
+    snapshot_times = _values(variables, "time_snapshot")[snapshots]
+    roll = np.degrees(np.interp(snapshot_times, _values(variables, "time"),
+                                _values(variables, "roll")))
+    tanks = _archive_tanks(attributes)
+    index, tank = _tank_of(tanks, cell)
+    ax = figure.subplots(1, 1)
+    if tank is not None:
+        floor, lid = tank.floor_above_keel_m, tank.floor_above_keel_m + tank.height_m
+        left = tank.center_y_m - 0.5 * tank.breadth_m
+        right = tank.center_y_m + 0.5 * tank.breadth_m
+        name = f"tanks[{index}]" if len(tanks) > 1 else "tank"
+        label = (f"{name}: {tank.breadth_m:g} m wide, {tank.length_m:g} m long, floor "
+                 f"{floor:g} m above the keel, filled {tank.fill_depth_m:g} m at rest")
+        ax.set_ylabel("height above the keel (m)")
+        ax.axhline(floor + tank.fill_depth_m, color="0.55", lw=0.8, ls="--",
+                   label="level at rest upright")
+        # the lid only when the water comes near it: else it squashes the surface
+        top = max(floor + float(np.nanmax(depth)), floor + tank.fill_depth_m)
+        ceiling = lid if top > floor + 0.5 * tank.height_m else None
+    else:
+        width = cell[1] - cell[0] if cell.size > 1 else 1.0
+        floor, left, right = 0.0, cell[0] - 0.5 * width, cell[-1] + 0.5 * width
+        label, ceiling = "tank (the archive's case not readable: grid ends as walls)", None
+        ax.set_ylabel("height above the tank floor (m)")
+    top = floor + float(np.nanmax(depth)) if ceiling is None else ceiling
+    wall_top = top + 0.15 * (top - floor)
+    ax.plot([left, left, right, right], [wall_top, floor, floor, wall_top], color="#8a4b08",
+            lw=2.0, label=label)
+    if ceiling is not None:
+        ax.plot([left, right], [ceiling, ceiling], color="#8a4b08", lw=2.0)
+    for field, t, r in zip(depth, snapshot_times, roll):
+        ax.plot(cell, floor + field, lw=1.3, label=f"t = {t:.1f} s, roll {r:+.2f} deg")
+    ax.set_xlabel("y across the tank, ship axes (m, + to port)")
+    ax.set_ylim(floor - 0.05 * (wall_top - floor), wall_top + 0.05 * (wall_top - floor))
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=7)
+    ax.grid(alpha=0.3)
+    ax.set_title(SURFACE_PANEL_TITLE, fontsize=9)
 
 
 TIME_SERIES_NEEDS = ("roll", "heave", "sway", "fluid_roll_moment")
@@ -244,9 +338,10 @@ DEFAULT_MAPS = 4
 MAX_MAPS = 8
 
 
-def _snapshot_indices(variables, times, path):
-    """Indices of the snapshots to map: the nearest to each of ``times`` (s, within the span of
-    the snapshots), or DEFAULT_MAPS evenly spaced ones from the first to the last."""
+def _snapshot_indices(variables, times, path, what="depth"):
+    """Indices of the snapshots to show: the nearest to each of ``times`` (s, within the span of
+    the snapshots), or DEFAULT_MAPS evenly spaced ones from the first to the last; ``what``
+    names the snapshots in the message."""
     snapshot_times = _values(variables, "time_snapshot")
     count = snapshot_times.size
     if times is None:
@@ -255,7 +350,7 @@ def _snapshot_indices(variables, times, path):
     first, last = snapshot_times[0], snapshot_times[-1]
     outside = [t for t in times if not first - 1e-9 <= t <= last + 1e-9]
     if outside:
-        raise ArchiveError(f"--times {outside[0]:g} s: the depth snapshots of {path} span "
+        raise ArchiveError(f"--times {outside[0]:g} s: the {what} snapshots of {path} span "
                            f"{first:g} to {last:g} s")
     return np.array([int(np.argmin(np.abs(snapshot_times - t))) for t in times])
 
@@ -343,4 +438,4 @@ def failed_points(variables):
             sum("unreliable" in s for s in status))
 
 
-__all__ = ["plot_archive"]
+__all__ = ["archive_figure", "plot_archive"]
