@@ -113,17 +113,26 @@ def _parser():
                           help="local worker processes for the RAO sweeps (default: all cores)")
     hull = commands.add_parser("hull", help="a built-in hull's hydrostatics table and its GZ "
                                             "curve with free trim (dekat-tanker, vassalos-roro, "
-                                            "wigley, box-barge)")
-    hull.add_argument("name", metavar="NAME")
+                                            "wigley, box-barge); or a case's: hydrostatics "
+                                            "around its loaded draft and the GZ curves of the "
+                                            "ship without its tank water, with the water "
+                                            "frozen and with it level")
+    hull.add_argument("name", metavar="NAME", help="a built-in hull, or a case (built-in name "
+                                                   "or TOML file); a built-in hull's name "
+                                                   "wins over a case's")
     hull.add_argument("--drafts", metavar="A:B:STEP", help="drafts of the table, m (default: "
-                                                          "20 to 120 % of the design draft)")
-    hull.add_argument("--kg", type=_finite, metavar="M", help="KG above the keel, m, for the GZ "
-                                                             "curve (default: the hull's design "
+                                                          "20 to 120 %% of the design draft; "
+                                                          "for a case 60 to 120 %% of the "
+                                                          "loaded draft)")
+    hull.add_argument("--kg", type=_finite, metavar="M", help="built-in hull: KG above the "
+                                                             "keel, m, for the GZ curve "
+                                                             "(default: the hull's design "
                                                              "condition)")
     hull.add_argument("--displacement-t", type=_finite, metavar="T",
-                      help="displacement, t, for the GZ curve (default: the design condition)")
+                      help="built-in hull: displacement, t, for the GZ curve (default: the "
+                           "design condition)")
     hull.add_argument("-o", "--output", metavar="FILE.png",
-                      help="also draw the hydrostatic curves and the GZ curve")
+                      help="also draw the hydrostatic curves and the GZ curve(s)")
     animate = commands.add_parser("animate", help="animate a swe1d decay or run archive: the "
                                                   "ship's section rolling with the water in its "
                                                   "tank, a time cursor on the roll trace")
@@ -481,8 +490,12 @@ def _validate(args):
 
 
 def _hull(args):
+    """``hull NAME``: a built-in hull (its name wins), else a case (built-in or TOML file)."""
     import numpy as np
-    from coupling.app.hull_report import hull_report, plot_report, report_lines
+    from ship.offsets import builtin_hulls
+    from coupling.app.hull_report import (CaseReportError, case_lines, case_report,
+                                          hull_report, plot_case_report, plot_report,
+                                          report_lines)
     drafts = None
     if args.drafts is not None:
         try:
@@ -493,27 +506,45 @@ def _hull(args):
             raise InputError(f"--drafts = {args.drafts!r}: must be A:B:STEP (m) with "
                              "0 < A <= B and STEP > 0") from None
         drafts = np.arange(start, stop + 0.5 * step, step)
-    if (args.kg is None) != (args.displacement_t is None):
-        raise InputError("--kg and --displacement-t: give both, or neither for the design "
-                         "condition")
-    if args.kg is not None and not (args.kg > 0 and args.displacement_t > 0):
-        raise InputError(f"--kg = {args.kg:g} m, --displacement-t = {args.displacement_t:g} t: "
-                         "both must be > 0")
-    try:
-        report = hull_report(args.name, drafts, args.kg,
-                             None if args.displacement_t is None else 1e3 * args.displacement_t)
-    except HullError as error:
-        raise InputError(str(error)) from None
+    if args.name in builtin_hulls():
+        if (args.kg is None) != (args.displacement_t is None):
+            raise InputError("--kg and --displacement-t: give both, or neither for the design "
+                             "condition")
+        if args.kg is not None and not (args.kg > 0 and args.displacement_t > 0):
+            raise InputError(f"--kg = {args.kg:g} m, --displacement-t = "
+                             f"{args.displacement_t:g} t: both must be > 0")
+        try:
+            report = hull_report(args.name, drafts, args.kg, None if args.displacement_t is None
+                                 else 1e3 * args.displacement_t)
+        except HullError as error:
+            raise InputError(str(error)) from None
+        lines, plot = report_lines(report), plot_report
+    else:
+        if args.kg is not None or args.displacement_t is not None:
+            raise InputError(f"--kg / --displacement-t with NAME = {args.name!r}: only for a "
+                             f"built-in hull ({', '.join(builtin_hulls())}); a case gives its "
+                             "ship's mass and KG (ship.mass_kg, ship.vcg_m)")
+        if not Path(args.name).suffix and not Path(args.name).exists() \
+                and args.name not in builtin_cases():
+            raise InputError(f"builtin hull = {args.name!r}: unknown, known are "
+                             f"{', '.join(builtin_hulls())}; nor is it a built-in case "
+                             f"({', '.join(builtin_cases())}) or a case file")
+        case = load_case(args.name)
+        try:
+            report = case_report(case, drafts)
+        except CaseReportError as error:
+            raise InputError(str(error)) from None
+        lines, plot = case_lines(report), plot_case_report
     if not report["table"]:
         raise InputError(f"--drafts = {args.drafts!r}: no draft between the keel and the deck "
                          f"({report['hull'].depth:g} m)")
-    print("\n".join(report_lines(report)))
+    print("\n".join(lines))
     if args.output:
         output = Path(args.output)
         if not output.parent.is_dir():
             raise InputError(f"-o {args.output}: folder {output.parent} does not exist")
         try:
-            plot_report(report, output)
+            plot(report, output)
         except (OSError, ValueError) as error:
             raise InputError(f"-o {args.output}: cannot write the figure ({error})") from None
         print(f"figure: {output}")
