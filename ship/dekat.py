@@ -113,7 +113,8 @@ def assumptions(strip, builtin=""):
     model = strip.model
     added, damping = model.added_mass, model.damping
     stations = hasattr(model.hull, "stations")
-    dekat = builtin == "dekat-tanker" and not stations       # the equivalent box
+    dekat_ship = builtin == "dekat-tanker"
+    dekat = dekat_ship and not stations       # the equivalent box
     memory = getattr(strip, "radiation", "single-period") == "memory"
     where = (f"strip theory over the {len(model.hull.stations)} stations of hull "
              f"{model.hull.name!r}" if stations else f"the section x L = {model.hull.length} m")
@@ -130,11 +131,13 @@ def assumptions(strip, builtin=""):
                    "assumed square bilges (no lines published)" if dekat else
                    "the offsets'" if stations else "case"),
         Assumption("draft", model.draft, "m", "hull floating the ship plus its tank water "
-                   "(202,600 t alone: 15.996 m; published 16.00 m)" if dekat else
+                   f"(202,600 t alone: {model.hull.draft(model.mass, model.rho):.3f} m; "
+                   "published 16.00 m)" if dekat_ship else
                    "hull floating the ship plus its tank water"),
         Assumption("metacentric_height", model.upright["GM"], "m", "hull hydrostatics at this "
                    "draft with the ship's own KG (tank water acts through its loads)"
-                   + ("; published intact GM 9.50 m, the box gives 9.60" if dekat else "")),
+                   + ("; published intact GM 9.50 m" if dekat_ship else "")
+                   + (", the box gives 9.60" if dekat else "")),
         Assumption("roll_inertia", model.roll_inertia, "kg m2", "rigid-body I_xx about G giving "
                    "the intact roll period (case roll_period_s; de Kat 10 s) as the damped "
                    "coupled period of the linearised intact ship"),
@@ -152,7 +155,8 @@ def assumptions(strip, builtin=""):
         Assumption("damping_sway_roll", damping[0, 2], "N s", at),
         Assumption("damping_roll_quadratic", model.roll_quadratic_damping, "N m s2/rad2",
                    f"B2 = (3/4) b (I + A), b = N 180/pi = {strip.decrement_b:.4g}/rad"
-                   + ("; " + BILGE_DECREMENT_SOURCE if dekat else " (case viscous_decrement)")),
+                   + ("; " + BILGE_DECREMENT_SOURCE if dekat_ship else
+                      " (case viscous_decrement)")),
         Assumption("wave_excitation", math.nan, "-", f"2-D BEM (Frank close-fit sources, "
                    f"Haskind relations), {where}, deep water"),
     )

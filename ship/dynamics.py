@@ -171,9 +171,12 @@ class ShipModel:
         if isinstance(self.restoring, GZCurve):
             curve = self.restoring
         elif self.restoring == "hull":
-            # To 180 deg: a box can keep a positive lever well past 90 deg at low KG.
+            # To 180 deg: a box can keep a positive lever well past 90 deg at low KG. A station
+            # hull's lever at even keel, as its restoring force is taken (no pitch freedom):
+            # the capsize limit is then the one of the motion computed.
             curve = GZCurve.from_hull(self.hull, self.displacement, self.vcg, self.rho,
-                                      max_heel=math.pi, points=181)
+                                      max_heel=math.pi, points=181,
+                                      fixed_trim=0.0 if stations else None)
         else:
             raise HullError(f"restoring = {self.restoring!r}: must be 'hull' or a GZCurve")
         object.__setattr__(self, "_gz", curve)

@@ -48,9 +48,16 @@ class GZCurve:
 
     @classmethod
     def from_hull(cls, hull, displacement, vcg, rho=1025.0, max_heel=math.radians(90.0),
-                  points=91):
+                  points=91, fixed_trim=None):
+        """The hull's GZ table from 0 to ``max_heel`` (``points`` heels): free trim where the
+        hull has it (``hull.gz``), or the trim held at ``fixed_trim`` (rad; a ``StationHull``'s
+        ``gz_fixed_trim``)."""
         heel = np.linspace(0.0, max_heel, points)
-        return cls(heel, np.concatenate([[0.0], hull.gz(heel[1:], displacement, vcg, rho=rho)]))
+        if fixed_trim is None:
+            levers = hull.gz(heel[1:], displacement, vcg, rho=rho)
+        else:
+            levers = hull.gz_fixed_trim(heel[1:], displacement, vcg, trim=fixed_trim, rho=rho)
+        return cls(heel, np.concatenate([[0.0], levers]))
 
     def __call__(self, heel):
         return self._interpolant(heel)

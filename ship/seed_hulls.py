@@ -51,8 +51,11 @@ class FormParameters:
 
 
 def station_positions(length, count):
-    """Cosine-clustered stations from -L/2 to +L/2 (m)."""
-    return -0.5 * length * np.cos(np.linspace(0.0, math.pi, count))
+    """Cosine-clustered stations from -L/2 to +L/2 (m), exactly antisymmetric about amidships
+    (so the fore and aft sections of these fore-aft symmetric forms are the same polygons, and
+    strip theory solves each pair once)."""
+    x = -0.5 * length * np.cos(np.linspace(0.0, math.pi, count))
+    return 0.5 * (x - x[::-1])
 
 
 def section_polygon(half_breadth, draft, depth, fullness):

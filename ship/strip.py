@@ -28,16 +28,32 @@ decrement, build the ``ShipModel`` and the wave excitation table:
   the model's draft, cleaned as the single-period coefficients (heave decoupled, damping
   positive semi-definite), and turned into a ``RadiationMemory``: the model's mass matrix has
   A_inf and its radiation damping is the memory force; ``damping`` stays zero (no linear
-  damping beyond radiation) and the quadratic viscous term is kept. The table is cached per (section, draft, G, rho, g, panels, grid), so
-  building the ship again costs the transform only. The rigid roll inertia is still sized with
+  damping beyond radiation) and the quadratic viscous term is kept. The table is kept in memory
+  per (hull, draft, G, rho, g, panels, grid), so building the ship again in the same process
+  costs the transform only; with ``cache_dir`` it is also stored on disk (below).
+
+The BEM table on disk (``cache_dir``, a folder; None keeps nothing on disk): one ``.npz`` file per
+table, named by the SHA-256 of everything the table depends on - the hull's polygons and
+stations, the draft, G, rho, g, the panel count, the frequencies, and the source code of the BEM
+(``ship/radiation.py``, ``ship/strip_stations.py``, this file), so a changed BEM never reads an
+old table. Float64 arrays stored as they are, so a table read back is bit-identical to the one
+computed and the run's results do not depend on whether the cache was warm. A file that cannot
+be read is computed again (a warning is logged) and replaced; written under a temporary name and
+renamed, so parallel processes never see half a file. A 41-station tanker costs ~35 s of BEM
+per draft; read back, 5 ms. The rigid roll inertia is still sized with
   the single-period coefficients at the roll period (the intact ship's damped roll period of
   the linearised equations at that period is the given one; with memory the linearised ship's
   A(omega), B(omega) at its own roll frequency are the same numbers to the back-transform's
   accuracy, ``ShipModel.damped_roll_period``). ``coefficient_period`` then only names the
   period of the excitation kept at hand.
 """
+import hashlib
+import logging
 import math
+import os
+import tempfile
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
@@ -55,6 +71,7 @@ class StripShip:
     decrement_b: float                # 1/rad, the viscous decrement behind B2
     coefficient_period: float         # s, where the model's added mass and damping are taken
     coefficient_excitation: np.ndarray  # (3,) complex, whole-ship excitation at that period
+                                        # (None with memory: made on demand)
     panels: int = 64
     radiation: str = "single-period"  # or "memory" (model.memory holds it)
 
@@ -66,7 +83,8 @@ class StripShip:
         source = ("2-D BEM (ship.radiation, Haskind relations) per station, strip theory"
                   if hasattr(self.model.hull, "stations") else
                   "2-D BEM (ship.radiation, Haskind relations) x hull length")
-        if periods.size == 1 and periods[0] == self.coefficient_period:
+        if (periods.size == 1 and periods[0] == self.coefficient_period
+                and self.coefficient_excitation is not None):
             return ExcitationTable(periods, self.coefficient_excitation[None, :], source)
         m = self.model
         _, _, excitation = hull_hydrodynamics(m.hull, m.draft, 2.0 * math.pi / periods, m.vcg,
@@ -97,35 +115,86 @@ def _cleaned(added, damping):
     return 0.5 * (added + added.T), 0.5 * (damping + damping.T)
 
 
+log = logging.getLogger(__name__)
+
 # The memory's BEM tables already solved, per (section, draft, vcg, rho, g, panels, grid).
 _TABLES = {}
 _TABLES_KEPT = 8
 
 
-def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels):
-    """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) on ``frequencies``."""
+def _source_digest():
+    """SHA-256 of the code that makes a BEM table: a table on disk is only used by that code."""
+    digest = hashlib.sha256()
+    for name in ("radiation.py", "strip_stations.py", "strip.py"):
+        digest.update((Path(__file__).parent / name).read_bytes())
+    return digest.digest()
+
+
+_SOURCE_DIGEST = _source_digest()
+
+
+def _read_table(path):
+    try:
+        with np.load(path) as stored:
+            return stored["added_mass"], stored["damping"]
+    except FileNotFoundError:
+        return None
+    except Exception as error:          # a damaged file: computed again and replaced
+        log.warning("BEM table %s cannot be read (%s): computing it again", path, error)
+        return None
+
+
+def _write_table(path, table):
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(handle, "wb") as stream:
+            np.savez(stream, added_mass=table[0], damping=table[1])
+        os.replace(temporary, path)
+    except OSError as error:            # the cache is an economy, never a reason to stop
+        log.warning("BEM table not kept in %s (%s)", path.parent, error)
+
+
+def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels, cache_dir=None):
+    """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) on ``frequencies``;
+    read from / written to ``cache_dir`` when given (module docstring)."""
     key = (hull_key(hull), float(draft), float(vcg), float(rho), float(g), int(panels),
            np.asarray(frequencies, dtype=float).tobytes())
     table = _TABLES.get(key)
+    if table is not None:
+        return table
+    path = None
+    if cache_dir is not None:
+        digest = hashlib.sha256(_SOURCE_DIGEST)
+        for part in key:
+            digest.update(part if isinstance(part, bytes) else np.float64(part).tobytes())
+        path = Path(cache_dir) / f"bem-table-{digest.hexdigest()[:40]}.npz"
+        table = _read_table(path)
     if table is None:
+        log.info("solving the BEM on %d frequencies at draft %.3f m (once per draft%s)",
+                 len(frequencies), draft, f"; kept in {cache_dir}" if path is not None else "")
         added, damping, _ = hull_hydrodynamics(hull, draft, frequencies, vcg, rho, g,
                                                panels=panels)
         pairs = [_cleaned(a, b) for a, b in zip(added, damping)]
         table = (np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
-        if len(_TABLES) >= _TABLES_KEPT:
-            _TABLES.pop(next(iter(_TABLES)))
-        _TABLES[key] = table
+        if path is not None:
+            _write_table(path, table)
+    if len(_TABLES) >= _TABLES_KEPT:
+        _TABLES.pop(next(iter(_TABLES)))
+    _TABLES[key] = table
     return table
 
 
-def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=None):
+def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=None,
+                cache_dir=None):
     """The ``RadiationMemory`` of the hull at ``draft`` (whole ship, about G at ``vcg``) from the
     2-D BEM on ``frequencies`` (rad/s; default ``ship.memory.memory_frequencies`` for the
-    waterline beam and the draft)."""
+    waterline beam and the draft); the BEM table kept in ``cache_dir`` when given."""
     if frequencies is None:
         frequencies = default_memory_frequencies(hull_waterline_beam(hull, draft), draft, g)
     frequencies = np.asarray(frequencies, dtype=float)
-    added, damping = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels)
+    added, damping = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels,
+                                        cache_dir)
     return RadiationMemory.from_coefficients(
         frequencies, added, damping,
         source=f"2-D BEM (ship.radiation, {panels} panels) over L = {hull.length:g} m on "
@@ -133,14 +202,44 @@ def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=Non
                "rad/s")
 
 
+# Ships already built in this process (a sweep's points share one): StripShip and its
+# ShipModel are frozen, so the same arguments can hand back the same object.
+_SHIPS = {}
+_SHIPS_KEPT = 8
+
+
 def strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period=10.0,
                       viscous_decrement_per_deg=0.0, carried_mass=0.0, panels=64, rho=1025.0,
-                      g=9.81, radiation="single-period", memory_frequencies=None):
+                      g=9.81, radiation="single-period", memory_frequencies=None,
+                      cache_dir=None):
+    """The ship (mass kg and KG ``vcg`` m without tank water; intact roll period s) with
+    ``carried_mass`` kg of tank water on board, as ``StripShip`` (``_strip_theory_ship``); the
+    same arguments in the same process give the same (immutable) ship without solving again."""
+    frequencies = (None if memory_frequencies is None
+                   else np.asarray(memory_frequencies, dtype=float).tobytes())
+    key = (type(hull).__name__, hull_key(hull), getattr(hull, "rule", ""), float(mass),
+           float(vcg), float(roll_period), float(coefficient_period),
+           float(viscous_decrement_per_deg), float(carried_mass), int(panels), float(rho),
+           float(g), radiation, frequencies)
+    ship = _SHIPS.get(key)
+    if ship is None:
+        ship = _strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period,
+                                  viscous_decrement_per_deg, carried_mass, panels, rho, g,
+                                  radiation, memory_frequencies, cache_dir)
+        if len(_SHIPS) >= _SHIPS_KEPT:
+            _SHIPS.pop(next(iter(_SHIPS)))
+        _SHIPS[key] = ship
+    return ship
+
+
+def _strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period, viscous_decrement_per_deg,
+                       carried_mass, panels, rho, g, radiation, memory_frequencies, cache_dir):
     """The ship (mass kg and KG ``vcg`` m without tank water; intact roll period s) with
     ``carried_mass`` kg of tank water on board, as ``StripShip`` (its excitation table is made
     on demand, ``StripShip.excitation(periods)``). ``radiation``: "single-period" (constant
     coefficients at ``coefficient_period``) or "memory" (the Cummins equation on the frequency
-    table ``memory_frequencies``, rad/s, default ``ship.memory.memory_frequencies``)."""
+    table ``memory_frequencies``, rad/s, default ``ship.memory.memory_frequencies``; its BEM
+    table kept in the folder ``cache_dir`` when given)."""
     if radiation not in ("single-period", "memory"):
         raise HullError(f"radiation = {radiation!r}: must be 'single-period' or 'memory'")
     # The rigid inertia is the ship's own: sized with the intact coefficients at the roll
@@ -171,11 +270,14 @@ def strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period=10.0,
     quadratic = 0.75 * decrement_b * coupled_inertia
 
     draft = hull.draft(mass + carried_mass, rho)
-    if carried_mass or coefficient_period != roll_period:
+    if radiation == "memory":
+        # The coefficient period names only the excitation kept at hand: made on demand.
+        excitation = None
+    elif carried_mass or coefficient_period != roll_period:
         added, damping, excitation = _symmetric_section_coefficients(
             hull, draft, 2.0 * math.pi / coefficient_period, vcg, rho, g, panels)
     if radiation == "memory":
-        memory = ship_memory(hull, draft, vcg, rho, g, panels, memory_frequencies)
+        memory = ship_memory(hull, draft, vcg, rho, g, panels, memory_frequencies, cache_dir)
         model = ShipModel(hull=hull, mass=mass, vcg=vcg, roll_inertia=roll_inertia,
                           roll_quadratic_damping=quadratic, restoring="hull", draft=draft,
                           rho=rho, g=g, memory=memory)

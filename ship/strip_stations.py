@@ -63,11 +63,17 @@ def strip_coefficients(stations, sections, draft, omega, reference_z, rho=1025.0
     added = np.zeros((len(x), n, 3, 3))
     damping = np.zeros((len(x), n, 3, 3))
     excitation = np.zeros((len(x), n, 3), dtype=complex)
+    # Stations with the same polygon (a parallel middle body, the mirrored ends of a fore-aft
+    # symmetric form) share one solve: same input, same numbers, bit for bit.
+    solved = {}
     for k in np.flatnonzero(active):
-        result = section_hydrodynamics(np.asarray(sections[k], dtype=float), draft, omega,
-                                       reference_z, rho, g, panels=panels)
-        added[k], damping[k], excitation[k] = (result.added_mass, result.damping,
-                                               result.excitation)
+        polygon = np.asarray(sections[k], dtype=float)
+        key = polygon.tobytes() + np.int64(polygon.shape[0]).tobytes()
+        if key not in solved:
+            result = section_hydrodynamics(polygon, draft, omega, reference_z, rho, g,
+                                           panels=panels)
+            solved[key] = (result.added_mass, result.damping, result.excitation)
+        added[k], damping[k], excitation[k] = solved[key]
     return StripCoefficients(omega, np.trapezoid(added, x, axis=0),
                              np.trapezoid(damping, x, axis=0),
                              np.trapezoid(excitation, x, axis=0), x[active])
