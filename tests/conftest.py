@@ -1,8 +1,21 @@
 """Shared fixtures. Kernels compile once per session (numba's on-disk cache keeps them between
 sessions); the tanks here are small so the suite stays fast."""
 import math
+import os
+import shutil
+import tempfile
 
 import pytest
+
+
+def pytest_configure(config):
+    """BEM tables of the radiation memory kept for this session only (a temporary folder,
+    inherited by sweep workers, removed at the end), never in the user's cache folder."""
+    if "SLOSHROLL_CACHE_DIR" not in os.environ:
+        folder = tempfile.mkdtemp(prefix="sloshroll-bem-")
+        os.environ["SLOSHROLL_CACHE_DIR"] = folder
+        config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
+
 
 GRAVITY = 9.81
 DEKAT_BREADTH = 31.76      # m, de Kat (1996) compartment width

@@ -124,7 +124,9 @@ def test_killed_run_leaves_no_corrupt_archive(tmp_path):
                                 "--duration", "100000", "-o", str(output)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        deadline = time.time() + 60
+        # Generous: a fresh machine compiles the kernels and solves the hull's BEM table
+        # before the first row (the loop leaves as soon as rows are there).
+        deadline = time.time() + 300
         while time.time() < deadline:
             time.sleep(0.5)
             if partial.exists() and partial.stat().st_size > 50_000:
@@ -273,7 +275,7 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
     process = subprocess.Popen([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-1m",
                                 "--duration", "100000", "-o", str(output)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 90
+    deadline = time.time() + 300
     while time.time() < deadline and not (partial.exists() and partial.stat().st_size > 50_000):
         time.sleep(0.5)
     time.sleep(1.0)
@@ -341,7 +343,9 @@ def test_export_writes_records_as_csv_with_units(tmp_path, capsys):
     assert main(["decay", "dekat-intact", "--duration", "30", "-o", str(archive)]) == 0
     assert main(["export", str(archive), "--csv", str(tmp_path / "csv")]) == 0
     assert "csv: " in capsys.readouterr().out
-    table = pandas.read_csv(tmp_path / "csv" / "d-time.csv", comment="#", header=[0, 1])
+    # round_trip: pandas' default parser may be one unit in the last place off a repr
+    table = pandas.read_csv(tmp_path / "csv" / "d-time.csv", comment="#", header=[0, 1],
+                            float_precision="round_trip")
     assert ("roll", "rad") in table.columns and ("time", "s") in table.columns
     roll = read_archive(archive)["variables"]["roll"]["values"]
     assert np.array_equal(table[("roll", "rad")].to_numpy(), roll)

@@ -97,3 +97,48 @@ def test_radiation_memory_from_the_case():
     assert prepared.strip.radiation == "memory" and model.memory is not None
     assert model.damped_roll_period() == pytest.approx(10.0, rel=1e-3)
     assert math.isfinite(model.roll_inertia)
+
+
+def inline_case(hull_lines):
+    """A ship on the 40 x 12 x 5 m barge (KG 3 m, 984 t, roll period 6 s) with ``hull_lines``."""
+    return ("[ship]\nmass_kg = 984000.0\nvcg_m = 3.0\nroll_period_s = 6.0\n"
+            "radiation = \"single-period\"\npanels = 16\n" + hull_lines)
+
+
+def test_a_hull_given_inline_is_the_offsets_file(tmp_path):
+    """[[ship.stations]] in the case builds the same hull as the offsets file with the same
+    stations (exact: the same numbers), fills length, breadth and depth from it, and survives
+    the resolved case's round trip through TOML."""
+    from ship import builtin_hull
+    from ship.offsets import write_offsets
+    path = tmp_path / "barge.toml"
+    write_offsets(builtin_hull("box-barge"), path)
+    body = path.read_text().split("[[stations]]", 1)[1]
+    inline = parse_case(inline_case("[[ship.stations]]" + body.replace("[[stations]]",
+                                                                      "[[ship.stations]]")))
+    by_file = parse_case(inline_case(f'hull = "{path}"\n'))
+    assert len(inline.hull_stations) == len(builtin_hull("box-barge").stations)
+    assert (inline.ship.length_m, inline.ship.breadth_m, inline.ship.depth_m) == \
+        (by_file.ship.length_m, by_file.ship.breadth_m, by_file.ship.depth_m) == (40.0, 12.0, 5.0)
+    assert parse_case(inline.to_toml()) == inline
+    a, b = prepare(inline).strip.model, prepare(by_file).strip.model
+    assert a.draft == b.draft and a.roll_inertia == b.roll_inertia
+    assert np.array_equal(a.added_mass, b.added_mass)
+
+
+@pytest.mark.parametrize("station, field", [
+    ("x_m = 0.0\ny_m = [0.0, 6.0]\nz_m = [0.0, 0.0]", "ship: stations[0]"),
+    ("x_m = 0.0\ny_m = [0.0, 6.0, 6.0]\nz_m = [0.0, 0.0, 5.0]\ncolour = 1",
+     "ship: stations[0]: unknown key 'colour'"),
+    ("x_m = 0.0\ny_m = [0.0, 6.0, 6.0]", "ship: stations[0].z_m missing"),
+])
+def test_bad_inline_stations_are_one_line(station, field):
+    with pytest.raises(CaseError) as error:
+        parse_case(inline_case("[[ship.stations]]\n" + station + "\n"))
+    assert field in str(error.value) and "\n" not in str(error.value)
+
+
+def test_inline_stations_and_a_hull_name_together_are_refused():
+    with pytest.raises(CaseError, match="either inline"):
+        parse_case(inline_case('hull = "box-barge"\n[[ship.stations]]\nx_m = 0.0\n'
+                               'y_m = [0.0, 6.0, 6.0]\nz_m = [0.0, 0.0, 5.0]\n'))

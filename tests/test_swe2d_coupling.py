@@ -111,7 +111,7 @@ def test_x_uniform_deck_water_reproduces_the_swe1d_coupled_decay(tmp_path):
     assert depth["dims"] == ("time_snapshot", "x", "y") and depth["units"] == "m"
     assert depth["values"].shape == (121, 2, CELLS)             # every 0.5 s, 0 to 60 s
     assert np.ptp(depth["values"], axis=1).max() == 0.0
-    assert np.ptp(depth["values"][-1]) > 1.0
+    assert np.ptp(depth["values"], axis=2).max() > 1.0        # > 1 m across, at some time
     for axis, length in (("x", 82.5), ("y", 31.76)):
         coordinate = data["variables"][axis]
         assert coordinate["units"] == "m" and "ship axes" in coordinate["long_name"]
@@ -175,7 +175,7 @@ def test_cli_decay_and_plot_of_a_swe2d_archive(tmp_path, capsys):
                         (["plot", str(output), "--times", "1,x"], "--times = '1,x'"),
                         (["plot", str(output), "--times", "nan"], "finite"),
                         (["plot", str(output), "--times", ",".join("123456789")], "at most 8"),
-                        (["plot", str(line), "--times", "1"], "needs deck depth snapshots")):
+                        (["plot", str(line), "--times", "5"], "span 0 to 2 s")):
         assert main(argv) == 2
         lines = capsys.readouterr().err.strip().splitlines()
         assert len(lines) == 1 and shown in lines[0], lines

@@ -12,7 +12,10 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
     description = "..."
     [ship]                 # builtin = "dekat-tanker" fills every ship key; any key overrides it;
                            # hull = a built-in hull or an offsets file (its dimensions replace
-                           # length_m, breadth_m, depth_m); radiation = "single-period" | "memory"
+                           # length_m, breadth_m, depth_m); "" is the box of those keys;
+                           # radiation = "memory" (default) | "single-period"
+    [[ship.stations]]      # or the hull inline, one table per station: x_m, y_m = [..],
+                           # z_m = [..] (the section polygon, as an offsets file's)
     [[tanks]]              # zero or more; breadth_m, length_m, height_m, floor_above_keel_m and
                            # fill_depth_m required
     [fluid]                # model, cells, cells_x, cells_y, cfl, sequence_start,
@@ -59,9 +62,14 @@ class CaseError(ValueError):
 
 def _dekat_ship():
     """The built-in de Kat tanker's ship keys, from ship.dekat (one place for its numbers)."""
-    from ship.dekat import BILGE_DECREMENT_N_PER_DEG, PUBLISHED, dekat_hull
-    hull = dekat_hull()
-    return dict(builtin="dekat-tanker", length_m=hull.length,
+    from ship import builtin_hull
+    from ship.dekat import BILGE_DECREMENT_N_PER_DEG, PUBLISHED
+    # The equivalent hull on the published Lpp (ship.seed_hulls: meets Delta, T, B, D and GM
+    # 9.50 m at KG 10.0 m), with radiation memory; the 261.8 m box of earlier releases stays
+    # reachable as hull = "" with length_m = 261.8 (docs/ship-model.md).
+    hull = builtin_hull("dekat-tanker")
+    return dict(builtin="dekat-tanker", hull="dekat-tanker", radiation="memory",
+                length_m=float(hull.length),
                 breadth_m=PUBLISHED["breadth"][0], depth_m=PUBLISHED["depth"][0],
                 bilge_radius_m=0.0, mass_kg=PUBLISHED["displacement"][0],
                 vcg_m=PUBLISHED["vcg"][0], roll_period_s=PUBLISHED["roll_period"][0],
@@ -86,10 +94,10 @@ class ShipCase:
     coefficient_period_s: float = 10.0   # where added mass and damping are evaluated
     viscous_decrement_per_deg: float = 0.0   # Bertin N: half-cycle decrement N phi_m^2 (deg)
     panels: int = 64                     # BEM panels on the wetted section
-    # radiation: "single-period" (added mass and damping at coefficient_period_s) or "memory"
-    # (the Cummins equation: infinite-frequency added mass and retardation functions from the
-    # BEM over a frequency table, ship.memory)
-    radiation: str = "single-period"
+    # radiation: "memory" (the Cummins equation: infinite-frequency added mass and retardation
+    # functions from the BEM over a frequency table, ship.memory) or "single-period" (added mass
+    # and damping at coefficient_period_s)
+    radiation: str = "memory"
     # hull: "" - the box of length_m x breadth_m x depth_m (bilge_radius_m); or a built-in hull
     # (ship.builtin_hull: dekat-tanker, vassalos-roro, wigley, box-barge) or an offsets file
     # (.csv / .toml, ship.read_offsets), whose length, breadth and depth then replace those keys
@@ -221,6 +229,15 @@ class OpeningCase:
 
 
 @dataclass(frozen=True)
+class StationCase:
+    """One station of a hull given inline in the case (``[[ship.stations]]``): its position x
+    (m from amidships, + forward) and the section polygon (y m to port, z m above the keel)."""
+    x_m: float
+    y_m: tuple
+    z_m: tuple
+
+
+@dataclass(frozen=True)
 class Case:
     name: str
     description: str
@@ -233,6 +250,8 @@ class Case:
     flooding: FloodingCase = FloodingCase()
     compartments: tuple = ()
     openings: tuple = ()
+    # [[ship.stations]]: the hull given inline, each a StationCase (x_m, y_m, z_m)
+    hull_stations: tuple = ()
 
     @property
     def floods(self):
@@ -250,6 +269,11 @@ class Case:
                                ("waves", self.waves)):
             lines += ["", f"[{title}]"]
             lines += [f"{key} = {_toml_value(value)}" for key, value in asdict(section).items()]
+            if title == "ship":
+                for station in self.hull_stations:
+                    lines += ["", "[[ship.stations]]"]
+                    lines += [f"{key} = {_toml_value(value)}"
+                              for key, value in asdict(station).items()]
         for tank in self.tanks:
             lines += ["", "[[tanks]]"]
             lines += [f"{key} = {_toml_value(value)}" for key, value in asdict(tank).items()]
@@ -267,6 +291,8 @@ class Case:
 
 
 def _toml_value(value):
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(item) for item in value) + "]"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int):
@@ -650,10 +676,32 @@ def hull_of(name):
         raise CaseError(f"ship.hull = {name!r}: {error}") from None
 
 
-def _hull_dimensions(name, ship_raw):
-    """length_m, breadth_m and depth_m of the hull ``name``; CaseError if the case gives other
-    values for them itself."""
-    hull = hull_of(name)
+def _inline_hull(stations, name):
+    """The StationHull of ``[[ship.stations]]`` (a list of {x_m, y_m, z_m} tables)."""
+    from ship import HullError, StationHull
+    try:
+        return StationHull.from_table(stations, name=name, where="ship")
+    except HullError as error:
+        raise CaseError(str(error)) from None
+
+
+def case_hull(case):
+    """The hull of a case: given inline (``[[ship.stations]]``), named by ``ship.hull`` (built-in
+    or offsets file), or the box of ``ship.length_m`` x ``breadth_m`` x ``depth_m``."""
+    from ship import PrismaticHull
+    s = case.ship
+    if case.hull_stations:
+        return _inline_hull([asdict(station) for station in case.hull_stations], case.name)
+    if s.hull:
+        return hull_of(s.hull)
+    return PrismaticHull.box(length=s.length_m, breadth=s.breadth_m, depth=s.depth_m,
+                             bilge_radius=s.bilge_radius_m)
+
+
+def _hull_dimensions(name, ship_raw, hull=None):
+    """length_m, breadth_m and depth_m of the hull ``name`` (or of ``hull``, given inline);
+    CaseError if the case gives other values for them itself."""
+    hull = hull_of(name) if hull is None else hull
     sections = hull.sections if hasattr(hull, "sections") else [hull.section]
     dimensions = {"length_m": float(hull.length),
                   "breadth_m": float(max(np.ptp(np.asarray(s)[:, 0]) for s in sections)),
@@ -692,7 +740,19 @@ def parse_case(text, source="case"):
             raise CaseError(f"ship.builtin = {builtin!r}: must be one of "
                             f"{', '.join(BUILTIN_SHIPS)}")
         ship_raw = {**BUILTIN_SHIPS[builtin], **ship_raw}
-    if ship_raw.get("hull"):
+    stations = ship_raw.pop("stations", None)
+    hull_stations = ()
+    if stations is not None:
+        if ship_raw.get("hull"):
+            raise CaseError(f"ship.stations: given with ship.hull = {ship_raw['hull']!r}: give "
+                            "the hull either inline ([[ship.stations]]) or by name, not both")
+        name = raw.get("name", Path(source).stem)
+        hull = _inline_hull(stations, name if isinstance(name, str) else "inline")
+        hull_stations = tuple(StationCase(float(x), tuple(float(v) for v in section[:, 0]),
+                                          tuple(float(v) for v in section[:, 1]))
+                              for x, section in zip(hull.stations, hull.sections))
+        ship_raw = {**ship_raw, **_hull_dimensions("inline", ship_raw, hull)}
+    elif ship_raw.get("hull"):
         ship_raw = {**ship_raw, **_hull_dimensions(ship_raw["hull"], ship_raw)}
     tanks_raw = raw.get("tanks", [])
     if not isinstance(tanks_raw, list):
@@ -718,6 +778,7 @@ def parse_case(text, source="case"):
         openings=_array(_discharge_presets_resolved(raw), "openings", OpeningCase,
                         ("name", "first", "second", "plane", "center_y_m",
                          "center_z_above_keel_m")),
+        hull_stations=hull_stations,
     )
     return _validate(case)
 

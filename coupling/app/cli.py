@@ -648,6 +648,8 @@ def _plot(args):
 
 def main(argv=None):
     logging.basicConfig(level=logging.WARNING, format="sloshroll: %(levelname)s: %(message)s")
+    # The one long silent step before a run starts: the hull's BEM table (once per draft).
+    logging.getLogger("ship.strip").setLevel(logging.INFO)
     try:
         args = _parser().parse_args(argv)
         if args.command is None:

@@ -17,6 +17,7 @@ from ship import builtin_hull
 from ship.seed_hulls import DESIGN_CONDITIONS
 
 from coupling.flooding.geometry import box_level, box_water
+from coupling.app.cases import case_hull
 
 logger = logging.getLogger(__name__)
 
@@ -137,21 +138,6 @@ class CaseReportError(ValueError):
     """A case this report cannot take (its ship held fixed): the message says why."""
 
 
-def _case_hull(case):
-    """The case's hull as the runs build it (``coupling.app.cases.case_hull`` when there, else
-    ship.hull named, or the box of the ship keys)."""
-    try:
-        from coupling.app.cases import case_hull
-    except ImportError:
-        from coupling.app.cases import hull_of
-        from ship import PrismaticHull
-        s = case.ship
-        return hull_of(s.hull) if s.hull else PrismaticHull.box(
-            length=s.length_m, breadth=s.breadth_m, depth=s.depth_m,
-            bilge_radius=s.bilge_radius_m)
-    return case_hull(case)
-
-
 def _free_trim_hull(hull, case):
     """A hull with ``floating_position`` (free trim and sinkage at any heel, off-centre G): the
     StationHull itself, or a prism as two identical stations (exact)."""
@@ -256,7 +242,7 @@ def case_report(case, drafts=None, rho=RHO_SEA, heels_deg=GZ_HEELS_DEG):
     if case.ship_fixed:
         raise CaseReportError(f"case {case.name!r}: its ship is held fixed (flooding.ship_motion "
                               "= \"fixed\"): no floating ship to report")
-    hull, notes = _free_trim_hull(_case_hull(case), case)
+    hull, notes = _free_trim_hull(case_hull(case), case)
     ship_mass, kg = float(case.ship.mass_kg), float(case.ship.vcg_m)
     water_mass = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m
                      for t in case.tanks)

@@ -48,7 +48,11 @@ def rao_point(case_toml, period, wave_height, block_periods=10, min_periods=20,
         raise ValueError(f"min_periods = {min_periods}, max_periods = {max_periods}: the "
                          "steady-state check needs min_periods >= 10 (two five-period windows) "
                          "and max_periods >= min_periods")
-    case = with_overrides(parse_case(case_toml), ship__coefficient_period_s=float(period))
+    case = parse_case(case_toml)
+    if case.ship.radiation == "single-period":
+        # Constant coefficients: taken at the wave period of each point. With radiation memory
+        # the ship is the same at every period (one build per process serves the sweep).
+        case = with_overrides(case, ship__coefficient_period_s=float(period))
     # The solver's one-off warnings (volume correction, fill ratio) would repeat for every
     # period of a sweep; the row records the volume correction instead, and the level is
     # restored afterwards.

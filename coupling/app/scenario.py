@@ -16,11 +16,13 @@ attributes of the archive (``STATISTICS_ATTRIBUTES``) and in ``RunResult.statist
 """
 import logging
 import math
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from ship import PrismaticHull, Sea, ShipState, WaveForcing, analyse_decay
+from ship import Sea, ShipState, WaveForcing, analyse_decay
 from ship.statistics import (SIGNIFICANT_FRACTION, TRANSIENT_FRACTION, TRANSIENT_PERIODS,
                              response_statistics)
 from ship.strip import strip_theory_ship
@@ -28,7 +30,7 @@ from sloshing import Glimm1D, Glimm2D
 
 from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels, Snapshots,
                       Variable, abandon_status)
-from coupling.app.cases import SEA_NAME, CaseError, hull_of, with_overrides
+from coupling.app.cases import SEA_NAME, CaseError, case_hull, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
 from coupling.dynamics.fluids import Tank, make_fluid
@@ -202,19 +204,33 @@ def trim_stiffness(model):
     return model.displacement * model.g * upright["GML"]
 
 
+CACHE_VARIABLE = "SLOSHROLL_CACHE_DIR"
+
+
+def bem_cache_dir(environ=None):
+    """The folder where the ship's BEM tables are kept between runs (``ship.strip``): the
+    environment's SLOSHROLL_CACHE_DIR, else $XDG_CACHE_HOME/sloshroll, else ~/.cache/sloshroll;
+    None (nothing kept) when SLOSHROLL_CACHE_DIR is set but empty."""
+    environ = os.environ if environ is None else environ
+    if CACHE_VARIABLE in environ:
+        return Path(environ[CACHE_VARIABLE]) if environ[CACHE_VARIABLE] else None
+    base = environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "sloshroll"
+
+
 def prepare(case):
     """The ship (its own mass, the tank and flood water carried at the loaded draft) and its
     tanks; for a fixed ship (flooding rig) no ship model (``strip`` None)."""
     s = case.ship
-    hull = hull_of(s.hull) if s.hull else PrismaticHull.box(
-        length=s.length_m, breadth=s.breadth_m, depth=s.depth_m, bilge_radius=s.bilge_radius_m)
+    hull = case_hull(case)
     tanks = tanks_of(case)
     if case.ship_fixed:
         return Prepared(case, None, tanks)
     carried = sum(t.mass for t in tanks) + initial_flood_mass(case)
     strip = strip_theory_ship(hull, s.mass_kg, s.vcg_m, s.roll_period_s, s.coefficient_period_s,
                               s.viscous_decrement_per_deg, carried_mass=carried, panels=s.panels,
-                              rho=RHO_SEA, g=GRAVITY, radiation=s.radiation)
+                              rho=RHO_SEA, g=GRAVITY, radiation=s.radiation,
+                              cache_dir=bem_cache_dir() if s.radiation == "memory" else None)
     return Prepared(case, strip, tanks)
 
 
