@@ -24,9 +24,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", default="validation/output/dekat_decays")
     parser.add_argument("--duration", type=float, default=300.0, help="s (default 300)")
+    parser.add_argument("--radiation", choices=("memory", "single-period"), default=None,
+                        help="the ship's radiation model (default: the cases', memory)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
-    rows = run_decays(Path(args.output), DECAY_RUNS, args.duration)
+    rows = run_decays(Path(args.output), DECAY_RUNS, args.duration, radiation=args.radiation)
     print(f"{'case':13s} {'model':13s} {'period s':>9s} {'first periods s':>24s} "
           f"{'amp 2 cyc deg':>13s} {'a':>7s} {'b 1/rad':>8s}")
     for row in rows:

@@ -23,9 +23,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", default="validation/output/dekat_raos")
     parser.add_argument("--workers", type=int, default=None, help="default: all cores")
+    parser.add_argument("--radiation", choices=("memory", "single-period"), default=None,
+                        help="the ship's radiation model (default: the cases', memory)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s: %(message)s")
-    results = run_raos(Path(args.output), RAO_RUNS, workers=args.workers)
+    results = run_raos(Path(args.output), RAO_RUNS, workers=args.workers, radiation=args.radiation)
     print(f"{'case':13s} {'model':13s} {'H m':>4s} {'peak roll deg/m':>15s} {'at s':>6s} "
           f"{'mean heave 8-12 s':>17s} {'failed':>6s}")
     for (name, model, height), rows in results.items():

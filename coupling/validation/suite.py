@@ -69,15 +69,16 @@ KNOWN_16M_PERIOD = "validation/README.md, de Kat roll decays"
 
 
 # ---- decays ---------------------------------------------------------------------------------
-def run_decays(folder, runs=DECAY_RUNS, duration=300.0):
-    """Decays from 10 deg: one archive per run in ``folder`` and summary.json; returns rows."""
+def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None):
+    """Decays from 10 deg: one archive per run in ``folder`` and summary.json; returns rows.
+    ``radiation``: the ship's radiation model ("memory", "single-period"), None the case's."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     summary = []
     for name, models in runs.items():
         for model in models:
             case = with_overrides(load_case(name), fluid__model=model,
-                                  decay__duration_s=duration)
+                                  decay__duration_s=duration, ship__radiation=radiation)
             output = folder / f"{name}-{model}-decay.h5"
             result = run_decay(case, output)
             row = {"case": name, "model": model, "archive": output.name,
@@ -148,8 +149,10 @@ def decay_checks(rows):
 
 # ---- RAOs -----------------------------------------------------------------------------------
 def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
-             heights=(2.0, 3.0), workers=None, refine=True, quick_options=None):
-    """RAO sweeps, one archive per case x model x wave height; returns {key: rows}."""
+             heights=(2.0, 3.0), workers=None, refine=True, quick_options=None,
+             radiation=None):
+    """RAO sweeps, one archive per case x model x wave height; returns {key: rows}.
+    ``radiation``: the ship's radiation model ("memory", "single-period"), None the case's."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     results = {}
@@ -157,7 +160,7 @@ def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
         for model in models:
             for height in heights:
                 case = with_overrides(load_case(name), fluid__model=model,
-                                      waves__height_m=height)
+                                      waves__height_m=height, ship__radiation=radiation)
                 output = folder / f"{name}-{model}-H{height:g}-rao.h5"
                 rows = run_sweep(rao_point_function(case, height, **(quick_options or {})),
                                  list(periods), output, variables=SWEEP_VARIABLES,
