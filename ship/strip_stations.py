@@ -18,6 +18,7 @@ trapezoid panel at each end).
 from dataclasses import dataclass
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from .radiation import section_hydrodynamics
 
@@ -82,7 +83,14 @@ def strip_coefficients(stations, sections, draft, omega, reference_z, rho=1025.0
 def hull_hydrodynamics(hull, draft, omega, reference_z, rho=1025.0, g=9.81, panels=64):
     """Whole-ship (added mass (n, 3, 3), damping (n, 3, 3), excitation (n, 3) complex) at the
     frequencies ``omega``: a prism's one section times its length, or strip theory over a
-    ``StationHull``'s stations (``strip_coefficients``)."""
+    ``StationHull``'s stations (``strip_coefficients``). Solved with one BLAS thread: a
+    multithreaded LAPACK solve rounds differently with the thread count, and these numbers are
+    kept (BEM tables on disk) and must be the same bits wherever they were computed."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _hull_hydrodynamics(hull, draft, omega, reference_z, rho, g, panels)
+
+
+def _hull_hydrodynamics(hull, draft, omega, reference_z, rho, g, panels):
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if hasattr(hull, "stations"):
         strips = strip_coefficients(hull.stations, hull.sections, draft, omega, reference_z,
