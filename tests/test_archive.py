@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from coupling.results import archive as archive_module
-from coupling.results.archive import (PERIOD_DIMENSION, RAO_VARIABLES, TIME_DIMENSION, TIME_VARIABLES,
-                              ArchiveError, ArchiveWriter, Axis, Snapshots, Variable,
-                              read_archive)
+from coupling.results.archive import (PERIOD_DIMENSION, RAO_VARIABLES, TIME_DIMENSION,
+                                      TIME_VARIABLES, ArchiveError, ArchiveWriter, Axis, Snapshots,
+                                      Variable, read_archive)
 
 CASE = 'name = "dekat-4m"\n[compartment]\nfill_depth = 4.0\n'
 REPO = Path(__file__).resolve().parents[1]

@@ -17,8 +17,8 @@ from coupling.results.archive import ArchiveError
 from coupling.app.cases import CaseError, builtin_cases, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.app.sweep import SweepError
-from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, forced_roll_run, linear_first_mode_period,
-                          swe_first_mode_period)
+from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, forced_roll_run,
+                                           linear_first_mode_period, swe_first_mode_period)
 
 EXIT_BAD_INPUT = 2
 

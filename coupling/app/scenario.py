@@ -28,14 +28,14 @@ from ship.statistics import (SIGNIFICANT_FRACTION, TRANSIENT_FRACTION, TRANSIENT
 from ship.strip import strip_theory_ship
 from sloshing import Glimm1D, Glimm2D
 
-from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels, Snapshots,
-                      Variable, abandon_status)
+from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels,
+                                      Snapshots, Variable, abandon_status)
 from coupling.app.cases import SEA_NAME, CaseError, case_hull, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
 from coupling.dynamics.fluids import Tank, make_fluid
-from coupling.flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater, Opening,
-                       Pose, Shape, SweCompartment)
+from coupling.flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater,
+                               Opening, Pose, Shape, SweCompartment)
 
 logger = logging.getLogger(__name__)
 

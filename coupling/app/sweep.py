@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from coupling.results.archive import (PARTIAL_SUFFIX, PERIOD_DIMENSION, RESERVED_ATTRIBUTES, ArchiveError,
-                      ArchiveWriter, abandon_status, read_archive)
+from coupling.results.archive import (PARTIAL_SUFFIX, PERIOD_DIMENSION, RESERVED_ATTRIBUTES,
+                                      ArchiveError, ArchiveWriter, abandon_status, read_archive)
 
 logger = logging.getLogger(__name__)
 

@@ -42,7 +42,8 @@ from ship.dynamics import HEAVE, ROLL, SWAY
 
 from sloshing import TankMotion
 
-from coupling.dynamics.fluids import point_energy, rigid_mass_matrix, rigid_static_loads, ship_to_earth
+from coupling.dynamics.fluids import (point_energy, rigid_mass_matrix, rigid_static_loads,
+                                      ship_to_earth)
 from .compartments import is_shallow_water
 from .graph import FloodingStopped, Pose
 
