@@ -44,8 +44,8 @@ built-in case ``dekat-1m`` (swe1d, inviscid) gives 9.7-10.0 s from the first cyc
     = 199,914 t and its own KG is (202,600 t x 10 m - 2,686 t x 5.7 m) / 199,914 t = 10.058 m
     (water centroid 5.2 + 0.5 m above the keel); the loaded ship floats at 16.00 m. The ship's
     roll inertia is sized, as the library does, for the 10 s intact period of the ship without
-    the water (the water, frozen, would add about 1 % to it). Built with the existing case keys
-    (ship.mass_kg, ship.vcg_m) through ``with_overrides``; no library option is needed.
+    the water (the water, frozen, would add about 1 % to it). The case key
+    ship.loading = "water-included" (``coupling.app.cases.own_mass_and_kg``).
 
 For every run: the periods of cycles 1 and 2 (release to the second positive extremum, and the
 next full cycle, from the half-cycle peaks of ``ship.analyse_decay``), the mean period of cycles
@@ -90,15 +90,10 @@ LATER_CYCLES = (3, 6)                      # the "later" cycles averaged, 1-base
 
 
 def water_included(case):
-    """(b): the case's ship mass and KG taken as those of the loaded ship with its water counted
-    as solid; returns the case with the ship's own mass and KG, and the water mass (kg)."""
-    ship = case.ship
+    """(b): the case read with ship.loading = "water-included" (its mass and KG those of the
+    loaded ship with the water counted as solid); returns that case and the water mass (kg)."""
     water = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m for t in case.tanks)
-    moment = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m
-                 * (t.floor_above_keel_m + 0.5 * t.fill_depth_m) for t in case.tanks)
-    own = ship.mass_kg - water
-    vcg = (ship.mass_kg * ship.vcg_m - moment) / own
-    return with_overrides(case, ship__mass_kg=own, ship__vcg_m=vcg), water
+    return with_overrides(case, ship__loading="water-included"), water
 
 
 def loading_lines(label, case):
@@ -109,7 +104,7 @@ def loading_lines(label, case):
     tanks = prepared.tanks
     water = sum(t.mass for t in tanks)
     total = model.mass + water
-    keel_g = case.ship.vcg_m
+    keel_g = model.vcg                 # the ship's own KG
     kg = (model.mass * keel_g + sum(t.mass * (keel_g + t.floor_z + 0.5 * t.fill_depth)
                                     for t in tanks)) / total
     upright = model.hull.upright(total, kg)

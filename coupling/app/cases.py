@@ -98,6 +98,11 @@ class ShipCase:
     # functions from the BEM over a frequency table, ship.memory) or "single-period" (added mass
     # and damping at coefficient_period_s)
     radiation: str = "memory"
+    # loading: what mass_kg and vcg_m describe. "water-added": the ship without its tank water,
+    # which comes on top (the loaded ship floats deeper); "water-included": the loaded ship
+    # with its tank water counted as solid at the centroid of its upright volume, so the
+    # ship's own mass and KG are what is left when that water is taken out (own_mass_and_kg)
+    loading: str = "water-added"
     # hull: "" - the box of length_m x breadth_m x depth_m (bilge_radius_m); or a built-in hull
     # (ship.builtin_hull: dekat-tanker, vassalos-roro, wigley, box-barge) or an offsets file
     # (.csv / .toml, ship.read_offsets), whose length, breadth and depth then replace those keys
@@ -183,6 +188,7 @@ DISCHARGE_PRESETS = {"inflow-only": 1.4, "both-sides": 0.8, "away-from-waves": 1
                      "bucket-type-1": 0.694}
 COMPARTMENT_MODELS = ("quasi-static", "swe1d", "swe2d")
 RADIATION_MODELS = ("single-period", "memory")
+LOADING_CONDITIONS = ("water-added", "water-included")
 
 
 @dataclass(frozen=True)
@@ -369,6 +375,9 @@ def _validate(case):
     _require(ship.viscous_decrement_per_deg >= 0.0, "ship.viscous_decrement_per_deg",
              ship.viscous_decrement_per_deg, "1/deg", "must be >= 0")
     _require(16 <= ship.panels <= 400, "ship.panels", ship.panels, "", "must lie in 16..400")
+    if ship.loading not in LOADING_CONDITIONS:
+        raise CaseError(f"ship.loading = {ship.loading!r}: must be one of "
+                        f"{', '.join(LOADING_CONDITIONS)}")
     if ship.radiation not in RADIATION_MODELS:
         raise CaseError(f"ship.radiation = {ship.radiation!r}: must be one of "
                         f"{', '.join(RADIATION_MODELS)}")
@@ -478,6 +487,8 @@ def _validate(case):
                  f"{JONSWAP_MIN_COMPONENTS}, and the jitter inside each bin adds no frequencies)")
     _validate_flooding(case)
     _validate_no_overlap(case)
+    if dynamic and ship.loading == "water-included":
+        own_mass_and_kg(case)               # the ship left when the water is taken out
     return case
 
 
@@ -661,6 +672,27 @@ def _validate_opening(where, o, compartments, to_sea, ship):
             raise CaseError(f"{where}.{key} = {position:g} m: an opening to the sea must lie on "
                             f"the hull ({hull_axis} = {hull[hull_axis][0]:g} or "
                             f"{hull[hull_axis][1]:g} m)")
+
+
+def own_mass_and_kg(case):
+    """(mass kg, KG m) of the ship without its tank water, from ``ship.mass_kg`` and
+    ``ship.vcg_m`` as ``ship.loading`` reads them: as they are ("water-added"), or with the tank
+    water - solid, at the centroid of its upright volume - taken out ("water-included")."""
+    s = case.ship
+    if s.loading == "water-added" or not case.tanks:
+        return s.mass_kg, s.vcg_m
+    masses = [t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m for t in case.tanks]
+    heights = [t.floor_above_keel_m + 0.5 * t.fill_depth_m for t in case.tanks]
+    own = s.mass_kg - sum(masses)
+    if not own > 0.0:
+        raise CaseError(f"ship.mass_kg = {s.mass_kg:g} kg: with ship.loading = "
+                        f"'water-included' it must exceed the tank water ({sum(masses):g} kg)")
+    kg = (s.mass_kg * s.vcg_m - sum(m * z for m, z in zip(masses, heights))) / own
+    if not 0.0 < kg < s.depth_m:
+        raise CaseError(f"ship.vcg_m = {s.vcg_m:g} m: with ship.loading = 'water-included' the "
+                        f"ship's own KG would be {kg:.4g} m, outside the hull (0 to "
+                        f"{s.depth_m:g} m)")
+    return own, kg
 
 
 def hull_of(name):

@@ -17,7 +17,7 @@ from ship import builtin_hull
 from ship.seed_hulls import DESIGN_CONDITIONS
 
 from coupling.flooding.geometry import box_level, box_water
-from coupling.app.cases import case_hull
+from coupling.app.cases import case_hull, own_mass_and_kg
 
 logger = logging.getLogger(__name__)
 
@@ -243,7 +243,7 @@ def case_report(case, drafts=None, rho=RHO_SEA, heels_deg=GZ_HEELS_DEG):
         raise CaseReportError(f"case {case.name!r}: its ship is held fixed (flooding.ship_motion "
                               "= \"fixed\"): no floating ship to report")
     hull, notes = _free_trim_hull(case_hull(case), case)
-    ship_mass, kg = float(case.ship.mass_kg), float(case.ship.vcg_m)
+    ship_mass, kg = (float(v) for v in own_mass_and_kg(case))
     water_mass = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m
                      for t in case.tanks)
     mass = ship_mass + water_mass
@@ -296,7 +296,8 @@ def case_lines(report):
     """The case report as text lines (units in every column)."""
     case, loadings = report["case"], report["loadings"]
     lines = [f"case {case.name}: ship {report['loadings']['ship']['mass'] / 1e3:,.0f} t, KG "
-             f"{case.ship.vcg_m:.3f} m (without its tank water), G {_clean(report['lcg']):+.3f} m "
+             f"{report['loadings']['ship']['kg']:.3f} m (without its tank water; ship.loading "
+             f"{case.ship.loading}), G {_clean(report['lcg']):+.3f} m "
              "from "
              "amidships (the loaded ship's LCB: it floats at even keel)"]
     lines += [f"  {line}" for line in report["notes"]]

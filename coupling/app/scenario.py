@@ -30,7 +30,7 @@ from sloshing import Glimm1D, Glimm2D
 
 from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels,
                                       Snapshots, Variable, abandon_status)
-from coupling.app.cases import SEA_NAME, CaseError, case_hull, with_overrides
+from coupling.app.cases import SEA_NAME, CaseError, case_hull, own_mass_and_kg, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
 from coupling.dynamics.fluids import Tank, make_fluid
@@ -227,7 +227,8 @@ def prepare(case):
     if case.ship_fixed:
         return Prepared(case, None, tanks)
     carried = sum(t.mass for t in tanks) + initial_flood_mass(case)
-    strip = strip_theory_ship(hull, s.mass_kg, s.vcg_m, s.roll_period_s, s.coefficient_period_s,
+    mass, vcg = own_mass_and_kg(case)
+    strip = strip_theory_ship(hull, mass, vcg, s.roll_period_s, s.coefficient_period_s,
                               s.viscous_decrement_per_deg, carried_mass=carried, panels=s.panels,
                               rho=RHO_SEA, g=GRAVITY, radiation=s.radiation,
                               cache_dir=bem_cache_dir() if s.radiation == "memory" else None)
