@@ -11,12 +11,16 @@ What is taken as published (de Kat 1996):
     intact natural roll period 10 s.
 
 What is assumed (source in the table below the code):
-* the hull is the equivalent prismatic box of the same displacement at the same draft:
-  L_eq = displacement volume / (B T) = 261.8 m (validation README), square bilges. Its GM is
-  9.60 m (KB 8.00 + BM 11.61 - KG 10.0), 1 % above the published 9.50 m: a real hull's fine ends
-  carry less waterplane inertia than a box of the same volume. KG is kept as published rather
-  than GM, because the water's moments act about G; the 1 % in GM moves the small-angle period
-  by 0.5 %, which the inertia absorbs (next point);
+* the hull: the built-in case ship (coupling's ``dekat-tanker``) sails on the equivalent hull
+  from offsets, ``ship.builtin_hull("dekat-tanker")`` (``ship.seed_hulls``: the published Lpp,
+  B, D and T, two form parameters solved so that the offsets meet the published displacement
+  and KM 19.50 m, hence GM 9.50 m at KG 10.0 m; Cb 0.8437 against "about 0.84" published),
+  with radiation memory. ``dekat_hull`` and ``dekat_tanker`` below keep the earlier equivalent
+  prismatic box of the same displacement at the same draft, L_eq = displacement volume / (B T)
+  = 261.8 m, square bilges, for comparison and for fast tests. The box's GM is 9.60 m (KB 8.00
+  + BM 11.61 - KG 10.0), 1 % above the published 9.50 m: a real hull's fine ends carry less
+  waterplane inertia than a box of the same volume. KG is kept as published rather than GM,
+  because the water's moments act about G;
 * the roll inertia (rigid body, about G) is whatever gives the published 10 s intact period with
   the model's own GM and its sway-roll coupled added inertia: with sway free,
   I + A44 - A24^2 / (m + A22) = Delta g GM (T_roll / 2 pi)^2;

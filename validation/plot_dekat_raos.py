@@ -11,7 +11,7 @@ import argparse
 import json
 from pathlib import Path
 
-from coupling.validation.figures import rao_figure
+from coupling.validation.figures import rao_figure, ship_description
 
 
 def main():
@@ -21,7 +21,9 @@ def main():
     args = parser.parse_args()
     table = json.loads((Path(args.input) / "rao_summary.json").read_text())
     results = {(t["case"], t["model"], t["wave_height_m"]): t["rows"] for t in table}
-    print(f"figure: {rao_figure(results, args.output)}")
+    archives = sorted(Path(args.input).glob("*-rao.h5"))
+    ship = ship_description(archives[0]) if archives else ""
+    print(f"figure: {rao_figure(results, args.output, ship=ship)}")
 
 
 if __name__ == "__main__":

@@ -5,11 +5,14 @@ Reference: de Kat (1996), MARIN tanker model tests (validation README). Observat
 intact decay well predicted, period ~10 s; 16 m: natural period ~1 s longer than intact, no
 sloshing; 1 m: monotonic decay, the period falling from ~11 s toward 10 s, more damping than the
 quasi-static model gives; 4 m: very fast decay over the first two cycles, then beat-type
-behaviour, the period growing after the first cycle. One set of ship damping coefficients for
-every fill (the built-in dekat-tanker), never tuned per case.
+behaviour, the period growing after the first cycle. One ship for every fill (the built-in
+dekat-tanker: the 310.2 m equivalent hull from offsets, radiation memory), never tuned per case.
 
-Cost: 13 runs of 300 s simulated, about 30 s on one core.
+Cost: 13 runs of 300 s simulated, 36 s on one core (measured) once the hull's BEM tables for the
+four loaded drafts are cached; about 20 s more per draft the first time.
 Run:  python validation/run_dekat_decays.py [-o validation/output/dekat_decays]
+      [--radiation single-period]   (memory, the cases' default, otherwise)
+      [--loading water-included]    (water-added, the cases' default, otherwise)
 Then: python validation/plot_dekat_decays.py [-i validation/output/dekat_decays]
 It writes one archive per run (CASE-MODEL-decay.h5) and summary.json, and prints the table.
 """
@@ -26,9 +29,13 @@ def main():
     parser.add_argument("--duration", type=float, default=300.0, help="s (default 300)")
     parser.add_argument("--radiation", choices=("memory", "single-period"), default=None,
                         help="the ship's radiation model (default: the cases', memory)")
+    parser.add_argument("--loading", choices=("water-added", "water-included"), default=None,
+                        help="what the published 202,600 t and KG 10 m describe (default: the "
+                             "cases', water-added: the ship without its tank water)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
-    rows = run_decays(Path(args.output), DECAY_RUNS, args.duration, radiation=args.radiation)
+    rows = run_decays(Path(args.output), DECAY_RUNS, args.duration,
+                      radiation=args.radiation, loading=args.loading)
     print(f"{'case':13s} {'model':13s} {'period s':>9s} {'first periods s':>24s} "
           f"{'amp 2 cyc deg':>13s} {'a':>7s} {'b 1/rad':>8s}")
     for row in rows:

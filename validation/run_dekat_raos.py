@@ -7,8 +7,11 @@ acts as a well-tuned anti-roll tank over the whole range; heave RAO predicted we
 fills, heave falling as the fluid mass grows. Every period is run from rest until the roll
 amplitude of the last two five-period windows agrees within 1 % (at most 80 periods); the grid
 (0.25 s) is bisected around each roll peak.
-Cost: about 250 coupled runs, 5-10 minutes on two cores.
+Cost: about 250 coupled runs, 10 minutes on two cores (measured), plus about 20 s per loaded
+draft the first time, to solve and cache the hull's BEM tables.
 Run:  python validation/run_dekat_raos.py [-o validation/output/dekat_raos] [--workers N]
+      [--radiation single-period]   (memory, the cases' default, otherwise)
+      [--loading water-included]    (water-added, the cases' default, otherwise)
 Then: python validation/plot_dekat_raos.py [-i validation/output/dekat_raos]
 Rerunning resumes: finished periods are kept.
 """
@@ -25,9 +28,13 @@ def main():
     parser.add_argument("--workers", type=int, default=None, help="default: all cores")
     parser.add_argument("--radiation", choices=("memory", "single-period"), default=None,
                         help="the ship's radiation model (default: the cases', memory)")
+    parser.add_argument("--loading", choices=("water-added", "water-included"), default=None,
+                        help="what the published 202,600 t and KG 10 m describe (default: the "
+                             "cases', water-added: the ship without its tank water)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s: %(message)s")
-    results = run_raos(Path(args.output), RAO_RUNS, workers=args.workers, radiation=args.radiation)
+    results = run_raos(Path(args.output), RAO_RUNS, workers=args.workers,
+                       radiation=args.radiation, loading=args.loading)
     print(f"{'case':13s} {'model':13s} {'H m':>4s} {'peak roll deg/m':>15s} {'at s':>6s} "
           f"{'mean heave 8-12 s':>17s} {'failed':>6s}")
     for (name, model, height), rows in results.items():

@@ -26,6 +26,22 @@ FILL_COLOURS = {"dekat-intact": "black", "dekat-1m": "tab:orange", "dekat-4m": "
                 "dekat-16m": "tab:purple"}
 
 
+def ship_description(archive):
+    """One line naming the ship model of a run from its archive's resolved case: the hull and
+    the radiation model ("" if the archive holds no case)."""
+    import tomllib
+    text = read_archive(archive)["attributes"].get("case", "")
+    if not text:
+        return ""
+    ship = tomllib.loads(text).get("ship", {})
+    nan = float("nan")
+    hull = (f"hull {ship['hull']!r} from offsets" if ship.get("hull") else
+            f"box {ship.get('length_m', nan):g} m x {ship.get('breadth_m', nan):g} m")
+    radiation = ship.get("radiation", "single-period")
+    return (f"ship: {hull}, radiation "
+            + ("memory (Cummins)" if radiation == "memory" else "at a single period"))
+
+
 def decay_figure(folder, output, dpi=70):
     """Roll against time per fill and model, and the period of each cycle."""
     folder = Path(folder)
@@ -56,13 +72,15 @@ def decay_figure(folder, output, dpi=70):
         ax_period.grid(alpha=0.3)
     axes[-1][0].set_xlabel("time (s)")
     axes[-1][1].set_xlabel("cycle")
-    figure.suptitle("de Kat (1996) tanker, roll decay from 10 deg, coupled sway-heave-roll",
-                    fontsize=11)
+    ship = ship_description(folder / summary[0]["archive"]) if summary else ""
+    figure.suptitle("de Kat (1996) tanker, roll decay from 10 deg, coupled sway-heave-roll"
+                    + (f"\n{ship}" if ship else ""), fontsize=11)
     return _save(figure, output, dpi)
 
 
-def rao_figure(results, output, dpi=70):
-    """Roll and heave RAOs against period, one column per wave height."""
+def rao_figure(results, output, dpi=70, ship=""):
+    """Roll and heave RAOs against period, one column per wave height; ``ship`` a line naming
+    the ship model (``ship_description``)."""
     heights = sorted({k[2] for k in results})
     figure, axes = plt.subplots(2, len(heights), figsize=(6.5 * len(heights), 7.5),
                                 squeeze=False, sharex=True)
@@ -86,7 +104,8 @@ def rao_figure(results, output, dpi=70):
         for ax in axes[:, column]:
             ax.grid(alpha=0.3)
         axes[0][column].legend(fontsize=7)
-    figure.suptitle("de Kat (1996) tanker in regular beam waves\n" + RAO_OBSERVED, fontsize=9)
+    figure.suptitle("de Kat (1996) tanker in regular beam waves" + (f", {ship}" if ship else "")
+                    + "\n" + RAO_OBSERVED, fontsize=9)
     return _save(figure, output, dpi)
 
 

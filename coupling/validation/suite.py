@@ -22,7 +22,8 @@ import numpy as np
 from sloshing import Glimm1D
 
 from coupling.app.cases import load_case, with_overrides
-from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, linear_first_mode_period, swe_first_mode_period
+from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, linear_first_mode_period,
+                                           swe_first_mode_period)
 from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
 from coupling.app.scenario import amplitude_after_cycles, run_decay
 from coupling.app.sweep import run_sweep
@@ -69,16 +70,18 @@ KNOWN_16M_PERIOD = "validation/README.md, de Kat roll decays"
 
 
 # ---- decays ---------------------------------------------------------------------------------
-def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None):
+def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None, loading=None):
     """Decays from 10 deg: one archive per run in ``folder`` and summary.json; returns rows.
-    ``radiation``: the ship's radiation model ("memory", "single-period"), None the case's."""
+    ``radiation``: the ship's radiation model ("memory", "single-period"), ``loading`` its
+    loading condition ("water-added", "water-included"); None: the case's."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     summary = []
     for name, models in runs.items():
         for model in models:
             case = with_overrides(load_case(name), fluid__model=model,
-                                  decay__duration_s=duration, ship__radiation=radiation)
+                                  decay__duration_s=duration, ship__radiation=radiation,
+                                  ship__loading=loading)
             output = folder / f"{name}-{model}-decay.h5"
             result = run_decay(case, output)
             row = {"case": name, "model": model, "archive": output.name,
@@ -150,9 +153,10 @@ def decay_checks(rows):
 # ---- RAOs -----------------------------------------------------------------------------------
 def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
              heights=(2.0, 3.0), workers=None, refine=True, quick_options=None,
-             radiation=None):
+             radiation=None, loading=None):
     """RAO sweeps, one archive per case x model x wave height; returns {key: rows}.
-    ``radiation``: the ship's radiation model ("memory", "single-period"), None the case's."""
+    ``radiation``: the ship's radiation model ("memory", "single-period"), ``loading`` its
+    loading condition ("water-added", "water-included"); None: the case's."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     results = {}
@@ -160,7 +164,8 @@ def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
         for model in models:
             for height in heights:
                 case = with_overrides(load_case(name), fluid__model=model,
-                                      waves__height_m=height, ship__radiation=radiation)
+                                      waves__height_m=height, ship__radiation=radiation,
+                                      ship__loading=loading)
                 output = folder / f"{name}-{model}-H{height:g}-rao.h5"
                 rows = run_sweep(rao_point_function(case, height, **(quick_options or {})),
                                  list(periods), output, variables=SWEEP_VARIABLES,
@@ -269,7 +274,8 @@ def sloshing_checks(rows):
 # ---- everything -----------------------------------------------------------------------------
 def validate(folder, quick=False, workers=None):
     """Run the suite into ``folder``, write the figures, return the list of Checks."""
-    from coupling.validation.figures import decay_figure, rao_figure, sloshing_figure
+    from coupling.validation.figures import (decay_figure, rao_figure, ship_description,
+                                             sloshing_figure)
     folder = Path(folder)
     if quick:
         decays = run_decays(folder / "decays", QUICK_DECAY_RUNS, duration=60.0)
@@ -284,6 +290,8 @@ def validate(folder, quick=False, workers=None):
         raos = run_raos(folder / "raos", workers=workers)
         sloshing = run_sloshing_periods(folder / "sloshing")
     decay_figure(folder / "decays", folder / "dekat_decays.png")
-    rao_figure(raos, folder / "dekat_raos.png")
+    archives = sorted((folder / "raos").glob("*-rao.h5"))
+    rao_figure(raos, folder / "dekat_raos.png",
+               ship=ship_description(archives[0]) if archives else "")
     sloshing_figure(sloshing, folder / "sloshing_period.png")
     return decay_checks(decays) + rao_checks(raos) + sloshing_checks(sloshing)
