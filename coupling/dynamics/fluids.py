@@ -37,7 +37,7 @@ from coupling.dynamics.forced_tank import linear_first_mode_period
 
 logger = logging.getLogger(__name__)
 
-FLUID_MODELS = ("frozen", "quasi-static", "oscillator", "swe1d", "swe2d")
+FLUID_MODELS = ("frozen", "quasi-static", "oscillator", "multimodal", "swe1d", "swe2d")
 ALL_TERMS = np.ones(N_TERMS)          # every apparent-acceleration term on
 
 
@@ -505,8 +505,10 @@ class OscillatorWater(FluidModel):
 
 def make_fluid(model, tank, g=9.81, **options):
     """The fluid model named ``model`` (one of FLUID_MODELS) for ``tank``."""
+    from coupling.dynamics.multimodal import MultimodalWater    # it imports this module
     classes = {"frozen": FrozenWater, "quasi-static": QuasiStaticWater,
-               "oscillator": OscillatorWater, "swe1d": SweWater, "swe2d": DeckWater}
+               "oscillator": OscillatorWater, "multimodal": MultimodalWater,
+               "swe1d": SweWater, "swe2d": DeckWater}
     if model not in classes:
         raise ValueError(f"fluid model {model!r}: must be one of {', '.join(FLUID_MODELS)}")
     return classes[model](tank, g, **options)
