@@ -257,3 +257,19 @@ def test_free_sloshing_conserves_its_energy_to_the_integrators_order():
     (coarse, coarse_steps), (fine, fine_steps) = _free_energy_drift(25), _free_energy_drift(50)
     assert fine < 1e-6
     assert coarse / fine == pytest.approx((fine_steps / coarse_steps) ** 5, rel=0.05)
+
+
+def test_coupled_undamped_decay_conserves_energy_without_the_heave_modulation():
+    # Reference: ship and water exchange energy but lose none (tests/test_coupling.py's 10 deg
+    # decay of the de Kat box ship with a 16 m fill, no damping anywhere). Without the heave
+    # modulation the sliders are conservative and the coupling's error is second order
+    # (measured 3.9e-5 at 0.05 s, 9.1e-6 at 0.025 s, ratio 4.3): below 1e-4, falling by more
+    # than 3. With it on, the modulated stiffness does work the ship does not see (module
+    # docstring): measured 3.4e-3 at both steps, which the model accepts as an O(phi^2) term.
+    from test_coupling import _undamped_energy
+    errors = []
+    for dt in (0.05, 0.025):
+        energy = _undamped_energy("multimodal", 16.0, dt, damping_ratio=0.0,
+                                  heave_modulation=False)
+        errors.append(np.max(np.abs(energy - energy[0])) / energy[0])
+    assert errors[0] < 1e-4 and errors[0] / errors[1] > 3.0
