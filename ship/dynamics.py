@@ -390,6 +390,17 @@ class ShipIntegrator:
             return np.zeros(3)
         return self._memory.force((t - self.time) / self.time_step, state[3:])
 
+    def powers(self, t, state):
+        """(P_damping, P_waves) in W at (t, state) of the current step: the rate of work on the
+        ship of its damping forces (linear and quadratic damping and the radiation memory force:
+        negative while they take energy out) and of the wave excitation."""
+        velocity = state[3:]
+        damping = self.memory_force(t, state) - self.model.damping @ velocity
+        damping[ROLL] -= (self.model.roll_quadratic_damping * velocity[ROLL]
+                          * abs(velocity[ROLL]))
+        wave = self.waves.loads(t) if self.waves is not None else np.zeros(3)
+        return float(velocity @ damping), float(velocity @ wave)
+
     def derivative(self, t, state):
         extra = None if self.extra_mass is None else self.extra_mass(t, state)
         if self._memory is not None:

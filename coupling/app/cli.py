@@ -340,11 +340,43 @@ def _decay(args):
                   "care")
         print(f"  amplitude after two cycles: {math.degrees(amplitude_after_cycles(decay)):.2f} "
               "deg")
+    print("\n".join(_energy_lines(result, case.fluid.model if case.tanks else "")))
     if case.tanks:
         print("\n".join(result.trust.summary_lines()))
     print(f"  archive: {output}  (wall time {wall:.1f} s, real-time factor "
           f"{history.time[-1] / wall:.0f})")
     return 0
+
+
+# What the water's share of the energy budget is, per fluid model.
+WATER_DISSIPATION = {
+    "frozen": "nothing in the model: what shows is the budget's own quadrature",
+    "quasi-static": "nothing in the model: what shows is its energy error",
+    "oscillator": "its linear modal damping",
+    "multimodal": "its linear modal damping",
+    "swe1d": "bores, volume correction, the scheme's own",
+    "swe2d": "bores, volume correction, the scheme's own",
+}
+
+
+def _energy_lines(result, model):
+    """The energy budget of a run: where the energy of the start (and the waves' work) went."""
+    from coupling.app.scenario import energy_budget
+    budget = energy_budget(result.history)
+    if budget is None:
+        return []
+    supplied = budget["initial"] + budget["wave_work"]
+    if not supplied > 0.0:
+        return []
+
+    def share(value):
+        return f"{value:.4g} J ({100.0 * value / supplied:.1f} %)"
+
+    waves = f" plus the waves' work {budget['wave_work']:.4g} J" if budget["wave_work"] else ""
+    why = f" ({WATER_DISSIPATION[model]})" if model in WATER_DISSIPATION else ""
+    return [f"  energy budget: start {budget['initial']:.4g} J{waves}; taken out by the ship's "
+            f"damping {share(budget['ship_damping'])}, by the water{why} "
+            f"{share(budget['water'])}; left {share(budget['final'])}"]
 
 
 def _run_scenario(args):

@@ -54,6 +54,13 @@ EXTRA_VARIABLES = {
                                    "zero at calm rest"),
     "fluid_sloshing_energy": Variable("J", "kinetic energy of the tank water relative to the "
                                            "tanks"),
+    "ship_damping_dissipation": Variable("J", "energy taken out by the ship's damping (linear, "
+                                              "quadratic roll, radiation memory) since the "
+                                              "start"),
+    "wave_work": Variable("J", "work done on the ship by the wave excitation since the start"),
+    "water_dissipation": Variable("J", "energy the water has dissipated since the start (bores, "
+                                       "volume correction, the scheme's own): wave_work - "
+                                       "ship_damping_dissipation - change of system_energy"),
 }
 # swe2d resolves the tank's length too: the loads the sway-heave-roll ship does not take,
 # recorded (not fed back) so a run shows what a pitch or surge model would be given.
@@ -239,6 +246,7 @@ def fluids_for(prepared):
     f = prepared.case.fluid
     options = {"frozen": {}, "quasi-static": {},
                "oscillator": {"damping_ratio": f.oscillator_damping_ratio},
+               "multimodal": {"modes": f.modes, "damping_ratio": f.oscillator_damping_ratio},
                "swe1d": {"n_cells": f.cells, "cfl": f.cfl, "sequence_start": f.sequence_start,
                          "manning": f.manning_s_m13,
                          "laminar_viscosity": f.laminar_viscosity_m2_s},
@@ -411,6 +419,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         next_snapshot = [0.0]
         lid = LidWatch()
 
+        start_energy = coupled.energies()[1]
+
         def on_record(t, s, loads, volume, energy):
             lid.check(t, fluids)
             if writer is None:
@@ -430,7 +440,9 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                           fluid_roll_moment=loads[2], fluid_volume=volume,
                           sway_velocity=s[3], heave_velocity=s[4], fluid_force_y=loads[0],
                           fluid_force_z=loads[1], ship_energy=energy[0],
-                          system_energy=energy[1], fluid_sloshing_energy=energy[2], **extra)
+                          system_energy=energy[1], fluid_sloshing_energy=energy[2],
+                          ship_damping_dissipation=energy[3], wave_work=energy[4],
+                          water_dissipation=water_dissipation(energy, start_energy), **extra)
             if with_snapshots and t >= next_snapshot[0] - 1e-9:
                 if snapshot_name and len(fluids) == 1:
                     writer.append_snapshot(time_snapshot=t,
@@ -459,8 +471,36 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if sea is not None and not sea.is_regular:
             final.update(irregular_attributes(statistics, statistics_error))
         final.update(analysis_attributes)
+        final.update(energy_attributes(history))
         writer.finish(final)
     return history, trust, statistics, statistics_error, analysis
+
+
+def water_dissipation(energy, start_total):
+    """The water's dissipation since the start (J) from a row of ``CoupledShip.energies``: what
+    closes the budget, wave work - ship damping dissipation - change of the total energy."""
+    return energy[4] - energy[3] - (energy[1] - start_total)
+
+
+def energy_budget(history):
+    """The run's energy budget (J) from its record: the total energy of ship and water at the
+    start and the end, the work of the waves, and what the ship's damping and the water took
+    out; a dict, or None without a record."""
+    energies = np.asarray(history.energies, dtype=float)
+    if energies.ndim != 2 or energies.shape[0] < 1 or energies.shape[1] < 5:
+        return None
+    first, last = energies[0], energies[-1]
+    return {"initial": float(first[1]), "final": float(last[1]),
+            "wave_work": float(last[4]), "ship_damping": float(last[3]),
+            "water": float(water_dissipation(last, first[1]))}
+
+
+def energy_attributes(history):
+    """``energy_budget`` as archive attributes (J)."""
+    budget = energy_budget(history)
+    if budget is None:
+        return {}
+    return {f"energy_{name}_J": value for name, value in budget.items()}
 
 
 def irregular_statistics(history, sea, peak_period):
@@ -536,7 +576,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         def record(t):
             loads = flood.loads(t, still, np.zeros(3))
             volume = flood.volume()
-            energy = (0.0, flood.energy(still), 0.0)
+            energy = (0.0, flood.energy(still), 0.0, 0.0, 0.0)
             rows.append((t, loads, volume, energy))
             if writer is not None:
                 waves = {} if sea is None else {"wave_elevation": float(sea.elevation(0.0, t))}
@@ -544,7 +584,9 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
                               fluid_roll_moment=loads[2], fluid_volume=volume,
                               sway_velocity=0.0, heave_velocity=0.0, fluid_force_y=loads[0],
                               fluid_force_z=loads[1], ship_energy=0.0, system_energy=energy[1],
-                              fluid_sloshing_energy=0.0,
+                              fluid_sloshing_energy=0.0, ship_damping_dissipation=0.0,
+                              wave_work=0.0,
+                              water_dissipation=water_dissipation(energy, rows[0][3][1]),
                               **_flooding_record(flood.graph, t, flood.pose(still)), **waves)
 
         record(0.0)

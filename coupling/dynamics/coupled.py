@@ -73,7 +73,9 @@ class CoupledHistory:
     state: np.ndarray              # (n, 6): sway m, heave m, roll rad, their rates
     fluid_loads: np.ndarray        # (n, 3): water on ship, earth axes, N, N, N m about G
     fluid_volume: np.ndarray       # (n,) m^3, all tanks
-    energies: np.ndarray           # (n, 3): ship, ship + water, water's sloshing energy, J
+    energies: np.ndarray           # (n, 5) J: ship, ship + water, water's sloshing energy,
+                                   # and since the start: work taken out by the ship's damping,
+                                   # work done by the waves (CoupledShip.energies)
     status: str
 
 
@@ -108,6 +110,11 @@ class CoupledShip:
             self._water_energy_at_rest += flooding.energy(np.zeros(6))
         self.acceleration = self._settle_acceleration(state0)
         self._dynamic_at_start(state0, self.acceleration)
+        # Work of the ship's damping and of the waves since the start (J), by the trapezoid
+        # over the accepted steps (second order in the step, as the coupling).
+        self.damping_work = 0.0
+        self.wave_work = 0.0
+        self._powers = self.integrator.powers(self.integrator.time, state0)
 
     # ---- loads handed to the ship integrator ---------------------------------------------------
     def _interpolated(self, t, start, end):
@@ -220,6 +227,11 @@ class CoupledShip:
         except ShipLeftHydrostaticRange:
             integrator.status = left_range_status(integrator.time)
             return False
+        powers = integrator.powers(integrator.time, integrator.state)
+        half_step = 0.5 * integrator.time_step
+        self.damping_work += half_step * (self._powers[0] + powers[0])
+        self.wave_work += half_step * (self._powers[1] + powers[1])
+        self._powers = powers
         return True
 
     @property
@@ -246,7 +258,11 @@ class CoupledShip:
         """Diagnostics (J): the ship's mechanical energy, 1/2 v (M + A) v plus the hydrostatic
         potential (zero at calm equilibrium); the total with the water's kinetic and potential
         energy (earth frame, zero with the water at rest upright), which only damping, wave work
-        and bores can change; and the kinetic energy of the water relative to its tanks."""
+        and bores can change; the kinetic energy of the water relative to its tanks; the energy
+        the ship's damping (linear, quadratic, radiation memory) has taken out since the start;
+        and the work the waves have done. The water's own dissipation since the start (bores,
+        volume correction, the scheme's) is what closes the budget:
+        wave work - damping dissipation - (total - total at the start)."""
         state = self.integrator.state
         model = self.model
         ship = (model.kinetic_energy(state) + model.potential_energy(state[1], state[2])
@@ -255,7 +271,7 @@ class CoupledShip:
         if self.flooding is not None:
             water += self.flooding.energy(state)
         sloshing = sum(fluid.relative_kinetic_energy() for fluid in self.fluids)
-        return ship, ship + water, sloshing
+        return ship, ship + water, sloshing, -self.damping_work, self.wave_work
 
 
 def simulate_coupled(coupled, duration, record_every=1, progress=None, on_record=None):
