@@ -273,3 +273,20 @@ def test_coupled_undamped_decay_conserves_energy_without_the_heave_modulation():
                                   heave_modulation=False)
         errors.append(np.max(np.abs(energy - energy[0])) / energy[0])
     assert errors[0] < 1e-4 and errors[0] / errors[1] > 3.0
+
+
+def test_the_case_keys_reach_the_model_and_bad_ones_are_one_line():
+    """fluid.model = "multimodal" with fluid.modes from a case (the key round-trips in the
+    resolved case); modes outside 1..200 are refused naming the field."""
+    from conftest import DEKAT_4M_CASE
+    from coupling.app.cases import CaseError, parse_case
+    from coupling.app.scenario import fluids_for, prepare
+    text = DEKAT_4M_CASE + '\n[fluid]\nmodel = "multimodal"\nmodes = 3\n'
+    case = parse_case(text.replace('builtin = "dekat-tanker"',
+                                   'builtin = "dekat-tanker"\nradiation = "single-period"'))
+    assert parse_case(case.to_toml()) == case
+    (water,) = fluids_for(prepare(case))
+    assert water.name == "multimodal" and len(water.amplitudes()) == 3
+    with pytest.raises(CaseError) as error:
+        parse_case(text.replace("modes = 3", "modes = 0"))
+    assert "fluid.modes = 0" in str(error.value) and "\n" not in str(error.value)

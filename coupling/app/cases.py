@@ -19,7 +19,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
     [[tanks]]              # zero or more; breadth_m, length_m, height_m, floor_above_keel_m and
                            # fill_depth_m required
     [fluid]                # model, cells, cells_x, cells_y, cfl, sequence_start,
-                           # oscillator_damping_ratio, manning_s_m13, laminar_viscosity_m2_s
+                           # oscillator_damping_ratio, modes, manning_s_m13,
+                           # laminar_viscosity_m2_s
     [decay]                # roll0_deg, duration_s, time_step_s, record_every, snapshot_every_s
     [run]                  # duration_s, time_step_s, record_every, snapshot_every_s
     [waves]                # kind = "none" | "regular" | "jonswap", and their parameters
@@ -125,7 +126,8 @@ class FluidCase:
     """The fluid model and its keys. Each model reads only its own keys and ignores the rest
     (so one case runs under every model): cells - swe1d; cells_x, cells_y - swe2d; cfl,
     sequence_start, manning_s_m13 - swe1d and swe2d; laminar_viscosity_m2_s - swe1d (Glimm2D
-    has no laminar film drag); oscillator_damping_ratio - oscillator."""
+    has no laminar film drag); oscillator_damping_ratio - oscillator and multimodal (each
+    mode's); modes - multimodal."""
     model: str = "swe1d"
     cells: int = 128                     # swe1d: cells across the tank
     # swe2d: cells along the ship (x) and across it (y). Across, the 1-D default; along, coarse:
@@ -136,6 +138,7 @@ class FluidCase:
     cfl: float = DEFAULT_CFL             # random-choice Courant number, (0, 0.5]
     sequence_start: int = 1
     oscillator_damping_ratio: float = 0.02
+    modes: int = 8                       # multimodal: antisymmetric sloshing modes (1, 3, 5, ...)
     # Bed friction, off by default: Manning's n (swe1d and swe2d), and the kinematic viscosity
     # of the laminar film drag 3 nu v / h^2 (swe1d only; at model scale, or its Froude-scaled
     # full-scale equivalent nu_model * scale^1.5).
@@ -429,6 +432,7 @@ def _validate(case):
     _require(0.0 < fluid.cfl <= 0.5, "fluid.cfl", fluid.cfl, "", "must lie in (0, 0.5]")
     _require(fluid.sequence_start >= 0, "fluid.sequence_start", fluid.sequence_start, "",
              "must be >= 0")
+    _require(1 <= fluid.modes <= 200, "fluid.modes", fluid.modes, "", "must lie in 1..200")
     _require(0.0 <= fluid.oscillator_damping_ratio < 1.0, "fluid.oscillator_damping_ratio",
              fluid.oscillator_damping_ratio, "", "must lie in [0, 1)")
     for name, unit, law in (("manning_s_m13", "s/m^(1/3)", "Manning"),
