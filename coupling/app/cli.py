@@ -351,7 +351,7 @@ def _decay(args):
 # What the water's share of the energy budget is, per fluid model.
 WATER_DISSIPATION = {
     "frozen": "nothing in the model: what shows is the budget's own quadrature",
-    "quasi-static": "nothing in the model: what shows is its energy error",
+    "quasi-static": "nothing in the model: what shows is the budget's own quadrature",
     "oscillator": "its linear modal damping",
     "multimodal": "its linear modal damping",
     "swe1d": "bores, volume correction, the scheme's own",

@@ -176,40 +176,69 @@ class FrozenWater(FluidModel):
 
 
 class QuasiStaticWater(FluidModel):
-    """Horizontal free surface at every instant (de Kat 1996, Dankowski): the water's centroid
-    is that of the tank section clipped by an earth-horizontal plane holding the water's volume
-    (exact polygon hydrostatics, the lid included), and the water moves with the ship as a
-    rigid block at that centroid."""
+    """de Kat's (1996) quasi-static water: the free surface horizontal at every instant, and the
+    water a point mass at the centroid of that horizontal-surface volume (exact polygon
+    hydrostatics, the lid included), with no rotation of its own.
+
+    The centroid's earth offset from G, p(phi), moves with the heel along the "curve of
+    centres", whose tangent is horizontal (so its potential m g p_Z has the slope m g p_Y, the
+    weight's moment). Its earth velocity is v_G + J phi_d with J = dp/dphi; from the Lagrangian
+    T = m |v_G + J phi_d|^2 / 2, V = m g p_Z the water acts on the ship with the mass matrix
+    m [[1, 0, J_Y], [0, 1, J_Z], [J_Y, J_Z, |J|^2]] on (Y_dd, Z_dd, phi_dd) and the loads
+    -m J' phi_d^2 - m g e_Z (forces) and J . (-m J' phi_d^2 - m g e_Z) (roll), J' = d2p/dphi2.
+    At small heel |J| is the distance from G to the tank's metacentre, z_c + i_t / V - KG: the
+    water swings as a pendulum hung there. J and J' are central differences of p over
+    +-DIFFERENCE_STEP rad (p is smooth: the level moves continuously with the heel).
+
+    Left out, and so not in its energy: the kinetic energy of the flow inside the tank that
+    keeps the surface level (the water's motion relative to its centroid), and any sloshing;
+    the model dissipates nothing."""
     name = "quasi-static"
+    # rad: the differences' truncation is ~h^2 / 6 of the third derivative (1e-8 of J here),
+    # their rounding ~1e-16 |p| / h^2 in J' (1e-7 m/rad2 for |p| ~ 10 m)
+    DIFFERENCE_STEP = 1e-4
 
     def __init__(self, tank, g=9.81):
         super().__init__(tank, g)
+        self.centroidal_inertia = 0.0          # a point mass: no rotation of its own
         self._tank_hull = PrismaticHull(tank.length, tank.section())
         self._area = tank.breadth * tank.fill_depth
         self._last_roll = None
-        self._last_offset = None
+        self._last_kinematics = None
 
     def centroid_offset(self, roll):
-        # Asked for twice per Runge-Kutta stage (loads and mass) at the same roll.
+        """Earth offset (Y, Z) from G (m) of the water's centroid at ``roll``."""
+        return self._tank_hull.submerged_centroid(roll, self._area)
+
+    def kinematics(self, roll):
+        """(p, J, J'): the centroid's earth offset from G and its first and second derivatives
+        with respect to the heel (m, m/rad, m/rad2), each a (2,) array (Y, Z)."""
+        # Asked for several times per Runge-Kutta stage (loads and mass) at the same roll.
         if roll != self._last_roll:
+            h = self.DIFFERENCE_STEP
+            below, here, above = (np.array(self.centroid_offset(roll + d)) for d in (-h, 0.0, h))
             self._last_roll = roll
-            self._last_offset = self._tank_hull.submerged_centroid(roll, self._area)
-        return self._last_offset
+            self._last_kinematics = (here, (above - below) / (2.0 * h),
+                                     (above - 2.0 * here + below) / h ** 2)
+        return self._last_kinematics
 
     def static_loads(self, motion):
-        offset = self.centroid_offset(motion.roll)
-        return rigid_static_loads(self.tank.mass, *offset, motion.roll_rate, self.g)
+        _, jacobian, curvature = self.kinematics(motion.roll)
+        mass = self.tank.mass
+        force = -mass * curvature * motion.roll_rate ** 2 - np.array([0.0, mass * self.g])
+        return np.array([force[0], force[1], float(jacobian @ force)])
 
     def energy(self, state):
-        offset_y, offset_z = self.centroid_offset(state[2])
-        c, s = math.cos(state[2]), math.sin(state[2])
-        y, z = offset_y * c + offset_z * s, -offset_y * s + offset_z * c    # back to ship axes
-        return (point_energy(self.tank.mass, y, z, 0.0, state, self.g)
-                + 0.5 * self.centroidal_inertia * state[5] ** 2)
+        offset, jacobian, _ = self.kinematics(state[2])
+        velocity = state[3:5] + jacobian * state[5]
+        return float(0.5 * self.tank.mass * velocity @ velocity
+                     + self.tank.mass * self.g * (state[1] + offset[1]))
 
     def instantaneous_mass(self, roll):
-        return rigid_mass_matrix(self.tank.mass, *self.centroid_offset(roll),
-                                 self.centroidal_inertia)
+        _, (j_y, j_z), _ = self.kinematics(roll)
+        return self.tank.mass * np.array([[1.0, 0.0, j_y],
+                                          [0.0, 1.0, j_z],
+                                          [j_y, j_z, j_y ** 2 + j_z ** 2]])
 
     def loads(self, motion):
         acceleration = np.array([motion.sway_acc, motion.heave_acc, motion.roll_acc])
