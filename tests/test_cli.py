@@ -115,6 +115,17 @@ def test_decay_bad_input_is_one_line_and_exit_code_2(argv_or_file, field, tmp_pa
     assert "Traceback" not in captured.err
 
 
+def _rows_written(partial):
+    """Rows of ``roll`` in a partial archive being written (0 while there is none): the run is
+    past its set-up (kernels compiled, the hull's BEM table solved), so a signal now meets the
+    time loop. Read as the README says a live partial archive is read (SWMR, no file lock)."""
+    try:
+        with h5py.File(partial, "r", swmr=True, locking=False) as archive:
+            return archive["roll"].shape[0]
+    except (OSError, KeyError):
+        return 0
+
+
 def test_killed_run_leaves_no_corrupt_archive(tmp_path):
     # SIGKILL mid-run: the final name never appears; the partial archive that remains is
     # readable and marked incomplete, with the rows written so far.
@@ -129,7 +140,7 @@ def test_killed_run_leaves_no_corrupt_archive(tmp_path):
         deadline = time.time() + 300
         while time.time() < deadline:
             time.sleep(0.5)
-            if partial.exists() and partial.stat().st_size > 50_000:
+            if _rows_written(partial) > 0:
                 break
         time.sleep(2.0)
     finally:
@@ -276,7 +287,7 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
                                 "--duration", "100000", "-o", str(output)],
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 300
-    while time.time() < deadline and not (partial.exists() and partial.stat().st_size > 50_000):
+    while time.time() < deadline and _rows_written(partial) == 0:
         time.sleep(0.5)
     time.sleep(1.0)
     process.send_signal(signal.SIGINT)
@@ -343,12 +354,17 @@ def test_export_writes_records_as_csv_with_units(tmp_path, capsys):
     assert main(["decay", "dekat-intact", "--duration", "30", "-o", str(archive)]) == 0
     assert main(["export", str(archive), "--csv", str(tmp_path / "csv")]) == 0
     assert "csv: " in capsys.readouterr().out
-    # round_trip: pandas' default parser may be one unit in the last place off a repr
-    table = pandas.read_csv(tmp_path / "csv" / "d-time.csv", comment="#", header=[0, 1],
-                            float_precision="round_trip")
+    table = pandas.read_csv(tmp_path / "csv" / "d-time.csv", comment="#", header=[0, 1])
     assert ("roll", "rad") in table.columns and ("time", "s") in table.columns
     roll = read_archive(archive)["variables"]["roll"]["values"]
-    assert np.array_equal(table[("roll", "rad")].to_numpy(), roll)
+    assert len(table[("roll", "rad")]) == len(roll)
+    # Exactly the archive's: Python's float() reads a repr back bit for bit (pandas' default
+    # parser may land one unit in the last place off, depending on its version).
+    import csv
+    with open(tmp_path / "csv" / "d-time.csv") as stream:
+        rows = [row for row in csv.reader(stream) if row and not row[0].startswith("#")]
+    column = rows[0].index("roll")
+    assert np.array_equal([float(row[column]) for row in rows[2:]], roll)
     assert main(["export", str(archive), "--csv", str(archive)]) == 2
     assert "exists and is not a folder" in capsys.readouterr().err
 
