@@ -8,7 +8,7 @@ quasi-static model gives; 4 m: very fast decay over the first two cycles, then b
 behaviour, the period growing after the first cycle. One ship for every fill (the built-in
 dekat-tanker: the 310.2 m equivalent hull from offsets, radiation memory), never tuned per case.
 
-Cost: 13 runs of 300 s simulated, 36 s on one core (measured) once the hull's BEM tables for the
+Cost: 16 runs of 300 s simulated, about 45 s on one core once the hull's BEM tables for the
 four loaded drafts are cached; about 20 s more per draft the first time.
 Run:  python validation/run_dekat_decays.py [-o validation/output/dekat_decays]
       [--radiation single-period]   (memory, the cases' default, otherwise)

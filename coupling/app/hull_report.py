@@ -125,7 +125,9 @@ def plot_report(report, output):
 STATIC_ANSWERS = {"frozen": "frozen", "quasi-static": "level water",
                   "swe1d": "level water (at rest)", "swe2d": "level water (at rest)",
                   "oscillator": "level water to first order in heel, with 96/pi^4 = 98.6 % of "
-                                "its free-surface moment (one sloshing mode)"}
+                                "its free-surface moment (one sloshing mode)",
+                  "multimodal": "level water to first order in heel, short of its free-surface "
+                                "moment by 2/(pi^4 N^3) for N modes (4e-5 at 8)"}
 OSCILLATOR_SHARE = 96.0 / math.pi ** 4
 # Heel of the slope estimate of GM (and twice it): GZ / sin(heel) = GM + c heel^2 + ...
 SLOPE_HEEL_DEG = 1.0
@@ -334,7 +336,8 @@ def case_lines(report):
         lines.append(f"  static answers of the fluid models: frozen - frozen; quasi-static, and "
                      "swe1d and swe2d at rest - level water; oscillator at rest - level water to "
                      "first order in heel (96/pi^4 = 98.6 % of the free-surface moment: one "
-                     f"sloshing mode). The case's model {model}: "
+                     "sloshing mode); multimodal at rest - the same, short by 2/(pi^4 N^3) for N "
+                     f"modes. The case's model {model}: "
                      f"{STATIC_ANSWERS.get(model, 'no static answer known')}")
     heels = np.degrees(next(iter(loadings.values()))["heel"])
     lines.append("GZ (m, + righting):")

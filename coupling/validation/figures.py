@@ -21,7 +21,8 @@ DECAY_OBSERVED = {
 RAO_OBSERVED = ("de Kat (1996): 4 m acts as a well-tuned anti-roll tank over the whole range; "
                 "heave predicted well for all fills, falling as fluid mass grows")
 STYLE = {"frozen": ("0.55", ":"), "quasi-static": ("tab:blue", "--"),
-         "oscillator": ("tab:green", "-."), "swe1d": ("tab:red", "-")}
+         "oscillator": ("tab:green", "-."), "multimodal": ("tab:olive", (0, (5, 1, 1, 1))),
+         "swe1d": ("tab:red", "-")}
 FILL_COLOURS = {"dekat-intact": "black", "dekat-1m": "tab:orange", "dekat-4m": "tab:red",
                 "dekat-16m": "tab:purple"}
 

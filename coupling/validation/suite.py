@@ -32,9 +32,9 @@ logger = logging.getLogger(__name__)
 
 DECAY_RUNS = {
     "dekat-intact": ["frozen"],
-    "dekat-1m": ["quasi-static", "oscillator", "swe1d", "frozen"],
-    "dekat-4m": ["quasi-static", "oscillator", "swe1d", "frozen"],
-    "dekat-16m": ["quasi-static", "oscillator", "swe1d", "frozen"],
+    "dekat-1m": ["quasi-static", "oscillator", "multimodal", "swe1d", "frozen"],
+    "dekat-4m": ["quasi-static", "oscillator", "multimodal", "swe1d", "frozen"],
+    "dekat-16m": ["quasi-static", "oscillator", "multimodal", "swe1d", "frozen"],
 }
 QUICK_DECAY_RUNS = {
     "dekat-intact": ["frozen"],
@@ -70,7 +70,8 @@ KNOWN_16M_PERIOD = "validation/README.md, de Kat roll decays"
 
 
 # ---- decays ---------------------------------------------------------------------------------
-def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None, loading=None):
+def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None,
+               loading=None):
     """Decays from 10 deg: one archive per run in ``folder`` and summary.json; returns rows.
     ``radiation``: the ship's radiation model ("memory", "single-period"), ``loading`` its
     loading condition ("water-added", "water-included"); None: the case's."""
