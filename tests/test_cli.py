@@ -283,9 +283,13 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
     SWMR mode needed)."""
     output = tmp_path / "i.h5"
     partial = tmp_path / "i.h5.partial"
+    # SIGINT restored to its default in the child: a suite started in the background by a
+    # shell (`pytest &`) hands its children SIGINT ignored, and Python then never raises
+    # KeyboardInterrupt.
     process = subprocess.Popen([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-1m",
                                 "--duration", "100000", "-o", str(output)],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 300
     while time.time() < deadline and _rows_written(partial) == 0:
         time.sleep(0.5)
