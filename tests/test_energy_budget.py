@@ -41,6 +41,8 @@ def test_rigid_water_dissipates_nothing_and_the_ship_takes_it_all(tmp_path):
     for name in ("ship_damping_dissipation", "wave_work", "water_dissipation"):
         assert data["variables"][name]["units"] == "J"
     assert data["attributes"]["energy_ship_damping_J"] == budget["ship_damping"]
+    assert "left out of the model's water energy: all motion of the water relative" in \
+        data["attributes"]["energy_budget"]
     assert data["variables"]["water_dissipation"]["values"][-1] == pytest.approx(
         budget["water"], rel=1e-12)
 

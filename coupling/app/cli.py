@@ -348,20 +348,9 @@ def _decay(args):
     return 0
 
 
-# What the water's share of the energy budget is, per fluid model.
-WATER_DISSIPATION = {
-    "frozen": "nothing in the model: what shows is the budget's own quadrature",
-    "quasi-static": "nothing in the model: what shows is the budget's own quadrature",
-    "oscillator": "its linear modal damping",
-    "multimodal": "its linear modal damping",
-    "swe1d": "bores, volume correction, the scheme's own",
-    "swe2d": "bores, volume correction, the scheme's own",
-}
-
-
 def _energy_lines(result, model):
     """The energy budget of a run: where the energy of the start (and the waves' work) went."""
-    from coupling.app.scenario import energy_budget
+    from coupling.app.scenario import WATER_ENERGY, energy_budget
     budget = energy_budget(result.history)
     if budget is None:
         return []
@@ -373,10 +362,13 @@ def _energy_lines(result, model):
         return f"{value:.4g} J ({100.0 * value / supplied:.1f} %)"
 
     waves = f" plus the waves' work {budget['wave_work']:.4g} J" if budget["wave_work"] else ""
-    why = f" ({WATER_DISSIPATION[model]})" if model in WATER_DISSIPATION else ""
-    return [f"  energy budget: start {budget['initial']:.4g} J{waves}; taken out by the ship's "
-            f"damping {share(budget['ship_damping'])}, by the water{why} "
-            f"{share(budget['water'])}; left {share(budget['final'])}"]
+    why = f" ({WATER_ENERGY[model][0]})" if model in WATER_ENERGY else ""
+    lines = [f"  energy budget: start {budget['initial']:.4g} J{waves}; taken out by the ship's "
+             f"damping {share(budget['ship_damping'])}, by the water{why} "
+             f"{share(budget['water'])}; left {share(budget['final'])}"]
+    if model in WATER_ENERGY:
+        lines.append(f"  left out of the {model} water's energy: {WATER_ENERGY[model][1]}")
+    return lines
 
 
 def _run_scenario(args):

@@ -471,7 +471,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if sea is not None and not sea.is_regular:
             final.update(irregular_attributes(statistics, statistics_error))
         final.update(analysis_attributes)
-        final.update(energy_attributes(history))
+        final.update(energy_attributes(history, case.fluid.model if case.tanks else ""))
         writer.finish(final)
     return history, trust, statistics, statistics_error, analysis
 
@@ -495,12 +495,43 @@ def energy_budget(history):
             "water": float(water_dissipation(last, first[1]))}
 
 
-def energy_attributes(history):
-    """``energy_budget`` as archive attributes (J)."""
+# Per fluid model: what the water's share of the energy budget is, and what the model leaves
+# out of the water's energy (so cannot dissipate or hold).
+WATER_ENERGY = {
+    "frozen": ("nothing in the model: what shows is the budget's own quadrature",
+               "all motion of the water relative to the tank"),
+    "quasi-static": ("nothing in the model: what shows is the budget's own quadrature",
+                     "the flow inside the tank that keeps the surface level (only its "
+                     "centroid's motion is counted), sloshing, any dissipation"),
+    "oscillator": ("its linear modal damping",
+                   "the sloshing modes above the first, viscous dissipation beyond the "
+                   "damping ratio, breaking"),
+    "multimodal": ("its linear modal damping",
+                   "the modes above N, nonlinear sloshing and breaking, viscous dissipation "
+                   "beyond the damping ratio; the heave modulation's work on the modes is not "
+                   "handed back to the ship (an error of order phi^2)"),
+    "swe1d": ("bores, volume correction, the scheme's own",
+              "vertical accelerations (no dispersion: fast sloshing at deep fills), viscosity "
+              "unless bed friction is set"),
+    "swe2d": ("bores, volume correction, the scheme's own",
+              "vertical accelerations (no dispersion), viscosity unless bed friction is set"),
+}
+
+
+def energy_attributes(history, fluid_model=""):
+    """``energy_budget`` as archive attributes (J), and ``energy_budget`` a sentence saying
+    what the water's share is and what the fluid model leaves out."""
     budget = energy_budget(history)
     if budget is None:
         return {}
-    return {f"energy_{name}_J": value for name, value in budget.items()}
+    attributes = {f"energy_{name}_J": value for name, value in budget.items()}
+    if fluid_model in WATER_ENERGY:
+        share, missing = WATER_ENERGY[fluid_model]
+        attributes["energy_budget"] = (
+            "energy_initial_J + energy_wave_work_J = energy_ship_damping_J + energy_water_J + "
+            f"energy_final_J; the water's share ({fluid_model}): {share}; left out of the "
+            f"model's water energy: {missing}")
+    return attributes
 
 
 def irregular_statistics(history, sea, peak_period):
