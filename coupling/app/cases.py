@@ -13,7 +13,9 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
     [ship]                 # builtin = "dekat-tanker" fills every ship key; any key overrides it;
                            # hull = a built-in hull or an offsets file (its dimensions replace
                            # length_m, breadth_m, depth_m); "" is the box of those keys;
-                           # radiation = "memory" (default) | "single-period"
+                           # radiation = "memory" (default) | "single-period";
+                           # loading = "water-added" (default) | "water-included": whether
+                           # mass_kg and vcg_m leave the tank water out or count it as solid
     [[ship.stations]]      # or the hull inline, one table per station: x_m, y_m = [..],
                            # z_m = [..] (the section polygon, as an offsets file's)
     [[tanks]]              # zero or more; breadth_m, length_m, height_m, floor_above_keel_m and
