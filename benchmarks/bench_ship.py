@@ -17,7 +17,8 @@ import time
 import numpy as np
 
 from ship import (FroudeKrylovExcitation, PrismaticHull, RollModel, Sea, ShipModel,
-                  ShipState, WaveForcing, simulate_roll, simulate_ship)
+                  ShipState, WaveForcing, builtin_hull, simulate_roll, simulate_ship)
+from ship.strip import strip_theory_ship
 
 MASS = 202_600e3
 VCG = 10.0
@@ -52,6 +53,12 @@ def main():
                             excitation)
     roll_model = RollModel(MASS * 17.0 ** 2 + 5e9, 4e9, 1e11, MASS, model.gz_curve)
     start = ShipState(roll=math.radians(10.0))
+    # The built-in de Kat ship of the cases: the 41-station equivalent hull (buoyancy from every
+    # station's clipped section), strip-theory coefficients at 10 s or radiation memory (BEM
+    # table solved here once, outside the timing; the convolution is what is timed).
+    tanker = builtin_hull("dekat-tanker")
+    single = strip_theory_ship(tanker, MASS, VCG, 10.0, 10.0, 0.0122).model
+    memory = strip_theory_ship(tanker, MASS, VCG, 10.0, 10.0, 0.0122, radiation="memory").model
 
     cases = [
         ("3-DOF, exact hull, calm", lambda: simulate_ship(model, time_step, duration, start)),
@@ -62,6 +69,10 @@ def main():
                                                                  waves=irregular)),
         ("1-DOF roll, booklet GZ, calm", lambda: simulate_roll(roll_model, math.radians(10.0),
                                                                0.0, time_step, duration)),
+        ("3-DOF, 41 stations, single-period", lambda: simulate_ship(single, time_step, duration,
+                                                                    start)),
+        ("3-DOF, 41 stations, memory", lambda: simulate_ship(memory, time_step, duration,
+                                                             start)),
     ]
     print(f"# ship integrator benchmark: {platform.processor() or platform.machine()}, "
           f"python {platform.python_version()}, numpy {np.__version__}")
