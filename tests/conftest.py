@@ -44,3 +44,13 @@ height_m = 20.87
 floor_above_keel_m = 5.2
 fill_depth_m = 4.0
 """
+
+
+@pytest.fixture(scope="session")
+def decay_archive(tmp_path_factory):
+    """A 6 s swe1d decay of dekat-4m through the CLI, snapshots every 0.5 s (13 of them); shared
+    read-only by the plot and animation tests."""
+    from coupling.app.cli import main
+    path = tmp_path_factory.mktemp("decay") / "decay.h5"
+    assert main(["decay", "dekat-4m", "--duration", "6", "-o", str(path)]) == 0
+    return path

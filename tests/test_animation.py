@@ -14,13 +14,6 @@ from coupling.app.cli import main
 SNAPSHOTS = 13          # 6 s at the decay's default snapshot_every_s = 0.5 s, both ends
 
 
-@pytest.fixture(scope="module")
-def decay_archive(tmp_path_factory):
-    path = tmp_path_factory.mktemp("animation") / "decay.h5"
-    assert main(["decay", "dekat-4m", "--duration", "6", "-o", str(path)]) == 0
-    return path
-
-
 def _gif_frames(path):
     with Image.open(path) as image:
         return image.n_frames

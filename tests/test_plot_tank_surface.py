@@ -22,14 +22,6 @@ from coupling.results.plotting import SURFACE_PANEL_TITLE, archive_figure  # noq
 CURVE = re.compile(r"^t = ([0-9.]+) s, roll ([+-][0-9.]+) deg$")
 
 
-@pytest.fixture(scope="module")
-def archive(tmp_path_factory):
-    """A 6 s swe1d decay of dekat-4m (snapshots every 0.5 s: 13 of them)."""
-    path = tmp_path_factory.mktemp("surface") / "decay.h5"
-    assert main(["decay", "dekat-4m", "--duration", "6", "-o", str(path)]) == 0
-    return path
-
-
 def _surface_axes(figure):
     found = [ax for ax in figure.get_axes() if ax.get_title() == SURFACE_PANEL_TITLE]
     assert len(found) == 1, [ax.get_title() for ax in figure.get_axes()]
@@ -46,14 +38,14 @@ def _curves(ax):
     return out
 
 
-def test_the_panel_draws_the_archive_snapshots_at_the_times_asked(archive, capsys):
-    data = read_archive(archive)
+def test_the_panel_draws_the_archive_snapshots_at_the_times_asked(decay_archive, capsys):
+    data = read_archive(decay_archive)
     v = data["variables"]
     snapshot_times = v["time_snapshot"]["values"]
     surface, cell = v["surface"]["values"], v["cell"]["values"]
     tank = parse_case(data["attributes"]["case"]).tanks[0]
     asked = [0.0, 2.2, 4.9]
-    figure = archive_figure(archive, asked)
+    figure = archive_figure(decay_archive, asked)
     try:
         ax = _surface_axes(figure)
         curves = _curves(ax)
@@ -81,10 +73,10 @@ def test_the_panel_draws_the_archive_snapshots_at_the_times_asked(archive, capsy
         plt.close(figure)
 
 
-def test_default_is_a_few_evenly_spaced_snapshots_and_the_cli_writes_it(archive, tmp_path,
+def test_default_is_a_few_evenly_spaced_snapshots_and_the_cli_writes_it(decay_archive, tmp_path,
                                                                         capsys):
-    times = read_archive(archive)["variables"]["time_snapshot"]["values"]
-    figure = archive_figure(archive)
+    times = read_archive(decay_archive)["variables"]["time_snapshot"]["values"]
+    figure = archive_figure(decay_archive)
     try:
         shown = [t for t, _, _ in _curves(_surface_axes(figure))]
     finally:
@@ -92,17 +84,18 @@ def test_default_is_a_few_evenly_spaced_snapshots_and_the_cli_writes_it(archive,
     expected = times[np.unique(np.round(np.linspace(0, times.size - 1, 4)).astype(int))]
     np.testing.assert_allclose(shown, expected, rtol=0, atol=0.05)
     output = tmp_path / "surface.png"
-    assert main(["plot", str(archive), "--times", "1,3", "-o", str(output)]) == 0
+    assert main(["plot", str(decay_archive), "--times", "1,3", "-o", str(output)]) == 0
     assert output.stat().st_size > 50_000
     assert f"figure: {output}" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("times, shown", [("6.5", "span 0 to 6 s"), ("-1,2", "span 0 to 6 s"),
                                           ("1,x", "--times = '1,x'")])
-def test_times_outside_the_snapshots_is_one_line_and_exit_2(archive, tmp_path, capsys, times,
+def test_times_outside_the_snapshots_is_one_line_and_exit_2(decay_archive, tmp_path, capsys, times,
                                                             shown):
     # "--times=..." keeps a leading minus from being read as an option
-    assert main(["plot", str(archive), f"--times={times}", "-o", str(tmp_path / "x.png")]) == 2
+    assert main(["plot", str(decay_archive), f"--times={times}",
+                 "-o", str(tmp_path / "x.png")]) == 2
     captured = capsys.readouterr()
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("sloshroll: error:"), captured.err

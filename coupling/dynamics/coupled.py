@@ -13,9 +13,9 @@ Scheme (one water solve per ship step, second order in the step):
 4. the water's load at t_n+1 is re-evaluated with the corrected motion for the next step.
 
 The water's rigid-body inertia is on the ship's side of the equation, solved implicitly (see
-``coupling.dynamics.fluids``); instantaneous models (frozen, quasi-static) are evaluated at every RK stage
-and need no predictor. Accelerations passed to the water are those of the ship's equations at
-the same instant.
+``coupling.dynamics.fluids``); instantaneous models (frozen, quasi-static) are evaluated at every
+RK stage and need no predictor. Accelerations passed to the water are those of the ship's
+equations at the same instant.
 
 Flood water (``coupling.flooding.FloodWater``, optional): before the step its graph is
 integrated along the pose predicted from the state and accelerations at t_n; during the step its
@@ -80,8 +80,8 @@ class CoupledHistory:
 
 
 class CoupledShip:
-    """A ship with water in its tanks. ``fluids`` are ``coupling.dynamics.fluids`` models; ``waves`` a
-    ``ship.WaveForcing`` or None; ``external(t, state)`` any further load (earth axes);
+    """A ship with water in its tanks. ``fluids`` are ``coupling.dynamics.fluids`` models;
+    ``waves`` a ``ship.WaveForcing`` or None; ``external(t, state)`` any further load (earth axes);
     ``flooding`` a ``coupling.flooding.FloodWater`` or None."""
 
     def __init__(self, model, fluids, time_step, state=None, waves=None, external=None,

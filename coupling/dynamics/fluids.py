@@ -425,7 +425,35 @@ def impulsive_roll_inertia(breadth, depth, density, length, modes=400, points=40
     return density * length * (sides + bottom)
 
 
-class OscillatorWater(FluidModel):
+class SlidingMassWater(FluidModel):
+    """Sloshing as sliders on the deck (Graham & Rodriguez) over a rigid fixed part: the common
+    part of ``OscillatorWater`` (one slider) and ``coupling.dynamics.multimodal.MultimodalWater``
+    (one per mode). The subclass sets ``fixed_mass``, ``fixed_z``, ``fixed_inertia`` and, scalar
+    or one per slider, ``slosh_mass``, ``slosh_z``, ``omega``, ``displacement``, ``velocity``."""
+    instantaneous = False
+
+    def relative_kinetic_energy(self):
+        return 0.5 * float(np.sum(self.slosh_mass * self.velocity ** 2))
+
+    def energy(self, state):
+        fixed = point_energy(self.fixed_mass, self.tank.center_y, self.fixed_z, 0.0, state,
+                             self.g)
+        sliders = point_energy(self.slosh_mass, self.tank.center_y + self.displacement,
+                               self.slosh_z, self.velocity, state, self.g)
+        # The springs' energy is the sloshing waves' potential energy above the level surface.
+        springs = 0.5 * float(np.sum(self.slosh_mass * (self.omega * self.displacement) ** 2))
+        return fixed + sliders + springs + 0.5 * self.fixed_inertia * state[5] ** 2
+
+    def _fixed_loads(self, motion):
+        """Loads of the fixed part, a rigid body (earth axes)."""
+        fixed_offset = ship_to_earth(motion.roll, self.tank.center_y, self.fixed_z)
+        acceleration = np.array([motion.sway_acc, motion.heave_acc, motion.roll_acc])
+        return (rigid_static_loads(self.fixed_mass, *fixed_offset, motion.roll_rate, self.g)
+                - rigid_mass_matrix(self.fixed_mass, *fixed_offset, self.fixed_inertia)
+                @ acceleration)
+
+
+class OscillatorWater(SlidingMassWater):
     """First-mode linear sloshing as an equivalent mass-spring-damper (Graham & Rodriguez 1952;
     Abramson 1966, NASA SP-106, rectangular tank), exact linear dispersion:
 
@@ -444,7 +472,6 @@ class OscillatorWater(FluidModel):
     position (docs/conventions.md) and k_1 = m_1 omega_1^2; c_1 = 2 zeta_1 m_1 omega_1.
     Valid for deep fills (h/b > ~0.15), where plain shallow water has no dispersion."""
     name = "oscillator"
-    instantaneous = False
 
     def __init__(self, tank, g=9.81, damping_ratio=0.02):
         super().__init__(tank, g)
@@ -501,26 +528,10 @@ class OscillatorWater(FluidModel):
         x, v = state
         self.displacement, self.velocity = x, v
 
-    def relative_kinetic_energy(self):
-        return 0.5 * self.slosh_mass * self.velocity ** 2
-
-    def energy(self, state):
-        fixed = point_energy(self.fixed_mass, self.tank.center_y, self.fixed_z, 0.0, state,
-                             self.g)
-        slider = point_energy(self.slosh_mass, self.tank.center_y + self.displacement,
-                              self.slosh_z, self.velocity, state, self.g)
-        # The spring's energy is the sloshing wave's potential energy above the level surface.
-        return (fixed + slider + 0.5 * self.slosh_mass * (self.omega * self.displacement) ** 2
-                + 0.5 * self.fixed_inertia * state[5] ** 2)
-
     def loads(self, motion):
         # Fixed part: rigid body. Slider: spring and damper along the deck, its apparent weight
         # normal to it (it is held on its track), both in ship axes, then rotated.
-        fixed_offset = ship_to_earth(motion.roll, self.tank.center_y, self.fixed_z)
-        acceleration = np.array([motion.sway_acc, motion.heave_acc, motion.roll_acc])
-        fixed = (rigid_static_loads(self.fixed_mass, *fixed_offset, motion.roll_rate, self.g)
-                 - rigid_mass_matrix(self.fixed_mass, *fixed_offset, self.fixed_inertia)
-                 @ acceleration)
+        fixed = self._fixed_loads(motion)
         y1 = self.tank.center_y + self.displacement
         spring = self.slosh_mass * self.omega * (self.omega * self.displacement
                                                  + 2 * self.damping_ratio * self.velocity)

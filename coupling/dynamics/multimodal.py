@@ -81,8 +81,7 @@ from ship.integrate import rk4_step
 from sloshing import TankMotion
 from sloshing._kernels import forcing_coefficients
 
-from coupling.dynamics.fluids import (ALL_TERMS, FluidModel, impulsive_roll_inertia,
-                                      point_energy, rigid_mass_matrix, rigid_static_loads,
+from coupling.dynamics.fluids import (ALL_TERMS, SlidingMassWater, impulsive_roll_inertia,
                                       ship_to_earth)
 from coupling.dynamics.forced_tank import linear_first_mode_period
 
@@ -113,14 +112,13 @@ def modal_coefficients(breadth, depth, density, length, numbers):
     return k, mu, lam, a
 
 
-class MultimodalWater(FluidModel):
+class MultimodalWater(SlidingMassWater):
     """``modes`` antisymmetric linear sloshing modes with the exact finite-depth dispersion,
     the rest of the water rigid with the potential-flow inertia of the frozen modes (see the
     module docstring for the equations). ``damping_ratio``: linear modal damping of every mode;
     ``heave_modulation``: the effective gravity normal to the deck multiplies the modal
     stiffness; ``steps_per_period``: RK4 substeps per period of the highest mode."""
     name = "multimodal"
-    instantaneous = False
 
     def __init__(self, tank, g=9.81, modes=DEFAULT_MODES, damping_ratio=0.02,
                  heave_modulation=True, steps_per_period=50):
@@ -225,26 +223,10 @@ class MultimodalWater(FluidModel):
         k = self.numbers * math.pi / self.tank.breadth
         return np.sin(np.multiply.outer(np.asarray(y, dtype=float), k)) @ self.amplitudes()
 
-    def relative_kinetic_energy(self):
-        return 0.5 * float(np.sum(self.slosh_mass * self.velocity ** 2))
-
-    def energy(self, state):
-        fixed = point_energy(self.fixed_mass, self.tank.center_y, self.fixed_z, 0.0, state,
-                             self.g)
-        sliders = point_energy(self.slosh_mass, self.tank.center_y + self.displacement,
-                               self.slosh_z, self.velocity, state, self.g)
-        # The springs' energy is the sloshing waves' potential energy above the level surface.
-        springs = 0.5 * float(np.sum(self.slosh_mass * (self.omega * self.displacement) ** 2))
-        return fixed + sliders + springs + 0.5 * self.fixed_inertia * state[5] ** 2
-
     def loads(self, motion):
         # Fixed part: rigid body. Sliders: spring and damper along the deck, their apparent
         # weight normal to it (each is held on its track), in ship axes, then rotated.
-        fixed_offset = ship_to_earth(motion.roll, self.tank.center_y, self.fixed_z)
-        acceleration = np.array([motion.sway_acc, motion.heave_acc, motion.roll_acc])
-        fixed = (rigid_static_loads(self.fixed_mass, *fixed_offset, motion.roll_rate, self.g)
-                 - rigid_mass_matrix(self.fixed_mass, *fixed_offset, self.fixed_inertia)
-                 @ acceleration)
+        fixed = self._fixed_loads(motion)
         coefficients = self._coefficients(motion)
         _, _, _, n0, ny, nz, nv = coefficients
         y = self.tank.center_y + self.displacement
