@@ -1,14 +1,20 @@
 """Period sweeps: the linear 1-DOF RAO against the frequency domain, resume after a kill, the
-process pool and a dask cluster giving the same archive, refinement around the peak."""
+process pool and a dask cluster giving the same archive, refinement around the peak. Index
+layouts (survival sweeps over (Hs, seed)): one or two workers, resume after Ctrl-C, the period
+layout's archive unchanged."""
 import math
+import os
+import tempfile
 from functools import partial
+from pathlib import Path
 
 import h5py
 import pytest
 
-from coupling.results.archive import read_archive
+from coupling.results.archive import PERIOD_DIMENSION, Variable, read_archive
 from coupling.app.rao import LINEAR_ROLL_VARIABLES, linear_roll_point
-from coupling.app.sweep import run_sweep
+from coupling.app.sweep import (PERIOD_LAYOUT, SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES,
+                                SweepError, run_sweep)
 
 INERTIA, STIFFNESS, ZETA, MOMENT = 1e6, 2e6, 0.05, 2e3
 DAMPING = 2 * ZETA * math.sqrt(STIFFNESS * INERTIA)
@@ -113,3 +119,122 @@ def test_rao_rows_are_bit_identical_whatever_the_worker_count(tmp_path):
                   fluid_model=case.fluid.model, workers=workers)
         outputs.append(output)
     assert_same_archive_data(*outputs)
+
+
+# -- index layouts: a survival sweep over (significant wave height, seed), no physics needed
+
+SURVIVAL_VARIABLES = {
+    **SURVIVAL_POINT_VARIABLES,
+    "max_roll": Variable("rad", "largest roll angle of the realisation"),
+    "capsized": Variable("1", "1 if the roll passed 0.3 rad, else 0", kind="int"),
+    "status": Variable("", "done, or failed: reason", kind="str"),
+}
+# Given out of order (and once twice): the archive is in (Hs, seed) order all the same.
+SURVIVAL_POINTS = [(4.0, 2), (2.5, 1), (4.0, 0), (2.5, 0), (2.5, 2), (4.0, 1), (2.5, 1)]
+SURVIVAL_ORDER = [(2.5, 0), (2.5, 1), (2.5, 2), (4.0, 0), (4.0, 1), (4.0, 2)]
+
+
+def survival_point(point, calls, interrupt_at=None):
+    """A cheap stand-in for an irregular-sea run; leaves one file in ``calls`` per call."""
+    height, seed = point
+    os.close(tempfile.mkstemp(prefix=f"{height:g}_{seed}_", dir=calls)[0])
+    if point == interrupt_at:
+        raise KeyboardInterrupt
+    roll = 0.07 * height * (1.0 + math.sin(1.7 * seed + height))
+    return {"max_roll": roll, "capsized": int(roll > 0.3), "status": "done"}
+
+
+def calls_made(calls):
+    """The points run since ``calls`` was created, sorted."""
+    points = []
+    for name in os.listdir(calls):
+        height, seed, _ = name.split("_", 2)
+        points.append((float(height), int(seed)))
+    return sorted(points)
+
+
+def survival_sweep(output, calls, points=SURVIVAL_POINTS, interrupt_at=None, **options):
+    Path(calls).mkdir(exist_ok=True)
+    return run_sweep(partial(survival_point, calls=str(calls), interrupt_at=interrupt_at),
+                     points, output, variables=SURVIVAL_VARIABLES, case=CASE,
+                     fluid_model="none", layout=SURVIVAL_LAYOUT, **options)
+
+
+def test_survival_sweep_gives_the_same_archive_with_one_or_two_workers(tmp_path):
+    for workers in (1, 2):
+        rows = survival_sweep(tmp_path / f"w{workers}.h5", tmp_path / f"calls{workers}",
+                              workers=workers)
+        assert calls_made(tmp_path / f"calls{workers}") == SURVIVAL_ORDER   # each point once
+        assert [(r["significant_height_m"], r["seed"]) for r in rows] == SURVIVAL_ORDER
+        assert [r["realisation"] for r in rows] == list(range(6))
+    assert_same_archive_data(tmp_path / "w1.h5", tmp_path / "w2.h5")
+    data = read_archive(tmp_path / "w1.h5")
+    variables = data["variables"]
+    assert data["complete"] and data["dimensions"] == {"realisation": 6}
+    assert list(variables["realisation"]["values"]) == list(range(6))
+    assert variables["realisation"]["long_name"] == SURVIVAL_LAYOUT.dimension[2]
+    assert list(variables["significant_height_m"]["values"]) == [h for h, _ in SURVIVAL_ORDER]
+    assert variables["seed"]["values"].dtype.kind == "i"
+    assert list(variables["seed"]["values"]) == [s for _, s in SURVIVAL_ORDER]
+    assert list(variables["max_roll"]["values"]) == \
+        [survival_point(p, tmp_path / "calls1")["max_roll"] for p in SURVIVAL_ORDER]
+
+
+def test_interrupted_survival_sweep_resumes_without_recomputing(tmp_path):
+    output = tmp_path / "resumed.h5"
+    with pytest.raises(KeyboardInterrupt):                    # Ctrl-C during the 4th point
+        survival_sweep(output, tmp_path / "first", interrupt_at=(4.0, 0), workers=1)
+    assert calls_made(tmp_path / "first") == SURVIVAL_ORDER[:4]
+    partial_data = read_archive(tmp_path / "resumed.h5.partial")
+    assert not partial_data["complete"] and partial_data["attributes"]["status"] == "interrupted"
+    assert list(partial_data["variables"]["seed"]["values"]) == [0, 1, 2]
+    assert not output.exists()
+    survival_sweep(output, tmp_path / "second", workers=2)
+    assert calls_made(tmp_path / "second") == SURVIVAL_ORDER[3:]   # only the missing points
+    survival_sweep(tmp_path / "whole.h5", tmp_path / "whole", workers=1)
+    assert_same_archive_data(output, tmp_path / "whole.h5")
+    # A finished archive: nothing runs again; and further seeds run alone, renumbered in order.
+    survival_sweep(output, tmp_path / "third", workers=1)
+    assert calls_made(tmp_path / "third") == []
+    assert_same_archive_data(output, tmp_path / "whole.h5")
+    more = [(2.5, 3), (4.0, 3)]
+    rows = survival_sweep(output, tmp_path / "fourth", points=more, workers=1)
+    assert calls_made(tmp_path / "fourth") == more
+    assert [(r["significant_height_m"], r["seed"]) for r in rows] == sorted(SURVIVAL_ORDER + more)
+    survival_sweep(tmp_path / "all.h5", tmp_path / "all", points=SURVIVAL_POINTS + more,
+                   workers=1)
+    assert_same_archive_data(output, tmp_path / "all.h5")
+
+
+def test_index_layout_refuses_refinement_and_unarchived_fields(tmp_path):
+    with pytest.raises(SweepError, match="refinement is for period sweeps"):
+        survival_sweep(tmp_path / "r.h5", tmp_path / "calls", refine_variable="max_roll")
+    variables = {k: v for k, v in SURVIVAL_VARIABLES.items() if k != "seed"}
+    with pytest.raises(SweepError, match="seed"):
+        run_sweep(partial(survival_point, calls=str(tmp_path / "calls")), SURVIVAL_POINTS,
+                  tmp_path / "f.h5", variables=variables, case=CASE, fluid_model="none",
+                  layout=SURVIVAL_LAYOUT)
+    with pytest.raises(SweepError, match="seed must be an integer"):
+        survival_sweep(tmp_path / "s.h5", tmp_path / "calls", points=[(2.5, 0.5)])
+    assert calls_made(tmp_path / "calls") == []
+    assert not list(tmp_path.glob("*.h5*"))
+
+
+def cheap_period_point(period):
+    return {"roll_amplitude": 1.0 / period, "roll_phase": -0.1 * period, "status": "done"}
+
+
+def test_period_layout_is_the_default_and_its_archive_layout_is_unchanged(tmp_path):
+    rows = sweep(tmp_path / "default.h5", point=cheap_period_point, periods=[5.0, 3.0, 4.0],
+                 workers=1)
+    sweep(tmp_path / "explicit.h5", point=cheap_period_point, periods=[3.0, 4.0, 5.0],
+          workers=1, layout=PERIOD_LAYOUT)
+    assert_same_archive_data(tmp_path / "default.h5", tmp_path / "explicit.h5")
+    assert [r["period"] for r in rows] == [3.0, 4.0, 5.0] and "realisation" not in rows[0]
+    data = read_archive(tmp_path / "default.h5")
+    assert set(data["variables"]) == {"period", *LINEAR_ROLL_VARIABLES}
+    assert data["dimensions"] == {"period": 3}
+    period = data["variables"]["period"]
+    assert (period["units"], period["long_name"]) == PERIOD_DIMENSION[1:]
+    assert period["values"].dtype == "float64" and list(period["values"]) == [3.0, 4.0, 5.0]
+    assert list(data["variables"]["roll_amplitude"]["values"]) == [1 / 3.0, 1 / 4.0, 1 / 5.0]
