@@ -52,8 +52,11 @@ answers a held flow faster than the whole plan area, so the chatter measured is 
 estimate (a 2 x 1 m opening into 30 m2 at a 0.2 s coupling step: 0.75 mm after settling, 15 mm
 with tol = 1e-3 m).
 
-Entrapped air is found after every step: an opening is an air path when its highest point
-lies above the water on both its sides (an empty compartment has no water); compartments
+An opening with an opening time (``Opening.opens_at``, damage during a run) passes nothing and
+is no air path before it; a Runge-Kutta stage at or after the time sees it open.
+
+Entrapped air is found after every step: an opening is an air path when it is open and its
+highest point lies above the water on both its sides (an empty compartment has no water); compartments
 joined by air paths form one air space, which vents when it contains an air pipe or an air
 path to the sea (the atmosphere). Every other air space is a pocket: its air keeps its normal
 volume N, and during the next step its gauge pressure is p = p_atm (N / V_air - 1), V_air the
@@ -166,7 +169,7 @@ class FloodingGraph:
         pressure = self.pressures(volume)
         out = np.zeros(len(self.openings))
         for j, opening in enumerate(self.openings):
-            if only is not None and not only[j]:
+            if (only is not None and not only[j]) or not opening.is_open(t):
                 continue
             if opening.side_a == SEA:
                 level_a, p_a = self.sea_level(opening, t, pose), 0.0
@@ -334,7 +337,8 @@ class FloodingGraph:
                 a = opening.side_a
                 level_a = -math.inf if empty[a] else self.side_level(j, a, levels, pose.roll,
                                                                       trim=pose.trim)
-            paths.append(opening.top(pose.roll, pose.trim) > max(level_a, level_b))
+            paths.append(opening.is_open(t)
+                         and opening.top(pose.roll, pose.trim) > max(level_a, level_b))
         return paths
 
     def update_air(self, t, pose):

@@ -18,7 +18,9 @@ Geometry. An opening is a plane shape with in-plane coordinates (u, v) centred o
 its bounding box: ``rectangular`` (width along u, height along v), ``circular`` (diameter) or
 ``trapezoidal`` (the SOLAS side-damage shape: width at the bottom edge v = -height/2, the sides
 flaring outward at ``side_angle`` to the v axis, so the top edge is width + 2 height tan(angle)
-wide). Its earth height is linear over the plane, eta = eta0 + g_u u + g_v v (``Opening.height``:
+wide) or ``triangular`` (base ``width`` on the edge v = -height/2, apex at v = +height/2 on the
+centre line u = 0: in a deck, a penetration notch with its base on the starboard shell and its
+apex ``height`` inboard). Its earth height is linear over the plane, eta = eta0 + g_u u + g_v v (``Opening.height``:
 the plane and the heel decide the gradient), so with s the in-plane distance along the gradient
 (eta = eta0 + |grad| s) the flow is the one-dimensional integral
 
@@ -39,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-SHAPES = ("rectangular", "circular", "trapezoidal")
+SHAPES = ("rectangular", "circular", "trapezoidal", "triangular")
 PLANES = ("side", "transverse", "horizontal")
 # In-plane axes of each plane (ship axes): side - x along, z up (the side shell, a longitudinal
 # bulkhead); transverse - y along, z up (a transverse bulkhead); horizontal - x along, y across
@@ -63,8 +65,8 @@ class OpeningError(ValueError):
 class Shape:
     """A plane opening shape, lengths in m, angle in rad, centred on its bounding box."""
     kind: str
-    width: float = 0.0            # rectangular, trapezoidal (at the bottom edge)
-    height: float = 0.0           # rectangular, trapezoidal
+    width: float = 0.0            # rectangular, trapezoidal (at the bottom edge), triangular (base)
+    height: float = 0.0           # rectangular, trapezoidal, triangular (base to apex)
     diameter: float = 0.0         # circular
     side_angle: float = math.radians(SOLAS_SIDE_ANGLE_DEG)    # trapezoidal
     polygon: np.ndarray = field(init=False, repr=False, compare=False)
@@ -88,7 +90,10 @@ class Shape:
         if self.kind == "trapezoidal" and not (0.0 <= self.side_angle < math.radians(80.0)):
             raise OpeningError(f"side_angle = {math.degrees(self.side_angle):g} deg: must lie "
                                "in [0, 80) (the sides flare outward going up)")
-        polygon = np.array([(-w, -h), (w, -h), (w + flare, h), (-w - flare, h)])
+        if self.kind == "triangular":
+            polygon = np.array([(-w, -h), (w, -h), (0.0, h)])
+        else:
+            polygon = np.array([(-w, -h), (w, -h), (w + flare, h), (-w - flare, h)])
         object.__setattr__(self, "polygon", polygon)
         object.__setattr__(self, "_following", np.roll(polygon, -1, axis=0))
 
@@ -96,6 +101,8 @@ class Shape:
     def area(self):
         if self.kind == "circular":
             return 0.25 * math.pi * self.diameter ** 2
+        if self.kind == "triangular":
+            return 0.5 * self.width * self.height
         top = self.width + 2.0 * self.height * math.tan(self.side_angle) \
             if self.kind == "trapezoidal" else self.width
         return 0.5 * (self.width + top) * self.height
@@ -225,7 +232,9 @@ class Opening:
     ``side_b``, i.e. into the ship or towards the second compartment named.
 
     ``plane``: one of PLANES; ``center``: (x, y, z) of the bounding-box centre in ship axes
-    relative to the graph's reference point (m); ``cd``: discharge coefficient."""
+    relative to the graph's reference point (m); ``cd``: discharge coefficient; ``opens_at``
+    (s): the opening is closed (no flow, no air path) before this time - damage that happens
+    during a run, after its start-up transient."""
     name: str
     side_a: int
     side_b: int
@@ -233,12 +242,18 @@ class Opening:
     plane: str
     center: tuple
     cd: float
+    opens_at: float = 0.0
 
     def __post_init__(self):
         if self.plane not in PLANES:
             raise OpeningError(f"plane = {self.plane!r}: must be one of {', '.join(PLANES)}")
         if not (math.isfinite(self.cd) and 0.0 < self.cd <= 1.5):
             raise OpeningError(f"discharge_coefficient = {self.cd!r}: must lie in (0, 1.5]")
+        if not (math.isfinite(self.opens_at) and self.opens_at >= 0.0):
+            raise OpeningError(f"opens_at_s = {self.opens_at!r} s: must be >= 0")
+
+    def is_open(self, t):
+        return t >= self.opens_at
 
     def height(self, roll, trim=0.0):
         """(eta0, gradient): earth height of the centre relative to the reference point (m) and
