@@ -140,9 +140,31 @@ RORO_PUBLISHED = {"length": 126.1, "breadth": 22.7, "draft": 5.625, "depth": 12.
 RORO_FORM = FormParameters(length=126.1, breadth=22.7, draft=5.625, depth=12.6,
                            parallel_fraction=0.1, waterline_exponent=2.56, section_mid=19.0,
                            section_end=0.3, fullness_exponent=0.115)
-# The vehicle deck lies 0.7 m above the damaged waterline; the published draft 5.625 m is taken
-# as that waterline (the condition the seed simulates), so the deck is 6.325 m above the keel.
-RORO_VEHICLE_DECK = RORO_PUBLISHED["draft"] + RORO_PUBLISHED["damaged_freeboard"]
+# The lower hold of the seed's damage scenarios: from the double bottom to the bulkhead deck
+# (the vehicle deck), 27.7 m long from 19.0 m forward of amidships, side to side (a box).
+RORO_LOWER_HOLD = {"x_min": 19.0 - 27.7, "x_max": 19.0, "floor": RORO_PUBLISHED["double_bottom"]}
+
+
+def roro_damaged_waterline(hull):
+    """Upright draft (m) of the Ro-Ro with its lower hold open to the sea (lost buoyancy): the
+    hull's volume below it less the hold box's (full breadth, from the double bottom to the
+    waterline) equals the intact volume at the published draft. The seed's scenario (1) puts
+    the same water, about 4,000 t, into the intact hold; this gives 4,041 t."""
+    from scipy.optimize import brentq
+    p, hold = RORO_PUBLISHED, RORO_LOWER_HOLD
+    area = (hold["x_max"] - hold["x_min"]) * p["breadth"]
+    intact = hull.hydrostatics(p["draft"]).volume
+
+    def residual(draft):
+        return hull.hydrostatics(draft).volume - area * (draft - hold["floor"]) - intact
+
+    return brentq(residual, p["draft"], 0.99 * p["depth"], xtol=1e-12)
+
+
+def roro_vehicle_deck(hull):
+    """Height of the vehicle deck above the keel (m): the damaged freeboard, 0.7 m, above the
+    waterline of the ship with its lower hold flooded (``roro_damaged_waterline``); 8.170 m."""
+    return roro_damaged_waterline(hull) + RORO_PUBLISHED["damaged_freeboard"]
 
 
 def vassalos_roro_form():
@@ -184,15 +206,18 @@ def dekat_assumptions(form):
             *form_lines(form, ("waterline_exponent", "section_mid"))]
 
 
-def roro_assumptions(form):
-    p = RORO_PUBLISHED
+def roro_assumptions(form, vehicle_deck):
+    p, hold = RORO_PUBLISHED, RORO_LOWER_HOLD
     return [f"Vassalos & Letizia, numerical Ro-Ro: Lpp {p['length']} m, B {p['breadth']} m, "
             f"T {p['draft']} m, depth to the uppermost deck {p['depth']} m, displacement "
             f"{p['displacement'] / 1e3:,.0f} t, KM {p['km']} m, Cb {p['block_coefficient']}, "
             f"double bottom {p['double_bottom']} m; lines not published",
             *form_lines(form, ("waterline_exponent", "fullness_exponent")),
-            f"vehicle deck {RORO_VEHICLE_DECK:.3f} m above the keel: {p['damaged_freeboard']} m "
-            f"above the damaged waterline, taken as the published draft {p['draft']} m"]
+            f"vehicle deck {vehicle_deck:.3f} m above the keel: {p['damaged_freeboard']} m "
+            f"(the damaged freeboard) above the waterline of the ship with its lower hold "
+            f"(x {hold['x_min']:g} to {hold['x_max']:g} m, full breadth, from the double "
+            f"bottom) open to the sea, {vehicle_deck - p['damaged_freeboard']:.3f} m (lost "
+            f"buoyancy, upright)"]
 
 
 def dekat_tanker_hull():
@@ -206,11 +231,13 @@ def dekat_tanker_hull():
 
 def vassalos_roro_hull():
     """The numerical Ro-Ro's equivalent hull (``ship.builtin_hull("vassalos-roro")``); its
-    vehicle deck is RORO_VEHICLE_DECK m above the keel."""
+    vehicle deck lies ``roro_vehicle_deck(hull)`` m above the keel."""
     from .offsets import StationHull
     form = vassalos_roro_form()
-    return StationHull(*form_offsets(form), name="vassalos-roro",
-                       assumptions=roro_assumptions(form))
+    offsets = form_offsets(form)
+    deck = roro_vehicle_deck(StationHull(*offsets, name="vassalos-roro"))
+    return StationHull(*offsets, name="vassalos-roro",
+                       assumptions=roro_assumptions(form, deck))
 
 
 # The published loading conditions of the seed ships (draft m, displacement kg, KG m).

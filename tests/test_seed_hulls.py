@@ -11,11 +11,12 @@ import math
 import numpy as np
 import pytest
 
-from ship import PrismaticHull
+from ship import PrismaticHull, builtin_hull
 from ship.radiation import section_hydrodynamics
-from ship.seed_hulls import (DEKAT_PUBLISHED, RORO_PUBLISHED, RORO_VEHICLE_DECK,
+from ship.seed_hulls import (DEKAT_PUBLISHED, RORO_LOWER_HOLD, RORO_PUBLISHED,
                              design_hydrostatics, dekat_assumptions, dekat_tanker_form,
-                             form_offsets, roro_assumptions, vassalos_roro_form)
+                             form_offsets, roro_damaged_waterline, roro_vehicle_deck,
+                             vassalos_roro_form)
 from ship.strip_stations import strip_coefficients, waterline_breadth
 
 RHO = 1025.0
@@ -37,18 +38,35 @@ def test_the_tanker_meets_its_published_particulars():
 
 def test_the_roro_meets_its_published_particulars():
     """Volume 8,807 t / 1.025 t/m3 and KM 11.62 m to 1e-9; Cb 0.53 to 0.005 (the published
-    value has two digits); its vehicle deck 0.7 m above the published draft."""
+    value has two digits)."""
     form = vassalos_roro_form()
     volume, kb, bm, waterplane = design_hydrostatics(*form_offsets(form), form.draft)
     p = RORO_PUBLISHED
     assert volume == pytest.approx(p["displacement"] / RHO, rel=1e-9)
     assert kb + bm == pytest.approx(p["km"], rel=1e-9)
     assert volume / (p["length"] * p["breadth"] * p["draft"]) == pytest.approx(0.53, abs=0.005)
-    assert RORO_VEHICLE_DECK == pytest.approx(6.325)
     # a box of the same breadth and draft could not: KM = T/2 + B^2/(12 T) = 10.45 m
     box_km = p["draft"] / 2 + p["breadth"] ** 2 / (12.0 * p["draft"])
     assert box_km == pytest.approx(10.45, abs=0.005) and kb + bm > box_km + 1.0
-    assert any("vehicle deck 6.325 m" in line for line in roro_assumptions(form))
+
+
+def test_the_roro_vehicle_deck_lies_the_damaged_freeboard_above_the_flooded_waterline():
+    """Lost buoyancy (the seed: 0.7 m damaged freeboard, ~4,000 t in the hold): at the damaged
+    waterline the hull's volume less the hold box's equals the intact volume to 1e-9 (brentq
+    to 1e-12 m); the hold then holds 4,041 t, the seed's "about 4,000 t" within 2 %; the deck
+    is 0.7 m above it and the hull's assumptions say so."""
+    hull = builtin_hull("vassalos-roro")
+    p, hold = RORO_PUBLISHED, RORO_LOWER_HOLD
+    waterline = roro_damaged_waterline(hull)
+    area = (hold["x_max"] - hold["x_min"]) * p["breadth"]
+    hold_volume = area * (waterline - hold["floor"])
+    assert hull.hydrostatics(waterline).volume - hold_volume == pytest.approx(
+        p["displacement"] / RHO, rel=1e-9)
+    assert RHO * hold_volume == pytest.approx(4.0e6, rel=0.02)
+    assert roro_vehicle_deck(hull) == pytest.approx(waterline + 0.7, abs=1e-12)
+    assert 8.16 < roro_vehicle_deck(hull) < 8.18
+    assert any(f"vehicle deck {roro_vehicle_deck(hull):.3f} m" in line
+               for line in hull.assumptions)
 
 
 def test_sections_are_counter_clockwise_polygons_with_the_waterline_breadth():
