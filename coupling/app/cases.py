@@ -25,7 +25,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # laminar_viscosity_m2_s
     [decay]                # roll0_deg, duration_s, time_step_s, record_every, snapshot_every_s
     [run]                  # duration_s, time_step_s, record_every, snapshot_every_s
-    [waves]                # kind = "none" | "regular" | "jonswap", and their parameters
+    [waves]                # kind = "none" | "regular" | "jonswap", and their parameters (a
+                           # JONSWAP sea: zero_crossing_period_s instead of peak_period_s)
     [flooding]             # ship_motion = "free" | "fixed", sea_level_above_keel_m (fixed
                            # only), atmospheric_pressure_pa, substeps
     [[compartments]]       # zero or more boxes (name, x_min_m, x_max_m, y_min_m, y_max_m,
@@ -34,7 +35,7 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # cells_x, jet_inflow)
     [[openings]]           # zero or more (name, first, second, plane, center_y_m,
                            # center_z_above_keel_m required; shape and its sizes, center_x_m,
-                           # side_angle_deg, discharge_coefficient)
+                           # side_angle_deg, discharge_coefficient, opens_at_s)
 
 Flooding (``coupling.flooding``, docs/flooding.md): compartments are boxes in ship axes (x from
 G, + forward; y from the centre line, + to port; heights above the keel), openings lie on their
@@ -230,13 +231,14 @@ class OpeningCase:
     center_y_m: float
     center_z_above_keel_m: float
     center_x_m: float = 0.0
-    shape: str = "rectangular"           # rectangular, circular, trapezoidal
+    shape: str = "rectangular"           # rectangular, circular, trapezoidal, triangular
     width_m: float = math.nan            # along the plane's first axis (x; y if transverse);
                                          # trapezoidal: at the bottom edge
     height_m: float = math.nan           # along its second axis (z; y if horizontal)
     diameter_m: float = math.nan         # circular
     side_angle_deg: float = 15.0         # trapezoidal: SOLAS damage, sides 15 deg off vertical
     discharge_coefficient: float = DEFAULT_DISCHARGE_COEFFICIENT
+    opens_at_s: float = 0.0              # closed (no flow, no air path) before this time
 
 
 @dataclass(frozen=True)
@@ -648,6 +650,8 @@ def _validate_opening(where, o, compartments, to_sea, ship):
                             f"(give {' and '.join(sizes)})")
     _require(0.0 <= o.side_angle_deg < 80.0, f"{where}.side_angle_deg", o.side_angle_deg, "deg",
              "must lie in [0, 80) (trapezoid sides flaring outward going up)")
+    _require(0.0 <= o.opens_at_s < math.inf, f"{where}.opens_at_s", o.opens_at_s, "s",
+             "must be >= 0 (the time the opening opens)")
     try:
         shape = Shape(o.shape, width=o.width_m, height=o.height_m, diameter=o.diameter_m,
                       side_angle=math.radians(o.side_angle_deg))
@@ -808,7 +812,7 @@ def parse_case(text, source="case"):
         fluid=_table("fluid", raw.get("fluid", {}), FluidCase),
         decay=_table("decay", raw.get("decay", {}), DecayCase),
         run=_table("run", raw.get("run", {}), RunCase),
-        waves=_table("waves", raw.get("waves", {}), WavesCase),
+        waves=_table("waves", _zero_crossing_resolved(raw.get("waves", {})), WavesCase),
         flooding=_table("flooding", raw.get("flooding", {}), FloodingCase),
         compartments=_array(raw, "compartments", CompartmentCase,
                             ("name", "x_min_m", "x_max_m", "y_min_m", "y_max_m",
@@ -819,6 +823,26 @@ def parse_case(text, source="case"):
         hull_stations=hull_stations,
     )
     return _validate(case)
+
+
+def _zero_crossing_resolved(waves):
+    """``waves`` with a JONSWAP ``zero_crossing_period_s`` replaced by the peak period it gives
+    at the sea's gamma (``ship.waves.jonswap_peak_period``, DNV-RP-C205 eq. 3.5.5.2), so the
+    resolved case holds the peak period."""
+    if not isinstance(waves, dict) or "zero_crossing_period_s" not in waves:
+        return waves
+    from ship.waves import jonswap_peak_period
+    waves = dict(waves)
+    tz = waves.pop("zero_crossing_period_s")
+    if "peak_period_s" in waves:
+        raise CaseError(f"waves.zero_crossing_period_s = {tz!r}: give either "
+                        "zero_crossing_period_s or peak_period_s, not both")
+    tz = _number("waves.zero_crossing_period_s", tz)
+    gamma = _number("waves.gamma", waves.get("gamma", WavesCase.gamma))
+    _require(0.5 <= tz <= 60.0, "waves.zero_crossing_period_s", tz, "s", "must lie in [0.5, 60]")
+    _require(1.0 <= gamma <= 7.0, "waves.gamma", gamma, "", "must lie in [1, 7]")
+    waves["peak_period_s"] = jonswap_peak_period(tz, gamma)
+    return waves
 
 
 def _discharge_presets_resolved(raw):

@@ -406,8 +406,25 @@ def _run_scenario(args):
                 print(f"    {name}: {data['compartment_volume']['values'][-1, k]:.4f} m3, level "
                       f"{data['compartment_level']['values'][-1, k]:+.4f} m above calm water, "
                       f"air {data['air_pressure']['values'][-1, k] * 1e-3:.3f} kPa gauge")
+    if result.outcomes is not None:
+        print("\n".join(outcome_lines(result.outcomes)))
     print(f"  archive: {output}  (wall time {wall:.1f} s)")
     return 0
+
+
+def outcome_lines(o):
+    """Summary lines of a flooding run's outcomes (coupling.survival.outcomes)."""
+    fate = (f"CAPSIZED at t = {o['capsize_time_s']:.1f} s, {o['time_to_capsize_s']:.1f} s after "
+            f"the damage (t = {o['damage_time_s']:g} s); water on deck over the last 60 s "
+            f"before: mean height {o['deck_water_height_before_capsize_m']:.3f} m"
+            if o["capsized"] else f"survived (damage at t = {o['damage_time_s']:g} s)")
+    return [f"  outcome: {fate}",
+            f"    over {o['outcome_window_start_s']:.0f}-{o['outcome_window_end_s']:.0f} s: "
+            f"water on deck, asymptotic mean height {o['deck_water_height_asymptotic_m']:.3f} m; "
+            f"mean heel {o['mean_heel_deg']:+.2f} deg (+ starboard down)",
+            f"    water on deck: largest {o['deck_water_volume_max_m3']:.1f} m3, at the end "
+            f"{o['deck_water_volume_final_m3']:.1f} m3; in the hold at the end "
+            f"{o['hold_water_volume_final_m3']:.1f} m3; largest roll {o['roll_max_deg']:.2f} deg"]
 
 
 def _periods(text):

@@ -34,6 +34,7 @@ from coupling.app.cases import SEA_NAME, CaseError, case_hull, own_mass_and_kg, 
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
 from coupling.dynamics.fluids import Tank, make_fluid
+from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
 from coupling.flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater,
                                Opening, Pose, Shape, SweCompartment)
 
@@ -197,7 +198,7 @@ def flooding_of(case, reference_z, sea=None):
                               diameter=o.diameter_m, side_angle=math.radians(o.side_angle_deg)),
                         o.plane, (o.center_x_m, o.center_y_m,
                                   o.center_z_above_keel_m - reference_z),
-                        o.discharge_coefficient)
+                        o.discharge_coefficient, opens_at=o.opens_at_s)
                 for o in case.openings]
     f = case.flooding
     return FloodingGraph(compartments, openings, sea, rho=RHO_SEA, g=GRAVITY,
@@ -287,6 +288,9 @@ class RunResult:
     # or None (regular waves, calm, decays, or the record too short: see statistics_error).
     statistics: object = None
     statistics_error: str = ""
+    # A flooding run with a free ship: coupling.survival.outcomes (OUTCOME_ATTRIBUTES: water on
+    # deck and in the hold, heel, capsize), else None.
+    outcomes: dict = None
     # A decay: the roll damping its fit implies, {"inertia" kg m2 (I + A44), "B1" N m s/rad,
     # "B2" N m s2/rad2, "Be" N m s/rad at EQUIVALENT_DAMPING_AMPLITUDE_DEG}, or None.
     roll_damping: dict = None
@@ -421,8 +425,18 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
 
         start_energy = coupled.energies()[1]
 
+        record, criterion = None, None
+        if flood is not None:
+            graph = flood.graph
+            record = FloodRecord(tuple(c.name for c in graph.compartments),
+                                 tuple(k in graph.swe for k in range(len(graph.compartments))),
+                                 tuple(c.plan_area for c in graph.compartments))
+            criterion = CapsizeCriterion()
+
         def on_record(t, s, loads, volume, energy):
             lid.check(t, fluids)
+            if record is not None:
+                record.append(t, s[2], flood.graph.volume)
             if writer is None:
                 return
             extra = {}
@@ -454,8 +468,13 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                         name: flood.graph.swe_states[k][0].copy()})
                 next_snapshot[0] += snapshot_interval
 
-        history = simulate_coupled(coupled, duration, record_every, progress, on_record)
-        trust = Trust(volume_correction_fraction(fluids, flood), lid.describe())
+        stop = None if criterion is None else (lambda t, s: criterion.check(t, s[2]))
+        history = simulate_coupled(coupled, duration, record_every, progress, on_record, stop)
+        outcomes, steady = None, ""
+        if record is not None:
+            outcomes, steady = flooding_outcomes(record, history.status,
+                                                 damage_time(case))
+        trust = Trust(volume_correction_fraction(fluids, flood), lid.describe(), steady)
         statistics, statistics_error = None, ""
         if sea is not None and not sea.is_regular:
             statistics, statistics_error = irregular_statistics(history, sea,
@@ -472,8 +491,25 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
             final.update(irregular_attributes(statistics, statistics_error))
         final.update(analysis_attributes)
         final.update(energy_attributes(history, case.fluid.model if case.tanks else ""))
+        if outcomes is not None:
+            final.update(outcome_attributes(outcomes, criterion))
         writer.finish(final)
-    return history, trust, statistics, statistics_error, analysis
+    return history, trust, statistics, statistics_error, analysis, outcomes
+
+
+def damage_time(case):
+    """The first opening time of a flooding case (s): when its damage happens."""
+    return min((o.opens_at_s for o in case.openings), default=0.0)
+
+
+def outcome_attributes(outcomes, criterion):
+    """A flooding run's outcomes as archive attributes, with the capsize criterion and the
+    analysed window said in words."""
+    return {**outcomes, "capsize_criterion": criterion.describe(),
+            "outcomes": "coupling.survival.outcomes: water on deck = the shallow-water "
+                        "compartments (mean height = volume / plan area), hold = the "
+                        "quasi-static ones; asymptotic values averaged over the second half of "
+                        "the record after the damage (to the end or the capsize)"}
 
 
 def water_dissipation(energy, start_total):
@@ -642,7 +678,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         raise
     if writer is not None:
         writer.finish(trust.attributes(status))
-    return history, trust, None, "", None
+    return history, trust, None, "", None, None
 
 
 def run_decay(case, output=None, progress=None):
@@ -655,7 +691,7 @@ def run_decay(case, output=None, progress=None):
     state = ShipState(roll=math.radians(d.roll0_deg))
     attributes = {"scenario": "decay", "roll0_deg": float(d.roll0_deg),
                   "time_step_s": float(d.time_step_s)}
-    history, trust, _, _, (decay, error, damping) = _run(
+    history, trust, _, _, (decay, error, damping), _ = _run(
         case, state, d.duration_s, d.time_step_s, d.record_every, None, output, attributes,
         d.snapshot_every_s, progress, analyse=_decay_analysis)
     return RunResult(history, output, decay, error, trust, roll_damping=damping)
@@ -707,11 +743,11 @@ def run_scenario(case, output=None, progress=None):
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    history, trust, statistics, error, _ = _run(case, ShipState(), r.duration_s,
+    history, trust, statistics, error, _, outcomes = _run(case, ShipState(), r.duration_s,
                                                 r.time_step_s, r.record_every, sea, output,
                                                 attributes, r.snapshot_every_s, progress)
     return RunResult(history, output, trust=trust, statistics=statistics,
-                     statistics_error=error)
+                     statistics_error=error, outcomes=outcomes)
 
 
 def amplitude_after_cycles(decay, cycles=2):

@@ -274,10 +274,13 @@ class CoupledShip:
         return ship, ship + water, sloshing, -self.damping_work, self.wave_work
 
 
-def simulate_coupled(coupled, duration, record_every=1, progress=None, on_record=None):
+def simulate_coupled(coupled, duration, record_every=1, progress=None, on_record=None,
+                     stop=None):
     """Run ``coupled`` for ``duration`` (s), recording every ``record_every`` steps; calls
     ``on_record(time, state, fluid_loads, fluid_volume, energies)`` after each recorded step
-    (the archive writer) and ``progress(fraction)`` after every step."""
+    (the archive writer) and ``progress(fraction)`` after every step. ``stop(time, state) ->
+    str``, if given, is asked after every step: a non-empty answer ends the run with it as the
+    status (e.g. a capsize criterion, ``coupling.survival.capsize``); that step is recorded."""
     n = step_count(coupled.integrator.time_step, duration)
     times, states, loads, volumes, energies = [], [], [], [], []
 
@@ -298,6 +301,11 @@ def simulate_coupled(coupled, duration, record_every=1, progress=None, on_record
     record()
     for k in range(n):
         running = coupled.step()
+        if running and stop is not None:
+            reason = stop(coupled.integrator.time, coupled.integrator.state)
+            if reason:
+                coupled.integrator.status = reason
+                running = False
         if running and ((k + 1) % record_every == 0 or k + 1 == n):
             record()
         if progress is not None:

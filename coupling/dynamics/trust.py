@@ -10,7 +10,10 @@ Two safeguards can make a run look valid when it is not:
   shallow-water regime 20 % (1 m RAO point at 10 s) to over 1000 % (a 5 cm layer);
 * the tank top (lid): it is not modelled, so water deeper than the tank is high (in the
   resolving models, swe1d and swe2d) is physically impossible and the loads are wrong from that
-  instant on.
+  instant on;
+* steady-state detection: a flooding run's asymptotic height of water on deck is the mean over
+  the stationary part of its record (``coupling.survival.outcomes``); when the water has not
+  settled there, that number is not the asymptote.
 
 A run that crossed either is still kept, but its status reads "done (unreliable: ...)" in the
 summary and the archive (attributes ``status``, ``volume_correction`` as a fraction and
@@ -83,6 +86,9 @@ class LidWatch:
 class Trust:
     volume_correction: float       # fraction of the water volume, net, over the run
     lid_contact: str = ""          # "" or LidWatch.describe()
+    # "" or why a result that needs a steady state did not reach one (a flooding run's
+    # asymptotic water on deck, coupling.survival.outcomes)
+    steady_state: str = ""
 
     def reasons(self):
         out = []
@@ -91,6 +97,8 @@ class Trust:
                        f"of the water volume (limit {100 * VOLUME_CORRECTION_LIMIT:g} %)")
         if self.lid_contact:
             out.append(self.lid_contact)
+        if self.steady_state:
+            out.append(self.steady_state)
         return out
 
     def status(self, run_status):
@@ -109,4 +117,5 @@ class Trust:
     def attributes(self, run_status):
         return {"status": self.status(run_status),
                 "volume_correction": float(self.volume_correction),
-                "lid_contact": self.lid_contact or "none"}
+                "lid_contact": self.lid_contact or "none",
+                "steady_state": self.steady_state or "reached, or not needed"}

@@ -1,0 +1,132 @@
+"""What a damaged run in waves comes to: water on deck and in the hold, heel, capsize.
+
+A flooding run keeps a ``FloodRecord`` (every archive row: time, roll, the water volume of
+every compartment). ``flooding_outcomes`` reduces it:
+
+* water on deck: the shallow-water compartments (swe1d, swe2d: the decks whose water is
+  resolved), their total volume (m3) and mean height - volume over plan area (m);
+* water in the hold: the quasi-static compartments' total volume (m3);
+* the analysed window ("the stationary part of the record"): the second half of the record
+  between the damage (the first opening time) and the end of the run, or its capsize. Over it,
+  the asymptotic mean height of water on deck (the window's mean of the mean height) and the
+  mean heel (deg). Steady-state check: the means of the window's two halves must agree within
+  ``STEADY_TOLERANCE`` (20 %) of the asymptotic height, or 1 cm; a run that fails it has not
+  reached a steady state and says so (``steady_state``), which flags a surviving run as
+  unreliable (``coupling.dynamics.trust``);
+* capsize: whether the run ended capsized (its status, ``coupling.survival.capsize``), the time
+  (s from the start) and the time after the damage; the mean height of water on deck over the
+  last ``CAPSIZE_LOOKBACK_S`` (60 s) before it.
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+STEADY_TOLERANCE = 0.2
+STEADY_FLOOR_M = 0.01
+CAPSIZE_LOOKBACK_S = 60.0
+
+# Root attributes of a flooding run's archive (and the survival sweep's rows): name -> meaning;
+# units in the names.
+OUTCOME_ATTRIBUTES = {
+    "damage_time_s": "first opening time (the damage), s from the start",
+    "capsized": "1 if the run ended capsized (its status), else 0",
+    "capsize_time_s": "time of capsize, s from the start (nan: survived)",
+    "time_to_capsize_s": "time of capsize after the damage, s (nan: survived)",
+    "deck_water_height_asymptotic_m": "mean height of water on deck (volume over plan area of "
+                                      "the shallow-water compartments) averaged over the "
+                                      "analysed window",
+    "deck_water_height_before_capsize_m": "mean height of water on deck over the last 60 s "
+                                          "before the capsize (nan: survived)",
+    "deck_water_volume_max_m3": "largest volume of water on deck",
+    "deck_water_volume_final_m3": "volume of water on deck at the end of the record",
+    "hold_water_volume_final_m3": "volume of water in the quasi-static compartments at the end",
+    "mean_heel_deg": "mean roll over the analysed window (+ starboard down)",
+    "roll_max_deg": "largest |roll| in the record",
+    "outcome_window_start_s": "start of the analysed window",
+    "outcome_window_end_s": "end of the analysed window (the end of the record or the capsize)",
+}
+
+
+@dataclass
+class FloodRecord:
+    """The flooding state at every archive row of a run."""
+    names: tuple                     # compartment names
+    shallow: tuple                   # True for a shallow-water (deck) compartment
+    plan_area: tuple                 # m2
+    time: list = field(default_factory=list)
+    roll: list = field(default_factory=list)
+    volume: list = field(default_factory=list)
+
+    def append(self, t, roll, volumes):
+        self.time.append(float(t))
+        self.roll.append(float(roll))
+        self.volume.append(np.array(volumes, dtype=float))
+
+    def deck_volume(self):
+        volume = np.array(self.volume).reshape(len(self.time), len(self.names))
+        return volume[:, np.array(self.shallow, dtype=bool)].sum(axis=1)
+
+    def hold_volume(self):
+        volume = np.array(self.volume).reshape(len(self.time), len(self.names))
+        return volume[:, ~np.array(self.shallow, dtype=bool)].sum(axis=1)
+
+    def deck_area(self):
+        return float(sum(a for a, s in zip(self.plan_area, self.shallow) if s))
+
+
+def _window_mean(time, values, start, end):
+    """Time mean (trapezoidal) of ``values`` over [start, end] (the samples inside it)."""
+    inside = (time >= start - 1e-9) & (time <= end + 1e-9)
+    if np.count_nonzero(inside) < 2:
+        return math.nan
+    t, v = time[inside], values[inside]
+    return float(trapezoid(v, t) / (t[-1] - t[0]))
+
+
+def capsize_time(status):
+    """The time (s) in a "capsized at t = ... s ..." status, else nan."""
+    if not status.startswith("capsized at t = "):
+        return math.nan
+    return float(status[len("capsized at t = "):].split()[0])
+
+
+def flooding_outcomes(record, status, damage_time):
+    """(attributes, steady-state text: "" when steady or not applicable, else why not) of a
+    flooding run's ``record`` ending with ``status``; ``damage_time`` the first opening time."""
+    time = np.array(record.time)
+    roll = np.degrees(np.array(record.roll))
+    deck = record.deck_volume()
+    area = record.deck_area()
+    height = deck / area if area > 0.0 else np.full(time.shape, math.nan)
+    capsized = status.startswith("capsized")
+    end = time[-1]
+    start = damage_time + 0.5 * max(end - damage_time, 0.0)
+    out = {"damage_time_s": float(damage_time), "capsized": int(capsized),
+           "capsize_time_s": capsize_time(status) if capsized else math.nan,
+           "outcome_window_start_s": float(start), "outcome_window_end_s": float(end),
+           "roll_max_deg": float(np.max(np.abs(roll))),
+           "deck_water_volume_max_m3": float(np.max(deck)) if area > 0.0 else math.nan,
+           "deck_water_volume_final_m3": float(deck[-1]) if area > 0.0 else math.nan,
+           "hold_water_volume_final_m3": float(record.hold_volume()[-1])}
+    if capsized and math.isnan(out["capsize_time_s"]):
+        out["capsize_time_s"] = float(end)
+    out["time_to_capsize_s"] = out["capsize_time_s"] - damage_time if capsized else math.nan
+    out["deck_water_height_asymptotic_m"] = _window_mean(time, height, start, end)
+    out["mean_heel_deg"] = _window_mean(time, roll, start, end)
+    out["deck_water_height_before_capsize_m"] = (
+        _window_mean(time, height, end - CAPSIZE_LOOKBACK_S, end) if capsized else math.nan)
+    steady = ""
+    asymptotic = out["deck_water_height_asymptotic_m"]
+    if not capsized and area > 0.0 and math.isfinite(asymptotic):
+        middle = 0.5 * (start + end)
+        first, second = (_window_mean(time, height, start, middle),
+                         _window_mean(time, height, middle, end))
+        allowed = max(STEADY_TOLERANCE * asymptotic, STEADY_FLOOR_M)
+        if not (abs(second - first) <= allowed):
+            steady = (f"the water on deck had not settled: its mean height was "
+                      f"{first:.3f} m over {start:.0f}-{middle:.0f} s and {second:.3f} m over "
+                      f"{middle:.0f}-{end:.0f} s (allowed difference {allowed:.3f} m); run "
+                      "longer for the asymptotic height")
+    return out, steady
