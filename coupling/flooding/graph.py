@@ -77,6 +77,20 @@ ATMOSPHERIC_PRESSURE = 101325.0      # Pa
 SWE_CHATTER_TOLERANCE = 1e-5
 
 
+class _Levels(dict):
+    """The quasi-static levels of a graph's compartments at ``volume``, each solved when first
+    asked for (a stage needs only those its evaluated openings touch)."""
+
+    def __init__(self, compartments, volume, roll, trim):
+        super().__init__()
+        self._args = (compartments, volume, roll, trim)
+
+    def __missing__(self, k):
+        compartments, volume, roll, trim = self._args
+        value = self[k] = compartments[k].level(volume[k], roll, trim)
+        return value
+
+
 class FloodingStopped(Exception):
     """The flooding cannot go on as modelled (a compartment pressed full)."""
 
@@ -165,7 +179,7 @@ class FloodingGraph:
     def flows(self, t, volume, pose, states=None, only=None):
         """Flow through every opening (m3/s, + from its first side to its second); ``only`` a
         boolean mask of the openings to evaluate (0 elsewhere)."""
-        levels = self.levels(volume, pose.roll, pose.trim)
+        levels = _Levels(self.compartments, volume, pose.roll, pose.trim)
         pressure = self.pressures(volume)
         out = np.zeros(len(self.openings))
         for j, opening in enumerate(self.openings):
@@ -275,6 +289,7 @@ class FloodingGraph:
         states wait in ``pending_states`` for ``commit``."""
         volume, passed = self.volume.copy(), self.passed.copy()
         held = self.held
+        free = ~held if np.any(held) else None
         n = max(self.substeps, self.swe_substeps(dt))
         h = dt / n
         states = self.swe_states
@@ -286,7 +301,8 @@ class FloodingGraph:
                 rate = source / h
 
             def stage(tau, v):
-                q = self.flows(tau, v, pose_at(tau), states)
+                # the held openings carry their sub-step's rate: only the others are evaluated
+                q = self.flows(tau, v, pose_at(tau), states, only=free)
                 q[held] = rate[held]
                 return q
 
