@@ -74,11 +74,14 @@ class StripShip:
                                         # (None with memory: made on demand)
     panels: int = 64
     radiation: str = "single-period"  # or "memory" (model.memory holds it)
+    cache_dir: object = None          # where BEM tables are kept (None: in this process only)
 
     def excitation(self, periods):
         """Wave excitation table (whole ship, per m of wave amplitude) at ``periods`` (s,
-        increasing) from the BEM at the model's draft; a BEM solve costs ~0.1 s a period, so
-        ask for the periods a run needs (the coefficient period's is already at hand)."""
+        increasing) from the BEM at the model's draft; a BEM solve costs ~0.1 s a period per
+        distinct section, so ask for the periods a run needs (the coefficient period's is
+        already at hand). The table is kept like the memory's (``_coefficient_table``: in
+        this process, and in ``cache_dir``), so the realisations of a sweep solve it once."""
         periods = np.atleast_1d(np.asarray(periods, dtype=float))
         source = ("2-D BEM (ship.radiation, Haskind relations) per station, strip theory"
                   if hasattr(self.model.hull, "stations") else
@@ -87,8 +90,8 @@ class StripShip:
                 and self.coefficient_excitation is not None):
             return ExcitationTable(periods, self.coefficient_excitation[None, :], source)
         m = self.model
-        _, _, excitation = hull_hydrodynamics(m.hull, m.draft, 2.0 * math.pi / periods, m.vcg,
-                                              m.rho, m.g, panels=self.panels)
+        _, _, excitation = _coefficient_table(m.hull, m.draft, 2.0 * math.pi / periods, m.vcg,
+                                              m.rho, m.g, self.panels, self.cache_dir)
         return ExcitationTable(periods, excitation, source)
 
 
@@ -136,7 +139,7 @@ _SOURCE_DIGEST = _source_digest()
 def _read_table(path):
     try:
         with np.load(path) as stored:
-            return stored["added_mass"], stored["damping"]
+            return stored["added_mass"], stored["damping"], stored["excitation"]
     except FileNotFoundError:
         return None
     except Exception as error:          # a damaged file: computed again and replaced
@@ -149,15 +152,16 @@ def _write_table(path, table):
         path.parent.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(handle, "wb") as stream:
-            np.savez(stream, added_mass=table[0], damping=table[1])
+            np.savez(stream, added_mass=table[0], damping=table[1], excitation=table[2])
         os.replace(temporary, path)
     except OSError as error:            # the cache is an economy, never a reason to stop
         log.warning("BEM table not kept in %s (%s)", path.parent, error)
 
 
 def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels, cache_dir=None):
-    """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) on ``frequencies``;
-    read from / written to ``cache_dir`` when given (module docstring)."""
+    """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) and the wave
+    excitation ((n, 3) complex, per m of wave amplitude) on ``frequencies``; read from /
+    written to ``cache_dir`` when given (module docstring)."""
     key = (hull_key(hull), float(draft), float(vcg), float(rho), float(g), int(panels),
            np.asarray(frequencies, dtype=float).tobytes())
     table = _TABLES.get(key)
@@ -173,10 +177,11 @@ def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels, cache_dir=
     if table is None:
         log.info("solving the BEM on %d frequencies at draft %.3f m (once per draft%s)",
                  len(frequencies), draft, f"; kept in {cache_dir}" if path is not None else "")
-        added, damping, _ = hull_hydrodynamics(hull, draft, frequencies, vcg, rho, g,
-                                               panels=panels)
+        added, damping, excitation = hull_hydrodynamics(hull, draft, frequencies, vcg, rho, g,
+                                                        panels=panels)
         pairs = [_cleaned(a, b) for a, b in zip(added, damping)]
-        table = (np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
+        table = (np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]),
+                 np.asarray(excitation))
         if path is not None:
             _write_table(path, table)
     if len(_TABLES) >= _TABLES_KEPT:
@@ -193,8 +198,8 @@ def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=Non
     if frequencies is None:
         frequencies = default_memory_frequencies(hull_waterline_beam(hull, draft), draft, g)
     frequencies = np.asarray(frequencies, dtype=float)
-    added, damping = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels,
-                                        cache_dir)
+    added, damping, _ = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels,
+                                           cache_dir)
     return RadiationMemory.from_coefficients(
         frequencies, added, damping,
         source=f"2-D BEM (ship.radiation, {panels} panels) over L = {hull.length:g} m on "
@@ -282,8 +287,9 @@ def _strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period, viscous
                           roll_quadratic_damping=quadratic, restoring="hull", draft=draft,
                           rho=rho, g=g, memory=memory)
         return StripShip(model, decrement_b, float(coefficient_period), excitation, panels,
-                         radiation)
+                         radiation, cache_dir)
     model = ShipModel(hull=hull, mass=mass, vcg=vcg, roll_inertia=roll_inertia,
                       added_mass=added, damping=damping, roll_quadratic_damping=quadratic,
                       restoring="hull", draft=draft, rho=rho, g=g)
-    return StripShip(model, decrement_b, float(coefficient_period), excitation, panels)
+    return StripShip(model, decrement_b, float(coefficient_period), excitation, panels,
+                     cache_dir=cache_dir)

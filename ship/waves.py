@@ -87,13 +87,16 @@ def jonswap_peak_period(zero_crossing_period, gamma=3.3):
 @dataclass(frozen=True)
 class Sea:
     """A sum of regular beam-wave components. amplitudes (m), omegas (rad/s), phases (rad);
-    depth (m, inf for deep water); ``description`` says how it was made (kept in archives)."""
+    depth (m, inf for deep water); ``description`` says how it was made (kept in archives);
+    ``band`` (rad/s, low, high) the frequency band the components were drawn from (an irregular
+    sea: the same for every seed), or None."""
     amplitudes: np.ndarray
     omegas: np.ndarray
     phases: np.ndarray
     depth: float = math.inf
     g: float = 9.81
     description: str = ""
+    band: tuple = None
     wavenumbers: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -156,7 +159,8 @@ class Sea:
                                                     gamma) * d_omega)
         return cls(amplitudes, omegas, phases, depth, g,
                    f"JONSWAP Hs = {significant_height:g} m, Tp = {peak_period:.4g} s, "
-                   f"gamma = {gamma:g}, {components} components, seed {seed}")
+                   f"gamma = {gamma:g}, {components} components, seed {seed}",
+                   band=(float(low), float(high)))
 
     def elevation(self, y, t):
         """Free-surface elevation (m) at Y = y (m) and time t (s); t may be an array."""

@@ -239,7 +239,7 @@ def prepare(case):
     strip = strip_theory_ship(hull, mass, vcg, s.roll_period_s, s.coefficient_period_s,
                               s.viscous_decrement_per_deg, carried_mass=carried, panels=s.panels,
                               rho=RHO_SEA, g=GRAVITY, radiation=s.radiation,
-                              cache_dir=bem_cache_dir() if s.radiation == "memory" else None)
+                              cache_dir=bem_cache_dir())
     return Prepared(case, strip, tanks)
 
 
@@ -269,10 +269,14 @@ def sea_of(case):
 
 def excitation_periods(sea, points=40):
     """Periods (s) at which to solve the BEM for a sea: the one period of a regular wave, else
-    ``points`` periods spanning the components (the table interpolates between them)."""
+    ``points`` periods spanning the band the components were drawn from (the same for every
+    seed, so the realisations of a sweep share one table; else the components' own span); the
+    table interpolates between them."""
     periods = 2.0 * math.pi / sea.omegas
     if sea.is_regular:
         return periods
+    if sea.band is not None:
+        return np.geomspace(2.0 * math.pi / sea.band[1], 2.0 * math.pi / sea.band[0], points)
     return np.geomspace(periods.min(), periods.max(), points)
 
 
