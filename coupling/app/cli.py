@@ -102,6 +102,29 @@ def _parser():
                        help="local worker processes (default: all cores)")
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="dask.distributed scheduler, e.g. tcp://host:8786")
+    survival = commands.add_parser(
+        "survival", help="survivability sweep of a damaged case: N seeded realisations per "
+                         "significant wave height, capsize probability and water on deck; "
+                         "resumable")
+    survival.add_argument("case", metavar="CASE", help="built-in case name (roro-s1, roro-s2, "
+                                                       "roro-s3) or TOML case file, with "
+                                                       "flooding and a JONSWAP sea")
+    survival.add_argument("--hs", default="1:5:0.5", metavar="A:B:STEP",
+                          help="significant wave heights, m: A:B:STEP (inclusive) or a comma "
+                               "list (default 1:5:0.5)")
+    survival.add_argument("--seeds", type=int, default=10, metavar="N",
+                          help="realisations per height: the case's seed and the N - 1 after it "
+                               "(default 10)")
+    survival.add_argument("--duration", type=_finite, default=3600.0, metavar="S",
+                          help="simulated time of every realisation, s (default 3600, one hour "
+                               "at full scale)")
+    survival.add_argument("-o", "--output", metavar="FILE.h5",
+                          help="archive (default: CASE-survival.h5); rerun to resume")
+    where = survival.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="local worker processes (default: all cores)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="dask.distributed scheduler, e.g. tcp://host:8786")
     validate = commands.add_parser("validate", help="run every validation case, write the "
                                                     "figures, print the pass/fail table")
     validate.add_argument("--quick", action="store_true",
@@ -427,24 +450,30 @@ def outcome_lines(o):
             f"{o['hold_water_volume_final_m3']:.1f} m3; largest roll {o['roll_max_deg']:.2f} deg"]
 
 
-def _periods(text):
+def _grid(text, option, what, unit, low, high):
+    """Values of a grid option: A:B:STEP (inclusive) or a comma list, each in [low, high]."""
     try:
         if ":" in text:
             start, stop, step = (float(x) for x in text.split(":"))
             if not (step > 0 and stop >= start > 0):
                 raise ValueError
             count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            periods = [round(start + i * step, 9) for i in range(count)]
+            values = [round(start + i * step, 9) for i in range(count)]
         else:
-            periods = [float(x) for x in text.split(",")]
+            values = [float(x) for x in text.split(",")]
     except ValueError:
-        raise InputError(f"--periods = {text!r}: must be A:B:STEP with 0 < A <= B and STEP > 0, "
-                         "or a comma list of periods in s") from None
-    if not periods or not all(math.isfinite(p) and 0.5 <= p <= 60.0 for p in periods):
-        raise InputError(f"--periods = {text!r}: every period must lie between 0.5 and 60 s")
-    if len(periods) > 2000:
-        raise InputError(f"--periods = {text!r}: {len(periods)} periods, at most 2000")
-    return periods
+        raise InputError(f"{option} = {text!r}: must be A:B:STEP with 0 < A <= B and STEP > 0, "
+                         f"or a comma list of {what} in {unit}") from None
+    if not values or not all(math.isfinite(v) and low <= v <= high for v in values):
+        raise InputError(f"{option} = {text!r}: every value must lie between {low:g} and "
+                         f"{high:g} {unit}")
+    if len(values) > 2000:
+        raise InputError(f"{option} = {text!r}: {len(values)} values, at most 2000")
+    return values
+
+
+def _periods(text):
+    return _grid(text, "--periods", "periods", "s", 0.5, 60.0)
 
 
 def _rao(args):
@@ -498,6 +527,60 @@ def _rao(args):
         print(f"  {row['period']:8.3f} {row['roll_rao_deg_per_m']:10.3f} "
               f"{row['roll_rao_per_slope']:10.3f} {row['heave_rao']:9.3f} "
               f"{row['steepness']:8.4f} {100 * row['volume_correction']:12.2f}  {row['status']}")
+    print(f"  archive: {output}")
+    return 0
+
+
+def _survival(args):
+    from coupling.app.sweep import SURVIVAL_LAYOUT, run_sweep
+    from coupling.survival.sweep import (summarise, summary_table, survival_point_function,
+                                         survival_points, survival_variables)
+    from coupling.app.scenario import damage_time
+    heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
+    if not 1 <= args.seeds <= 10_000:
+        raise InputError(f"--seeds = {args.seeds}: must lie in 1..10000")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(f"--workers = {args.workers}: must be >= 1")
+    case = load_case(args.case)
+    if not case.floods or not case.openings or case.ship_fixed:
+        raise InputError(f"case {case.name!r}: a survival sweep needs a free ship with "
+                         "compartments and openings ([[compartments]], [[openings]])")
+    if case.waves.kind != "jonswap":
+        raise InputError(f"case {case.name!r}: waves.kind = {case.waves.kind!r}; a survival "
+                         "sweep needs a JONSWAP sea (waves.kind = \"jonswap\")")
+    if not args.duration > damage_time(case):
+        raise InputError(f"--duration = {args.duration:g} s: must exceed the damage time, "
+                         f"{damage_time(case):g} s")
+    case = with_overrides(case, run__duration_s=args.duration)
+    output = Path(args.output) if args.output else Path(f"{case.name}-survival.h5")
+    points = survival_points(heights, args.seeds, case.waves.seed)
+    bar = _bar(len(points), "runs", f"{case.name} survival")
+
+    def progress(done, total):
+        bar.total = total
+        bar.n = done
+        bar.refresh()
+
+    start = time.perf_counter()
+    try:
+        rows = run_sweep(survival_point_function(case, args.duration), points, output,
+                         variables=survival_variables(), case=case.to_toml(),
+                         fluid_model=case.fluid.model, sequence_start=case.fluid.sequence_start,
+                         attributes={"scenario": "survival",
+                                     "duration_s": float(args.duration),
+                                     "seeds_per_height": int(args.seeds)},
+                         workers=args.workers, scheduler=args.scheduler,
+                         layout=SURVIVAL_LAYOUT, progress=progress)
+    finally:
+        bar.close()
+    wall = time.perf_counter() - start
+    print(f"{case.name}: survivability in JONSWAP beam seas (Tp {case.waves.peak_period_s:.3g} s, "
+          f"gamma {case.waves.gamma:g}), {len(rows)} realisations of {args.duration:g} s "
+          f"({wall:.0f} s wall)")
+    print("\n".join(summary_table(summarise(rows))))
+    print("  deck water: the asymptotic mean height of water on deck (all realisations; a "
+          "capsized one's up to its capsize); t capsize: mean time from the damage to the "
+          "capsize of those that capsized")
     print(f"  archive: {output}")
     return 0
 
@@ -697,7 +780,7 @@ def main(argv=None):
             _parser().print_help()
             return 0
         return {"slosh": _slosh, "cases": _cases, "decay": _decay, "run": _run_scenario,
-                "rao": _rao, "validate": _validate, "plot": _plot,
+                "rao": _rao, "survival": _survival, "validate": _validate, "plot": _plot,
                 "hull": _hull, "export": _export, "animate": _animate}[args.command](args)
     except (InputError, CaseError, ArchiveError, HullError, WaveError, SweepError) as error:
         print(f"sloshroll: error: {error}", file=sys.stderr)

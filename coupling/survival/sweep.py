@@ -1,0 +1,159 @@
+"""The survivability sweep: for each significant wave height, N independent seeded realisations of
+a damaged run of fixed duration; the fraction that capsize and the water they carry on deck.
+
+Each realisation is the case's own run scenario (``coupling.app.scenario.run_scenario``) with
+the sea's significant height set, the sea's seed set to the case's seed + k (k = 0..N-1, so a
+realisation is the same whichever height grid it is part of) and the run's duration the
+sweep's; it is reduced to one row (``SURVIVAL_VARIABLES``: the outcomes of
+``coupling.survival.outcomes`` and the run's status). The rows go through the sweep engine
+(``coupling.app.sweep.run_sweep`` with ``SURVIVAL_LAYOUT``): local process pool or
+dask.distributed, every finished realisation appended at once, resumable, the final archive
+sorted by (height, seed).
+
+Per height (``summarise``): the capsize fraction k / n with its exact (Clopper-Pearson) binomial
+confidence interval (``scipy.stats.binomtest``), the mean asymptotic height of water on deck
+over all realisations (a capsized realisation's window ends at its capsize) and over the
+survivors, and the mean time to capsize of those that capsized.
+"""
+import math
+from dataclasses import dataclass
+from functools import partial
+
+import numpy as np
+
+from coupling.results.archive import Variable
+
+from .outcomes import OUTCOME_ATTRIBUTES
+
+CONFIDENCE = 0.95
+DEFAULT_DURATION_S = 3600.0
+
+_ROW_OUTCOMES = ("capsized", "capsize_time_s", "time_to_capsize_s",
+                 "deck_water_height_asymptotic_m", "deck_water_height_before_capsize_m",
+                 "deck_water_volume_max_m3", "hold_water_volume_final_m3", "mean_heel_deg",
+                 "roll_max_deg")
+_UNITS = {"capsized": "1", "mean_heel_deg": "deg", "roll_max_deg": "deg"}
+
+
+def _unit(name):
+    if name in _UNITS:
+        return _UNITS[name]
+    return {"_s": "s", "_m": "m", "m3": "m3"}[next(s for s in ("_s", "_m", "m3")
+                                                   if name.endswith(s))]
+
+
+def survival_variables():
+    """The archive variables of a survival sweep row (with the engine's point fields)."""
+    from coupling.app.sweep import SURVIVAL_POINT_VARIABLES
+    variables = dict(SURVIVAL_POINT_VARIABLES)
+    for name in _ROW_OUTCOMES:
+        variables[name] = Variable(_unit(name), OUTCOME_ATTRIBUTES[name],
+                                   kind="int" if name == "capsized" else "float")
+    variables["measured_significant_height_m"] = Variable(
+        "m", "4 sqrt(m0) of the incident wave record at G (nan: record too short)")
+    variables["volume_correction"] = Variable("1", "fraction of the deck water volume handed "
+                                                   "back by the solver's volume correction")
+    variables["status"] = Variable("", "the run's status: done, capsized at ..., or failed: "
+                                       "reason", kind="str")
+    return variables
+
+
+def realisation_case(case, significant_height, seed, duration):
+    """The case of one realisation: the sea's height and seed, the run's duration set."""
+    from coupling.app.cases import with_overrides
+    return with_overrides(case, waves__significant_height_m=float(significant_height),
+                          waves__seed=int(seed), run__duration_s=float(duration))
+
+
+def survival_point(case_toml, duration, point):
+    """One realisation, ``point`` = (Hs m, seed): its row (``survival_variables``)."""
+    from coupling.app.cases import CaseError, parse_case
+    from coupling.app.scenario import run_scenario
+    significant_height, seed = point
+    case = realisation_case(parse_case(case_toml, "survival case"), significant_height, seed,
+                            duration)
+    row = {"significant_height_m": float(significant_height), "seed": int(seed)}
+    try:
+        result = run_scenario(case, output=None)
+    except (CaseError, ValueError, ArithmeticError) as error:
+        row.update({name: math.nan for name in _ROW_OUTCOMES})
+        row.update(capsized=0, measured_significant_height_m=math.nan, volume_correction=math.nan,
+                   status=f"failed: {error}")
+        return row
+    outcomes = result.outcomes
+    if outcomes is None:
+        raise ValueError(f"case {case.name!r} has no flooding: a survival sweep needs "
+                         "compartments and openings")
+    row.update({name: outcomes[name] for name in _ROW_OUTCOMES})
+    statistics = result.statistics
+    row["measured_significant_height_m"] = (statistics["wave"].significant_height
+                                            if statistics is not None else math.nan)
+    row["volume_correction"] = float(result.trust.volume_correction)
+    row["status"] = result.status
+    return row
+
+
+def survival_point_function(case, duration):
+    """The picklable point function of a survival sweep of ``case`` (s per realisation)."""
+    return partial(survival_point, case.to_toml(), float(duration))
+
+
+def survival_points(heights, seeds, first_seed=0):
+    """(Hs, seed) of every realisation: ``seeds`` seeds from ``first_seed`` per height."""
+    return [(float(h), int(first_seed) + k) for h in heights for k in range(int(seeds))]
+
+
+@dataclass(frozen=True)
+class HeightSummary:
+    significant_height: float        # m
+    runs: int
+    capsized: int
+    failed: int                      # realisations that could not be run (left out)
+    fraction: float                  # capsized / runs
+    low: float                       # the fraction's confidence interval (CONFIDENCE)
+    high: float
+    deck_height: float               # m, mean asymptotic height of water on deck, all runs
+    deck_height_survivors: float     # m, over the survivors (nan: none)
+    time_to_capsize: float           # s after the damage, mean over the capsized (nan: none)
+
+
+def summarise(rows, confidence=CONFIDENCE):
+    """Per significant height (increasing), a HeightSummary of the sweep's rows."""
+    from scipy.stats import binomtest
+    heights = sorted({round(float(r["significant_height_m"]), 9) for r in rows})
+    out = []
+    for h in heights:
+        group = [r for r in rows if round(float(r["significant_height_m"]), 9) == h]
+        ran = [r for r in group if not str(r["status"]).startswith("failed")]
+        n, k = len(ran), sum(int(r["capsized"]) for r in ran)
+        if n:
+            interval = binomtest(k, n).proportion_ci(confidence_level=confidence,
+                                                     method="exact")
+            low, high = float(interval.low), float(interval.high)
+        else:
+            low = high = math.nan
+
+        def mean(values):
+            values = [v for v in values if math.isfinite(v)]
+            return float(np.mean(values)) if values else math.nan
+
+        out.append(HeightSummary(
+            h, n, k, len(group) - n, k / n if n else math.nan, low, high,
+            mean([float(r["deck_water_height_asymptotic_m"]) for r in ran]),
+            mean([float(r["deck_water_height_asymptotic_m"]) for r in ran
+                  if not int(r["capsized"])]),
+            mean([float(r["time_to_capsize_s"]) for r in ran if int(r["capsized"])])))
+    return out
+
+
+def summary_table(summaries, confidence=CONFIDENCE):
+    """The per-height table as text lines (units in the header)."""
+    lines = [f"  {'Hs m':>5s} {'runs':>4s} {'capsized':>8s} {'P(capsize)':>10s} "
+             f"{f'{100 * confidence:.0f} % interval':>15s} {'deck water m':>12s} "
+             f"{'(survivors)':>11s} {'t capsize s':>11s}"]
+    for s in summaries:
+        lines.append(f"  {s.significant_height:5.2f} {s.runs:4d} {s.capsized:8d} "
+                     f"{s.fraction:10.2f}   {s.low:5.2f} - {s.high:5.2f} {s.deck_height:12.3f} "
+                     f"{s.deck_height_survivors:11.3f} {s.time_to_capsize:11.0f}"
+                     + (f"  ({s.failed} failed)" if s.failed else ""))
+    return lines
