@@ -532,9 +532,7 @@ def _rao(args):
 
 
 def _survival(args):
-    from coupling.app.sweep import SURVIVAL_LAYOUT, run_sweep
-    from coupling.survival.sweep import (summarise, summary_table, survival_point_function,
-                                         survival_points, survival_variables)
+    from coupling.survival.sweep import run_survival, summarise, summary_table
     from coupling.app.scenario import damage_time
     heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
     if not 1 <= args.seeds <= 10_000:
@@ -551,10 +549,8 @@ def _survival(args):
     if not args.duration > damage_time(case):
         raise InputError(f"--duration = {args.duration:g} s: must exceed the damage time, "
                          f"{damage_time(case):g} s")
-    case = with_overrides(case, run__duration_s=args.duration)
     output = Path(args.output) if args.output else Path(f"{case.name}-survival.h5")
-    points = survival_points(heights, args.seeds, case.waves.seed)
-    bar = _bar(len(points), "runs", f"{case.name} survival")
+    bar = _bar(len(heights) * args.seeds, "runs", f"{case.name} survival")
 
     def progress(done, total):
         bar.total = total
@@ -563,14 +559,8 @@ def _survival(args):
 
     start = time.perf_counter()
     try:
-        rows = run_sweep(survival_point_function(case, args.duration), points, output,
-                         variables=survival_variables(), case=case.to_toml(),
-                         fluid_model=case.fluid.model, sequence_start=case.fluid.sequence_start,
-                         attributes={"scenario": "survival",
-                                     "duration_s": float(args.duration),
-                                     "seeds_per_height": int(args.seeds)},
-                         workers=args.workers, scheduler=args.scheduler,
-                         layout=SURVIVAL_LAYOUT, progress=progress)
+        rows = run_survival(case, heights, args.seeds, args.duration, output,
+                            workers=args.workers, scheduler=args.scheduler, progress=progress)
     finally:
         bar.close()
     wall = time.perf_counter() - start

@@ -51,10 +51,12 @@ def archive_figure(path, times=None):
     data = read_archive(path)
     variables = data["variables"]
     kind, needed = (("time", TIME_SERIES_NEEDS) if "time" in variables else
-                    ("period", RAO_NEEDS) if "period" in variables else (None, ()))
+                    ("period", RAO_NEEDS) if "period" in variables else
+                    ("realisation", SURVIVAL_NEEDS) if "realisation" in variables else
+                    (None, ()))
     if kind is None:
-        raise ArchiveError(f"archive {path}: neither a time series (time) nor an RAO sweep "
-                           "(period)")
+        raise ArchiveError(f"archive {path}: neither a time series (time), an RAO sweep "
+                           "(period) nor a survival sweep (realisation)")
     missing = [name for name in needed if name not in variables]
     if missing:
         raise ArchiveError(f"archive {path}: no {missing[0]} variable, which the {kind} plot "
@@ -88,6 +90,8 @@ def archive_figure(path, times=None):
             _tank_surface(variables, data["attributes"], snapshots, parts.pop(0))
     elif kind == "time" and FLOODING in variables:
         figure = _flooding(variables)
+    elif kind == "realisation":
+        figure = _survival(variables, data["attributes"])
     else:
         figure = _time_series(variables) if kind == "time" else _rao(variables)
     figure.suptitle(_title(data), fontsize=10)
@@ -193,8 +197,11 @@ def _flooding(variables):
         axes += [figure.add_subplot(grid[i], sharex=axes[0]) for i in range(1, panels)]
         _surfaces(variables, figure.add_subplot(grid[panels]))
     levels = _values(variables, "compartment_level")
+    volumes = _values(variables, "compartment_volume")
     for k, name in enumerate(names):
-        axes[0].plot(t, levels[:, k], lw=1.2, label=name)
+        axes[0].plot(t, levels[:, k], lw=1.2,
+                     label=f"{name} (largest {np.max(volumes[:, k]):.4g} m3, at the end "
+                           f"{volumes[-1, k]:.4g} m3)")
     axes[0].axhline(0.0, color="0.5", lw=0.8, ls="--", label="calm sea")
     axes[0].set_ylabel("water level above\ncalm water (m)")
     axes[0].legend(loc="best", fontsize=8)
@@ -426,6 +433,52 @@ def _rao(variables):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[1].set_xlabel("wave period (s)")
+    return figure
+
+
+SURVIVAL_NEEDS = ("significant_height_m", "seed", "capsized", "deck_water_height_asymptotic_m",
+                  "status")
+
+
+def _survival(variables, attributes):
+    """Survival sweep: the asymptotic mean height of water on deck of every realisation (dots:
+    survived, crosses: capsized - up to its capsize) and the mean per height, against Hs; and
+    the capsize fraction per height with its exact binomial confidence band."""
+    from coupling.survival.sweep import CONFIDENCE, summarise
+    names = [n for n in variables if variables[n]["dims"] == ("realisation",)]
+    count = np.asarray(variables["realisation"]["values"]).size
+    rows = [{n: (str(variables[n]["values"][i]) if n == "status"
+                 else float(variables[n]["values"][i])) for n in names} for i in range(count)]
+    summaries = summarise(rows)
+    hs = np.array([r["significant_height_m"] for r in rows])
+    height = np.array([r["deck_water_height_asymptotic_m"] for r in rows])
+    capsized = np.array([r["capsized"] > 0.5 for r in rows])
+    failed = np.array([r["status"].startswith("failed") for r in rows])
+    figure, axes = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True)
+    axes[0].plot(hs[~capsized & ~failed], height[~capsized & ~failed], "o", ms=4,
+                 color="tab:blue", alpha=0.6, label="realisation, survived")
+    axes[0].plot(hs[capsized & ~failed], height[capsized & ~failed], "x", ms=5,
+                 color="tab:red", alpha=0.7, label="realisation, capsized (up to the capsize)")
+    axes[0].plot([s.significant_height for s in summaries], [s.deck_height for s in summaries],
+                 "-", color="k", lw=1.2, label="mean per Hs")
+    axes[0].set_ylabel("asymptotic mean height of\nwater on deck (m)")
+    axes[0].legend(loc="best", fontsize=8)
+    x = np.array([s.significant_height for s in summaries])
+    axes[1].fill_between(x, [s.low for s in summaries], [s.high for s in summaries],
+                         color="tab:red", alpha=0.2,
+                         label=f"{100 * CONFIDENCE:.0f} % interval (exact binomial)")
+    axes[1].plot(x, [s.fraction for s in summaries], "o-", color="tab:red",
+                 label="fraction capsized")
+    runs = ", ".join(f"{s.runs}" for s in summaries[:1])
+    axes[1].set_ylim(-0.02, 1.02)
+    axes[1].set_ylabel("capsize probability (-)")
+    axes[1].set_xlabel("significant wave height Hs (m)")
+    duration = attributes.get("duration_s")
+    axes[1].legend(loc="best", fontsize=8,
+                   title=(f"{runs} realisations per Hs" + (f" of {float(duration):.0f} s"
+                                                           if duration is not None else "")))
+    for ax in axes:
+        ax.grid(alpha=0.3)
     return figure
 
 

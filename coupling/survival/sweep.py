@@ -98,6 +98,24 @@ def survival_point_function(case, duration):
     return partial(survival_point, case.to_toml(), float(duration))
 
 
+def run_survival(case, heights, seeds, duration, output, *, workers=None, scheduler=None,
+                 progress=None):
+    """The survivability sweep of ``case`` (module docstring): ``seeds`` realisations of
+    ``duration`` s per significant height in ``heights`` (m), seeds from the case's own,
+    archived to ``output`` (resumable); returns the rows sorted by (height, seed)."""
+    from coupling.app.cases import with_overrides
+    from coupling.app.sweep import SURVIVAL_LAYOUT, run_sweep
+    case = with_overrides(case, run__duration_s=float(duration))
+    return run_sweep(survival_point_function(case, duration),
+                     survival_points(heights, seeds, case.waves.seed), output,
+                     variables=survival_variables(), case=case.to_toml(),
+                     fluid_model=case.fluid.model, sequence_start=case.fluid.sequence_start,
+                     attributes={"scenario": "survival", "duration_s": float(duration),
+                                 "seeds_per_height": int(seeds)},
+                     workers=workers, scheduler=scheduler, layout=SURVIVAL_LAYOUT,
+                     progress=progress)
+
+
 def survival_points(heights, seeds, first_seed=0):
     """(Hs, seed) of every realisation: ``seeds`` seeds from ``first_seed`` per height."""
     return [(float(h), int(first_seed) + k) for h in heights for k in range(int(seeds))]

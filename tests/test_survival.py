@@ -1,0 +1,166 @@
+"""The survival layer: the capsize criterion, a damaged run's outcomes, the binomial summary
+and the ``sloshroll survival`` sweep (short, on two workers, resumed after an interruption)."""
+import math
+
+import numpy as np
+import pytest
+
+from coupling.app.cases import load_case, with_overrides
+from coupling.app.cli import main
+from coupling.results.archive import read_archive
+from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
+from coupling.survival.outcomes import capsize_time
+from coupling.survival.sweep import run_survival, summarise
+
+
+def test_capsize_criterion_roll_beyond_30_degrees_at_once():
+    """Stockholm Agreement criterion 1: any |roll| > 30 deg is a capsize, either side; 29.9 deg
+    is not (exact thresholds, no tolerance)."""
+    criterion = CapsizeCriterion()
+    assert criterion.check(0.0, math.radians(29.9)) == ""
+    assert criterion.check(0.1, math.radians(-29.9)) == ""
+    reason = criterion.check(0.2, math.radians(-30.1))
+    assert reason.startswith("capsized at t = 0.200 s") and "-30.1 deg" in reason
+
+
+def test_capsize_criterion_mean_heel_over_three_minutes():
+    """Criterion 2: the running mean over 180 s beyond 20 deg. A steady 21 deg heel with a
+    +-8 deg roll (max 29 deg, never criterion 1) capsizes once a full window exists, at
+    t = 180 s (0.1 s samples: the first sample at or after 180 s); 19 deg with the same roll
+    never does; a +-25 deg roll about upright never does."""
+    t = np.arange(0.0, 400.0, 0.1)
+    roll = lambda mean: np.radians(mean + 8.0 * np.sin(2 * np.pi * t / 9.0))  # noqa: E731
+    for mean, expected in ((21.0, 180.0), (19.0, None)):
+        criterion = CapsizeCriterion()
+        reasons = [(ti, criterion.check(ti, ri)) for ti, ri in zip(t, roll(mean))]
+        hit = next((ti for ti, r in reasons if r), None)
+        if expected is None:
+            assert hit is None
+        else:
+            assert hit == pytest.approx(expected, abs=0.1 + 1e-9)
+            assert "mean heel +2" in dict(reasons)[hit]
+    criterion = CapsizeCriterion()
+    assert not any(criterion.check(ti, ri) for ti, ri in zip(t, np.radians(25.0) * np.sin(t)))
+
+
+def test_outcomes_of_a_synthetic_record():
+    """A deck filling linearly to 300 m3 at t = 100 s and then holding it (deck 150 m2, so
+    2 m), a hold at 50 m3, damage at 20 s, a 300 s run: the window is 160-300 s (the second
+    half after the damage), the asymptotic height exactly 2 m (trapezoidal mean of a constant,
+    rtol 1e-12), steady; with the deck still filling over the window the steady-state check
+    fails and says why. Heel mean of a constant 3 deg: 3 deg."""
+    t = np.arange(0.0, 300.01, 0.5)
+    deck = np.clip((t - 20.0) / 80.0, 0.0, 1.0) * 300.0
+    record = FloodRecord(("deck", "hold"), (True, False), (150.0, 40.0))
+    for ti, di in zip(t, deck):
+        record.append(ti, math.radians(3.0), (di, 50.0))
+    out, steady = flooding_outcomes(record, "done", 20.0)
+    assert out["outcome_window_start_s"] == pytest.approx(160.0)
+    assert out["deck_water_height_asymptotic_m"] == pytest.approx(2.0, rel=1e-12)
+    assert out["mean_heel_deg"] == pytest.approx(3.0, rel=1e-12)
+    assert out["hold_water_volume_final_m3"] == 50.0 and out["capsized"] == 0
+    assert math.isnan(out["time_to_capsize_s"]) and steady == ""
+    filling = FloodRecord(("deck", "hold"), (True, False), (150.0, 40.0))
+    for ti in t:
+        filling.append(ti, 0.0, (ti, 0.0))           # still filling at 1 m3/s
+    _, steady = flooding_outcomes(filling, "done", 20.0)
+    assert steady.startswith("the water on deck had not settled")
+
+
+def test_outcomes_of_a_capsized_record():
+    """Capsize at 80 s after damage at 20 s: time to capsize 60 s, the deck height before it
+    the mean over the last 60 s (a constant 0.4 m), no steady-state verdict."""
+    record = FloodRecord(("deck",), (True,), (100.0,))
+    for ti in np.arange(0.0, 80.01, 0.5):
+        record.append(ti, 0.1, (40.0,))
+    status = "capsized at t = 80.000 s (roll +30.1 deg beyond 30 deg)"
+    out, steady = flooding_outcomes(record, status, 20.0)
+    assert capsize_time(status) == 80.0 and out["capsized"] == 1
+    assert out["time_to_capsize_s"] == pytest.approx(60.0)
+    assert out["deck_water_height_before_capsize_m"] == pytest.approx(0.4, rel=1e-12)
+    assert steady == ""
+
+
+def test_summary_intervals_are_the_exact_binomial_ones():
+    """Clopper-Pearson limits in closed form where they have one (Clopper & Pearson 1934):
+    k = 0 of n: [0, 1 - (alpha/2)^(1/n)]; k = n: [(alpha/2)^(1/n), 1]; alpha = 0.05, n = 10:
+    0.30850 and 0.69150 (rtol 1e-9: scipy's beta quantiles)."""
+    rows = [{"significant_height_m": 1.0, "seed": s, "capsized": 0, "status": "done",
+             "deck_water_height_asymptotic_m": 0.1 * s, "time_to_capsize_s": math.nan}
+            for s in range(10)]
+    rows += [{"significant_height_m": 3.0, "seed": s, "capsized": 1,
+              "status": "capsized at t = 50.000 s (...)",
+              "deck_water_height_asymptotic_m": 0.5, "time_to_capsize_s": 30.0 + s}
+             for s in range(10)]
+    low, high = summarise(rows)
+    assert (low.runs, low.capsized, low.fraction, low.low) == (10, 0, 0.0, 0.0)
+    assert low.high == pytest.approx(1.0 - 0.025 ** 0.1, rel=1e-9)
+    assert low.deck_height == pytest.approx(0.45, rel=1e-12)
+    assert high.low == pytest.approx(0.025 ** 0.1, rel=1e-9) and high.high == 1.0
+    assert high.time_to_capsize == pytest.approx(34.5, rel=1e-12)
+    assert math.isnan(high.deck_height_survivors)
+
+
+@pytest.fixture(scope="module")
+def short_case(tmp_path_factory):
+    """roro-s2 with single-period radiation (no memory table to build), as a TOML file."""
+    case = with_overrides(load_case("roro-s2"), ship__radiation="single-period")
+    path = tmp_path_factory.mktemp("survival") / "roro-s2-short.toml"
+    path.write_text(case.to_toml())
+    return path
+
+
+def _datasets(path):
+    variables = read_archive(path)["variables"]
+    return {name: np.asarray(v["values"]) for name, v in variables.items()}
+
+
+def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case, tmp_path,
+                                                                      capsys):
+    """``sloshroll survival`` over 2 heights x 2 seeds of 30 s (the damage at 20 s) on two
+    workers; the same sweep interrupted after its first finished realisation (Ctrl-C from
+    the progress callback) and run again completes from its partial archive to the same
+    datasets, bit for bit (determinism of the realisations)."""
+    from coupling.app.cases import load_case as load
+    output = tmp_path / "full.h5"
+    assert main(["survival", str(short_case), "--hs", "1.5,3", "--seeds", "2", "--duration",
+                 "30", "--workers", "2", "-o", str(output)]) == 0
+    text = capsys.readouterr().out
+    assert "P(capsize)" in text and "95 % interval" in text
+    full = _datasets(output)
+    assert full["significant_height_m"].tolist() == [1.5, 1.5, 3.0, 3.0]
+    assert full["seed"].tolist() == [1, 2, 1, 2]
+    assert set(full["capsized"].tolist()) <= {0, 1}
+    assert all(s.startswith(("done", "capsized")) for s in full["status"].astype(str))
+
+    case = load(str(short_case))
+    interrupted = tmp_path / "resumed.h5"
+
+    def stop_after_first(done, total):
+        if done == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_survival(case, [1.5, 3.0], 2, 30.0, interrupted, workers=2,
+                     progress=stop_after_first)
+    partial = interrupted.with_name(interrupted.name + ".partial")
+    assert partial.exists() and not interrupted.exists()
+    assert 1 <= read_archive(partial)["dimensions"]["realisation"] < 4
+    run_survival(case, [1.5, 3.0], 2, 30.0, interrupted, workers=2)
+    resumed = _datasets(interrupted)
+    assert resumed.keys() == full.keys()
+    for name in full:
+        np.testing.assert_array_equal(resumed[name], full[name], err_msg=name)
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["dekat-4m"], "needs a free ship with compartments and openings"),
+    (["box-flooding"], "needs a JONSWAP sea"),
+    (["roro-s2", "--seeds", "0"], "--seeds = 0"),
+    (["roro-s2", "--hs", "3:1:0.5"], "--hs = '3:1:0.5'"),
+    (["roro-s2", "--duration", "10"], "must exceed the damage time, 20 s"),
+])
+def test_survival_bad_input_is_one_line_and_exit_code_2(arguments, message, capsys):
+    assert main(["survival", *arguments]) == 2
+    error = capsys.readouterr().err.strip()
+    assert message in error and len(error.splitlines()) == 1
