@@ -478,7 +478,11 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if record is not None:
             outcomes, steady = flooding_outcomes(record, history.status,
                                                  damage_time(case))
-        trust = Trust(volume_correction_fraction(fluids, flood), lid.describe(), steady)
+        largest = None
+        if record is not None and record.volume:
+            largest = dict(enumerate(np.max(np.array(record.volume), axis=0)))
+        trust = Trust(volume_correction_fraction(fluids, flood, largest), lid.describe(),
+                      steady)
         statistics, statistics_error = None, ""
         if sea is not None and not sea.is_regular:
             statistics, statistics_error = irregular_statistics(history, sea,

@@ -26,9 +26,12 @@ import numpy as np
 VOLUME_CORRECTION_LIMIT = 0.05
 
 
-def volume_correction_fraction(fluids, flood=None):
+def volume_correction_fraction(fluids, flood=None, flood_volumes=None):
     """|net volume handed back by the volume corrections| / water volume, over the tanks
-    (and the shallow-water flood compartments of ``flood``, a FloodWater)."""
+    (and the shallow-water flood compartments of ``flood``, a FloodWater). A flood
+    compartment's water comes and goes, so its volume is taken as the largest it held
+    (``flood_volumes``: compartment index -> m3, e.g. over the record), not the last: a deck
+    that drains at the end would otherwise divide by almost nothing."""
     handed_back, volume = 0.0, 0.0
     for fluid in fluids:
         volume += fluid.tank.volume
@@ -38,7 +41,8 @@ def volume_correction_fraction(fluids, flood=None):
         for k in flood.graph.swe:
             water = flood.graph.compartments[k].water
             handed_back += water.volume_handed_back()
-            volume += float(flood.graph.volume[k])
+            last = float(flood.graph.volume[k])
+            volume += max(last, (flood_volumes or {}).get(k, last))
     return abs(handed_back) / volume if volume > 0.0 else 0.0
 
 
