@@ -227,3 +227,32 @@ def test_cell_sources_are_checked():
         CellSources.of([([1, 2], [0.0, 0.0], 0.1, (0.0, 0.0))])
     with pytest.raises(ValueError, match="finite"):
         CellSources.of([([1], [1.0], math.nan, (0.0, 0.0))])
+
+
+@pytest.mark.xfail(strict=True, reason="known defect: a film fed by a source onto a dry deck "
+                   "loses water in the Glimm update (measured on the Ro-Ro deck grid, 40 s in "
+                   "0.05 s calls: the correction hands back 46 % of the inflow level, 149 % at "
+                   "6 deg heel; a 1-m dam break onto a dry floor without sources, 1-D, 96 cells, 0.5 to 6 %); "
+                   "the volume correction restores the total, so the film's own motion is not "
+                   "the physics. Flooding runs that lean on it are flagged unreliable.")
+@pytest.mark.parametrize("roll_deg", [0.0, -6.0])
+def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_without_the_correction(roll_deg):
+    """Reference: exact conservation - what a source feeds into a deck stays on it. A wall
+    source of 2 m3/s onto the dry 75 x 22.7 m Ro-Ro vehicle deck (32 x 24 cells), level and
+    heeled 6 deg with the source on the high side, for 40 s in 0.05 s calls; the volume
+    correction may hand back at most 5 % of the inflow (the trust limit,
+    coupling.dynamics.trust)."""
+    from sloshing import Glimm2D
+    from sloshing.sources import CellSources
+    nx, ny = 32, 24
+    solver = Glimm2D(nx, ny, 75.0, 22.7, g=GRAVITY, floor_z=-1.0)
+    h = np.zeros((nx, ny))
+    u, v = np.zeros_like(h), np.zeros_like(h)
+    cells = np.array([15 * ny, 16 * ny, 17 * ny])
+    sources = CellSources.of([(cells, np.full(3, 1.0 / 3.0), 2.0, (0.0, 0.0))])
+    motion = TankMotion(roll=math.radians(roll_deg))
+    for k in range(800):            # in 0.05 s calls, as a coupled run drives a deck
+        h, u, v = solver.run(h, u, v, 0.05 * (k + 1), motion=motion, t_start=0.05 * k,
+                             sources=sources)
+    assert solver.opening_volume == pytest.approx(80.0, rel=1e-9)
+    assert abs(solver.volume_added) <= 0.05 * solver.opening_volume
