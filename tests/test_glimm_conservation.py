@@ -232,7 +232,8 @@ def test_cell_sources_are_checked():
 @pytest.mark.xfail(strict=True, reason="known defect: a film fed by a source onto a dry deck "
                    "loses water in the Glimm update (measured on the Ro-Ro deck grid, 40 s in "
                    "0.05 s calls: the correction hands back 46 % of the inflow level, 149 % at "
-                   "6 deg heel; a 1-m dam break onto a dry floor without sources, 1-D, 96 cells, 0.5 to 6 %); "
+                   "6 deg heel; a 1-m dam break onto a dry floor without sources, 1-D, 96 "
+                   "cells, 0.5 to 6 %); "
                    "the volume correction restores the total, so the film's own motion is not "
                    "the physics. Flooding runs that lean on it are flagged unreliable.")
 @pytest.mark.parametrize("roll_deg", [0.0, -6.0])
