@@ -10,8 +10,8 @@ carries more water on deck before it capsizes; in s2 the hold water flows out as
 heels before capsizing. The table gives, per scenario and KG: how many realisations capsized,
 their mean time to capsize after the damage, the water on deck (asymptotic mean height; the
 mean height over the last minute before a capsize; the largest volume).
-Cost (measured on 2 cores, 2 workers): about 20 minutes (the capsized realisations stop early;
-a 30-minute survivor takes about 3 minutes).
+Cost (measured on 2 cores, 2 workers): about 7 minutes (the capsized realisations stop early;
+a 30-minute survivor takes about 80 s).
 Run:  python validation/run_roro_scenarios.py [--seeds 5] [--duration 1800] [--workers 2]
 """
 import argparse

@@ -3,16 +3,17 @@ each significant wave height, seeded one-hour realisations of a damage scenario 
 -s3), the fraction that capsize and the water they carry on deck.
 
 Reference: Vassalos & Letizia's numerical Ro-Ro (Lpp 126.1 m, KG 9.86 m) sits on the
-survivability boundary found in model tests at Hs 2.45 m, Tz 6.0 s: about half of the
-realisations capsize there; with the penetration notch (s3) water hardly builds up on deck,
+survivability boundary found in model tests at Hs 2.45 m, Tz 6.0 s; with the penetration notch (s3) water hardly builds up on deck,
 scenario 2 accumulates more, scenario 1's trapped hold water lets the ship carry more water
 on deck before it capsizes. The capsize criterion is the Stockholm Agreement's (roll beyond
 30 deg, or a 3-minute mean heel beyond 20 deg).
-Cost (measured on 2 cores, 2 workers): at the seed's KG every realisation capsizes within a few
-minutes of simulated time, 9 heights x 10 seeds in about 25 minutes; at a lower KG (--kg) the
-survivors run the full hour at about 20x real time, 3 minutes each.
+Cost (measured on 2 cores, 2 workers): at the seed's KG every realisation capsizes within a
+minute of the damage, 9 heights x 10 seeds of one hour in 88 s; at KG 8.5 m about half survive
+and run their whole duration at about 25x real time: 9 heights x 4 seeds of 20 minutes in
+15 minutes.
 Run:  python validation/run_roro_survival.py [--case roro-s2] [--kg 9.86] [--hs 1:5:0.5]
           [--seeds 10] [--duration 3600] [--workers 2]
+      (the figure's second sweep: --kg 8.5 --hs 1:5:0.5 --seeds 4 --duration 1200)
       then python validation/plot_roro_survival.py
 """
 import argparse
