@@ -164,3 +164,23 @@ def test_survival_bad_input_is_one_line_and_exit_code_2(arguments, message, caps
     assert main(["survival", *arguments]) == 2
     error = capsys.readouterr().err.strip()
     assert message in error and len(error.splitlines()) == 1
+
+
+def test_a_realisation_that_cannot_run_is_a_failed_row(short_case, monkeypatch):
+    """A solver failure in one realisation gives a row with status "failed: ...", counted as
+    failed and left out of the capsize fraction, instead of ending the sweep."""
+    import coupling.app.scenario as scenario
+    from sloshing import SloshingError
+    from coupling.survival.sweep import survival_point
+
+    def broken(case, output=None):
+        raise SloshingError("non-finite state at t = 31.000 s")
+
+    monkeypatch.setattr(scenario, "run_scenario", broken)
+    row = survival_point(short_case.read_text(), 60.0, (2.0, 7))
+    assert row["status"] == "failed: non-finite state at t = 31.000 s"
+    assert (row["significant_height_m"], row["seed"], row["capsized"]) == (2.0, 7, 0)
+    ok = dict(row, status="done", capsized=1, deck_water_height_asymptotic_m=0.2,
+              time_to_capsize_s=40.0)
+    (summary,) = summarise([row, ok])
+    assert (summary.runs, summary.failed, summary.capsized, summary.fraction) == (1, 1, 1, 1.0)

@@ -73,9 +73,11 @@ def survival_point(case_toml, duration, point):
     case = realisation_case(parse_case(case_toml, "survival case"), significant_height, seed,
                             duration)
     row = {"significant_height_m": float(significant_height), "seed": int(seed)}
+    from sloshing import SloshingError
     try:
         result = run_scenario(case, output=None)
-    except (CaseError, ValueError, ArithmeticError) as error:
+    except (CaseError, ValueError, ArithmeticError, SloshingError) as error:
+        # one realisation that cannot be run is a failed row, not the end of the sweep
         row.update({name: math.nan for name in _ROW_OUTCOMES})
         row.update(capsized=0, measured_significant_height_m=math.nan, volume_correction=math.nan,
                    status=f"failed: {error}")
