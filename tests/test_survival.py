@@ -184,3 +184,53 @@ def test_a_realisation_that_cannot_run_is_a_failed_row(short_case, monkeypatch):
               time_to_capsize_s=40.0)
     (summary,) = summarise([row, ok])
     assert (summary.runs, summary.failed, summary.capsized, summary.fraction) == (1, 1, 1, 1.0)
+
+
+def _counting_point(folder, point):
+    """A stand-in realisation (no physics): counts its calls in ``folder``; Hs 3 capsizes."""
+    import os
+    hs, seed = point
+    (folder / f"{hs}-{seed}-{os.getpid()}-{len(list(folder.iterdir()))}").touch()
+    capsized = hs >= 3.0
+    return {"significant_height_m": hs, "seed": seed, "capsized": int(capsized),
+            "status": "capsized at t = 50.000 s (roll +30.1 deg beyond 30 deg)" if capsized
+            else "done"}
+
+
+def test_a_resumed_survival_sweep_keeps_capsized_realisations(tmp_path):
+    """Capsized rows are finished points: rerunning a finished sweep, or resuming one, runs
+    nothing again (calls counted in files), whether a realisation survived or capsized."""
+    from functools import partial
+    from coupling.app.sweep import SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES, run_sweep
+    from coupling.results.archive import Variable
+    calls = tmp_path / "calls"
+    calls.mkdir()
+    variables = {**SURVIVAL_POINT_VARIABLES, "capsized": Variable("1", "capsized", kind="int"),
+                 "status": Variable("", "status", kind="str")}
+    points = [(1.0, 1), (1.0, 2), (3.0, 1), (3.0, 2)]
+    arguments = dict(variables=variables, case="stand-in", fluid_model="none", workers=1,
+                     layout=SURVIVAL_LAYOUT)
+    run_sweep(partial(_counting_point, calls), points, tmp_path / "s.h5", **arguments)
+    assert len(list(calls.iterdir())) == 4
+    run_sweep(partial(_counting_point, calls), points, tmp_path / "s.h5", **arguments)
+    assert len(list(calls.iterdir())) == 4
+
+
+def test_a_realisation_ending_otherwise_is_failed_not_survived(short_case, monkeypatch):
+    """A run that ends neither done nor capsized (here the hull left its hydrostatic range, as
+    a sinking ship does) is a failed row, not a survivor."""
+    from types import SimpleNamespace
+    import coupling.app.scenario as scenario
+    from coupling.survival.sweep import survival_point
+    outcomes = {name: 0.0 for name in ("capsize_time_s", "time_to_capsize_s",
+                                       "deck_water_height_asymptotic_m",
+                                       "deck_water_height_before_capsize_m",
+                                       "deck_water_volume_max_m3", "hold_water_volume_final_m3",
+                                       "mean_heel_deg", "roll_max_deg")}
+    outcomes["capsized"] = 0
+    status = "left the hydrostatic range at t = 80.000 s"
+    monkeypatch.setattr(scenario, "run_scenario", lambda case, output=None: SimpleNamespace(
+        outcomes=outcomes, statistics=None, trust=SimpleNamespace(volume_correction=0.0),
+        status=status))
+    row = survival_point(short_case.read_text(), 100.0, (2.0, 1))
+    assert row["status"] == f"failed: {status}" and row["capsized"] == 0

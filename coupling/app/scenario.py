@@ -398,10 +398,12 @@ def _flooding_record(graph, t, pose):
 
 
 def _run(case, state, duration, time_step, record_every, sea, output, attributes,
-         snapshot_interval, progress, analyse=None):
+         snapshot_interval, progress, analyse=None, watch_capsize=False):
     """The coupled run; ``analyse(history, prepared) -> (result, attributes)``, if given, runs
-    before the archive is finished (its attributes join the archive's) and its result is
-    returned last: (history, trust, statistics, statistics error, result)."""
+    before the archive is finished (its attributes join the archive's): returns (history,
+    trust, statistics, statistics error, its result, flooding outcomes or None).
+    ``watch_capsize``: a flooding run stops at the capsize criterion (``coupling.survival``;
+    not for decays, which may start beyond its 30 deg)."""
     if case.ship_fixed:
         return _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
                           progress)
@@ -435,7 +437,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
             record = FloodRecord(tuple(c.name for c in graph.compartments),
                                  tuple(k in graph.swe for k in range(len(graph.compartments))),
                                  tuple(c.plan_area for c in graph.compartments))
-            criterion = CapsizeCriterion()
+            criterion = CapsizeCriterion() if watch_capsize else None
 
         def on_record(t, s, loads, volume, energy):
             lid.check(t, fluids)
@@ -513,7 +515,10 @@ def damage_time(case):
 def outcome_attributes(outcomes, criterion):
     """A flooding run's outcomes as archive attributes, with the capsize criterion and the
     analysed window said in words."""
-    return {**outcomes, "capsize_criterion": criterion.describe(),
+    return {**outcomes,
+            "capsize_criterion": criterion.describe() if criterion is not None else
+            "not watched (a decay: the run ends only at the intact ship's angle of vanishing "
+            "stability)",
             "outcomes": "coupling.survival.outcomes: water on deck = the shallow-water "
                         "compartments (mean height = volume / plan area), hold = the "
                         "quasi-static ones; asymptotic values averaged over the second half of "
@@ -751,9 +756,9 @@ def run_scenario(case, output=None, progress=None):
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    history, trust, statistics, error, _, outcomes = _run(case, ShipState(), r.duration_s,
-                                                r.time_step_s, r.record_every, sea, output,
-                                                attributes, r.snapshot_every_s, progress)
+    history, trust, statistics, error, _, outcomes = _run(
+        case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea, output,
+        attributes, r.snapshot_every_s, progress, watch_capsize=True)
     return RunResult(history, output, trust=trust, statistics=statistics,
                      statistics_error=error, outcomes=outcomes)
 

@@ -74,12 +74,15 @@ class SweepLayout:
     prepare: the caller's points -> the points to run (checked, raising :class:`SweepError`,
         and normalised, e.g. periods rounded); None: as given. Points with one key run once,
         in key order.
+    finished: the row statuses (prefixes) of a point that is done and is kept when resuming;
+        any other row (failed, interrupted) is computed again.
     """
     dimension: tuple
     fields: Callable[[Any], dict]
     key: Callable[[dict], Hashable]
     indexed: bool = False
     prepare: Optional[Callable[[Iterable], list]] = None
+    finished: tuple = ("done",)
 
 
 def _key(period):
@@ -140,8 +143,10 @@ def _survival_key(row):
     return _key(row["significant_height_m"]), int(row["seed"])
 
 
+# A realisation that capsized is as finished as one that survived.
 SURVIVAL_LAYOUT = SweepLayout(REALISATION_DIMENSION, fields=_survival_fields, key=_survival_key,
-                              indexed=True, prepare=_survival_points)
+                              indexed=True, prepare=_survival_points,
+                              finished=("done", "capsized"))
 
 
 def _previous_rows(output, case, dimension=PERIOD_DIMENSION[0]):
@@ -303,7 +308,7 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
 
     try:
         # Reuse finished points of the same case and layout; anything else is computed again.
-        kept = [r for r in rows.values() if str(r.get("status", "")).startswith("done")
+        kept = [r for r in rows.values() if str(r.get("status", "")).startswith(layout.finished)
                 and all(name in r for name in variables)]
         rows = {layout.key(r): r for r in kept}
         for row in kept:

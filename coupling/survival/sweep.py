@@ -4,8 +4,10 @@ a damaged run of fixed duration; the fraction that capsize and the water they ca
 Each realisation is the case's own run scenario (``coupling.app.scenario.run_scenario``) with
 the sea's significant height set, the sea's seed set to the case's seed + k (k = 0..N-1, so a
 realisation is the same whichever height grid it is part of) and the run's duration the
-sweep's; it is reduced to one row (``SURVIVAL_VARIABLES``: the outcomes of
-``coupling.survival.outcomes`` and the run's status). The rows go through the sweep engine
+sweep's; it is reduced to one row (``survival_variables``: the outcomes of
+``coupling.survival.outcomes`` and the run's status). A realisation that ends neither "done"
+nor "capsized" (a solver failure, the hull sunk out of its hydrostatic range, a compartment
+pressed full) is a failed row, left out of the capsize fraction and counted apart. The rows go through the sweep engine
 (``coupling.app.sweep.run_sweep`` with ``SURVIVAL_LAYOUT``): local process pool or
 dask.distributed, every finished realisation appended at once, resumable, the final archive
 sorted by (height, seed).
@@ -58,6 +60,23 @@ def survival_variables():
     return variables
 
 
+def case_at_kg(case, kg):
+    """``case`` with the ship's KG set to ``kg`` (m) and its roll period (and the period of its
+    coefficients) re-estimated for the new GM by the IMO weather criterion's formula
+    (``ship.roll.weather_criterion_roll_period``, as the built-in Ro-Ro cases take it): the same
+    formula keeps the radius of gyration in proportion to the breadth, where the case's own
+    period held fixed would give the stiffer ship a larger roll inertia."""
+    from coupling.app.cases import case_hull, own_mass_and_kg, with_overrides
+    from ship.roll import weather_criterion_roll_period
+    case = with_overrides(case, ship__vcg_m=float(kg))
+    hull = case_hull(case)
+    mass, vcg = own_mass_and_kg(case)
+    upright = hull.upright(mass, vcg, 1025.0)
+    period = weather_criterion_roll_period(case.ship.length_m, case.ship.breadth_m,
+                                           upright["draft"], upright["GM"])
+    return with_overrides(case, ship__roll_period_s=period, ship__coefficient_period_s=period)
+
+
 def realisation_case(case, significant_height, seed, duration):
     """The case of one realisation: the sea's height and seed, the run's duration set."""
     from coupling.app.cases import with_overrides
@@ -92,6 +111,10 @@ def survival_point(case_toml, duration, point):
                                             if statistics is not None else math.nan)
     row["volume_correction"] = float(result.trust.volume_correction)
     row["status"] = result.status
+    if not result.status.startswith(("done", "capsized")):
+        # Ended otherwise (non-finite state, the hull sunk out of its hydrostatic range, a
+        # compartment pressed full): neither a survivor nor a capsize by the criterion.
+        row.update(capsized=0, status=f"failed: {result.status}")
     return row
 
 
