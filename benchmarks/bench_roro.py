@@ -28,7 +28,7 @@ import coupling.flooding.graph
 import sloshing.glimm2d
 from coupling.app.cases import load_case, with_overrides
 from coupling.app.scenario import excitation_periods, prepare, run_scenario, sea_of
-from coupling.survival.sweep import run_survival
+from coupling.survival.sweep import case_at_kg, run_survival
 
 # At the seed's KG (9.86 m) the flooded ship has no upright stability and capsizes within a
 # minute of the damage; the timing runs use KG 8.5 m as well, where it survives with water on
@@ -79,7 +79,8 @@ def main():
     base = load_case("roro-s2")
     rows = []
     for kg in KGS:
-        case = with_overrides(base, ship__vcg_m=kg, run__duration_s=duration)
+        case = with_overrides(base if kg == base.ship.vcg_m else case_at_kg(base, kg),
+                              run__duration_s=duration)
         simulated, wall, intact, status = timed_run(case)
         flooded = simulated - 20.0
         rows.append((f"{kg:.2f}", f"{simulated:.1f}", f"{wall:.1f}",
@@ -100,7 +101,7 @@ def main():
                 None if len(kernel) > 1 else "PyClaw not installed: pip install clawpack")
     realisations = 4
     sweep_duration = 120.0 if args.quick else 300.0
-    case = with_overrides(base, ship__vcg_m=KGS[1])
+    case = case_at_kg(base, KGS[1])
     sweep_rows = []
     with tempfile.TemporaryDirectory() as folder:
         for workers in (1, 2):

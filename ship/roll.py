@@ -147,3 +147,15 @@ def simulate_roll(model, roll0, rate0, time_step, duration, external_moment=None
 def capsize_status(time, roll, limit):
     return (f"capsized at t = {time:.3f} s (roll {math.degrees(roll):.1f} deg beyond the "
             f"vanishing angle {math.degrees(limit):.1f} deg)")
+
+
+def weather_criterion_roll_period(length, breadth, draft, gm):
+    """Natural roll period (s) estimated as the IMO weather criterion does (2008 IS Code,
+    part A, 2.3.4): T = 2 C B / sqrt(GM), C = 0.373 + 0.023 B/d - 0.043 L/100, lengths in m.
+    For a ship whose roll period is not published."""
+    for name, value in (("length", length), ("breadth", breadth), ("draft", draft),
+                        ("gm", gm)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise HullError(f"{name} = {value!r} m: must be > 0")
+    c = 0.373 + 0.023 * breadth / draft - 0.043 * length / 100.0
+    return 2.0 * c * breadth / math.sqrt(gm)

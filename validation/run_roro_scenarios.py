@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from coupling.app.cases import load_case, with_overrides
-from coupling.survival.sweep import run_survival
+from coupling.app.cases import load_case
+from coupling.survival.sweep import case_at_kg, run_survival
 
 OUTPUT = Path(__file__).parent / "output"
 SCENARIOS = ("roro-s1", "roro-s2", "roro-s3")
@@ -47,7 +47,9 @@ def main():
              f"{'hold end m3':>11s} {'mean heel deg':>13s} {'vol. corr.':>10s}"]
     for kg in KGS:
         for name in SCENARIOS:
-            case = with_overrides(load_case(name), ship__vcg_m=kg)
+            case = load_case(name)
+            if kg != case.ship.vcg_m:
+                case = case_at_kg(case, kg)      # and its roll period re-estimated
             start = time.perf_counter()
             rows = run_survival(case, [SEED_HS], args.seeds, args.duration,
                                 OUTPUT / f"{name}-kg{kg:.2f}-scenario.h5", workers=args.workers)

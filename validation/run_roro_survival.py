@@ -20,8 +20,8 @@ import argparse
 import time
 from pathlib import Path
 
-from coupling.app.cases import load_case, with_overrides
-from coupling.survival.sweep import run_survival, summarise, summary_table
+from coupling.app.cases import load_case
+from coupling.survival.sweep import case_at_kg, run_survival, summarise, summary_table
 
 OUTPUT = Path(__file__).parent / "output"
 
@@ -46,8 +46,8 @@ def main():
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args()
     case = load_case(args.case)
-    if args.kg is not None:
-        case = with_overrides(case, ship__vcg_m=args.kg)
+    if args.kg is not None and args.kg != case.ship.vcg_m:
+        case = case_at_kg(case, args.kg)         # and its roll period re-estimated
     OUTPUT.mkdir(exist_ok=True)
     output = archive_name(case.name, case.ship.vcg_m)
     start = time.perf_counter()
