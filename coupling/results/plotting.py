@@ -469,7 +469,8 @@ def _survival(variables, attributes):
                          label=f"{100 * CONFIDENCE:.0f} % interval (exact binomial)")
     axes[1].plot(x, [s.fraction for s in summaries], "o-", color="tab:red",
                  label="fraction capsized")
-    runs = ", ".join(f"{s.runs}" for s in summaries[:1])
+    counts = sorted({s.runs for s in summaries})
+    runs = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
     axes[1].set_ylim(-0.02, 1.02)
     axes[1].set_ylabel("capsize probability (-)")
     axes[1].set_xlabel("significant wave height Hs (m)")
