@@ -8,9 +8,8 @@ scenario 2 accumulates more, scenario 1's trapped hold water lets the ship carry
 on deck before it capsizes. The capsize criterion is the Stockholm Agreement's (roll beyond
 30 deg, or a 3-minute mean heel beyond 20 deg).
 Cost (measured on 2 cores, 2 workers): at the seed's KG every realisation capsizes within a
-minute of the damage, 9 heights x 10 seeds of one hour in 88 s; at KG 8.5 m about half survive
-and run their whole duration at about 25x real time: 9 heights x 4 seeds of 20 minutes in
-15 minutes.
+minute of the damage, 9 heights x 10 seeds of one hour in 88 s; at KG 8.5 m a survivor runs
+its whole duration at about 25x real time: 9 heights x 4 seeds of 20 minutes in 9 minutes.
 Run:  python validation/run_roro_survival.py [--case roro-s2] [--kg 9.86] [--hs 1:5:0.5]
           [--seeds 10] [--duration 3600] [--workers 2]
       (the figure's second sweep: --kg 8.5 --hs 1:5:0.5 --seeds 4 --duration 1200)
