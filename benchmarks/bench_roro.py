@@ -31,9 +31,11 @@ from coupling.app.scenario import excitation_periods, prepare, run_scenario, sea
 from coupling.survival.sweep import case_at_kg, run_survival
 
 # At the seed's KG (9.86 m) the flooded ship has no upright stability and capsizes within a
-# minute of the damage; the timing runs use KG 8.5 m as well, where it survives with water on
-# its deck, so the flooded phase is timed over minutes.
+# minute of the damage; the timing runs use KG 8.5 m as well (its roll period re-estimated,
+# case_at_kg) with a sea realisation (seed 4) in which it survives with water on its deck, so
+# the flooded phase is timed over minutes.
 KGS = (9.86, 8.5)
+SEEDS = {9.86: 1, 8.5: 4}
 
 
 def timed_run(case):
@@ -78,16 +80,19 @@ def main():
     duration = 240.0 if args.quick else 600.0
     base = load_case("roro-s2")
     rows = []
+    # untimed warm-up: numba's cached kernels loaded, first calls made
+    timed_run(with_overrides(base, run__duration_s=25.0))
     for kg in KGS:
         case = with_overrides(base if kg == base.ship.vcg_m else case_at_kg(base, kg),
-                              run__duration_s=duration)
+                              run__duration_s=duration, waves__seed=SEEDS[kg])
         simulated, wall, intact, status = timed_run(case)
         flooded = simulated - 20.0
         rows.append((f"{kg:.2f}", f"{simulated:.1f}", f"{wall:.1f}",
                      f"{simulated / wall:.1f}", f"{20.0 / intact:.1f}",
                      f"{flooded / max(wall - intact, 1e-9):.1f}", status[:38]))
     print_table(f"one coupled run, dt {base.run.time_step_s:g} s, deck 32 x 24 cells, "
-                "JONSWAP Hs 2.45 m Tz 6.0 s, seed 1",
+                "JONSWAP Hs 2.45 m Tz 6.0 s, seeds " + ", ".join(f"{SEEDS[k]} (KG {k:g} m)"
+                                                                for k in KGS),
                 ("KG m", "simulated s", "wall s", "real-time x", "intact x", "flooded x",
                  "status"), rows,
                 "real-time x = simulated / wall; intact: the 20 s before the damage; flooded: "
