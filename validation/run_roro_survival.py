@@ -3,8 +3,9 @@ each significant wave height, seeded one-hour realisations of a damage scenario 
 -s3), the fraction that capsize and the water they carry on deck.
 
 Reference: Vassalos & Letizia's numerical Ro-Ro (Lpp 126.1 m, KG 9.86 m) sits on the
-survivability boundary found in model tests at Hs 2.45 m, Tz 6.0 s; with the penetration notch (s3) water hardly builds up on deck,
-scenario 2 accumulates more, scenario 1's trapped hold water lets the ship carry more water
+survivability boundary found in model tests at Hs 2.45 m, Tz 6.0 s; with the penetration
+notch (s3) water hardly builds up on deck, scenario 2 accumulates more, scenario 1's trapped
+hold water lets the ship carry more water
 on deck before it capsizes. The capsize criterion is the Stockholm Agreement's (roll beyond
 30 deg, or a 3-minute mean heel beyond 20 deg).
 Cost (measured on 2 cores, 2 workers): at the seed's KG every realisation capsizes within a

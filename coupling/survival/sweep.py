@@ -3,11 +3,11 @@ a damaged run of fixed duration; the fraction that capsize and the water they ca
 
 Each realisation is the case's own run scenario (``coupling.app.scenario.run_scenario``) with
 the sea's significant height set, the sea's seed set to the case's seed + k (k = 0..N-1, so a
-realisation is the same whichever height grid it is part of) and the run's duration the
-sweep's; it is reduced to one row (``survival_variables``: the outcomes of
-``coupling.survival.outcomes`` and the run's status). A realisation that ends neither "done"
-nor "capsized" (a solver failure, the hull sunk out of its hydrostatic range, a compartment
-pressed full) is a failed row, left out of the capsize fraction and counted apart. The rows go through the sweep engine
+realisation is the same whichever height grid it is part of) and the run's duration the sweep's;
+it is reduced to one row (``survival_variables``: the outcomes of ``coupling.survival.outcomes``
+and the run's status). A realisation that ends neither "done" nor "capsized" (a solver failure,
+the hull sunk out of its hydrostatic range, a compartment pressed full) is a failed row, left
+out of the capsize fraction and counted apart. The rows go through the sweep engine
 (``coupling.app.sweep.run_sweep`` with ``SURVIVAL_LAYOUT``): local process pool or
 dask.distributed, every finished realisation appended at once, resumable, the final archive
 sorted by (height, seed).
