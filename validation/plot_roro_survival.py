@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 
 from coupling.app.cases import parse_case  # noqa: E402
 from coupling.results.archive import read_archive  # noqa: E402
-from coupling.survival.sweep import CONFIDENCE, summarise  # noqa: E402
+from coupling.survival.sweep import CONFIDENCE, archive_rows, summarise  # noqa: E402
 
 HERE = Path(__file__).parent
 SEED_POINT_HS = 2.45     # m: the seed's point on the survivability boundary (Tz 6.0 s)
@@ -24,11 +24,7 @@ SEED_POINT_HS = 2.45     # m: the seed's point on the survivability boundary (Tz
 
 def rows_of(path):
     data = read_archive(path)
-    variables = data["variables"]
-    names = [n for n in variables if variables[n]["dims"] == ("realisation",)]
-    count = np.asarray(variables["realisation"]["values"]).size
-    rows = [{n: (str(variables[n]["values"][i]) if n == "status"
-                 else float(variables[n]["values"][i])) for n in names} for i in range(count)]
+    rows = archive_rows(data["variables"])
     case = parse_case(data["attributes"]["case"], str(path))
     return rows, case, data["attributes"]
 

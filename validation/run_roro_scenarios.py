@@ -15,25 +15,16 @@ a 30-minute survivor takes about 80 s).
 Run:  python validation/run_roro_scenarios.py [--seeds 5] [--duration 1800] [--workers 2]
 """
 import argparse
-import math
 import time
 from pathlib import Path
 
-import numpy as np
-
 from coupling.app.cases import load_case
-from coupling.survival.sweep import case_at_kg, run_survival
+from coupling.survival.sweep import case_at_kg, finite_mean as mean, run_survival
 
 OUTPUT = Path(__file__).parent / "output"
 SCENARIOS = ("roro-s1", "roro-s2", "roro-s3")
 KGS = (9.86, 8.5)
 SEED_HS = 2.45
-
-
-def mean(values):
-    values = [v for v in values if math.isfinite(v)]
-    return float(np.mean(values)) if values else math.nan
-
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -69,7 +60,6 @@ def main():
           "means over the realisations (deck before capsize and t capsize: over the capsized); "
           "vol. corr.: the largest fraction of the deck water the volume correction handed back")
     print("\n".join(lines))
-
 
 if __name__ == "__main__":
     main()

@@ -293,6 +293,19 @@ def _bar(total, unit, desc, **options):
     return tqdm(total=total, unit=unit, desc=desc, leave=False, file=sys.stderr, **options)
 
 
+def _sweep_bar(total, unit, desc):
+    """A bar over a sweep's points and its ``progress(done, total)`` for ``run_sweep`` (the
+    total grows when the sweep refines its grid)."""
+    bar = _bar(total, unit, desc)
+
+    def progress(done, new_total):
+        bar.total = new_total
+        bar.n = done
+        bar.refresh()
+
+    return bar, progress
+
+
 def _progress_bar(total_seconds, label):
     """Progress over simulated seconds (a bar shown for runs of more than a few seconds)."""
     bar = _bar(round(total_seconds), "sim s", label, mininterval=0.5, delay=2.0)
@@ -498,12 +511,7 @@ def _rao(args):
     if args.workers is not None and args.workers < 1:
         raise InputError(f"--workers = {args.workers}: must be >= 1")
     output = _output_path(args, case, "rao")
-    bar = _bar(len(periods), "periods", f"{case.name} RAO ({case.fluid.model})")
-
-    def progress(done, total):
-        bar.total = total
-        bar.n = done
-        bar.refresh()
+    bar, progress = _sweep_bar(len(periods), "periods", f"{case.name} RAO ({case.fluid.model})")
 
     start = time.perf_counter()
     try:
@@ -550,12 +558,7 @@ def _survival(args):
         raise InputError(f"--duration = {args.duration:g} s: must exceed the damage time, "
                          f"{damage_time(case):g} s")
     output = Path(args.output) if args.output else Path(f"{case.name}-survival.h5")
-    bar = _bar(len(heights) * args.seeds, "runs", f"{case.name} survival")
-
-    def progress(done, total):
-        bar.total = total
-        bar.n = done
-        bar.refresh()
+    bar, progress = _sweep_bar(len(heights) * args.seeds, "runs", f"{case.name} survival")
 
     start = time.perf_counter()
     try:

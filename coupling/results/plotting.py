@@ -444,11 +444,8 @@ def _survival(variables, attributes):
     """Survival sweep: the asymptotic mean height of water on deck of every realisation (dots:
     survived, crosses: capsized - up to its capsize) and the mean per height, against Hs; and
     the capsize fraction per height with its exact binomial confidence band."""
-    from coupling.survival.sweep import CONFIDENCE, summarise
-    names = [n for n in variables if variables[n]["dims"] == ("realisation",)]
-    count = np.asarray(variables["realisation"]["values"]).size
-    rows = [{n: (str(variables[n]["values"][i]) if n == "status"
-                 else float(variables[n]["values"][i])) for n in names} for i in range(count)]
+    from coupling.survival.sweep import CONFIDENCE, archive_rows, summarise
+    rows = archive_rows(variables)
     summaries = summarise(rows)
     hs = np.array([r["significant_height_m"] for r in rows])
     height = np.array([r["deck_water_height_asymptotic_m"] for r in rows])

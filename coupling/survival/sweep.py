@@ -30,26 +30,20 @@ from .outcomes import OUTCOME_ATTRIBUTES
 CONFIDENCE = 0.95
 DEFAULT_DURATION_S = 3600.0
 
-_ROW_OUTCOMES = ("capsized", "capsize_time_s", "time_to_capsize_s",
-                 "deck_water_height_asymptotic_m", "deck_water_height_before_capsize_m",
-                 "deck_water_volume_max_m3", "hold_water_volume_final_m3", "mean_heel_deg",
-                 "roll_max_deg")
-_UNITS = {"capsized": "1", "mean_heel_deg": "deg", "roll_max_deg": "deg"}
-
-
-def _unit(name):
-    if name in _UNITS:
-        return _UNITS[name]
-    return {"_s": "s", "_m": "m", "m3": "m3"}[next(s for s in ("_s", "_m", "m3")
-                                                   if name.endswith(s))]
+# The outcomes a row keeps (coupling.survival.outcomes) and their units.
+_ROW_OUTCOMES = {"capsized": "1", "capsize_time_s": "s", "time_to_capsize_s": "s",
+                 "deck_water_height_asymptotic_m": "m",
+                 "deck_water_height_before_capsize_m": "m", "deck_water_volume_max_m3": "m3",
+                 "hold_water_volume_final_m3": "m3", "mean_heel_deg": "deg",
+                 "roll_max_deg": "deg"}
 
 
 def survival_variables():
     """The archive variables of a survival sweep row (with the engine's point fields)."""
     from coupling.app.sweep import SURVIVAL_POINT_VARIABLES
     variables = dict(SURVIVAL_POINT_VARIABLES)
-    for name in _ROW_OUTCOMES:
-        variables[name] = Variable(_unit(name), OUTCOME_ATTRIBUTES[name],
+    for name, units in _ROW_OUTCOMES.items():
+        variables[name] = Variable(units, OUTCOME_ATTRIBUTES[name],
                                    kind="int" if name == "capsized" else "float")
     variables["measured_significant_height_m"] = Variable(
         "m", "4 sqrt(m0) of the incident wave record at G (nan: record too short)")
@@ -160,6 +154,21 @@ class HeightSummary:
     time_to_capsize: float           # s after the damage, mean over the capsized (nan: none)
 
 
+def finite_mean(values):
+    """Mean of the finite ``values`` (nan where a value does not apply), nan if none."""
+    values = [float(v) for v in values if math.isfinite(v)]
+    return float(np.mean(values)) if values else math.nan
+
+
+def archive_rows(variables):
+    """The rows of a survival archive's ``variables`` (``read_archive(...)["variables"]``), as
+    the sweep returned them: text status, numbers as float."""
+    names = [n for n in variables if variables[n]["dims"] == ("realisation",)]
+    count = np.asarray(variables["realisation"]["values"]).size
+    return [{n: (str(variables[n]["values"][i]) if n == "status"
+                 else float(variables[n]["values"][i])) for n in names} for i in range(count)]
+
+
 def summarise(rows, confidence=CONFIDENCE):
     """Per significant height (increasing), a HeightSummary of the sweep's rows."""
     from scipy.stats import binomtest
@@ -176,10 +185,7 @@ def summarise(rows, confidence=CONFIDENCE):
         else:
             low = high = math.nan
 
-        def mean(values):
-            values = [v for v in values if math.isfinite(v)]
-            return float(np.mean(values)) if values else math.nan
-
+        mean = finite_mean
         out.append(HeightSummary(
             h, n, k, len(group) - n, k / n if n else math.nan, low, high,
             mean([float(r["deck_water_height_asymptotic_m"]) for r in ran]),
