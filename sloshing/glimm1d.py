@@ -35,6 +35,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import _kernels as k
+from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
 from .motion import ForcingTerms, TankMotion, motion_at, motion_table
 from .sources import CellSources
@@ -63,9 +64,25 @@ _BOUNDARY_KINDS = {"wall": k.BOUNDARY_WALL, "open": k.BOUNDARY_OPEN}
 _WALLS = (k.BOUNDARY_WALL, k.BOUNDARY_WALL)
 _SIDES = ("y_min", "y_max")
 
+# The update schemes on the exact face solver: Glimm's random choice, and conservative finite
+# volumes (MUSCL-Hancock; ``_kernels_fv.py``), chosen per water body.
+SCHEMES = ("glimm", "conservative")
 
-def _boundary_codes(boundary):
-    """(starboard, port) kernel codes from "wall", "open" or {"y_min": ..., "y_max": ...}."""
+
+def check_scheme(scheme):
+    """The scheme's name, or ValueError naming the value and the choices."""
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme = {scheme!r}: must be one of {', '.join(SCHEMES)}")
+    return scheme
+
+
+def _boundary_codes(boundary, scheme="glimm"):
+    """(starboard, port) kernel codes from "wall", "open" or {"y_min": ..., "y_max": ...};
+    "periodic" (the section closes on itself) with the conservative scheme only."""
+    if boundary == "periodic":
+        if scheme != "conservative":
+            raise ValueError("boundary = 'periodic': only with scheme = 'conservative'")
+        return (kfv.BOUNDARY_PERIODIC, kfv.BOUNDARY_PERIODIC)
     if isinstance(boundary, str):
         boundary = dict.fromkeys(_SIDES, boundary)
     if not isinstance(boundary, dict) or set(boundary) != set(_SIDES):
@@ -107,12 +124,18 @@ class Glimm1D:
     n_cells : number of cells across the tank.
     length : breadth of the tank across the ship, m.
     g : gravity, m/s2.
-    cfl : Courant number of the sampling, in (0, 0.5]: the fastest wave of a step crosses at most
-        this fraction of a cell, so a sample never sees two Riemann problems. The default 0.5 is
-        the largest for which that holds; every sample is exact at any Courant number up to it,
-        so a smaller one only takes more steps (more cost, more sampling noise per second).
+    cfl : Courant number, in (0, 0.5]: the fastest wave of a step crosses at most this fraction
+        of a cell. Random choice: a sample never sees two Riemann problems up to 0.5, every
+        sample is exact, so a smaller one only takes more steps (more cost, more sampling noise
+        per second). Conservative scheme: 0.5 keeps the reconstructed edge depths positive.
     boundary : "wall" (reflecting), "open" (transmissive: zero-gradient ghost cells), or one of
-        them per side as {"y_min": ..., "y_max": ...} (y_min is the starboard side, -y).
+        them per side as {"y_min": ..., "y_max": ...} (y_min is the starboard side, -y);
+        "periodic" (the section closes on itself; conservative scheme only).
+    scheme : "glimm" (default: Glimm's random choice, sampled, corrected for volume) or
+        "conservative" (MUSCL-Hancock finite volumes with the exact face solution at x/t = 0
+        as the flux: the volume is conserved to rounding, so the volume correction only hands
+        back what the dry-depth clipping took; ``_kernels_fv.py`` derives it). The sequence
+        parameters are unused by the conservative scheme.
     floor_z, center_y : height of the tank floor and position of its centre line relative to G in
         ship axes, m.
     sequence_start : index of the first van der Corput number used.
@@ -136,7 +159,9 @@ class Glimm1D:
     def __init__(self, n_cells, length, g=9.81, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
                  center_y=0.0, sequence_start=1, *, density=1025.0, terms=None,
                  dry_depth=1e-9, volume_correction=True, manning=0.0, laminar_viscosity=0.0,
-                 k1=5, k2=3, parallel=False, max_steps=100_000_000, label=""):
+                 k1=5, k2=3, parallel=False, max_steps=100_000_000, label="",
+                 scheme="glimm"):
+        self.scheme = check_scheme(scheme)
         if int(n_cells) != n_cells or n_cells < 2:
             raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
         self.n_cells = int(n_cells)
@@ -144,11 +169,10 @@ class Glimm1D:
         self.g = positive("g", g, "m/s2")
         cfl = float(cfl)
         if not (0.0 < cfl <= 0.5):
-            raise ValueError(f"cfl = {cfl!r}: the random-choice Courant number must lie in "
-                             "(0, 0.5]")
+            raise ValueError(f"cfl = {cfl!r}: the Courant number must lie in (0, 0.5]")
         self.cfl = cfl
         self.boundary = boundary
-        self._boundary_codes = _boundary_codes(boundary)
+        self._boundary_codes = _boundary_codes(boundary, self.scheme)
         self.floor_z = finite("floor_z", floor_z, "m")
         self.center_y = finite("center_y", center_y, "m")
         if int(sequence_start) != sequence_start or sequence_start < 0:
@@ -176,7 +200,7 @@ class Glimm1D:
         self.cell_y = self.center_y + (np.arange(self.n_cells) + 0.5) * self.cell_width \
             - 0.5 * self.length
         self._weights = self.terms.weights()
-        self._diagnostics = np.zeros(k.N_DIAGNOSTICS)
+        self._diagnostics = np.zeros(kfv.N_DIAGNOSTICS_FV)
         self._warned_fill_ratio = False
         self._warned_volume = False
         self._source_passed = np.zeros(0)
@@ -286,12 +310,19 @@ class Glimm1D:
         if sources is None:
             sources = CellSources.none()
         passed = np.zeros(sources.n_groups)
-        status, self.sequence_index = k.advance_glimm1d(
-            h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
-            self.cfl, self.g, self._weights, table, *self._boundary_codes,
-            self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
-            self.volume_correction, self.manning, self.laminar_viscosity, self.parallel,
-            self.max_steps, self._diagnostics, *sources.arrays(), passed)
+        if self.scheme == "conservative":
+            status = kfv.advance_fv1d(
+                h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
+                self.cfl, self.g, self._weights, table, *self._boundary_codes, self.dry_depth,
+                volume, self.volume_correction, self.manning, self.laminar_viscosity, True,
+                self.max_steps, self._diagnostics, *sources.arrays(), passed)
+        else:
+            status, self.sequence_index = k.advance_glimm1d(
+                h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
+                self.cfl, self.g, self._weights, table, *self._boundary_codes,
+                self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
+                self.volume_correction, self.manning, self.laminar_viscosity, self.parallel,
+                self.max_steps, self._diagnostics, *sources.arrays(), passed)
         self._source_passed = passed
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES[status]} at t = "
