@@ -98,7 +98,7 @@ from ._kernels2d import (DIAG2D_BOUNDARY_INFLOW, DIAG2D_CLIPPED_VOLUME, DIAG2D_L
                          interpolate_deck_motion2d, sweep_coefficients2d)
 
 # See "Cache" above; tests/test_conservative.py prints the new value when a dependency changed.
-DEPENDENCY_DIGEST = "0000000000000000"
+DEPENDENCY_DIGEST = "b8cb60eda14c6abc"
 
 
 def dependency_digest():

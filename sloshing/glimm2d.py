@@ -71,8 +71,9 @@ from scipy.optimize import brentq
 
 from . import _kernels as k
 from . import _kernels2d as kd
+from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
-from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError
+from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError, check_scheme
 from .motion import DeckMotion, ForcingTerms, TankMotion
 from .sources import CellSources
 
@@ -218,13 +219,17 @@ class Glimm2D:
         (bases k1 and k1_y coprime).
     terms : ForcingTerms. density : kg/m3 (loads only). dry_depth : depths below it (m) are
         set dry. parallel : sweep lines on numba's threads (bit-identical to serial).
+    scheme : "glimm" (default: random choice) or "conservative" (MUSCL-Hancock finite volumes
+        on the same exact face solver, volume conserved to rounding; as Glimm1D). Both split
+        the step into sweeps alternating X-Y and Y-X.
     """
 
     def __init__(self, nx, ny, length_x, length_y, g=9.81, cfl=DEFAULT_CFL, boundary="wall",
                  floor_z=0.0, center_y=0.0, sequence_start=1, *, center_x=0.0,
                  floor_elevation=None, solid=None, manning=0.0, volume_correction=True, k1=5,
                  k2=3, k1_y=7, k2_y=3, terms=None, density=1025.0, dry_depth=1e-9,
-                 parallel=False, max_steps=100_000_000, label=""):
+                 parallel=False, max_steps=100_000_000, label="", scheme="glimm"):
+        self.scheme = check_scheme(scheme)
         self.nx = _grid_count("nx", nx)
         self.ny = _grid_count("ny", ny)
         self.length_x = positive("length_x", length_x, "m")
@@ -232,8 +237,7 @@ class Glimm2D:
         self.g = positive("g", g, "m/s2")
         cfl = float(cfl)
         if not (0.0 < cfl <= 0.5):
-            raise ValueError(f"cfl = {cfl!r}: the random-choice Courant number must lie in "
-                             "(0, 0.5]")
+            raise ValueError(f"cfl = {cfl!r}: the Courant number must lie in (0, 0.5]")
         self.cfl = cfl
         self.boundary = boundary
         self._boundary_codes = _boundary_codes(boundary)
@@ -435,12 +439,21 @@ class Glimm2D:
         volume = self.volume(h) + dropped
         self._diagnostics[kd.DIAG2D_CLIPPED_VOLUME] += dropped
         passed = np.zeros(sources.n_groups)
-        status, self.sequence_index = kd.advance_glimm2d(
-            h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
-            self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
-            self._weights, table, self._boundary_codes, self.sequence_index, self.k1, self.k2,
-            self.k1_y, self.k2_y, self.dry_depth, volume, self.volume_correction, self.manning,
-            self.parallel, self.max_steps, self._diagnostics, *sources.arrays(), passed)
+        if self.scheme == "conservative":
+            status, self.sequence_index = kfv.advance_fv2d(
+                h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
+                self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
+                self._weights, table, self._boundary_codes, self.dry_depth, volume,
+                self.volume_correction, self.manning, self.parallel, True, self.max_steps,
+                self._diagnostics, *sources.arrays(), passed, self.sequence_index)
+        else:
+            status, self.sequence_index = kd.advance_glimm2d(
+                h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
+                self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
+                self._weights, table, self._boundary_codes, self.sequence_index, self.k1,
+                self.k2, self.k1_y, self.k2_y, self.dry_depth, volume, self.volume_correction,
+                self.manning, self.parallel, self.max_steps, self._diagnostics,
+                *sources.arrays(), passed)
         self._source_passed = passed
         if status != k.STATUS_OK:
             raise SloshingError(f"{STATUS_MESSAGES_2D[status]} at t = "
