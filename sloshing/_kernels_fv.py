@@ -127,49 +127,220 @@ MAX_STEP_ATTEMPTS = 40
 FACE_INTERIOR, FACE_WALL, FACE_OPEN, FACE_NONE = range(4)
 
 # Rows of a line's face record beyond the exact solver's FACE_* rows: the tangential velocity
-# of each side, the ground jump D, the face kind, and the three fluxes.
+# of each side, the ground jump D, the face kind, the differences (right - left) of eta, u and v
+# across the face (with the mirrored or copied ghost at a wall or an open end), whether both
+# sides can lend a second-order slope, and the three fluxes.
 FV_VL = N_FACE_FIELDS
 FV_VR = N_FACE_FIELDS + 1
 FV_JUMP = N_FACE_FIELDS + 2
 FV_KIND = N_FACE_FIELDS + 3
-FV_FLUX_H = N_FACE_FIELDS + 4
-FV_FLUX_HU = N_FACE_FIELDS + 5
-FV_FLUX_HV = N_FACE_FIELDS + 6
-N_FV_FACE_FIELDS = N_FACE_FIELDS + 7
+FV_DETA = N_FACE_FIELDS + 4
+FV_DU = N_FACE_FIELDS + 5
+FV_DV = N_FACE_FIELDS + 6
+FV_OK = N_FACE_FIELDS + 7
+FV_FLUX_H = N_FACE_FIELDS + 8
+FV_FLUX_HU = N_FACE_FIELDS + 9
+FV_FLUX_HV = N_FACE_FIELDS + 10
+N_FV_FACE_FIELDS = N_FACE_FIELDS + 11
 
-# Rows of a line's cell record: sqrt(G), q, s; the two edges' (h, u, v, s, ground offset); the
-# face depths s^f of the hydrostatic reconstruction at the left and right faces; the centred
-# source -(s_+ + s_-)/2 (eta_+ - eta_-).
-(CV_ROOT, CV_Q, CV_S, CV_HM, CV_UM, CV_VM, CV_SM, CV_BM, CV_HP, CV_UP, CV_VP, CV_SP, CV_BP,
- CV_SFM, CV_SFP, CV_SOURCE) = range(16)
-N_FV_CELL_FIELDS = 16
+# Rows of a line's cell record: sqrt(G), 1/sqrt(G), q, s; the two edges' (h, u, v, s, ground
+# offset from the cell's own); the face depths s^f of the hydrostatic reconstruction at the left
+# and right faces; the centred source -(s_+ + s_-)/2 (eta_+ - eta_-).
+(CV_ROOT, CV_INV, CV_Q, CV_S, CV_HM, CV_UM, CV_VM, CV_SM, CV_BM, CV_HP, CV_UP, CV_VP, CV_SP,
+ CV_BP, CV_SFM, CV_SFP, CV_SOURCE) = range(17)
+N_FV_CELL_FIELDS = 17
+
+# The passes below loop from 0 over separate contiguous rows, with selections instead of
+# branches, so that the compiler runs them four cells or faces at a time (as the random-choice
+# passes of ``_kernels.py``); the few faces at walls, open ends, solid cells and a periodic seam
+# are then set one at a time.
 
 
 @njit(cache=CACHE_FV, inline="always")
 def _mc(a, b):
     """Monotonised-central limited slope of the two one-sided differences a and b."""
-    if a * b <= 0.0:
-        return 0.0
-    m = min(2.0 * abs(a), 2.0 * abs(b), 0.5 * abs(a + b))
-    return m if a > 0.0 else -m
+    m = min(min(2.0 * abs(a), 2.0 * abs(b)), 0.5 * abs(a + b))
+    m = m if a > 0.0 else -m
+    return m if a * b > 0.0 else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _cell_values(count, h, normal, along, solid, root_out, inverse_out, q_out, s_out):
+    """sqrt(G), 1/sqrt(G), q = f / sqrt(G) and s = h sqrt(G) of ``count`` cells (solid cells:
+    G taken as 1, q = s = 0). Returns the number of solid cells."""
+    n_solid = 0
+    for k in range(count):
+        fluid = solid[k] == 0
+        root = math.sqrt(normal[k] if fluid else 1.0)
+        inverse = 1.0 / root
+        root_out[k] = root
+        inverse_out[k] = inverse
+        q_out[k] = along[k] * inverse if fluid else 0.0
+        s_out[k] = h[k] * root if fluid else 0.0
+        n_solid += not fluid
+    return n_solid
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _interior_differences(count, spacing, h_left, u_left, v_left, s_left, q_left, root_left,
+                          floor_left, h_right, u_right, v_right, s_right, q_right, root_right,
+                          floor_right, jump_out, deta_out, du_out, dv_out, ok_out, kind_out):
+    """Ground jump, differences and slope flag of ``count`` faces between two fluid cells
+    (views: the cells left of the faces, the cells right of them, the faces' rows)."""
+    for f in range(count):
+        jump = -0.5 * spacing * (q_left[f] + q_right[f]) \
+            + 0.5 * (root_left[f] + root_right[f]) * (floor_right[f] - floor_left[f])
+        jump_out[f] = jump
+        deta_out[f] = s_right[f] - s_left[f] + jump
+        du_out[f] = u_right[f] - u_left[f]
+        dv_out[f] = v_right[f] - v_left[f]
+        ok_out[f] = 1.0 if (h_left[f] > 0.0) & (h_right[f] > 0.0) else 0.0
+        kind_out[f] = FACE_INTERIOR
 
 
 @njit(cache=CACHE_FV, inline="always")
-def _neighbour_difference(kind, own_s, own_u, own_v, other_s, other_u, other_v, jump,
-                          other_wet, right):
-    """(d eta, d u, d v, usable) across one face of a cell, taken outward-minus-inward as
-    (right - left): ``right`` says whether the face is the cell's right one. A wall mirrors the
-    cell (u changes sign), an open end copies it, and a dry neighbour makes the cell first
-    order (usable False)."""
-    if kind == FACE_INTERIOR:
-        if not other_wet:
-            return 0.0, 0.0, 0.0, False
-        if right:
-            return other_s - own_s + jump, other_u - own_u, other_v - own_v, True
-        return own_s - other_s + jump, own_u - other_u, own_v - other_v, True
+def _set_face_kind(faces, f, kind, u_fluid, fluid_right):
+    """A face not between two fluid cells: wall (mirrored ghost), open end (copied ghost) or no
+    fluid on either side; its jump is zero and the fluid cell's slope sees the ghost."""
+    faces[FV_KIND, f] = kind
+    faces[FV_JUMP, f] = 0.0
+    faces[FV_DETA, f] = 0.0
+    faces[FV_DV, f] = 0.0
+    faces[FV_OK, f] = 1.0 if kind != FACE_NONE else 0.0
+    du = 0.0
     if kind == FACE_WALL:
-        return 0.0, (-2.0 * own_u if right else 2.0 * own_u), 0.0, True
-    return 0.0, 0.0, 0.0, True
+        du = 2.0 * u_fluid if fluid_right else -2.0 * u_fluid
+    faces[FV_DU, f] = du
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _reconstruct_cells(count, second_order, half, h, u, v, s, root, inverse, deta_l,
+                       du_l, dv_l, ok_l, jump_l, deta_r, du_r, dv_r, ok_r, jump_r, hm_out,
+                       um_out, vm_out, sm_out, bm_out, hp_out, up_out, vp_out, sp_out, bp_out,
+                       source_out):
+    """Steps 1 and 2 of the scheme (module note) for ``count`` cells: edge states after the
+    Hancock predictor, edge-ground offsets and the centred source; a cell that cannot be second
+    order keeps its own state at both edges (views: the faces left and right of the cells)."""
+    for k in range(count):
+        hk = h[k]
+        uk = u[k]
+        vk = v[k]
+        sk = s[k]
+        # s = 0 in a solid cell (``_cell_values``).
+        candidate = second_order & (sk > 0.0) & (ok_l[k] > 0.0) & (ok_r[k] > 0.0)
+        sigma = _mc(deta_l[k], deta_r[k])
+        sigma_u = _mc(du_l[k], du_r[k])
+        sigma_v = _mc(dv_l[k], dv_r[k])
+        off_m = -0.5 * jump_l[k]
+        off_p = 0.5 * jump_r[k]
+        sm = sk - 0.5 * sigma - off_m
+        sp = sk + 0.5 * sigma - off_p
+        hm = sm * inverse[k]
+        hp = sp * inverse[k]
+        um = uk - 0.5 * sigma_u
+        up = uk + 0.5 * sigma_u
+        qm = hm * um
+        qp = hp * up
+        dh = -half * (qp - qm)
+        dmom = -half * ((qp * up - qm * um) + 0.5 * (sp + sm) * sigma)
+        hm = hm + dh
+        hp = hp + dh
+        good = candidate & (sm > 0.0) & (sp > 0.0) & (hm > 0.0) & (hp > 0.0)
+        reciprocal = 1.0 / (hm * hp if good else 1.0)
+        dv = -half * uk * sigma_v
+        hm_out[k] = hm if good else hk
+        hp_out[k] = hp if good else hk
+        um_out[k] = (qm + dmom) * hp * reciprocal if good else uk
+        up_out[k] = (qp + dmom) * hm * reciprocal if good else uk
+        vm_out[k] = vk - 0.5 * sigma_v + dv if good else vk
+        vp_out[k] = vk + 0.5 * sigma_v + dv if good else vk
+        sm_new = hm * root[k]
+        sp_new = hp * root[k]
+        sm_out[k] = sm_new if good else sk
+        sp_out[k] = sp_new if good else sk
+        bm_out[k] = off_m if good else 0.0
+        bp_out[k] = off_p if good else 0.0
+        source_out[k] = -0.5 * (sp_new + sm_new) * sigma if good else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _interior_faces(count, hp_l, up_l, vp_l, sp_l, bp_l, root_l, inverse_l, hm_r, um_r, vm_r,
+                    sm_r, bm_r, root_r, jump, hl_out, ul_out, vl_out, hr_out, ur_out, vr_out,
+                    g_out, sfp_l_out, sfm_r_out):
+    """Step 3 of the scheme for ``count`` faces between two fluid cells: the hydrostatic
+    reconstruction of the two edge states onto the higher edge ground (views: the cells left of
+    the faces, the cells right of them, the faces' rows)."""
+    for f in range(count):
+        ground_l = bp_l[f]
+        ground_r = jump[f] + bm_r[f]
+        ground_f = max(ground_l, ground_r)
+        sl = max(sp_l[f] - (ground_f - ground_l), 0.0)
+        sr = max(sm_r[f] - (ground_f - ground_r), 0.0)
+        sfp_l_out[f] = sl
+        sfm_r_out[f] = sr
+        same = root_l[f] == root_r[f]
+        root_f = 0.5 * (root_l[f] + root_r[f])
+        inverse_f = inverse_l[f] if same else 1.0 / root_f
+        # One gravity and no lift: the side keeps its edge depth exactly.
+        hl = hp_l[f] if same & (ground_f == ground_l) else sl * inverse_f
+        hr = hm_r[f] if same & (ground_f == ground_r) else sr * inverse_f
+        wl = hl > 0.0
+        wr = hr > 0.0
+        hl_out[f] = hl if wl else 0.0
+        ul_out[f] = up_l[f] if wl else 0.0
+        vl_out[f] = vp_l[f] if wl else 0.0
+        hr_out[f] = hr if wr else 0.0
+        ur_out[f] = um_r[f] if wr else 0.0
+        vr_out[f] = vm_r[f] if wr else 0.0
+        g_out[f] = root_l[f] * root_l[f] if same else root_f * root_f
+
+
+@njit(cache=CACHE_FV, inline="always")
+def _ghost_face(faces, cells, normal, f, kind, cell, fluid_right):
+    """The data of a wall or open face from its fluid cell's edge state against the mirrored
+    (wall) or copied (open) ghost; its face depth is the edge's own."""
+    sign = -1.0 if kind == FACE_WALL else 1.0
+    if fluid_right:
+        hk = cells[CV_HM, cell]
+        uk = cells[CV_UM, cell] if hk > 0.0 else 0.0
+        vk = cells[CV_VM, cell] if hk > 0.0 else 0.0
+        cells[CV_SFM, cell] = cells[CV_SM, cell]
+        faces[FACE_HL, f] = hk
+        faces[FACE_UL, f] = sign * uk
+        faces[FV_VL, f] = vk
+        faces[FACE_HR, f] = hk
+        faces[FACE_UR, f] = uk
+        faces[FV_VR, f] = vk
+    else:
+        hk = cells[CV_HP, cell]
+        uk = cells[CV_UP, cell] if hk > 0.0 else 0.0
+        vk = cells[CV_VP, cell] if hk > 0.0 else 0.0
+        cells[CV_SFP, cell] = cells[CV_SP, cell]
+        faces[FACE_HL, f] = hk
+        faces[FACE_UL, f] = uk
+        faces[FV_VL, f] = vk
+        faces[FACE_HR, f] = hk
+        faces[FACE_UR, f] = sign * uk
+        faces[FV_VR, f] = vk
+    faces[FACE_G, f] = normal[cell]
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _face_fluxes(count, hl, ul, vl, hr, ur, vr, gravity, h_star, u_star, al, ar, left_lo,
+                 left_hi, right_lo, right_hi, kind, flux_h, flux_hu, flux_hv):
+    """Step 4: the fluxes of ``count`` solved faces from the exact solution at x/t = 0; a wall
+    passes no water and no tangential momentum, a face with no fluid nothing."""
+    for f in range(count):
+        h0, u0, v0 = _sample_record(hl[f], ul[f], vl[f], hr[f], ur[f], vr[f], gravity[f],
+                                    h_star[f], u_star[f], al[f], ar[f], left_lo[f],
+                                    left_hi[f], right_lo[f], right_hi[f], 0.0)
+        through = kind[f] == FACE_INTERIOR or kind[f] == FACE_OPEN
+        mass = h0 * u0
+        pressure = 0.5 * gravity[f] * h0 * h0
+        flux_h[f] = mass if through else 0.0
+        flux_hu[f] = mass * u0 + pressure if through else (
+            pressure if kind[f] == FACE_WALL else 0.0)
+        flux_hv[f] = mass * v0 if through else 0.0
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
@@ -184,239 +355,106 @@ def line_faces(h, un, ut, normal, along, floor, solid, spacing, dt, boundary_lo,
     open, m^2/s)."""
     n = h.shape[0]
     periodic = boundary_lo == BOUNDARY_PERIODIC
-    root = cells[CV_ROOT]
-    q = cells[CV_Q]
+    n_solid = _cell_values(n, h, normal, along, solid, cells[CV_ROOT], cells[CV_INV],
+                           cells[CV_Q], cells[CV_S])
     s = cells[CV_S]
-    for k in range(n):
-        fluid = solid[k] == 0
-        r = math.sqrt(normal[k]) if fluid else 1.0
-        root[k] = r
-        q[k] = along[k] / r if fluid else 0.0
-        s[k] = h[k] * r if fluid else 0.0
-    kind_row = faces[FV_KIND]
-    jump_row = faces[FV_JUMP]
-    for f in range(n + 1):
-        left = f - 1
-        right = f
-        if periodic:
-            left = (f - 1) % n
-            right = f % n
-        left_fluid = left >= 0 and solid[left] == 0
-        right_fluid = right < n and solid[right] == 0
-        if f == 0 and not periodic:
-            kind = FACE_NONE if not right_fluid else (
-                FACE_OPEN if boundary_lo == BOUNDARY_OPEN else FACE_WALL)
-        elif f == n and not periodic:
-            kind = FACE_NONE if not left_fluid else (
-                FACE_OPEN if boundary_hi == BOUNDARY_OPEN else FACE_WALL)
-        elif left_fluid and right_fluid:
-            kind = FACE_INTERIOR
-        elif left_fluid or right_fluid:
-            kind = FACE_WALL
-        else:
-            kind = FACE_NONE
-        kind_row[f] = kind
-        jump = 0.0
-        if kind == FACE_INTERIOR:
-            jump = -0.5 * spacing * (q[left] + q[right]) \
-                + 0.5 * (root[left] + root[right]) * (floor[right] - floor[left])
-        jump_row[f] = jump
-    half = 0.5 * dt / spacing
-    for k in range(n):
-        hk = h[k]
-        uk = un[k]
-        vk = ut[k]
-        sk = s[k]
-        order2 = second_order and solid[k] == 0 and hk > 0.0
-        sigma = 0.0
-        off_m = 0.0
-        off_p = 0.0
-        hm = hk
-        hp = hk
-        um = uk
-        up = uk
-        vm = vk
-        vp = vk
-        sm = sk
-        sp = sk
-        if order2:
-            fl = k
-            fr = k + 1
-            jl = (k - 1) % n if periodic else k - 1
-            jr = (k + 1) % n if periodic else k + 1
-            kl = kind_row[fl]
-            kr = kind_row[fr]
-            wet_l = jl >= 0 and jl < n and h[jl] > 0.0
-            wet_r = jr >= 0 and jr < n and h[jr] > 0.0
-            other_l_s = s[jl] if wet_l else 0.0
-            other_l_u = un[jl] if wet_l else 0.0
-            other_l_v = ut[jl] if wet_l else 0.0
-            other_r_s = s[jr] if wet_r else 0.0
-            other_r_u = un[jr] if wet_r else 0.0
-            other_r_v = ut[jr] if wet_r else 0.0
-            de_l, du_l, dv_l, ok_l = _neighbour_difference(
-                kl, sk, uk, vk, other_l_s, other_l_u, other_l_v, jump_row[fl], wet_l, False)
-            de_r, du_r, dv_r, ok_r = _neighbour_difference(
-                kr, sk, uk, vk, other_r_s, other_r_u, other_r_v, jump_row[fr], wet_r, True)
-            order2 = ok_l and ok_r
-            if order2:
-                sigma = _mc(de_l, de_r)
-                sigma_u = _mc(du_l, du_r)
-                sigma_v = _mc(dv_l, dv_r)
-                off_m = -0.5 * jump_row[fl] if kl == FACE_INTERIOR else 0.0
-                off_p = 0.5 * jump_row[fr] if kr == FACE_INTERIOR else 0.0
-                sm2 = sk - 0.5 * sigma - off_m
-                sp2 = sk + 0.5 * sigma - off_p
-                rk = root[k]
-                if sm2 > 0.0 and sp2 > 0.0:
-                    hm2 = sm2 / rk
-                    hp2 = sp2 / rk
-                    um2 = uk - 0.5 * sigma_u
-                    up2 = uk + 0.5 * sigma_u
-                    qm = hm2 * um2
-                    qp = hp2 * up2
-                    dh = -half * (qp - qm)
-                    dmom = -half * ((qp * up2 - qm * um2) + 0.5 * (sp2 + sm2) * sigma)
-                    hm3 = hm2 + dh
-                    hp3 = hp2 + dh
-                    if hm3 > 0.0 and hp3 > 0.0:
-                        dv = -half * uk * sigma_v
-                        hm = hm3
-                        hp = hp3
-                        um = (qm + dmom) / hm3
-                        up = (qp + dmom) / hp3
-                        vm = vk - 0.5 * sigma_v + dv
-                        vp = vk + 0.5 * sigma_v + dv
-                        sm = hm3 * rk
-                        sp = hp3 * rk
-                    else:
-                        order2 = False
-                else:
-                    order2 = False
-        if not order2:
-            sigma = 0.0
-            off_m = 0.0
-            off_p = 0.0
-            hm = hk
-            hp = hk
-            um = uk
-            up = uk
-            vm = vk
-            vp = vk
-            sm = sk
-            sp = sk
-        cells[CV_HM, k] = hm
-        cells[CV_UM, k] = um
-        cells[CV_VM, k] = vm
-        cells[CV_SM, k] = sm
-        cells[CV_BM, k] = off_m
-        cells[CV_HP, k] = hp
-        cells[CV_UP, k] = up
-        cells[CV_VP, k] = vp
-        cells[CV_SP, k] = sp
-        cells[CV_BP, k] = off_p
-        cells[CV_SOURCE, k] = -0.5 * (sp + sm) * sigma
-        # Overwritten below for fluid cells; a solid cell keeps zeros.
-        cells[CV_SFM, k] = sm
-        cells[CV_SFP, k] = sp
-    for f in range(n + 1):
-        kind = kind_row[f]
-        left = (f - 1) % n if periodic else f - 1
-        right = f % n if periodic else f
-        if kind == FACE_INTERIOR:
-            jump = jump_row[f]
-            ground_l = cells[CV_BP, left]
-            ground_r = jump + cells[CV_BM, right]
-            ground_f = max(ground_l, ground_r)
-            sl = cells[CV_SP, left] - (ground_f - ground_l)
-            sr = cells[CV_SM, right] - (ground_f - ground_r)
-            sl = sl if sl > 0.0 else 0.0
-            sr = sr if sr > 0.0 else 0.0
-            cells[CV_SFP, left] = sl
-            cells[CV_SFM, right] = sr
-            root_l = root[left]
-            root_r = root[right]
-            if root_l == root_r:
-                # One gravity: a side not lifted keeps its edge depth exactly.
-                g_face = root_l * root_l
-                hl = cells[CV_HP, left] if ground_f == ground_l else sl / root_l
-                hr = cells[CV_HM, right] if ground_f == ground_r else sr / root_l
+    q = cells[CV_Q]
+    root = cells[CV_ROOT]
+    _interior_differences(
+        n - 1, spacing, h[:n - 1], un[:n - 1], ut[:n - 1], s[:n - 1], q[:n - 1], root[:n - 1],
+        floor[:n - 1], h[1:], un[1:], ut[1:], s[1:], q[1:], root[1:], floor[1:],
+        faces[FV_JUMP, 1:n], faces[FV_DETA, 1:n], faces[FV_DU, 1:n], faces[FV_DV, 1:n],
+        faces[FV_OK, 1:n], faces[FV_KIND, 1:n])
+    # The faces the bulk pass does not know: the ends, the seam of a periodic line, solid cells.
+    if periodic:
+        last = n - 1
+        jump = -0.5 * spacing * (q[last] + q[0]) + 0.5 * (root[last] + root[0]) \
+            * (floor[0] - floor[last])
+        for f in (0, n):
+            faces[FV_KIND, f] = FACE_INTERIOR
+            faces[FV_JUMP, f] = jump
+            faces[FV_DETA, f] = s[0] - s[last] + jump
+            faces[FV_DU, f] = un[0] - un[last]
+            faces[FV_DV, f] = ut[0] - ut[last]
+            faces[FV_OK, f] = 1.0 if (h[0] > 0.0) & (h[last] > 0.0) else 0.0
+    else:
+        kind = FACE_NONE if solid[0] != 0 else (
+            FACE_OPEN if boundary_lo == BOUNDARY_OPEN else FACE_WALL)
+        _set_face_kind(faces, 0, kind, un[0], True)
+        kind = FACE_NONE if solid[n - 1] != 0 else (
+            FACE_OPEN if boundary_hi == BOUNDARY_OPEN else FACE_WALL)
+        _set_face_kind(faces, n, kind, un[n - 1], False)
+    if n_solid > 0:
+        for f in range(1, n):
+            left_fluid = solid[f - 1] == 0
+            right_fluid = solid[f] == 0
+            if not (left_fluid and right_fluid):
+                kind = FACE_WALL if left_fluid or right_fluid else FACE_NONE
+                _set_face_kind(faces, f, kind, un[f] if right_fluid else un[f - 1],
+                               right_fluid)
+    _reconstruct_cells(
+        n, second_order, 0.5 * dt / spacing, h, un, ut, s, root, cells[CV_INV],
+        faces[FV_DETA, :n], faces[FV_DU, :n], faces[FV_DV, :n], faces[FV_OK, :n],
+        faces[FV_JUMP, :n], faces[FV_DETA, 1:], faces[FV_DU, 1:], faces[FV_DV, 1:],
+        faces[FV_OK, 1:], faces[FV_JUMP, 1:], cells[CV_HM], cells[CV_UM], cells[CV_VM],
+        cells[CV_SM], cells[CV_BM], cells[CV_HP], cells[CV_UP], cells[CV_VP], cells[CV_SP],
+        cells[CV_BP], cells[CV_SOURCE])
+    _interior_faces(
+        n - 1, cells[CV_HP, :n - 1], cells[CV_UP, :n - 1], cells[CV_VP, :n - 1],
+        cells[CV_SP, :n - 1], cells[CV_BP, :n - 1], root[:n - 1], cells[CV_INV, :n - 1],
+        cells[CV_HM, 1:], cells[CV_UM, 1:], cells[CV_VM, 1:], cells[CV_SM, 1:],
+        cells[CV_BM, 1:], root[1:], faces[FV_JUMP, 1:n], faces[FACE_HL, 1:n],
+        faces[FACE_UL, 1:n], faces[FV_VL, 1:n], faces[FACE_HR, 1:n], faces[FACE_UR, 1:n],
+        faces[FV_VR, 1:n], faces[FACE_G, 1:n], cells[CV_SFP, :n - 1], cells[CV_SFM, 1:])
+    if periodic:
+        _interior_faces(
+            1, cells[CV_HP, n - 1:], cells[CV_UP, n - 1:], cells[CV_VP, n - 1:],
+            cells[CV_SP, n - 1:], cells[CV_BP, n - 1:], root[n - 1:], cells[CV_INV, n - 1:],
+            cells[CV_HM, :1], cells[CV_UM, :1], cells[CV_VM, :1], cells[CV_SM, :1],
+            cells[CV_BM, :1], root[:1], faces[FV_JUMP, :1], faces[FACE_HL, :1],
+            faces[FACE_UL, :1], faces[FV_VL, :1], faces[FACE_HR, :1], faces[FACE_UR, :1],
+            faces[FV_VR, :1], faces[FACE_G, :1], cells[CV_SFP, n - 1:], cells[CV_SFM, :1])
+        for row in range(N_FV_FACE_FIELDS):
+            faces[row, n] = faces[row, 0]
+    else:
+        for f in (0, n):
+            kind = faces[FV_KIND, f]
+            if kind == FACE_NONE:
+                _store_dry_face(faces, f)
             else:
-                root_f = 0.5 * (root_l + root_r)
-                g_face = root_f * root_f
-                hl = sl / root_f
-                hr = sr / root_f
-            wl = hl > 0.0
-            wr = hr > 0.0
-            faces[FACE_HL, f] = hl
-            faces[FACE_UL, f] = cells[CV_UP, left] if wl else 0.0
-            faces[FV_VL, f] = cells[CV_VP, left] if wl else 0.0
-            faces[FACE_HR, f] = hr
-            faces[FACE_UR, f] = cells[CV_UM, right] if wr else 0.0
-            faces[FV_VR, f] = cells[CV_VM, right] if wr else 0.0
-            faces[FACE_G, f] = g_face
-        elif kind == FACE_WALL or kind == FACE_OPEN:
-            sign = -1.0 if kind == FACE_WALL else 1.0
-            if right >= 0 and right < n and solid[right] == 0:
-                hk = cells[CV_HM, right]
-                uk = cells[CV_UM, right] if hk > 0.0 else 0.0
-                vk = cells[CV_VM, right] if hk > 0.0 else 0.0
-                faces[FACE_HL, f] = hk
-                faces[FACE_UL, f] = sign * uk
-                faces[FV_VL, f] = vk
-                faces[FACE_HR, f] = hk
-                faces[FACE_UR, f] = uk
-                faces[FV_VR, f] = vk
-                faces[FACE_G, f] = normal[right]
-            else:
-                hk = cells[CV_HP, left]
-                uk = cells[CV_UP, left] if hk > 0.0 else 0.0
-                vk = cells[CV_VP, left] if hk > 0.0 else 0.0
-                faces[FACE_HL, f] = hk
-                faces[FACE_UL, f] = uk
-                faces[FV_VL, f] = vk
-                faces[FACE_HR, f] = hk
-                faces[FACE_UR, f] = sign * uk
-                faces[FV_VR, f] = vk
-                faces[FACE_G, f] = normal[left]
-        else:
-            faces[FACE_HL, f] = 0.0
-            faces[FACE_UL, f] = 0.0
-            faces[FV_VL, f] = 0.0
-            faces[FACE_HR, f] = 0.0
-            faces[FACE_UR, f] = 0.0
-            faces[FV_VR, f] = 0.0
-            faces[FACE_G, f] = 1.0
+                _ghost_face(faces, cells, normal, f, kind, 0 if f == 0 else n - 1, f == 0)
+    if n_solid > 0:
+        for f in range(1, n):
+            kind = faces[FV_KIND, f]
+            if kind == FACE_NONE:
+                _store_dry_face(faces, f)
+            elif kind == FACE_WALL:
+                right_fluid = solid[f] == 0
+                _ghost_face(faces, cells, normal, f, kind, f if right_fluid else f - 1,
+                            right_fluid)
     fastest = _solve_face_record(0, n + 1, faces)
-    for f in range(n + 1):
-        kind = kind_row[f]
-        g_face = faces[FACE_G, f]
-        h0, u0, v0 = _sample_record(faces[FACE_HL, f], faces[FACE_UL, f], faces[FV_VL, f],
-                                    faces[FACE_HR, f], faces[FACE_UR, f], faces[FV_VR, f],
-                                    g_face, faces[FACE_HS, f], faces[FACE_US, f],
-                                    faces[FACE_AL, f], faces[FACE_AR, f],
-                                    faces[FACE_LEFT_LO, f], faces[FACE_LEFT_HI, f],
-                                    faces[FACE_RIGHT_LO, f], faces[FACE_RIGHT_HI, f], 0.0)
-        if kind == FACE_WALL:
-            # No water and no tangential momentum through a wall (u = 0 there exactly).
-            faces[FV_FLUX_H, f] = 0.0
-            faces[FV_FLUX_HU, f] = 0.5 * g_face * h0 * h0
-            faces[FV_FLUX_HV, f] = 0.0
-        elif kind == FACE_NONE:
-            faces[FV_FLUX_H, f] = 0.0
-            faces[FV_FLUX_HU, f] = 0.0
-            faces[FV_FLUX_HV, f] = 0.0
-        else:
-            mass = h0 * u0
-            faces[FV_FLUX_H, f] = mass
-            faces[FV_FLUX_HU, f] = mass * u0 + 0.5 * g_face * h0 * h0
-            faces[FV_FLUX_HV, f] = mass * v0
+    _face_fluxes(n + 1, faces[FACE_HL], faces[FACE_UL], faces[FV_VL], faces[FACE_HR],
+                 faces[FACE_UR], faces[FV_VR], faces[FACE_G], faces[FACE_HS], faces[FACE_US],
+                 faces[FACE_AL], faces[FACE_AR], faces[FACE_LEFT_LO], faces[FACE_LEFT_HI],
+                 faces[FACE_RIGHT_LO], faces[FACE_RIGHT_HI], faces[FV_KIND], faces[FV_FLUX_H],
+                 faces[FV_FLUX_HU], faces[FV_FLUX_HV])
     flux = 0.0
-    if kind_row[0] == FACE_OPEN:
+    if faces[FV_KIND, 0] == FACE_OPEN:
         flux += faces[FV_FLUX_H, 0]
-    if kind_row[n] == FACE_OPEN:
+    if faces[FV_KIND, n] == FACE_OPEN:
         flux -= faces[FV_FLUX_H, n]
     return fastest, flux
+
+
+@njit(cache=CACHE_FV, inline="always")
+def _store_dry_face(faces, f):
+    faces[FACE_HL, f] = 0.0
+    faces[FACE_UL, f] = 0.0
+    faces[FV_VL, f] = 0.0
+    faces[FACE_HR, f] = 0.0
+    faces[FACE_UR, f] = 0.0
+    faces[FV_VR, f] = 0.0
+    faces[FACE_G, f] = 1.0
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
