@@ -22,7 +22,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # fill_depth_m required
     [fluid]                # model, cells, cells_x, cells_y, cfl, sequence_start,
                            # oscillator_damping_ratio, modes, manning_s_m13,
-                           # laminar_viscosity_m2_s
+                           # laminar_viscosity_m2_s, scheme = "glimm" (default) |
+                           # "conservative" (swe1d and swe2d tanks)
     [decay]                # roll0_deg, duration_s, time_step_s, record_every, snapshot_every_s
     [run]                  # duration_s, time_step_s, record_every, snapshot_every_s
     [waves]                # kind = "none" | "regular" | "jonswap", and their parameters (a
@@ -32,7 +33,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
     [[compartments]]       # zero or more boxes (name, x_min_m, x_max_m, y_min_m, y_max_m,
                            # floor_above_keel_m, ceiling_above_keel_m required; fill_depth_m,
                            # air_pipe, model = "quasi-static" | "swe1d" | "swe2d", cells,
-                           # cells_x, jet_inflow)
+                           # cells_x, jet_inflow, scheme = "conservative" (default) |
+                           # "glimm" (swe1d and swe2d))
     [[openings]]           # zero or more (name, first, second, plane, center_y_m,
                            # center_z_above_keel_m required; shape and its sizes, center_x_m,
                            # side_angle_deg, discharge_coefficient, opens_at_s)
@@ -43,6 +45,14 @@ boundaries, ``first`` -> ``second`` is the positive flow direction and the sea, 
 side, is ``first`` (positive into the ship). ``ship_motion = "fixed"`` holds the ship upright at
 rest with the sea at ``sea_level_above_keel_m`` (a test rig such as the draining bucket; the
 ship's mass, KG and roll period are then not needed).
+
+Schemes (``scheme``, per water body, read by swe1d and swe2d only): "glimm" is Glimm's random
+choice, whose sampling moves volume that the volume correction hands back; "conservative" is
+finite volumes (MUSCL-Hancock) that conserve the volume to rounding, the correction then only
+returning what the dry-depth clipping took. Tanks default to "glimm" (the scheme their
+validation and regression figures were taken with); flooded compartments and decks to
+"conservative" (their water comes and goes through openings and runs thin over dry floors,
+where the random choice's volume error is largest; docs/water-model.md).
 """
 import math
 import tomllib
@@ -52,12 +62,15 @@ from pathlib import Path
 
 import numpy as np
 
-from sloshing.glimm1d import DEFAULT_CFL
+from sloshing.glimm1d import DEFAULT_CFL, SCHEMES
 
 from coupling.dynamics.fluids import FLUID_MODELS
 
 
 MAX_DECK_CELLS = 1_000_000          # swe2d grid, cells_x * cells_y
+# The shallow-water scheme a water body gets when the case does not name one (module docstring).
+TANK_SCHEME = "glimm"
+COMPARTMENT_SCHEME = "conservative"
 
 
 class CaseError(ValueError):
@@ -128,9 +141,9 @@ class TankCase:
 class FluidCase:
     """The fluid model and its keys. Each model reads only its own keys and ignores the rest
     (so one case runs under every model): cells - swe1d; cells_x, cells_y - swe2d; cfl,
-    sequence_start, manning_s_m13 - swe1d and swe2d; laminar_viscosity_m2_s - swe1d (Glimm2D
-    has no laminar film drag); oscillator_damping_ratio - oscillator and multimodal (each
-    mode's); modes - multimodal."""
+    sequence_start, manning_s_m13, scheme - swe1d and swe2d; laminar_viscosity_m2_s - swe1d
+    (Glimm2D has no laminar film drag); oscillator_damping_ratio - oscillator and multimodal
+    (each mode's); modes - multimodal."""
     model: str = "swe1d"
     cells: int = 128                     # swe1d: cells across the tank
     # swe2d: cells along the ship (x) and across it (y). Across, the 1-D default; along, coarse:
@@ -147,6 +160,9 @@ class FluidCase:
     # full-scale equivalent nu_model * scale^1.5).
     manning_s_m13: float = 0.0
     laminar_viscosity_m2_s: float = 0.0
+    # swe1d and swe2d: "glimm" (random choice) or "conservative" (finite volumes); tanks keep
+    # Glimm by default, the scheme of their validation (docs/water-model.md).
+    scheme: str = TANK_SCHEME
 
 
 @dataclass(frozen=True)
@@ -220,6 +236,9 @@ class CompartmentCase:
     cells: int = 64                      # swe1d, swe2d: cells across the compartment (y)
     cells_x: int = 8                     # swe2d: cells along it (x)
     jet_inflow: bool = True              # swe1d, swe2d: inflow through a wall brings its jet speed
+    # swe1d, swe2d: flood water enters, drains and runs thin over dry floors, where Glimm's
+    # sampling moves the most volume; the conservative scheme needs no correction for it.
+    scheme: str = COMPARTMENT_SCHEME
 
 
 @dataclass(frozen=True)
@@ -362,7 +381,9 @@ def _table(where, raw, cls, required=()):
 def _require(condition, where, value, unit, allowed):
     if not condition:
         unit_text = f" {unit}" if unit else ""
-        raise CaseError(f"{where} = {value:g}{unit_text}: {allowed}")
+        # numbers as the case would write them; names (strings) quoted, as TOML has them
+        text = repr(value) if isinstance(value, str) else f"{value:g}"
+        raise CaseError(f"{where} = {text}{unit_text}: {allowed}")
 
 
 def _validate(case):
@@ -437,6 +458,8 @@ def _validate(case):
     _require(fluid.sequence_start >= 0, "fluid.sequence_start", fluid.sequence_start, "",
              "must be >= 0")
     _require(1 <= fluid.modes <= 200, "fluid.modes", fluid.modes, "", "must lie in 1..200")
+    _require(fluid.scheme in SCHEMES, "fluid.scheme", fluid.scheme, "",
+             f"must be one of {', '.join(SCHEMES)} (the shallow-water scheme, swe1d and swe2d)")
     _require(0.0 <= fluid.oscillator_damping_ratio < 1.0, "fluid.oscillator_damping_ratio",
              fluid.oscillator_damping_ratio, "", "must lie in [0, 1)")
     for name, unit, law in (("manning_s_m13", "s/m^(1/3)", "Manning"),
@@ -596,6 +619,9 @@ def _validate_flooding(case):
             if isinstance(value, bool) or not isinstance(value, int) \
                     or not 2 <= value <= 100_000:
                 raise CaseError(f"{where}.{key} = {value!r}: must be an integer in 2..100000")
+        _require(c.scheme in SCHEMES, f"{where}.scheme", c.scheme, "",
+                 f"must be one of {', '.join(SCHEMES)} (the shallow-water scheme, swe1d and "
+                 "swe2d)")
         if c.model == "swe2d" and c.cells * c.cells_x > MAX_DECK_CELLS:
             raise CaseError(f"{where}.cells_x = {c.cells_x!r}: cells_x * cells = "
                             f"{c.cells * c.cells_x} must be at most {MAX_DECK_CELLS} (swe2d)")

@@ -377,7 +377,8 @@ def _decay(args):
         print(f"  amplitude after two cycles: {math.degrees(amplitude_after_cycles(decay)):.2f} "
               "deg")
     print("\n".join(_energy_lines(result, case.fluid.model if case.tanks else "")))
-    if case.tanks:
+    if result.trust.bodies:
+        # every tank and compartment with its model and scheme, and the figure it is held to
         print("\n".join(result.trust.summary_lines()))
     print(f"  archive: {output}  (wall time {wall:.1f} s, real-time factor "
           f"{history.time[-1] / wall:.0f})")
@@ -425,7 +426,7 @@ def _run_scenario(args):
               f"heave {heave.maximum:.3f} m")
     elif result.statistics_error:
         print(f"  irregular-sea statistics: {result.statistics_error}")
-    if case.tanks or any(c.model != "quasi-static" for c in case.compartments):
+    if result.trust.bodies:
         print("\n".join(result.trust.summary_lines()))
     if case.floods:
         fixed = " (ship held fixed)" if case.ship_fixed else ""

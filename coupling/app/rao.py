@@ -21,7 +21,7 @@ from coupling.results.archive import RAO_VARIABLES, Variable
 from coupling.app.cases import parse_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
 from coupling.app.scenario import fluids_for, prepare
-from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
+from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 
 RAO_EXTRA_VARIABLES = {
     "roll_amplitude": Variable("rad", "steady roll amplitude"),
@@ -35,7 +35,9 @@ RAO_EXTRA_VARIABLES = {
                                    "five-period windows"),
     "volume_correction": Variable("1", "water volume handed back by the shallow-water volume "
                                        "correction over the run, as a fraction of the volume "
-                                       "(0 for other models)"),
+                                       "(glimm scheme; 0 for other models and for the "
+                                       "conservative scheme, whose correction is held to its "
+                                       "dry-depth clipping: the status says when it was not)"),
 }
 SWEEP_VARIABLES = {**RAO_VARIABLES, **RAO_EXTRA_VARIABLES}
 
@@ -104,7 +106,7 @@ def _rao_point(case, period, wave_height, block_periods, min_periods, max_period
             break
     time = np.concatenate([p.time for p in pieces])
     state = np.concatenate([p.state for p in pieces])
-    trust = Trust(volume_correction_fraction(fluids), lid.describe())
+    trust = Trust.of(water_bodies(fluids), lid.describe())
     row = {"period": float(period), "wave_height": float(wave_height),
            "wavenumber": float(sea.wavenumbers[0]), "steepness": sea.steepness,
            "periods_run": float(run), "status": trust.status(status),

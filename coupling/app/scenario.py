@@ -32,7 +32,7 @@ from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWri
                                       Snapshots, Variable, abandon_status)
 from coupling.app.cases import SEA_NAME, CaseError, case_hull, own_mass_and_kg, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
-from coupling.dynamics.trust import LidWatch, Trust, volume_correction_fraction
+from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.dynamics.fluids import Tank, make_fluid
 from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
 from coupling.flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater,
@@ -187,10 +187,11 @@ def flooding_of(case, reference_z, sea=None):
                c.floor_above_keel_m - reference_z, c.ceiling_above_keel_m - reference_z,
                c.air_pipe, c.fill_depth_m * (c.x_max_m - c.x_min_m) * (c.y_max_m - c.y_min_m))
         if c.model == "swe1d":
-            compartments.append(SweCompartment(*box, cells=c.cells, jet=c.jet_inflow))
+            compartments.append(SweCompartment(*box, cells=c.cells, jet=c.jet_inflow,
+                                               scheme=c.scheme))
         elif c.model == "swe2d":
             compartments.append(DeckCompartment(*box, cells=c.cells, cells_x=c.cells_x,
-                                                jet=c.jet_inflow))
+                                                jet=c.jet_inflow, scheme=c.scheme))
         else:
             compartments.append(BoxCompartment(*box))
     openings = [Opening(o.name, SEA if o.first == SEA_NAME else index[o.first], index[o.second],
@@ -250,9 +251,10 @@ def fluids_for(prepared):
                "multimodal": {"modes": f.modes, "damping_ratio": f.oscillator_damping_ratio},
                "swe1d": {"n_cells": f.cells, "cfl": f.cfl, "sequence_start": f.sequence_start,
                          "manning": f.manning_s_m13,
-                         "laminar_viscosity": f.laminar_viscosity_m2_s},
+                         "laminar_viscosity": f.laminar_viscosity_m2_s, "scheme": f.scheme},
                "swe2d": {"n_cells_x": f.cells_x, "n_cells_y": f.cells_y, "cfl": f.cfl,
-                         "sequence_start": f.sequence_start, "manning": f.manning_s_m13}}
+                         "sequence_start": f.sequence_start, "manning": f.manning_s_m13,
+                         "scheme": f.scheme}}
     return [make_fluid(prepared.fluid_model, tank, GRAVITY, **options[prepared.fluid_model])
             for tank in prepared.tanks]
 
@@ -312,10 +314,11 @@ def _snapshot_layout(case):
     fluid = case.fluid
     name, variable = SNAPSHOT_VARIABLES[fluid.model]
     if fluid.model == "swe1d":
-        cell_y = Glimm1D(fluid.cells, tank.breadth, center_y=tank.center_y).cell_y
+        cell_y = Glimm1D(fluid.cells, tank.breadth, center_y=tank.center_y,
+                         scheme=fluid.scheme).cell_y
         return Snapshots(cell=cell_y, variables={name: variable})
     deck = Glimm2D(fluid.cells_x, fluid.cells_y, tank.length, tank.breadth,
-                   center_y=tank.center_y)
+                   center_y=tank.center_y, scheme=fluid.scheme)
     return Snapshots(variables={name: variable}, axes={
         "x": Axis(deck.cell_x, "m", "cell-centre position x, ship axes (+ forward of G)"),
         "y": Axis(deck.cell_y, "m", "cell-centre position y, ship axes (+ to port of G)")})
@@ -370,11 +373,11 @@ def _compartment_snapshot_layout(c):
     breadth, center_y = c.y_max_m - c.y_min_m, 0.5 * (c.y_min_m + c.y_max_m)
     variables = dict([COMPARTMENT_SNAPSHOTS[c.model]])
     if c.model == "swe1d":
-        cell_y = Glimm1D(c.cells, breadth, center_y=center_y).cell_y
+        cell_y = Glimm1D(c.cells, breadth, center_y=center_y, scheme=c.scheme).cell_y
         return Snapshots(cell=cell_y, cell_long_name="cell-centre position y across the "
                          f"swe1d compartment {c.name!r}, ship axes", variables=variables)
     deck = Glimm2D(c.cells_x, c.cells, c.x_max_m - c.x_min_m, breadth, center_y=center_y,
-                   center_x=0.5 * (c.x_min_m + c.x_max_m))
+                   center_x=0.5 * (c.x_min_m + c.x_max_m), scheme=c.scheme)
     return Snapshots(variables=variables, axes={
         "x": Axis(deck.cell_x, "m", f"cell-centre position x in the swe2d compartment "
                                     f"{c.name!r}, ship axes (+ forward of G)"),
@@ -483,8 +486,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         largest = None
         if record is not None and record.volume:
             largest = dict(enumerate(np.max(np.array(record.volume), axis=0)))
-        trust = Trust(volume_correction_fraction(fluids, flood, largest), lid.describe(),
-                      steady)
+        trust = Trust.of(water_bodies(fluids, flood.graph if flood is not None else None,
+                                      largest), lid.describe(), steady)
         statistics, statistics_error = None, ""
         if sea is not None and not sea.is_regular:
             statistics, statistics_error = irregular_statistics(history, sea,
@@ -684,7 +687,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         history = CoupledHistory(np.array([r[0] for r in rows]), np.zeros((len(rows), 6)),
                                  np.array([r[1] for r in rows]), np.array([r[2] for r in rows]),
                                  np.array([r[3] for r in rows]), status)
-        trust = Trust(volume_correction_fraction([], flood))
+        trust = Trust.of(water_bodies([], flood.graph))
     except BaseException as error:
         if writer is not None:
             writer.abandon(abandon_status(error))

@@ -295,6 +295,16 @@ class ShallowWater(FluidModel):
         taken)."""
         return self.solver.volume_added * self.per_length
 
+    def volume_clipped(self):
+        """Net volume (m3) the solver's dry-depth clipping has added so far (negative: taken);
+        the conservative scheme's correction should hand back exactly its opposite."""
+        return self.solver.clipped_volume * self.per_length
+
+    @property
+    def scheme(self):
+        """The solver's scheme: "glimm" or "conservative" (``sloshing.glimm1d.SCHEMES``)."""
+        return self.solver.scheme
+
     def surface(self):
         return self.depth.copy()
 
@@ -317,19 +327,21 @@ class ShallowWater(FluidModel):
 
 
 class SweWater(ShallowWater):
-    """Glimm shallow water across the tank (``sloshing.Glimm1D``): one cross-section, the same
-    along the whole tank length (its loads and volume per metre times the length).
+    """Shallow water across the tank (``sloshing.Glimm1D``): one cross-section, the same along
+    the whole tank length (its loads and volume per metre times the length).
 
     ``manning`` (Manning's n, s/m^(1/3)) and ``laminar_viscosity`` (nu, m2/s, laminar film drag
-    3 nu v / h^2) are the solver's implicit bed friction, both off by default."""
+    3 nu v / h^2) are the solver's implicit bed friction, both off by default. ``scheme``: the
+    solver's, "glimm" (random choice, the default) or "conservative" (finite volumes)."""
     name = "swe1d"
 
     def __init__(self, tank, g=9.81, n_cells=128, cfl=DEFAULT_CFL, sequence_start=1,
-                 manning=0.0, laminar_viscosity=0.0):
+                 manning=0.0, laminar_viscosity=0.0, scheme="glimm"):
         solver = Glimm1D(n_cells, tank.breadth, g=g, cfl=cfl, boundary="wall",
                          floor_z=tank.floor_z, center_y=tank.center_y,
                          sequence_start=sequence_start, density=tank.density,
-                         manning=manning, laminar_viscosity=laminar_viscosity, label=tank.name)
+                         manning=manning, laminar_viscosity=laminar_viscosity, label=tank.name,
+                         scheme=scheme)
         self.per_length = tank.length
         super().__init__(tank, g, solver, tank.length * solver.cell_width, solver.cell_y)
 
@@ -358,7 +370,7 @@ class SweWater(ShallowWater):
 
 
 class DeckWater(ShallowWater):
-    """Glimm shallow water on the tank's floor plan (``sloshing.Glimm2D``): ``n_cells_x`` cells
+    """Shallow water on the tank's floor plan (``sloshing.Glimm2D``): ``n_cells_x`` cells
     along the ship over the tank length, ``n_cells_y`` across its breadth, walls all round. The
     tanks of a case have no longitudinal position, so the tank is centred on G's x (amidships
     for the built-in box ship): ``center_x`` moves it. The ship has no pitch, so the forcing is
@@ -367,15 +379,17 @@ class DeckWater(ShallowWater):
 
     ``manning``: Manning's n (s/m^(1/3)), off by default; Glimm2D has no laminar film drag.
     ``sequence_start``: the index of both sweeps' sampling numbers (x-sweeps (5, 3), y-sweeps
-    (7, 3), README, using the solver)."""
+    (7, 3), README, using the solver) and of the sweep order. ``scheme``: the solver's,
+    "glimm" (random choice, the default) or "conservative" (finite volumes)."""
     name = "swe2d"
 
     def __init__(self, tank, g=9.81, n_cells_x=8, n_cells_y=128, cfl=DEFAULT_CFL,
-                 sequence_start=1, manning=0.0, center_x=0.0):
+                 sequence_start=1, manning=0.0, center_x=0.0, scheme="glimm"):
         solver = Glimm2D(n_cells_x, n_cells_y, tank.length, tank.breadth, g=g, cfl=cfl,
                          boundary="wall", floor_z=tank.floor_z, center_y=tank.center_y,
                          center_x=center_x, sequence_start=sequence_start,
-                         density=tank.density, manning=manning, label=tank.name)
+                         density=tank.density, manning=manning, label=tank.name,
+                         scheme=scheme)
         column_y = np.broadcast_to(solver.cell_y, (solver.nx, solver.ny))
         super().__init__(tank, g, solver, solver.cell_area, column_y)
 

@@ -1,13 +1,21 @@
 """Whether a run's result can be trusted: the numerical safeguards that carried weight.
 
-Two safeguards can make a run look valid when it is not:
+Safeguards that can make a run look valid when it is not:
 
 * the volume correction (``sloshing``: after every step the water's volume is restored by a
-  uniform level change): it hands back what the random-choice sampling and the dry-bed clipping
-  moved. ``VOLUME_CORRECTION_LIMIT`` = 5 % of the water volume (net, over the whole run) is the
-  threshold above which the sampling, not the physics, decides the water's motion: the de Kat
-  decays need 0.3 % (4 m) to 4.0 % (1 m, bores on a thin layer, 300 s), runs far beyond the
-  shallow-water regime 20 % (1 m RAO point at 10 s) to over 1000 % (a 5 cm layer);
+  uniform level change). What it may hand back depends on the water body's scheme:
+
+  - "glimm" (random choice): it hands back what the sampling and the dry-bed clipping moved.
+    ``VOLUME_CORRECTION_LIMIT`` = 5 % of the water volume (net, over the whole run, over the
+    Glimm bodies together) is the threshold above which the sampling, not the physics, decides
+    the water's motion: the de Kat decays need 0.3 % (4 m) to 4.0 % (1 m, bores on a thin
+    layer, 300 s), runs far beyond the shallow-water regime 20 % (1 m RAO point at 10 s) to
+    over 1000 % (a 5 cm layer);
+  - "conservative" (finite volumes): the scheme conserves volume to rounding, so the correction
+    may only hand back what the clipping of depths below the dry depth took: |volume_added +
+    clipped_volume| of each such body stays within ``CONSERVATIVE_VOLUME_LIMIT`` = 1e-10 of the
+    largest volume it held, or the run is flagged as a regression of the scheme (not of the
+    physics: nothing in a valid run makes the correction act beyond the clipping);
 * the tank top (lid): it is not modelled, so water deeper than the tank is high (in the
   resolving models, swe1d and swe2d) is physically impossible and the loads are wrong from that
   instant on;
@@ -15,35 +23,103 @@ Two safeguards can make a run look valid when it is not:
   the stationary part of its record (``coupling.survival.outcomes``); when the water has not
   settled there, that number is not the asymptote.
 
-A run that crossed either is still kept, but its status reads "done (unreliable: ...)" in the
-summary and the archive (attributes ``status``, ``volume_correction`` as a fraction and
-``lid_contact``), RAO rows carry the same status and are drawn hollow in plots.
+A run that crossed any is still kept, but its status reads "done (unreliable: ...)" in the
+summary and the archive (attributes ``status``, ``volume_correction`` as a fraction,
+``volume_beyond_clipping``, ``water_bodies`` and ``lid_contact``), RAO rows carry the same
+status and are drawn hollow in plots. Every summary names each water body with its model and
+scheme and gives its figure (``WaterBody``).
 """
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 VOLUME_CORRECTION_LIMIT = 0.05
+# Rounding of the conservative scheme's volume sums over a long run stays orders below this
+# fraction of the water; an excess above it is a bug, not sampling.
+CONSERVATIVE_VOLUME_LIMIT = 1e-10
+# The models whose water a shallow-water solver carries (and so has a scheme).
+SHALLOW_WATER_MODELS = ("swe1d", "swe2d")
 
 
-def volume_correction_fraction(fluids, flood=None, flood_volumes=None):
-    """|net volume handed back by the volume corrections| / water volume, over the tanks
-    (and the shallow-water flood compartments of ``flood``, a FloodWater). A flood
-    compartment's water comes and goes, so its volume is taken as the largest it held
-    (``flood_volumes``: compartment index -> m3, e.g. over the record), not the last: a deck
-    that drains at the end would otherwise divide by almost nothing."""
-    handed_back, volume = 0.0, 0.0
-    for fluid in fluids:
-        volume += fluid.tank.volume
-        if hasattr(fluid, "volume_handed_back"):
-            handed_back += fluid.volume_handed_back()
-    if flood is not None:
-        for k in flood.graph.swe:
-            water = flood.graph.compartments[k].water
-            handed_back += water.volume_handed_back()
-            last = float(flood.graph.volume[k])
-            volume += max(last, (flood_volumes or {}).get(k, last))
-    return abs(handed_back) / volume if volume > 0.0 else 0.0
+@dataclass(frozen=True)
+class WaterBody:
+    """One body of water of a run as the trust check sees it: ``name`` ("tank 0",
+    "compartment vehicle deck"), its ``model`` and, for swe1d and swe2d, ``scheme`` ("glimm" or
+    "conservative"; "" for the other models); what its volume correction handed back
+    (``handed_back``, m3, net) and what its dry-depth clipping added (``clipped``, m3, net),
+    and the largest volume it held (``volume``, m3)."""
+    name: str
+    model: str
+    scheme: str = ""
+    handed_back: float = 0.0
+    clipped: float = 0.0
+    volume: float = 0.0
+
+    @property
+    def label(self):
+        """"tank 0: swe1d, glimm"; "compartment hold: quasi-static" (no scheme)."""
+        return f"{self.name}: {self.model}" + (f", {self.scheme}" if self.scheme else "")
+
+    @property
+    def beyond_clipping(self):
+        """|handed back + clipped| / the largest volume: what the correction did beyond undoing
+        the clipping (0 for a body that never held water and was never corrected)."""
+        excess = abs(self.handed_back + self.clipped)
+        if self.volume > 0.0:
+            return excess / self.volume
+        return 0.0 if excess == 0.0 else math.inf
+
+    def figure(self):
+        """The body's summary line: its label and the figure its scheme is held to."""
+        if self.scheme == "glimm":
+            share = 100.0 * self.handed_back / self.volume if self.volume > 0.0 else 0.0
+            return f"{self.label}: volume correction {share:+.2f} % of its water"
+        if self.scheme == "conservative":
+            return (f"{self.label}: volume correction beyond the dry-depth clipping "
+                    f"{self.beyond_clipping:.2g} of its largest volume (limit "
+                    f"{CONSERVATIVE_VOLUME_LIMIT:g})")
+        return self.label
+
+
+def water_bodies(fluids, graph=None, flood_volumes=None):
+    """The ``WaterBody`` of every tank (``fluids``, one fluid model each, in the case's order:
+    "tank 0", "tank 1", ...) and of every compartment of the flooding ``graph`` ("compartment
+    NAME"). A compartment's water comes and goes, so its volume is taken as the largest it
+    held (``flood_volumes``: compartment index -> m3, e.g. over the record, else its current
+    one), not the last: a deck that drains at the end would otherwise divide by almost nothing.
+    """
+    bodies = []
+    for index, fluid in enumerate(fluids):
+        bodies.append(_body(f"tank {index}", fluid.name, fluid, fluid.tank.volume))
+    if graph is not None:
+        for k, compartment in enumerate(graph.compartments):
+            model = getattr(compartment, "model", "quasi-static")
+            last = float(graph.volume[k])
+            volume = max(last, (flood_volumes or {}).get(k, last))
+            bodies.append(_body(f"compartment {compartment.name}", model,
+                                getattr(compartment, "water", None), volume))
+    return tuple(bodies)
+
+
+def _body(name, model, water, volume):
+    if model not in SHALLOW_WATER_MODELS or water is None:
+        return WaterBody(name, model, volume=float(volume))
+    return WaterBody(name, model, water.scheme, float(water.volume_handed_back()),
+                     float(water.volume_clipped()), float(volume))
+
+
+def volume_correction_fraction(bodies):
+    """|net volume handed back by the volume corrections| / water volume, over the Glimm bodies
+    of ``bodies`` (the rule of ``VOLUME_CORRECTION_LIMIT``; 0 without any)."""
+    glimm = [b for b in bodies if b.scheme == "glimm"]
+    volume = sum(b.volume for b in glimm)
+    return abs(sum(b.handed_back for b in glimm)) / volume if volume > 0.0 else 0.0
+
+
+def volume_beyond_clipping(bodies):
+    """The largest ``WaterBody.beyond_clipping`` of the conservative bodies (0 without any)."""
+    return max((b.beyond_clipping for b in bodies if b.scheme == "conservative"), default=0.0)
 
 
 @dataclass
@@ -88,17 +164,36 @@ class LidWatch:
 
 @dataclass(frozen=True)
 class Trust:
-    volume_correction: float       # fraction of the water volume, net, over the run
+    volume_correction: float       # fraction of the Glimm bodies' water volume, net, over the run
     lid_contact: str = ""          # "" or LidWatch.describe()
     # "" or why a result that needs a steady state did not reach one (a flooding run's
     # asymptotic water on deck, coupling.survival.outcomes)
     steady_state: str = ""
+    bodies: tuple = ()             # WaterBody of every tank and compartment of the run
+
+    @classmethod
+    def of(cls, bodies, lid_contact="", steady_state=""):
+        """The trust of a run whose water bodies are ``bodies`` (``water_bodies``)."""
+        return cls(volume_correction_fraction(bodies), lid_contact, steady_state, tuple(bodies))
+
+    @property
+    def volume_beyond_clipping(self):
+        return volume_beyond_clipping(self.bodies)
 
     def reasons(self):
         out = []
         if self.volume_correction > VOLUME_CORRECTION_LIMIT:
             out.append(f"the volume correction handed back {100 * self.volume_correction:.1f} % "
                        f"of the water volume (limit {100 * VOLUME_CORRECTION_LIMIT:g} %)")
+        for body in self.bodies:
+            if body.scheme == "conservative" and \
+                    not body.beyond_clipping <= CONSERVATIVE_VOLUME_LIMIT:
+                out.append(f"regression of the conservative scheme in {body.name}: its volume "
+                           f"correction acted beyond the dry-depth clipping "
+                           f"({body.handed_back + body.clipped:+.3g} m3, "
+                           f"{body.beyond_clipping:.2g} of its largest volume, limit "
+                           f"{CONSERVATIVE_VOLUME_LIMIT:g}), which a volume-conserving scheme "
+                           "never needs")
         if self.lid_contact:
             out.append(self.lid_contact)
         if self.steady_state:
@@ -112,14 +207,26 @@ class Trust:
             return run_status
         return f"done (unreliable: {'; '.join(reasons)})"
 
+    def describe_bodies(self):
+        """The water bodies with their models and schemes: "tank 0: swe1d, glimm; ..."."""
+        return "; ".join(body.label for body in self.bodies)
+
     def summary_lines(self):
-        lines = [f"  volume correction: {100 * self.volume_correction:.2f} % of the water volume "
-                 f"handed back (limit {100 * VOLUME_CORRECTION_LIMIT:g} %)"]
+        lines = []
+        if self.bodies:
+            lines.append("  water bodies:")
+            lines += [f"    {body.figure()}" for body in self.bodies]
+        # Without bodies (the slosh command's one tank, RAO rows) the fraction is all there is.
+        if not self.bodies or any(body.scheme == "glimm" for body in self.bodies):
+            lines.append(f"  volume correction: {100 * self.volume_correction:.2f} % of the "
+                         f"water volume handed back (limit {100 * VOLUME_CORRECTION_LIMIT:g} %)")
         lines += [f"  UNRELIABLE: {reason}" for reason in self.reasons()]
         return lines
 
     def attributes(self, run_status):
         return {"status": self.status(run_status),
                 "volume_correction": float(self.volume_correction),
+                "volume_beyond_clipping": float(self.volume_beyond_clipping),
+                "water_bodies": self.describe_bodies() or "none",
                 "lid_contact": self.lid_contact or "none",
                 "steady_state": self.steady_state or "reached, or not needed"}

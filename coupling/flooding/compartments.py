@@ -20,6 +20,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ship._kernels import submerged_section
+from sloshing.glimm1d import SCHEMES
 
 from .geometry import box_level, box_water, earth_height
 
@@ -174,16 +175,23 @@ class SweCompartment(BoxCompartment):
     ``jet``: inflow through a side wall brings the mean ideal jet speed (|Q| / (Cd x wetted
     area), i.e. the area-mean of sqrt(2 g |dh|)) across the deck, pointing into the compartment;
     through the floor, the deck head or an end bulkhead (a jet along the ship, which one
-    cross-section cannot carry), and with ``jet`` off, none (v = 0)."""
+    cross-section cannot carry), and with ``jet`` off, none (v = 0).
+
+    ``scheme``: the solver's, "conservative" (finite volumes, the default: flood water enters,
+    drains and runs thin over dry floors, where the random choice moves the most volume) or
+    "glimm" (random choice)."""
     cells: int = 64
     jet: bool = True
+    scheme: str = "conservative"
     model = "swe1d"
 
     def __post_init__(self):
         super().__post_init__()
         self._check_cells("cells", self.cells)
+        self._check_scheme()
         from coupling.dynamics.fluids import SweWater
-        object.__setattr__(self, "water", SweWater(self._tank(), n_cells=int(self.cells)))
+        object.__setattr__(self, "water", SweWater(self._tank(), n_cells=int(self.cells),
+                                                   scheme=self.scheme))
         object.__setattr__(self, "_footprints", {})
         self.start_water(0.0)
 
@@ -191,6 +199,11 @@ class SweCompartment(BoxCompartment):
         if int(value) != value or not 2 <= value <= 100_000:
             raise CompartmentError(f"compartment {self.name!r}: {name} = {value!r} must be an "
                                    "integer in 2..100000")
+
+    def _check_scheme(self):
+        if self.scheme not in SCHEMES:
+            raise CompartmentError(f"compartment {self.name!r}: scheme = {self.scheme!r} must "
+                                   f"be one of {', '.join(SCHEMES)}")
 
     def _tank(self):
         from coupling.dynamics.fluids import Tank
@@ -351,7 +364,8 @@ class DeckCompartment(SweCompartment):
     wall cells along its length, an end-bulkhead one the end cells across its breadth, a floor /
     deck-head one the cells under it (its bounding box's overlap). ``jet``: inflow through a
     wall brings its mean jet speed normal to that wall, into the compartment. The state is
-    (depth, u along x, v across y) on the (cells_x, cells) grid."""
+    (depth, u along x, v across y) on the (cells_x, cells) grid; ``scheme`` as for
+    ``SweCompartment``."""
     cells_x: int = 8
     model = "swe2d"
 
@@ -359,9 +373,10 @@ class DeckCompartment(SweCompartment):
         BoxCompartment.__post_init__(self)
         self._check_cells("cells", self.cells)
         self._check_cells("cells_x", self.cells_x)
+        self._check_scheme()
         from coupling.dynamics.fluids import DeckWater
         water = DeckWater(self._tank(), n_cells_x=int(self.cells_x), n_cells_y=int(self.cells),
-                          center_x=0.5 * (self.x_min + self.x_max))
+                          center_x=0.5 * (self.x_min + self.x_max), scheme=self.scheme)
         object.__setattr__(self, "water", water)
         object.__setattr__(self, "_footprints", {})
         self.start_water(0.0)

@@ -48,7 +48,11 @@ def survival_variables():
     variables["measured_significant_height_m"] = Variable(
         "m", "4 sqrt(m0) of the incident wave record at G (nan: record too short)")
     variables["volume_correction"] = Variable("1", "fraction of the deck water volume handed "
-                                                   "back by the solver's volume correction")
+                                                   "back by the solver's volume correction "
+                                                   "(glimm scheme; 0 for the conservative "
+                                                   "one, whose correction is held to its "
+                                                   "dry-depth clipping: the status says when "
+                                                   "it was not)")
     variables["status"] = Variable("", "the run's status: done, capsized at ..., or failed: "
                                        "reason", kind="str")
     return variables
