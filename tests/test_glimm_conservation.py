@@ -76,24 +76,40 @@ def test_correction_follows_the_water_through_an_open_side():
     assert solver.boundary_inflow < 0.0
 
 
-def test_correction_keeps_a_through_flow_at_its_inflow_minus_outflow():
-    # A uniform stream (1 m, 1 m/s) through a channel open at both ends carrying a hump: what
-    # comes in equals what goes out plus the change inside, with and without the correction;
-    # with it, the volume equals start + boundary flow to rounding (rel 1e-13).
+def through_flow(**options):
+    """A uniform stream (1 m, 1 m/s) through a 20 m channel open at both ends (200 cells)
+    carrying a 0.2 m hump, pushed by a sway acceleration of 0.1 m/s2, 3 s."""
     n = 200
-    for correction in (True, False):
-        solver = Glimm1D(n, 20.0, g=GRAVITY, boundary="open", volume_correction=correction)
-        y = solver.cell_y
-        h0 = 1.0 + 0.2 * np.exp(-(y / 2.0) ** 2)
-        h, _ = solver.run(h0, np.ones(n), 3.0, TankMotion(sway_acc=0.1))
-        target = solver.volume(h0) + solver.boundary_inflow
-        if correction:
-            assert solver.volume(h) == pytest.approx(target, rel=1e-13)
-            assert solver.volume_added != 0.0
-        else:
-            assert solver.volume_added == 0.0
-            # sampling noise only: a few cells' worth of the hump's height
-            assert abs(solver.volume(h) - target) < 5 * 0.2 * solver.cell_width
+    solver = Glimm1D(n, 20.0, g=GRAVITY, boundary="open", **options)
+    y = solver.cell_y
+    h0 = 1.0 + 0.2 * np.exp(-(y / 2.0) ** 2)
+    h, _ = solver.run(h0, np.ones(n), 3.0, TankMotion(sway_acc=0.1))
+    return solver, solver.volume(h) - solver.volume(h0) - solver.boundary_inflow
+
+
+def test_correction_keeps_a_through_flow_at_its_inflow_minus_outflow():
+    # What comes in equals what goes out plus the change inside: with the correction the
+    # volume equals start + boundary flow to rounding (rel 1e-13).
+    solver, imbalance = through_flow()
+    assert abs(imbalance) <= 1e-13 * solver.volume(np.full(200, 1.0))
+    assert solver.volume_added != 0.0
+
+
+def test_through_flow_without_the_correction_moves_volume_by_sampling_noise_only():
+    # The same stream without the correction: what the sampling moves is a Glimm statistic, so
+    # it is judged over 20 sequence starts (issue 22), median and range, never one sequence.
+    # Bound (unchanged): a few cells' worth of the hump's height, 5 x 0.2 m x dy. Measured over
+    # starts 1-20, imbalance / bound: median |.| 0.059, range [-0.175, +0.122].
+    imbalances = []
+    for start in range(1, 21):
+        solver, imbalance = through_flow(volume_correction=False, sequence_start=start)
+        assert solver.volume_added == 0.0
+        imbalances.append(imbalance)
+    imbalances = np.array(imbalances)
+    bound = 5 * 0.2 * solver.cell_width
+    assert abs(np.median(imbalances)) < bound
+    assert np.min(imbalances) > -bound and np.max(imbalances) < bound, (
+        np.min(imbalances) / bound, np.max(imbalances) / bound)
 
 
 def test_2d_step_volume_change_averages_to_zero_over_both_thetas():
@@ -229,31 +245,59 @@ def test_cell_sources_are_checked():
         CellSources.of([([1], [1.0], math.nan, (0.0, 0.0))])
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: a film fed by a source onto a dry deck "
-                   "loses water in the Glimm update (measured on the Ro-Ro deck grid, 40 s in "
-                   "0.05 s calls: the correction hands back 46 % of the inflow level, 149 % at "
-                   "6 deg heel; a 1-m dam break onto a dry floor without sources, 1-D, 96 "
-                   "cells, 0.5 to 6 %); "
-                   "the volume correction restores the total, so the film's own motion is not "
-                   "the physics. Flooding runs that lean on it are flagged unreliable.")
-@pytest.mark.parametrize("roll_deg", [0.0, -6.0])
-def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_without_the_correction(roll_deg):
-    """Reference: exact conservation - what a source feeds into a deck stays on it. A wall
-    source of 2 m3/s onto the dry 75 x 22.7 m Ro-Ro vehicle deck (32 x 24 cells), level and
-    heeled 6 deg with the source on the high side, for 40 s in 0.05 s calls; the volume
-    correction may hand back at most 5 % of the inflow (the trust limit,
-    coupling.dynamics.trust)."""
+def fed_deck_film(roll_deg, **options):
+    """A wall source of 2 m3/s onto the dry 75 x 22.7 m Ro-Ro vehicle deck (32 x 24 cells),
+    level or heeled with the source on the high side, 40 s in 0.05 s calls (as a coupled run
+    drives a deck): the solver and the final depths."""
     from sloshing import Glimm2D
     from sloshing.sources import CellSources
     nx, ny = 32, 24
-    solver = Glimm2D(nx, ny, 75.0, 22.7, g=GRAVITY, floor_z=-1.0)
+    solver = Glimm2D(nx, ny, 75.0, 22.7, g=GRAVITY, floor_z=-1.0, **options)
     h = np.zeros((nx, ny))
     u, v = np.zeros_like(h), np.zeros_like(h)
     cells = np.array([15 * ny, 16 * ny, 17 * ny])
     sources = CellSources.of([(cells, np.full(3, 1.0 / 3.0), 2.0, (0.0, 0.0))])
     motion = TankMotion(roll=math.radians(roll_deg))
-    for k in range(800):            # in 0.05 s calls, as a coupled run drives a deck
+    for k in range(800):
         h, u, v = solver.run(h, u, v, 0.05 * (k + 1), motion=motion, t_start=0.05 * k,
                              sources=sources)
     assert solver.opening_volume == pytest.approx(80.0, rel=1e-9)
-    assert abs(solver.volume_added) <= 0.05 * solver.opening_volume
+    return solver, h
+
+
+@pytest.mark.xfail(strict=True, reason="known Glimm defect: a film fed by a source onto a dry "
+                   "deck loses water in the random-choice update. Over sequence starts 1-20 "
+                   "the correction hands back (median [range]) 34.7 % [29.5-45.6] of the "
+                   "inflow level, 142 % [122-154] at 6 deg heel (a 1-m dam break onto a dry "
+                   "floor without sources, 1-D, 96 cells, 0.5 to 6 %); the volume correction "
+                   "restores the total, so the film's own motion is not the physics. Flooding "
+                   "runs that lean on it are flagged unreliable; the conservative scheme "
+                   "(next test) keeps the volume.")
+@pytest.mark.parametrize("roll_deg", [0.0, -6.0])
+def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_without_the_correction(roll_deg):
+    """Reference: exact conservation - what a source feeds into a deck stays on it. Glimm2D
+    with its volume correction on: the correction may hand back at most 5 % of the inflow (the
+    trust limit, coupling.dynamics.trust). A Glimm statistic, so judged over 20 sequence starts
+    (issue 22): the median and every start of the range must hold it."""
+    handed_back = []
+    for start in range(1, 21):
+        solver, _ = fed_deck_film(roll_deg, sequence_start=start)
+        handed_back.append(solver.volume_added / solver.opening_volume)
+    handed_back = np.array(handed_back)
+    assert abs(np.median(handed_back)) <= 0.05
+    assert np.max(np.abs(handed_back)) <= 0.05, (np.min(handed_back), np.max(handed_back))
+
+
+@pytest.mark.parametrize("roll_deg", [0.0, -6.0])
+def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_with_the_conservative_scheme(roll_deg):
+    """The conservative twin of the xfail above (issue 22): the same fed deck with
+    scheme="conservative" and the correction off. Reference: exact conservation - the volume
+    is the inflow plus what the dry-depth clipping added, to rounding (rel 1e-12 of the inflow:
+    800 calls of sums of 768 cells at 1e-16 stay below 1e-13). Measured: rel 2e-16 and 5e-16;
+    the clipping added -6e-6 m3 level and +0.146 m3 (0.18 % of the inflow) heeled."""
+    solver, h = fed_deck_film(roll_deg, scheme="conservative", volume_correction=False)
+    assert solver.volume_added == 0.0
+    assert solver.boundary_inflow == 0.0
+    balance = solver.volume(h) - solver.clipped_volume - solver.opening_volume
+    assert abs(balance) <= 1e-12 * solver.opening_volume, balance / solver.opening_volume
+    assert np.all(h >= 0.0)
