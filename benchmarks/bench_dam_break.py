@@ -1,10 +1,11 @@
-"""Dam break: our Glimm random-choice solver (Glimm1D) against Clawpack's PyClaw, same 1-D problem.
+"""Dam break: our 1-D solver (Glimm1D, both schemes) against Clawpack's PyClaw, same 1-D problem.
 
 What it measures: the wall time of a 1-D dam break in a closed 2 m channel (depth 1 m for x < 1 m,
 0.1 m beyond, water at rest, reflecting walls at both ends, g = 9.81 m/s2, run to t = 1.5 s, so
 the bore and the rarefaction have reflected off both walls) by
-  - Glimm1D at its default Courant number (exact Riemann solver, random choice, volume correction
-    on, as for walls by default), one `run` call;
+  - Glimm1D at its default Courant number (exact Riemann solver, volume correction on, as for
+    walls by default), one `run` call, with each scheme: "glimm" (random choice) and
+    "conservative" (MUSCL-Hancock finite volumes, MC limiter: second order, as PyClaw's row);
   - PyClaw's classic wave-propagation solver with its Fortran kernels: Roe solver with entropy fix
     (riemann.shallow_roe_with_efix_1D), MC limiter, cfl_desired 0.9, cfl_max 1.0, one output
     frame at 1.5 s and no files written; `Controller.run` timed including the solver's setup, on
@@ -81,6 +82,7 @@ INSTALL_HINT = ("apt-get install -y gfortran && .venv/bin/pip install -e '.[benc
 ALL_THREADS = numba.config.NUMBA_NUM_THREADS
 GLIMM = "Glimm1D (defaults, 1 thread)"
 GLIMM_THREADS = f"Glimm1D parallel=True ({ALL_THREADS} threads)"
+CONSERVATIVE = "Glimm1D scheme=conservative (1 thread)"
 PYCLAW = "PyClaw"
 
 
@@ -116,23 +118,24 @@ def volume(depth):
 
 
 # ---- Glimm1D ----------------------------------------------------------------------------------
-def new_glimm(n_cells, parallel=False):
+def new_glimm(n_cells, parallel=False, scheme="glimm"):
     """Glimm1D as the benchmark runs it: default Courant number (deliberately not passed); the
-    default is one thread, ``parallel`` spreads each step over numba's threads."""
+    default is one thread, ``parallel`` spreads each step over numba's threads (random choice
+    only: the conservative 1-D kernel is serial)."""
     if parallel:
         return Glimm1D(n_cells=n_cells, length=LENGTH, g=GRAVITY, boundary="wall", parallel=True)
-    return Glimm1D(n_cells=n_cells, length=LENGTH, g=GRAVITY, boundary="wall")
+    return Glimm1D(n_cells=n_cells, length=LENGTH, g=GRAVITY, boundary="wall", scheme=scheme)
 
 
-def time_glimm(n_cells, repeats, parallel):
+def time_glimm(n_cells, repeats, parallel, scheme="glimm"):
     h0, u0 = initial_state(n_cells)
     best = math.inf
     for _ in range(repeats):
-        solver = new_glimm(n_cells, parallel)
+        solver = new_glimm(n_cells, parallel, scheme)
         start = time.perf_counter()
         depth, _ = solver.run(h0, u0, T_END)
         best = min(best, time.perf_counter() - start)
-    name = GLIMM_THREADS if parallel else GLIMM
+    name = GLIMM_THREADS if parallel else (CONSERVATIVE if scheme == "conservative" else GLIMM)
     return Result(name, n_cells, solver.steps, best, depth, solver.volume_added)
 
 
@@ -215,7 +218,8 @@ def measure(sizes, repeats, claw_modules):
     results = {}
     for n in sizes:
         results[n] = {GLIMM: time_glimm(n, repeats, False),
-                      GLIMM_THREADS: time_glimm(n, repeats, True)}
+                      GLIMM_THREADS: time_glimm(n, repeats, True),
+                      CONSERVATIVE: time_glimm(n, repeats, False, "conservative")}
         if claw_modules:
             results[n][PYCLAW] = time_pyclaw(*claw_modules, n, repeats)
     return results
@@ -251,9 +255,11 @@ def table_notes(results):
         "x PyClaw = PyClaw wall time / this row's (above 1: faster than PyClaw).",
         f"dV/V0 = volume change at t = {T_END} s over the initial {initial_volume:.2f} m^3/m; "
         f"L1 dh = sum |h_Glimm - h_PyClaw| dx at t = {T_END} s, m^2.",
-        f"Glimm1D keeps its volume by its volume correction, which handed back "
+        f"Glimm1D (random choice) keeps its volume by its volume correction, which handed back "
         f"{100.0 * glimm.volume_added / initial_volume:+.3f} % of it over the {MAIN_CELLS}-cell "
-        "run.",
+        "run; the conservative scheme's correction only returns what the dry-depth clipping "
+        f"took ({100.0 * results[MAIN_CELLS][CONSERVATIVE].volume_added / initial_volume:+.1e} "
+        "%).",
     )
 
 

@@ -1,10 +1,11 @@
-"""Radial dam break: our 2-D Glimm solver (Glimm2D) against Clawpack's PyClaw, same 2-D problem.
+"""Radial dam break: our 2-D solver (Glimm2D, both schemes) against Clawpack's PyClaw, same problem.
 
 What it measures: the wall time of a radial dam break in a closed 4 m x 4 m box (depth 1 m inside
 a radius of 0.5 m about the centre, 0.5 m outside, water at rest, walls all round, g = 9.81
 m/s2, run to t = 0.6 s, so the bore has reached the walls and reflected) by
-  - Glimm2D at its default Courant number (exact Riemann solver, random choice, dimensionally
-    split sweeps, volume correction on), one `run` call, serially and with parallel=True;
+  - Glimm2D at its default Courant number (exact Riemann solver, dimensionally split sweeps,
+    volume correction on), one `run` call, serially and with parallel=True, with each scheme:
+    "glimm" (random choice) and "conservative" (MUSCL-Hancock finite volumes, MC limiter);
   - PyClaw's classic wave-propagation solver with its Fortran kernels: Roe solver with entropy fix
     (riemann.shallow_roe_with_efix_2D), MC limiter, dimensional splitting (as Glimm2D splits),
     cfl_desired 0.9, cfl_max 1.0, one output frame and no files written; `Controller.run` timed
@@ -16,7 +17,7 @@ mean |h_Glimm - h_PyClaw| over the cells (m; a check that both solved the same p
 Timing: PyClaw single-threaded (OMP_NUM_THREADS = 1); time.perf_counter, best of 3 repeats (1
 with --quick) after one untimed warm-up run of each solver, so numba compilation is never timed.
 
-Cost: about a minute in full (64^2 to 256^2; the work grows as cells^1.5), under 15 s with
+Cost: about two minutes in full (64^2 to 256^2; the work grows as cells^1.5), under 15 s with
 --quick (64^2 and 128^2, one repeat). Run by hand from the repository root:
 
     .venv/bin/python benchmarks/bench_dam_break_2d.py            # full
@@ -41,6 +42,7 @@ import numpy as np
 from _report import print_table, threads
 from bench_dam_break import import_pyclaw, pyclaw_controller
 from sloshing import Glimm2D
+from sloshing.glimm1d import SCHEMES
 
 GRAVITY = 9.81       # m/s2
 SIDE = 4.0           # m, the box is SIDE x SIDE, centred on the origin
@@ -56,13 +58,13 @@ def initial_depth(n):
     return np.where(radius <= RADIUS, DEPTH_INSIDE, DEPTH_OUTSIDE)
 
 
-def time_glimm(n, repeats, parallel):
-    """(steps, best wall s, final depth) of Glimm2D on n x n cells."""
+def time_glimm(n, repeats, parallel, scheme="glimm"):
+    """(steps, best wall s, final depth) of Glimm2D with ``scheme`` on n x n cells."""
     h0 = initial_depth(n)
     zeros = np.zeros_like(h0)
     best = math.inf
     for attempt in range(repeats + 1):                  # the first is the untimed warm-up
-        solver = Glimm2D(n, n, SIDE, SIDE, g=GRAVITY, parallel=parallel)
+        solver = Glimm2D(n, n, SIDE, SIDE, g=GRAVITY, parallel=parallel, scheme=scheme)
         start = time.perf_counter()
         h, _, _ = solver.run(h0, zeros, zeros, T_END)
         wall = time.perf_counter() - start
@@ -133,12 +135,13 @@ def main(argv=None):
             steps, wall, depth = time_pyclaw(*claw, n, repeats)
             reference = (wall, depth)
             results.append(("PyClaw (classic, split, MC)", steps, wall, depth))
-        steps, wall, depth = time_glimm(n, repeats, parallel=False)
-        results.append(("Glimm2D (defaults, 1 thread)", steps, wall, depth))
-        with threads(numba.config.NUMBA_NUM_THREADS):
-            steps, wall, depth = time_glimm(n, repeats, parallel=True)
-        results.append((f"Glimm2D parallel=True ({numba.config.NUMBA_NUM_THREADS} threads)",
-                        steps, wall, depth))
+        for scheme in SCHEMES:
+            steps, wall, depth = time_glimm(n, repeats, parallel=False, scheme=scheme)
+            results.append((f"Glimm2D {scheme}, 1 thread", steps, wall, depth))
+            with threads(numba.config.NUMBA_NUM_THREADS):
+                steps, wall, depth = time_glimm(n, repeats, parallel=True, scheme=scheme)
+            results.append((f"Glimm2D {scheme}, parallel=True "
+                            f"({numba.config.NUMBA_NUM_THREADS} threads)", steps, wall, depth))
         for label, steps, wall, depth in results:
             ratio = f"{reference[0] / wall:.2f}" if reference else "-"
             difference = (f"{np.mean(np.abs(depth - reference[1])):.2e}"

@@ -145,15 +145,21 @@ N_FV_FACE_FIELDS = N_FACE_FIELDS + 11
 
 # Rows of a line's cell record: sqrt(G), 1/sqrt(G), q, s; the two edges' (h, u, v, s, ground
 # offset from the cell's own); the face depths s^f of the hydrostatic reconstruction at the left
-# and right faces; the centred source -(s_+ + s_-)/2 (eta_+ - eta_-).
+# and right faces; the centred source -(s_+ + s_-)/2 (eta_+ - eta_-); and the reconstruction's
+# intermediates: the limited slopes of eta, u and v, whether the cell may be second order and
+# whether it is.
 (CV_ROOT, CV_INV, CV_Q, CV_S, CV_HM, CV_UM, CV_VM, CV_SM, CV_BM, CV_HP, CV_UP, CV_VP, CV_SP,
- CV_BP, CV_SFM, CV_SFP, CV_SOURCE) = range(17)
-N_FV_CELL_FIELDS = 17
+ CV_BP, CV_SFM, CV_SFP, CV_SOURCE, CV_SIGMA, CV_SIGMA_U, CV_SIGMA_V, CV_CANDIDATE,
+ CV_GOOD) = range(22)
+N_FV_CELL_FIELDS = 22
 
 # The passes below loop from 0 over separate contiguous rows, with selections instead of
 # branches, so that the compiler runs them four cells or faces at a time (as the random-choice
 # passes of ``_kernels.py``); the few faces at walls, open ends, solid cells and a periodic seam
-# are then set one at a time.
+# are then set one at a time. Each pass writes few rows: the compiler proves rows distinct by
+# run-time checks, one per pair of a written row and another row, and gives up vectorising a
+# loop that would need more than a few dozen (a single pass of the reconstruction with its 11
+# outputs and 16 inputs ran scalar, 4x slower than the same work in the passes below).
 
 
 @njit(cache=CACHE_FV, inline="always")
@@ -214,85 +220,203 @@ def _set_face_kind(faces, f, kind, u_fluid, fluid_right):
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _reconstruct_cells(count, second_order, half, h, u, v, s, root, inverse, deta_l,
-                       du_l, dv_l, ok_l, jump_l, deta_r, du_r, dv_r, ok_r, jump_r, hm_out,
-                       um_out, vm_out, sm_out, bm_out, hp_out, up_out, vp_out, sp_out, bp_out,
-                       source_out):
-    """Steps 1 and 2 of the scheme (module note) for ``count`` cells: edge states after the
-    Hancock predictor, edge-ground offsets and the centred source; a cell that cannot be second
-    order keeps its own state at both edges (views: the faces left and right of the cells)."""
+def _candidates(count, second_order, s, ok_l, ok_r, candidate_out):
+    """1.0 where a cell may be second order: wet (s = 0 in a solid cell, ``_cell_values``) and
+    both its faces lend a slope (views: the faces left and right of the cells)."""
     for k in range(count):
-        hk = h[k]
-        uk = u[k]
-        vk = v[k]
-        sk = s[k]
-        # s = 0 in a solid cell (``_cell_values``).
-        candidate = second_order & (sk > 0.0) & (ok_l[k] > 0.0) & (ok_r[k] > 0.0)
-        sigma = _mc(deta_l[k], deta_r[k])
-        sigma_u = _mc(du_l[k], du_r[k])
-        sigma_v = _mc(dv_l[k], dv_r[k])
-        off_m = -0.5 * jump_l[k]
-        off_p = 0.5 * jump_r[k]
-        sm = sk - 0.5 * sigma - off_m
-        sp = sk + 0.5 * sigma - off_p
-        hm = sm * inverse[k]
-        hp = sp * inverse[k]
-        um = uk - 0.5 * sigma_u
-        up = uk + 0.5 * sigma_u
-        qm = hm * um
-        qp = hp * up
-        dh = -half * (qp - qm)
-        dmom = -half * ((qp * up - qm * um) + 0.5 * (sp + sm) * sigma)
-        hm = hm + dh
-        hp = hp + dh
-        good = candidate & (sm > 0.0) & (sp > 0.0) & (hm > 0.0) & (hp > 0.0)
-        reciprocal = 1.0 / (hm * hp if good else 1.0)
-        dv = -half * uk * sigma_v
-        hm_out[k] = hm if good else hk
-        hp_out[k] = hp if good else hk
-        um_out[k] = (qm + dmom) * hp * reciprocal if good else uk
-        up_out[k] = (qp + dmom) * hm * reciprocal if good else uk
-        vm_out[k] = vk - 0.5 * sigma_v + dv if good else vk
-        vp_out[k] = vk + 0.5 * sigma_v + dv if good else vk
-        sm_new = hm * root[k]
-        sp_new = hp * root[k]
-        sm_out[k] = sm_new if good else sk
-        sp_out[k] = sp_new if good else sk
-        bm_out[k] = off_m if good else 0.0
-        bp_out[k] = off_p if good else 0.0
-        source_out[k] = -0.5 * (sp_new + sm_new) * sigma if good else 0.0
+        candidate_out[k] = 1.0 if second_order & (s[k] > 0.0) & (ok_l[k] > 0.0) \
+            & (ok_r[k] > 0.0) else 0.0
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _interior_faces(count, hp_l, up_l, vp_l, sp_l, bp_l, root_l, inverse_l, hm_r, um_r, vm_r,
-                    sm_r, bm_r, root_r, jump, hl_out, ul_out, vl_out, hr_out, ur_out, vr_out,
-                    g_out, sfp_l_out, sfm_r_out):
-    """Step 3 of the scheme for ``count`` faces between two fluid cells: the hydrostatic
-    reconstruction of the two edge states onto the higher edge ground (views: the cells left of
-    the faces, the cells right of them, the faces' rows)."""
+def _limited_slopes(count, deta_l, deta_r, du_l, du_r, dv_l, dv_r, sigma_out, sigma_u_out,
+                    sigma_v_out):
+    """Step 1: the limited slopes of eta, u and v of ``count`` cells."""
+    for k in range(count):
+        sigma_out[k] = _mc(deta_l[k], deta_r[k])
+        sigma_u_out[k] = _mc(du_l[k], du_r[k])
+        sigma_v_out[k] = _mc(dv_l[k], dv_r[k])
+
+
+@njit(cache=CACHE_FV, inline="always")
+def _hancock(half, sk, inverse, uk, sigma, sigma_u, jump_l, jump_r):
+    """Steps 1 and 2 of one cell: edge depths s_-, s_+ before and h_-, h_+ after the predictor,
+    the edge velocities u_-, u_+ before it, and the predictor's momentum change."""
+    sm = sk - 0.5 * sigma + 0.5 * jump_l
+    sp = sk + 0.5 * sigma - 0.5 * jump_r
+    hm = sm * inverse
+    hp = sp * inverse
+    um = uk - 0.5 * sigma_u
+    up = uk + 0.5 * sigma_u
+    qm = hm * um
+    qp = hp * up
+    dh = -half * (qp - qm)
+    dmom = -half * ((qp * up - qm * um) + 0.5 * (sp + sm) * sigma)
+    return sm, sp, hm + dh, hp + dh, qm, qp, dmom
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _predicted_depths(count, half, h, s, inverse, u, sigma, sigma_u, candidate, jump_l,
+                      jump_r, hm_out, hp_out, good_out):
+    """Step 2's edge depths of ``count`` cells, and 1.0 where the cell is second order; a cell
+    that is not keeps its own depth at both edges."""
+    for k in range(count):
+        sm, sp, hm, hp, _, _, _ = _hancock(half, s[k], inverse[k], u[k], sigma[k], sigma_u[k],
+                                           jump_l[k], jump_r[k])
+        good = (candidate[k] > 0.0) & (sm > 0.0) & (sp > 0.0) & (hm > 0.0) & (hp > 0.0)
+        hm_out[k] = hm if good else h[k]
+        hp_out[k] = hp if good else h[k]
+        good_out[k] = 1.0 if good else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _predicted_velocities(count, half, s, inverse, u, sigma, sigma_u, jump_l, jump_r, good,
+                          um_out, up_out):
+    """Step 2's edge velocities of ``count`` cells (a first-order cell keeps its own)."""
+    for k in range(count):
+        _, _, hm, hp, qm, qp, dmom = _hancock(half, s[k], inverse[k], u[k], sigma[k],
+                                              sigma_u[k], jump_l[k], jump_r[k])
+        second = good[k] > 0.0
+        reciprocal = 1.0 / (hm * hp if second else 1.0)
+        um_out[k] = (qm + dmom) * hp * reciprocal if second else u[k]
+        up_out[k] = (qp + dmom) * hm * reciprocal if second else u[k]
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _predicted_tangential(count, half, u, v, sigma_v, good, vm_out, vp_out):
+    """Step 2's edge tangential velocities of ``count`` cells, carried by u."""
+    for k in range(count):
+        second = good[k] > 0.0
+        dv = -half * u[k] * sigma_v[k]
+        vm_out[k] = v[k] - 0.5 * sigma_v[k] + dv if second else v[k]
+        vp_out[k] = v[k] + 0.5 * sigma_v[k] + dv if second else v[k]
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _edge_potentials(count, s, root, sigma, hm, hp, good, sm_out, sp_out, source_out):
+    """s at the two edges after the predictor and the centred source of ``count`` cells."""
+    for k in range(count):
+        second = good[k] > 0.0
+        sm = hm[k] * root[k]
+        sp = hp[k] * root[k]
+        sm_out[k] = sm if second else s[k]
+        sp_out[k] = sp if second else s[k]
+        source_out[k] = -0.5 * (sp + sm) * sigma[k] if second else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _edge_grounds(count, jump_l, jump_r, good, bm_out, bp_out):
+    """The edges' ground offsets from the cell's own ground: half the face jumps in a
+    second-order cell, none in a first-order one."""
+    for k in range(count):
+        second = good[k] > 0.0
+        bm_out[k] = -0.5 * jump_l[k] if second else 0.0
+        bp_out[k] = 0.5 * jump_r[k] if second else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _reconstruct_cells(count, second_order, half, h, u, v, faces, cells):
+    """Steps 1 and 2 of the scheme for the ``count`` cells of a line (its face and cell
+    records, whose values and differences are filled): edge states after the Hancock
+    predictor, edge-ground offsets and the centred source; a cell that cannot be second order
+    keeps its own state at both edges."""
+    s = cells[CV_S]
+    root = cells[CV_ROOT]
+    inverse = cells[CV_INV]
+    left = slice(0, count)
+    right = slice(1, count + 1)
+    _candidates(count, second_order, s, faces[FV_OK, left], faces[FV_OK, right],
+                cells[CV_CANDIDATE])
+    _limited_slopes(count, faces[FV_DETA, left], faces[FV_DETA, right], faces[FV_DU, left],
+                    faces[FV_DU, right], faces[FV_DV, left], faces[FV_DV, right],
+                    cells[CV_SIGMA], cells[CV_SIGMA_U], cells[CV_SIGMA_V])
+    jump_l = faces[FV_JUMP, left]
+    jump_r = faces[FV_JUMP, right]
+    _predicted_depths(count, half, h, s, inverse, u, cells[CV_SIGMA], cells[CV_SIGMA_U],
+                      cells[CV_CANDIDATE], jump_l, jump_r, cells[CV_HM], cells[CV_HP],
+                      cells[CV_GOOD])
+    _predicted_velocities(count, half, s, inverse, u, cells[CV_SIGMA], cells[CV_SIGMA_U],
+                          jump_l, jump_r, cells[CV_GOOD], cells[CV_UM], cells[CV_UP])
+    _predicted_tangential(count, half, u, v, cells[CV_SIGMA_V], cells[CV_GOOD], cells[CV_VM],
+                          cells[CV_VP])
+    _edge_potentials(count, s, root, cells[CV_SIGMA], cells[CV_HM], cells[CV_HP],
+                     cells[CV_GOOD], cells[CV_SM], cells[CV_SP], cells[CV_SOURCE])
+    _edge_grounds(count, jump_l, jump_r, cells[CV_GOOD], cells[CV_BM], cells[CV_BP])
+
+
+@njit(cache=CACHE_FV, inline="always")
+def _lifted(sp_l, bp_l, sm_r, bm_r, jump):
+    """Step 3 at one face: the face ground's lift of either edge (0 for the higher one) and
+    the two face depths s^f."""
+    ground_r = jump + bm_r
+    ground_f = max(bp_l, ground_r)
+    lift_l = ground_f - bp_l
+    lift_r = ground_f - ground_r
+    return lift_l, lift_r, max(sp_l - lift_l, 0.0), max(sm_r - lift_r, 0.0)
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _face_potentials(count, sp_l, bp_l, sm_r, bm_r, jump, sfp_l_out, sfm_r_out):
+    """Step 3's face depths s^f of ``count`` faces between two fluid cells (views: the cells
+    left of the faces, the cells right of them, the faces' rows)."""
     for f in range(count):
-        ground_l = bp_l[f]
-        ground_r = jump[f] + bm_r[f]
-        ground_f = max(ground_l, ground_r)
-        sl = max(sp_l[f] - (ground_f - ground_l), 0.0)
-        sr = max(sm_r[f] - (ground_f - ground_r), 0.0)
+        _, _, sl, sr = _lifted(sp_l[f], bp_l[f], sm_r[f], bm_r[f], jump[f])
         sfp_l_out[f] = sl
         sfm_r_out[f] = sr
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _face_depths(count, hp_l, sp_l, bp_l, root_l, inverse_l, hm_r, sm_r, bm_r, root_r, jump,
+                 hl_out, hr_out, g_out):
+    """Step 3's face depths h and gravity G_f of ``count`` faces between two fluid cells."""
+    for f in range(count):
+        lift_l, lift_r, sl, sr = _lifted(sp_l[f], bp_l[f], sm_r[f], bm_r[f], jump[f])
         same = root_l[f] == root_r[f]
         root_f = 0.5 * (root_l[f] + root_r[f])
         inverse_f = inverse_l[f] if same else 1.0 / root_f
         # One gravity and no lift: the side keeps its edge depth exactly.
-        hl = hp_l[f] if same & (ground_f == ground_l) else sl * inverse_f
-        hr = hm_r[f] if same & (ground_f == ground_r) else sr * inverse_f
-        wl = hl > 0.0
-        wr = hr > 0.0
-        hl_out[f] = hl if wl else 0.0
+        hl = hp_l[f] if same & (lift_l == 0.0) else sl * inverse_f
+        hr = hm_r[f] if same & (lift_r == 0.0) else sr * inverse_f
+        hl_out[f] = hl if hl > 0.0 else 0.0
+        hr_out[f] = hr if hr > 0.0 else 0.0
+        g_out[f] = root_l[f] * root_l[f] if same else root_f * root_f
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _face_velocities(count, hl, up_l, vp_l, hr, um_r, vm_r, ul_out, vl_out, ur_out, vr_out):
+    """The face states' velocities of ``count`` faces between two fluid cells: the edges', none
+    on a dry side."""
+    for f in range(count):
+        wl = hl[f] > 0.0
+        wr = hr[f] > 0.0
         ul_out[f] = up_l[f] if wl else 0.0
         vl_out[f] = vp_l[f] if wl else 0.0
-        hr_out[f] = hr if wr else 0.0
         ur_out[f] = um_r[f] if wr else 0.0
         vr_out[f] = vm_r[f] if wr else 0.0
-        g_out[f] = root_l[f] * root_l[f] if same else root_f * root_f
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _interior_faces(count, first_cell, first_face, cells, faces):
+    """Step 3 of the scheme for ``count`` faces between two fluid cells, from face
+    ``first_face`` whose left cell is ``first_cell`` and right cell the next one (modulo the
+    line: the seam of a periodic line): the hydrostatic reconstruction of the two edge states
+    onto the higher edge ground."""
+    n = cells.shape[1]
+    lo = slice(first_cell, first_cell + count)
+    right = (first_cell + 1) % n
+    hi = slice(right, right + count)
+    at = slice(first_face, first_face + count)
+    _face_potentials(count, cells[CV_SP, lo], cells[CV_BP, lo], cells[CV_SM, hi],
+                     cells[CV_BM, hi], faces[FV_JUMP, at], cells[CV_SFP, lo],
+                     cells[CV_SFM, hi])
+    _face_depths(count, cells[CV_HP, lo], cells[CV_SP, lo], cells[CV_BP, lo],
+                 cells[CV_ROOT, lo], cells[CV_INV, lo], cells[CV_HM, hi], cells[CV_SM, hi],
+                 cells[CV_BM, hi], cells[CV_ROOT, hi], faces[FV_JUMP, at], faces[FACE_HL, at],
+                 faces[FACE_HR, at], faces[FACE_G, at])
+    _face_velocities(count, faces[FACE_HL, at], cells[CV_UP, lo], cells[CV_VP, lo],
+                     faces[FACE_HR, at], cells[CV_UM, hi], cells[CV_VM, hi],
+                     faces[FACE_UL, at], faces[FV_VL, at], faces[FACE_UR, at],
+                     faces[FV_VR, at])
 
 
 @njit(cache=CACHE_FV, inline="always")
@@ -392,28 +516,10 @@ def line_faces(h, un, ut, normal, along, floor, solid, spacing, dt, boundary_lo,
                 kind = FACE_WALL if left_fluid or right_fluid else FACE_NONE
                 _set_face_kind(faces, f, kind, un[f] if right_fluid else un[f - 1],
                                right_fluid)
-    _reconstruct_cells(
-        n, second_order, 0.5 * dt / spacing, h, un, ut, s, root, cells[CV_INV],
-        faces[FV_DETA, :n], faces[FV_DU, :n], faces[FV_DV, :n], faces[FV_OK, :n],
-        faces[FV_JUMP, :n], faces[FV_DETA, 1:], faces[FV_DU, 1:], faces[FV_DV, 1:],
-        faces[FV_OK, 1:], faces[FV_JUMP, 1:], cells[CV_HM], cells[CV_UM], cells[CV_VM],
-        cells[CV_SM], cells[CV_BM], cells[CV_HP], cells[CV_UP], cells[CV_VP], cells[CV_SP],
-        cells[CV_BP], cells[CV_SOURCE])
-    _interior_faces(
-        n - 1, cells[CV_HP, :n - 1], cells[CV_UP, :n - 1], cells[CV_VP, :n - 1],
-        cells[CV_SP, :n - 1], cells[CV_BP, :n - 1], root[:n - 1], cells[CV_INV, :n - 1],
-        cells[CV_HM, 1:], cells[CV_UM, 1:], cells[CV_VM, 1:], cells[CV_SM, 1:],
-        cells[CV_BM, 1:], root[1:], faces[FV_JUMP, 1:n], faces[FACE_HL, 1:n],
-        faces[FACE_UL, 1:n], faces[FV_VL, 1:n], faces[FACE_HR, 1:n], faces[FACE_UR, 1:n],
-        faces[FV_VR, 1:n], faces[FACE_G, 1:n], cells[CV_SFP, :n - 1], cells[CV_SFM, 1:])
+    _reconstruct_cells(n, second_order, 0.5 * dt / spacing, h, un, ut, faces, cells)
+    _interior_faces(n - 1, 0, 1, cells, faces)
     if periodic:
-        _interior_faces(
-            1, cells[CV_HP, n - 1:], cells[CV_UP, n - 1:], cells[CV_VP, n - 1:],
-            cells[CV_SP, n - 1:], cells[CV_BP, n - 1:], root[n - 1:], cells[CV_INV, n - 1:],
-            cells[CV_HM, :1], cells[CV_UM, :1], cells[CV_VM, :1], cells[CV_SM, :1],
-            cells[CV_BM, :1], root[:1], faces[FV_JUMP, :1], faces[FACE_HL, :1],
-            faces[FACE_UL, :1], faces[FV_VL, :1], faces[FACE_HR, :1], faces[FACE_UR, :1],
-            faces[FV_VR, :1], faces[FACE_G, :1], cells[CV_SFP, n - 1:], cells[CV_SFM, :1])
+        _interior_faces(1, n - 1, 0, cells, faces)
         for row in range(N_FV_FACE_FIELDS):
             faces[row, n] = faces[row, 0]
     else:
@@ -502,6 +608,20 @@ def line_update(h, un, ut, solid, dt_over_d, dry_depth, cells, faces, out_h, out
     return clipped, total, n_wet, finite
 
 
+@njit(cache=CACHE_FV, error_model="numpy")
+def _forcing_pass(count, depth, velocity, cell_y, floor_z, coefficients, along_out, normal_out):
+    """f and G of ``count`` cells of a section (``_column_forcing``). Returns False if G <= 0 in
+    one of them."""
+    positive = True
+    for i in range(count):
+        f_along, g_normal = _column_forcing(depth[i], velocity[i], cell_y[i], floor_z,
+                                            coefficients)
+        along_out[i] = f_along
+        normal_out[i] = g_normal
+        positive = positive & (g_normal > 0.0)
+    return positive
+
+
 # --------------------------------------------------------------------------------------------
 # 1-D: one tank section
 # --------------------------------------------------------------------------------------------
@@ -556,14 +676,7 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
         roll, rate, acc, sway_acc, heave_acc, row = interpolate_motion(motion_table, t_mid, row)
         coefficients = forcing_coefficients(roll, rate, acc, sway_acc, heave_acc, gravity,
                                             weights)
-        positive = True
-        for i in range(n):
-            f_along, g_normal = _column_forcing(depth[i], velocity[i], cell_y[i], floor_z,
-                                                coefficients)
-            along[i] = f_along
-            normal[i] = g_normal
-            positive = positive and g_normal > 0.0
-        if not positive:
+        if not _forcing_pass(n, depth, velocity, cell_y, floor_z, coefficients, along, normal):
             status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
             break
         accepted = False
@@ -631,146 +744,141 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
 # 2-D: the deck plane, dimensionally split
 # --------------------------------------------------------------------------------------------
 @njit(cache=CACHE_FV, error_model="numpy")
-def _sweep_forcing_lines(c, along, across, level, depth, un, ut, solid, normal_out, along_out):
-    """G and f_n of every cell of a layout (lines, n) for a sweep with coefficients ``c``;
-    returns False if G <= 0 in a fluid cell."""
+def _line_forcing(count, c, along, position_t, level, h, un, ut, solid, normal_out, along_out):
+    """G and f_n of the ``count`` cells of one line of a sweep with coefficients ``c``; returns
+    False if G <= 0 in a fluid cell."""
     positive = True
-    for line in range(depth.shape[0]):
-        position_t = across[line]
-        for k in range(depth.shape[1]):
-            f_n, g_normal = _sweep_forcing2d(c, along[k], position_t,
-                                             level[line, k] + 0.5 * depth[line, k],
-                                             un[line, k], ut[line, k])
-            normal_out[line, k] = g_normal
-            along_out[line, k] = f_n
-            if solid[line, k] == 0 and not g_normal > 0.0:
-                positive = False
+    for k in range(count):
+        f_n, g_normal = _sweep_forcing2d(c, along[k], position_t, level[k] + 0.5 * h[k], un[k],
+                                         ut[k])
+        normal_out[k] = g_normal
+        along_out[k] = f_n
+        positive = positive & ((solid[k] != 0) | (g_normal > 0.0))
     return positive
 
 
-@njit(cache=CACHE_FV, error_model="numpy", parallel=True)
-def _sweep_faces_parallel(depth, un, ut, normal, along, floor, solid, spacing, dt, lo, hi,
-                          second_order, cells, faces, line_speed, line_flux):
-    for line in prange(depth.shape[0]):
-        line_speed[line], line_flux[line] = line_faces(
-            depth[line], un[line], ut[line], normal[line], along[line], floor[line],
-            solid[line], spacing, dt, lo, hi, second_order, cells[line], faces[line])
+# Columns of a sweep's per-line sums.
+LINE_CLIPPED, LINE_DEPTH, LINE_WET, LINE_FINITE, LINE_SPEED, LINE_FLUX, LINE_POSITIVE = range(7)
+N_LINE_SUMS = 7
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _sweep_faces_serial(depth, un, ut, normal, along, floor, solid, spacing, dt, lo, hi,
-                        second_order, cells, faces, line_speed, line_flux):
-    for line in range(depth.shape[0]):
-        line_speed[line], line_flux[line] = line_faces(
-            depth[line], un[line], ut[line], normal[line], along[line], floor[line],
-            solid[line], spacing, dt, lo, hi, second_order, cells[line], faces[line])
-
-
-@njit(cache=CACHE_FV, error_model="numpy")
-def _sweep_faces(parallel, depth, un, ut, normal, along, floor, solid, spacing, dt, lo, hi,
-                 second_order, scratch):
-    """All lines' faces of one sweep; returns (fastest speed, sum over the lines in line order
-    of the open-end flux, m^2/s)."""
-    cells, faces, line_speed, line_flux, _ = scratch
-    if parallel:
-        _sweep_faces_parallel(depth, un, ut, normal, along, floor, solid, spacing, dt, lo, hi,
-                              second_order, cells, faces, line_speed, line_flux)
+def _sweep_line(line, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl, lo,
+                hi, second_order, dry_depth, transposed, work, cells, faces, out_h, out_un,
+                out_ut, sums):
+    """One line of a sweep, faces and update together (its records stay in the cache): the
+    new state into line ``line`` of the out arrays (same layout) or into their column
+    ``line`` (``transposed``: the other layout), never into the input, so that a step can be
+    redone. A line whose fastest wave exceeds ``cfl`` is not updated (the step is redone)."""
+    n = h.shape[1]
+    n_lines = h.shape[0]
+    row = sums[line]
+    row[LINE_POSITIVE] = 1.0 if _line_forcing(n, c, along, across[line], level[line], h[line],
+                                              un[line], ut[line], solid[line], work[0],
+                                              work[1]) else 0.0
+    if row[LINE_POSITIVE] == 0.0:
+        return
+    speed, flux = line_faces(h[line], un[line], ut[line], work[0], work[1], floor[line],
+                             solid[line], spacing, dt, lo, hi, second_order, cells, faces)
+    row[LINE_SPEED] = speed
+    row[LINE_FLUX] = flux
+    if speed * dt > cfl * spacing * (1.0 + 1e-12):
+        return
+    if transposed:
+        # Line ``line`` of this layout is column ``line`` of the other: (n, n_lines).
+        clipped, total, n_wet, finite = line_update(
+            h[line], un[line], ut[line], solid[line], dt / spacing, dry_depth, cells, faces,
+            out_h.reshape(out_h.size)[line:], out_un.reshape(out_un.size)[line:],
+            out_ut.reshape(out_ut.size)[line:], n_lines)
     else:
-        _sweep_faces_serial(depth, un, ut, normal, along, floor, solid, spacing, dt, lo, hi,
-                            second_order, cells, faces, line_speed, line_flux)
+        clipped, total, n_wet, finite = line_update(
+            h[line], un[line], ut[line], solid[line], dt / spacing, dry_depth, cells, faces,
+            out_h[line], out_un[line], out_ut[line], 1)
+    row[LINE_CLIPPED] = clipped
+    row[LINE_DEPTH] = total
+    row[LINE_WET] = n_wet
+    row[LINE_FINITE] = 1.0 if finite else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy", parallel=True)
+def _sweep_lines_parallel(c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
+                          lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un,
+                          out_ut):
+    work, cells, faces, sums = scratch
+    n_blocks = work.shape[0]
+    n_lines = h.shape[0]
+    for block in prange(n_blocks):
+        for line in range(block * n_lines // n_blocks, (block + 1) * n_lines // n_blocks):
+            _sweep_line(line, c, along, across, level, h, un, ut, floor, solid, spacing, dt,
+                        cfl, lo, hi, second_order, dry_depth, transposed, work[block],
+                        cells[block], faces[block], out_h, out_un, out_ut, sums)
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _sweep_lines_serial(c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
+                        lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un,
+                        out_ut):
+    work, cells, faces, sums = scratch
+    for line in range(h.shape[0]):
+        _sweep_line(line, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
+                    lo, hi, second_order, dry_depth, transposed, work[0], cells[0], faces[0],
+                    out_h, out_un, out_ut, sums)
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _sweep(parallel, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl, lo,
+           hi, second_order, dry_depth, transposed, scratch, out_h, out_un, out_ut):
+    """One sweep over all lines (``_sweep_line``). Returns (G > 0 in every fluid cell, fastest
+    wave speed, open-end flux, clipped depth, depth sum, wet cells, all finite), the sums taken
+    over the lines in line order whatever the threads, so that a run is bit-identical with and
+    without ``parallel``."""
+    sums = scratch[3]
+    sums[:, :] = 0.0
+    if parallel:
+        _sweep_lines_parallel(c, along, across, level, h, un, ut, floor, solid, spacing, dt,
+                              cfl, lo, hi, second_order, dry_depth, transposed, scratch, out_h,
+                              out_un, out_ut)
+    else:
+        _sweep_lines_serial(c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
+                            lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un,
+                            out_ut)
+    positive = True
     fastest = 0.0
     flux = 0.0
-    for line in range(depth.shape[0]):
-        fastest = max(fastest, line_speed[line])
-        flux += line_flux[line]
-    return fastest, flux
-
-
-@njit(cache=CACHE_FV, error_model="numpy", parallel=True)
-def _sweep_update_parallel(transposed, depth, un, ut, solid, dt_over_d, dry_depth, cells, faces,
-                           out_h, out_un, out_ut, sums):
-    n_lines, n = depth.shape
-    for line in prange(n_lines):
-        if transposed:
-            # Line ``line`` of this layout is column ``line`` of the other: (n, n_lines).
-            c, t, w, ok = line_update(depth[line], un[line], ut[line], solid[line], dt_over_d,
-                                      dry_depth, cells[line], faces[line],
-                                      out_h.reshape(out_h.size)[line:],
-                                      out_un.reshape(out_un.size)[line:],
-                                      out_ut.reshape(out_ut.size)[line:], n_lines)
-        else:
-            c, t, w, ok = line_update(depth[line], un[line], ut[line], solid[line], dt_over_d,
-                                      dry_depth, cells[line], faces[line], out_h[line],
-                                      out_un[line], out_ut[line], 1)
-        sums[line, 0] = c
-        sums[line, 1] = t
-        sums[line, 2] = w
-        sums[line, 3] = 1.0 if ok else 0.0
-
-
-@njit(cache=CACHE_FV, error_model="numpy")
-def _sweep_update_serial(transposed, depth, un, ut, solid, dt_over_d, dry_depth, cells, faces,
-                         out_h, out_un, out_ut, sums):
-    n_lines, n = depth.shape
-    for line in range(n_lines):
-        if transposed:
-            c, t, w, ok = line_update(depth[line], un[line], ut[line], solid[line], dt_over_d,
-                                      dry_depth, cells[line], faces[line],
-                                      out_h.reshape(out_h.size)[line:],
-                                      out_un.reshape(out_un.size)[line:],
-                                      out_ut.reshape(out_ut.size)[line:], n_lines)
-        else:
-            c, t, w, ok = line_update(depth[line], un[line], ut[line], solid[line], dt_over_d,
-                                      dry_depth, cells[line], faces[line], out_h[line],
-                                      out_un[line], out_ut[line], 1)
-        sums[line, 0] = c
-        sums[line, 1] = t
-        sums[line, 2] = w
-        sums[line, 3] = 1.0 if ok else 0.0
-
-
-@njit(cache=CACHE_FV, error_model="numpy")
-def _sweep_update(parallel, transposed, depth, un, ut, solid, dt_over_d, dry_depth, scratch,
-                  out_h, out_un, out_ut):
-    """All lines' cells of one sweep, in place or transposed into the other layout; returns
-    (clipped depth, depth sum, wet cells, all finite), summed over the lines in line order."""
-    cells, faces, _, _, sums = scratch
-    if parallel:
-        _sweep_update_parallel(transposed, depth, un, ut, solid, dt_over_d, dry_depth, cells,
-                               faces, out_h, out_un, out_ut, sums)
-    else:
-        _sweep_update_serial(transposed, depth, un, ut, solid, dt_over_d, dry_depth, cells,
-                             faces, out_h, out_un, out_ut, sums)
     clipped = 0.0
     total = 0.0
     n_wet = 0
     finite = True
-    for line in range(depth.shape[0]):
-        clipped += sums[line, 0]
-        total += sums[line, 1]
-        n_wet += int(sums[line, 2])
-        finite = finite and sums[line, 3] != 0.0
-    return clipped, total, n_wet, finite
+    for line in range(h.shape[0]):
+        positive = positive and sums[line, LINE_POSITIVE] != 0.0
+        fastest = max(fastest, sums[line, LINE_SPEED])
+        flux += sums[line, LINE_FLUX]
+        clipped += sums[line, LINE_CLIPPED]
+        total += sums[line, LINE_DEPTH]
+        n_wet += int(sums[line, LINE_WET])
+        finite = finite and sums[line, LINE_FINITE] != 0.0
+    return positive, fastest, flux, clipped, total, n_wet, finite
 
 
 @njit(cache=CACHE_FV)
-def _fv_scratch2d(n_lines, n):
-    """Per layout: cell records, face records, per-line speed and flux, per-line sums."""
-    return (np.zeros((n_lines, N_FV_CELL_FIELDS, n)),
-            np.zeros((n_lines, N_FV_FACE_FIELDS, n + 1)), np.zeros(n_lines), np.zeros(n_lines),
-            np.zeros((n_lines, 4)))
+def _fv_scratch2d(n_blocks, n_lines, n):
+    """Per layout: per block of lines (one per thread) the line's forcing, cell and face
+    records; per line its sums."""
+    return (np.zeros((n_blocks, 2, n)), np.zeros((n_blocks, N_FV_CELL_FIELDS, n)),
+            np.zeros((n_blocks, N_FV_FACE_FIELDS, n + 1)), np.zeros((n_lines, N_LINE_SUMS)))
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
 def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, solid, cell_x,
                  cell_y, dx, dy, t_start, t_end, cfl, gravity, weights, motion_table,
                  boundaries, dry_depth, target_volume, volume_correction, manning, parallel,
-                 second_order, max_steps, diagnostics, source_cells, source_weights,
+                 n_blocks, second_order, max_steps, diagnostics, source_cells, source_weights,
                  source_offsets, source_rates, source_velocities, source_passed, sequence_index):
     """Advance the deck from t_start to t_end in place with the conservative scheme (module
-    note); the arguments are ``advance_glimm2d``'s without the sampling numbers. As there, step n
-    sweeps X then Y for even ``sequence_index`` n and Y then X for odd n; returns (status, next
-    sequence index)."""
+    note); the arguments are ``advance_glimm2d``'s without the sampling numbers, and
+    ``n_blocks``, the number of blocks of lines a sweep runs concurrently with ``parallel`` (the
+    thread count; it does not change the result). As there, step n sweeps X then Y for even
+    ``sequence_index`` n and Y then X for odd n; returns (status, next sequence index)."""
     nx, ny = depth.shape
     h_x = np.empty((ny, nx))
     un_x = np.empty((ny, nx))
@@ -784,15 +892,20 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
     _transpose_into2d(floor_elevation, b_x)
     _transpose_into2d(floor_level, level_x)
     _transpose_into2d(solid, solid_x)
-    h_y = depth
-    un_y = velocity_y
-    ut_y = velocity_x
-    normal_x = np.empty((ny, nx))
-    along_x = np.empty((ny, nx))
-    normal_y = np.empty((nx, ny))
-    along_y = np.empty((nx, ny))
-    scratch_x = _fv_scratch2d(ny, nx)
-    scratch_y = _fv_scratch2d(nx, ny)
+    h_y = depth.copy()
+    un_y = velocity_y.copy()
+    ut_y = velocity_x.copy()
+    # The second sweep writes the same layout, out of place (a step can be redone): the spare
+    # arrays of each layout, swapped with the state once the step is accepted.
+    spare_hx = np.empty((ny, nx))
+    spare_unx = np.empty((ny, nx))
+    spare_utx = np.empty((ny, nx))
+    spare_hy = np.empty((nx, ny))
+    spare_uny = np.empty((nx, ny))
+    spare_uty = np.empty((nx, ny))
+    n_blocks = max(1, min(n_blocks, min(nx, ny))) if parallel else 1
+    scratch_x = _fv_scratch2d(n_blocks, ny, nx)
+    scratch_y = _fv_scratch2d(n_blocks, nx, ny)
     coefficients = np.zeros((3, 6))
     sweep_rows = np.zeros((2, N_SWEEP2D_COEFFICIENTS))
     spacing = np.array([dx, dy])
@@ -849,29 +962,23 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
             _transpose_into2d(un_y, ut_x)
             layout = first
         if first == SWEEP2D_X:
-            h1, un1, ut1, b1, lev1, sol1, nor1, alo1 = (h_x, un_x, ut_x, b_x, level_x, solid_x,
-                                                        normal_x, along_x)
-            h2, un2, ut2, b2, lev2, sol2, nor2, alo2 = (h_y, un_y, ut_y, floor_elevation,
-                                                        floor_level, solid, normal_y, along_y)
+            h1, un1, ut1, b1, lev1, sol1 = h_x, un_x, ut_x, b_x, level_x, solid_x
+            h2, un2, ut2, b2, lev2, sol2 = h_y, un_y, ut_y, floor_elevation, floor_level, solid
+            new_h2, new_un2, new_ut2 = spare_hy, spare_uny, spare_uty
             scratch1, scratch2 = scratch_x, scratch_y
             along1, across1, along2, across2 = cell_x, cell_y, cell_y, cell_x
             lo1, hi1 = boundaries[SIDE2D_X_MIN], boundaries[SIDE2D_X_MAX]
             lo2, hi2 = boundaries[SIDE2D_Y_MIN], boundaries[SIDE2D_Y_MAX]
         else:
-            h1, un1, ut1, b1, lev1, sol1, nor1, alo1 = (h_y, un_y, ut_y, floor_elevation,
-                                                        floor_level, solid, normal_y, along_y)
-            h2, un2, ut2, b2, lev2, sol2, nor2, alo2 = (h_x, un_x, ut_x, b_x, level_x, solid_x,
-                                                        normal_x, along_x)
+            h1, un1, ut1, b1, lev1, sol1 = h_y, un_y, ut_y, floor_elevation, floor_level, solid
+            h2, un2, ut2, b2, lev2, sol2 = h_x, un_x, ut_x, b_x, level_x, solid_x
+            new_h2, new_un2, new_ut2 = spare_hx, spare_unx, spare_utx
             scratch1, scratch2 = scratch_y, scratch_x
             along1, across1, along2, across2 = cell_y, cell_x, cell_x, cell_y
             lo1, hi1 = boundaries[SIDE2D_Y_MIN], boundaries[SIDE2D_Y_MAX]
             lo2, hi2 = boundaries[SIDE2D_X_MIN], boundaries[SIDE2D_X_MAX]
         d1 = spacing[first]
         d2 = spacing[second]
-        if not _sweep_forcing_lines(sweep_rows[first], along1, across1, lev1, h1, un1, ut1,
-                                    sol1, nor1, alo1):
-            status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
-            break
         accepted = False
         bad = False
         fastest1 = 0.0
@@ -879,30 +986,38 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
         flux1 = 0.0
         flux2 = 0.0
         clipped1 = 0.0
+        clipped2 = 0.0
+        total_depth = 0.0
+        n_wet = 0
+        finite2 = True
         for attempt in range(MAX_STEP_ATTEMPTS):
             dt = _steps_to(remaining, dt_cap)
-            fastest1, flux1 = _sweep_faces(parallel, h1, un1, ut1, nor1, alo1, b1, sol1, d1, dt,
-                                           lo1, hi1, second_order, scratch1)
+            # Layout 2's normal velocity is layout 1's tangential one, and the other way round.
+            positive1, fastest1, flux1, clipped1, _, _, finite1 = _sweep(
+                parallel, sweep_rows[first], along1, across1, lev1, h1, un1, ut1, b1, sol1, d1,
+                dt, cfl, lo1, hi1, second_order, dry_depth, True, scratch1, h2, ut2, un2)
+            if not positive1:
+                status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
+                bad = True
+                break
             if fastest1 * dt > cfl * d1 * (1.0 + 1e-12):
                 retries += 1
                 dt_cap = min(dt_cap, cfl * d1 / (fastest1 * (1.0 + STEP_SPEED_MARGIN)))
                 if attempt >= 3:
                     dt_cap *= 0.5
                 continue
-            # Layout 2's normal velocity is layout 1's tangential one, and the other way round.
-            clipped1, _, _, finite1 = _sweep_update(parallel, True, h1, un1, ut1, sol1, dt / d1,
-                                                    dry_depth, scratch1, h2, ut2, un2)
             if not finite1:
                 bad = True
                 break
             # The second sweep's forcing from the state after the first (same instant).
-            if not _sweep_forcing_lines(sweep_rows[second], along2, across2, lev2, h2, un2, ut2,
-                                        sol2, nor2, alo2):
+            positive2, fastest2, flux2, clipped2, total_depth, n_wet, finite2 = _sweep(
+                parallel, sweep_rows[second], along2, across2, lev2, h2, un2, ut2, b2, sol2, d2,
+                dt, cfl, lo2, hi2, second_order, dry_depth, False, scratch2, new_h2, new_un2,
+                new_ut2)
+            if not positive2:
                 status = STATUS_NONPOSITIVE_NORMAL_GRAVITY
                 bad = True
                 break
-            fastest2, flux2 = _sweep_faces(parallel, h2, un2, ut2, nor2, alo2, b2, sol2, d2, dt,
-                                           lo2, hi2, second_order, scratch2)
             if fastest2 * dt <= cfl * d2 * (1.0 + 1e-12):
                 accepted = True
                 break
@@ -917,14 +1032,23 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
         if not accepted:
             status = STATUS_NONFINITE_STATE
             break
+        # The step's result becomes layout 2's state; its old state the spare.
+        if second == SWEEP2D_Y:
+            h_y, spare_hy = spare_hy, h_y
+            un_y, spare_uny = spare_uny, un_y
+            ut_y, spare_uty = spare_uty, ut_y
+            h2, un2, ut2 = h_y, un_y, ut_y
+        else:
+            h_x, spare_hx = spare_hx, h_x
+            un_x, spare_unx = spare_unx, un_x
+            ut_x, spare_utx = spare_utx, ut_x
+            h2, un2, ut2 = h_x, un_x, ut_x
         courant1 = fastest1 * dt / d1
         courant2 = fastest2 * dt / d2
         max_courant = max(max_courant, max(courant1, courant2))
         speed[first] = fastest1
         speed[second] = fastest2
         inflow += dt * (flux1 * d2 + flux2 * d1)
-        clipped2, total_depth, n_wet, finite2 = _sweep_update(
-            parallel, False, h2, un2, ut2, sol2, dt / d2, dry_depth, scratch2, h2, un2, ut2)
         layout = second
         if not finite2:
             status = STATUS_NONFINITE_STATE
@@ -953,6 +1077,10 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
         _transpose_into2d(h_x, depth)
         _transpose_into2d(un_x, velocity_x)
         _transpose_into2d(ut_x, velocity_y)
+    else:
+        depth[:, :] = h_y
+        velocity_y[:, :] = un_y
+        velocity_x[:, :] = ut_y
     diagnostics[DIAG2D_STEPS] += steps
     diagnostics[DIAG2D_VOLUME_ADDED] += added_volume
     diagnostics[DIAG2D_MAX_COURANT] = max_courant

@@ -66,6 +66,7 @@ import logging
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from scipy.optimize import brentq
 
@@ -444,7 +445,8 @@ class Glimm2D:
                 h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
                 self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
                 self._weights, table, self._boundary_codes, self.dry_depth, volume,
-                self.volume_correction, self.manning, self.parallel, True, self.max_steps,
+                self.volume_correction, self.manning, self.parallel,
+                numba.get_num_threads() if self.parallel else 1, True, self.max_steps,
                 self._diagnostics, *sources.arrays(), passed, self.sequence_index)
         else:
             status, self.sequence_index = kd.advance_glimm2d(
