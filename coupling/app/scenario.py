@@ -655,8 +655,13 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         n = step_count(time_step, duration)
         rows = []
         status = "done"
+        # the largest volume each compartment held at a record, for the trust check (as the
+        # free ship's run: a compartment that drains by the end would divide by almost nothing)
+        largest = {}
 
         def record(t):
+            for k, held in enumerate(flood.graph.volume):
+                largest[k] = max(largest.get(k, 0.0), float(held))
             loads = flood.loads(t, still, np.zeros(3))
             volume = flood.volume()
             energy = (0.0, flood.energy(still), 0.0, 0.0, 0.0)
@@ -687,7 +692,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         history = CoupledHistory(np.array([r[0] for r in rows]), np.zeros((len(rows), 6)),
                                  np.array([r[1] for r in rows]), np.array([r[2] for r in rows]),
                                  np.array([r[3] for r in rows]), status)
-        trust = Trust.of(water_bodies([], flood.graph))
+        trust = Trust.of(water_bodies([], flood.graph, largest))
     except BaseException as error:
         if writer is not None:
             writer.abandon(abandon_status(error))
