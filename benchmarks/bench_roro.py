@@ -1,12 +1,13 @@
 """Speed of the damaged Ro-Ro: the real-time factor of one coupled roro-s2 run (the 2-D deck at
-its default 32 x 24 grid, the quasi-static hold, the ship with radiation memory in a JONSWAP
-sea), its deck kernel against Clawpack's PyClaw on a grid of the same size, and the throughput
+its default 32 x 24 grid on each shallow-water scheme - glimm and conservative, the deck's
+default -, the quasi-static hold, the ship with radiation memory in a JONSWAP sea), its deck
+kernel against Clawpack's PyClaw on a grid of the same size, and the throughput
 of the survival sweep with 1 and 2 workers.
 
 Run by hand (never from the test suite), on a quiet machine:
 
-    python benchmarks/bench_roro.py            # about 2 minutes
-    python benchmarks/bench_roro.py --quick    # about 1 minute
+    python benchmarks/bench_roro.py            # about 3 minutes
+    python benchmarks/bench_roro.py --quick    # about 1.5 minutes
 
 Wall-clock (time.perf_counter), one numba thread. The run's BEM tables (radiation memory and
 excitation) are built before the clock starts (they are kept on disk between runs); worker
@@ -14,18 +15,18 @@ processes of the sweep are spawned inside the timed sweep, as a user's sweep doe
 """
 import argparse
 import logging
-import math
-import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
 from _report import print_machine, print_table
+from bench_dam_break import import_pyclaw
+from bench_dam_break_2d import time_glimm, time_pyclaw
 
 import coupling.flooding.graph
 import sloshing.glimm2d
+from sloshing.glimm1d import SCHEMES
 from coupling.app.cases import load_case, with_overrides
 from coupling.app.scenario import excitation_periods, prepare, run_scenario, sea_of
 from coupling.survival.sweep import case_at_kg, run_survival
@@ -54,15 +55,21 @@ def timed_run(case):
     return float(result.history.time[-1]), wall, marks.get("damage", wall), result.status
 
 
+def with_water_scheme(case, scheme):
+    """The case with every shallow-water compartment (the deck, swe2d) on ``scheme``."""
+    return replace(case, compartments=tuple(
+        replace(c, scheme=scheme) if c.model in ("swe1d", "swe2d") else c
+        for c in case.compartments))
+
+
 def deck_kernel(repeats):
-    """Glimm2D and PyClaw on the circular dam break of bench_dam_break_2d at 28 x 28 cells
-    (784, the deck's 32 x 24 = 768): (name, steps, wall s, cells x steps per s)."""
-    sys.path.insert(0, str(Path(__file__).parent))
-    from bench_dam_break import import_pyclaw
-    from bench_dam_break_2d import time_glimm, time_pyclaw
+    """Glimm2D (both schemes) and PyClaw on the circular dam break of bench_dam_break_2d at
+    28 x 28 cells (784, the deck's 32 x 24 = 768): (name, steps, wall s, cells x steps per s)."""
     n = 28
-    steps, wall, _ = time_glimm(n, repeats, parallel=False)
-    rows = [("Glimm2D (sloshroll)", steps, wall, n * n * steps / wall)]
+    rows = []
+    for scheme in SCHEMES:
+        steps, wall, _ = time_glimm(n, repeats, parallel=False, scheme=scheme)
+        rows.append((f"Glimm2D {scheme} (sloshroll)", steps, wall, n * n * steps / wall))
     claw = import_pyclaw()
     if claw is not None:
         steps, wall, _ = time_pyclaw(*claw, n, repeats)
@@ -82,19 +89,20 @@ def main():
     rows = []
     # untimed warm-up: numba's cached kernels loaded, first calls made
     timed_run(with_overrides(base, run__duration_s=25.0))
-    for kg in KGS:
-        case = with_overrides(base if kg == base.ship.vcg_m else case_at_kg(base, kg),
-                              run__duration_s=duration, waves__seed=SEEDS[kg])
-        simulated, wall, intact, status = timed_run(case)
-        flooded = simulated - 20.0
-        rows.append((f"{kg:.2f}", f"{simulated:.1f}", f"{wall:.1f}",
-                     f"{simulated / wall:.1f}", f"{20.0 / intact:.1f}",
-                     f"{flooded / max(wall - intact, 1e-9):.1f}", status[:38]))
+    for scheme in SCHEMES:
+        for kg in KGS:
+            case = with_overrides(base if kg == base.ship.vcg_m else case_at_kg(base, kg),
+                                  run__duration_s=duration, waves__seed=SEEDS[kg])
+            simulated, wall, intact, status = timed_run(with_water_scheme(case, scheme))
+            flooded = simulated - 20.0
+            rows.append((scheme, f"{kg:.2f}", f"{simulated:.1f}", f"{wall:.1f}",
+                         f"{simulated / wall:.1f}", f"{20.0 / intact:.1f}",
+                         f"{flooded / max(wall - intact, 1e-9):.1f}", status[:38]))
     print_table(f"one coupled run, dt {base.run.time_step_s:g} s, deck 32 x 24 cells, "
                 "JONSWAP Hs 2.45 m Tz 6.0 s, seeds " + ", ".join(f"{SEEDS[k]} (KG {k:g} m)"
                                                                 for k in KGS),
-                ("KG m", "simulated s", "wall s", "real-time x", "intact x", "flooded x",
-                 "status"), rows,
+                ("deck scheme", "KG m", "simulated s", "wall s", "real-time x", "intact x",
+                 "flooded x", "status"), rows,
                 "real-time x = simulated / wall; intact: the 20 s before the damage; flooded: "
                 "after it (deck and hold water, held opening flows in sub-steps)")
     kernel = deck_kernel(3 if args.quick else 5)

@@ -304,9 +304,10 @@ class Glimm1D:
     def _advance(self, h, u, t_start, t_end, table, sources=None, dropped=0.0):
         # ``dropped``: the water of the cells below dry_depth that ``_state`` set dry (a state
         # this solver handed back can hold some: a source's trickle onto a dry floor); it stays
-        # in the volume target, so the correction gives it back to the wet cells.
+        # in the volume target, so the correction gives it back to the wet cells; the clipping
+        # counts it as taken.
         volume = k.volume_of(h, self.cell_width) + dropped
-        self._diagnostics[k.DIAG_CLIPPED_VOLUME] += dropped
+        self._diagnostics[k.DIAG_CLIPPED_VOLUME] -= dropped
         if sources is None:
             sources = CellSources.none()
         passed = np.zeros(sources.n_groups)

@@ -438,7 +438,7 @@ class Glimm2D:
         # solver handed back can hold some: a source's trickle onto a dry floor); it stays in
         # the volume target, so the correction gives it back to the wet cells.
         volume = self.volume(h) + dropped
-        self._diagnostics[kd.DIAG2D_CLIPPED_VOLUME] += dropped
+        self._diagnostics[kd.DIAG2D_CLIPPED_VOLUME] -= dropped
         passed = np.zeros(sources.n_groups)
         if self.scheme == "conservative":
             status, self.sequence_index = kfv.advance_fv2d(

@@ -15,10 +15,6 @@ trust code under test.
 Cost: the built-in runs are shortened (1-25 s simulated) and use single-period radiation (the
 radiation model does not enter what is checked; the memory table would cost a BEM solve per
 draft and KG); most of the time is the Ro-Ro hull set-up at its two flooded drafts.
-
-Known failure (strict xfails, ``DROPPED_SIGN``): the solvers count the water they drop from a
-handed-in state below the dry depth as clipping with the wrong sign, which the conservative
-guard sees in the deck-flooding and roro-s1 runs.
 """
 import math
 import subprocess
@@ -336,20 +332,8 @@ def test_every_builtin_case_reports_the_scheme_of_every_water_body(name, tmp_pat
     assert [c.scheme for c in resolved.compartments] == [c.scheme for c in case.compartments]
 
 
-# The solvers count the water of the cells below the dry depth that a state handed to ``run``
-# holds (a source's trickle onto a dry floor, handed back by the flooding graph) as clipping
-# that *added* water, while it was taken and the correction hands it back: ``_advance`` in
-# sloshing/glimm1d.py and sloshing/glimm2d.py adds ``dropped`` to the clipped volume where it
-# should subtract it (the kernels count a depth set dry as negative clipping). The guard then
-# sees twice that water beyond the clipping: a few 1e-9 m3, flagged as a regression. Strict:
-# these pass once the sign is fixed (then remove the marks).
-DROPPED_SIGN = pytest.mark.xfail(strict=True, reason="sloshing: _advance adds the water _state "
-                                 "drops to clipped_volume with the wrong sign")
-
-
 @pytest.mark.parametrize("name", [
-    pytest.param(name, marks=DROPPED_SIGN) if name in ("deck-flooding", "roro-s1") else name
-    for name in builtin_cases()
+    name for name in builtin_cases()
     if any(c.model in SHALLOW and c.scheme == "conservative"
            for c in load_case(name).compartments)])
 def test_builtin_conservative_bodies_need_no_correction_beyond_the_clipping(
@@ -361,12 +345,12 @@ def test_builtin_conservative_bodies_need_no_correction_beyond_the_clipping(
 
 @pytest.mark.parametrize("plane", ["1d", "2d"])
 @pytest.mark.parametrize("scheme", SCHEMES)
-@DROPPED_SIGN
 def test_water_dropped_from_a_handed_in_state_is_clipping_that_took(plane, scheme):
     """A state handed to ``run`` with a cell below the dry depth (4e-10 m): ``_state`` sets it
     dry, and the correction hands that water back. Reference: the documented sign of
     ``clipped_volume`` (added by the clipping, negative when it took; the kernels'), so
-    volume_added + clipped_volume = 0 to rounding. Measured: twice the dropped water."""
+    volume_added + clipped_volume = 0 to rounding (before the sign was fixed: twice the dropped
+    water)."""
     from sloshing import Glimm1D, Glimm2D
     if plane == "1d":
         solver = Glimm1D(32, 10.0, scheme=scheme)

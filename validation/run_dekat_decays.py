@@ -13,6 +13,8 @@ four loaded drafts are cached; about 20 s more per draft the first time.
 Run:  python validation/run_dekat_decays.py [-o validation/output/dekat_decays]
       [--radiation single-period]   (memory, the cases' default, otherwise)
       [--loading water-included]    (water-added, the cases' default, otherwise)
+      [--scheme conservative]       (the tanks' shallow-water scheme; glimm otherwise)
+      [--models swe1d,quasi-static,frozen]  (only these fluid models of the table)
 Then: python validation/plot_dekat_decays.py [-i validation/output/dekat_decays]
 It writes one archive per run (CASE-MODEL-decay.h5) and summary.json, and prints the table.
 """
@@ -20,7 +22,7 @@ import argparse
 import logging
 from pathlib import Path
 
-from coupling.validation.suite import DECAY_RUNS, decay_checks, run_decays
+from coupling.validation.suite import DECAY_RUNS, decay_checks, run_decays, selected_runs
 
 
 def main():
@@ -32,10 +34,15 @@ def main():
     parser.add_argument("--loading", choices=("water-added", "water-included"), default=None,
                         help="what the published 202,600 t and KG 10 m describe (default: the "
                              "cases', water-added: the ship without its tank water)")
+    parser.add_argument("--scheme", choices=("glimm", "conservative"), default=None,
+                        help="the tanks' shallow-water scheme for swe1d (default: the cases', "
+                             "glimm)")
+    parser.add_argument("--models", default=None,
+                        help="comma-separated fluid models to run (default: all of the table)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
-    rows = run_decays(Path(args.output), DECAY_RUNS, args.duration,
-                      radiation=args.radiation, loading=args.loading)
+    rows = run_decays(Path(args.output), selected_runs(DECAY_RUNS, args.models), args.duration,
+                      radiation=args.radiation, loading=args.loading, scheme=args.scheme)
     print(f"{'case':13s} {'model':13s} {'period s':>9s} {'first periods s':>24s} "
           f"{'amp 2 cyc deg':>13s} {'a':>7s} {'b 1/rad':>8s}")
     for row in rows:

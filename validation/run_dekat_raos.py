@@ -12,6 +12,8 @@ draft the first time, to solve and cache the hull's BEM tables.
 Run:  python validation/run_dekat_raos.py [-o validation/output/dekat_raos] [--workers N]
       [--radiation single-period]   (memory, the cases' default, otherwise)
       [--loading water-included]    (water-added, the cases' default, otherwise)
+      [--scheme conservative]       (the tanks' shallow-water scheme; glimm otherwise)
+      [--models swe1d]              (only these fluid models of the table)
 Then: python validation/plot_dekat_raos.py [-i validation/output/dekat_raos]
 Rerunning resumes: finished periods are kept.
 """
@@ -19,7 +21,7 @@ import argparse
 import logging
 from pathlib import Path
 
-from coupling.validation.suite import RAO_RUNS, rao_checks, run_raos
+from coupling.validation.suite import RAO_RUNS, rao_checks, run_raos, selected_runs
 
 
 def main():
@@ -31,10 +33,16 @@ def main():
     parser.add_argument("--loading", choices=("water-added", "water-included"), default=None,
                         help="what the published 202,600 t and KG 10 m describe (default: the "
                              "cases', water-added: the ship without its tank water)")
+    parser.add_argument("--scheme", choices=("glimm", "conservative"), default=None,
+                        help="the tanks' shallow-water scheme for swe1d (default: the cases', "
+                             "glimm)")
+    parser.add_argument("--models", default=None,
+                        help="comma-separated fluid models to run (default: all of the table)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s: %(message)s")
-    results = run_raos(Path(args.output), RAO_RUNS, workers=args.workers,
-                       radiation=args.radiation, loading=args.loading)
+    results = run_raos(Path(args.output), selected_runs(RAO_RUNS, args.models),
+                       workers=args.workers, radiation=args.radiation, loading=args.loading,
+                       scheme=args.scheme)
     print(f"{'case':13s} {'model':13s} {'H m':>4s} {'peak roll deg/m':>15s} {'at s':>6s} "
           f"{'mean heave 8-12 s':>17s} {'failed':>6s}")
     for (name, model, height), rows in results.items():

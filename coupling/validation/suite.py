@@ -69,12 +69,28 @@ KNOWN_4M_RAO_EDGES = "validation/README.md, de Kat RAOs"
 KNOWN_16M_PERIOD = "validation/README.md, de Kat roll decays"
 
 
+def selected_runs(runs, models=None):
+    """``runs`` ({case: models}) kept to the comma-separated ``models`` (None: all); an unknown
+    model name is a ValueError naming it."""
+    if not models:
+        return runs
+    wanted = [m.strip() for m in models.split(",") if m.strip()]
+    known = {m for ms in runs.values() for m in ms}
+    unknown = [m for m in wanted if m not in known]
+    if unknown:
+        raise ValueError(f"--models {models!r}: {', '.join(unknown)} not among "
+                         f"{', '.join(sorted(known))}")
+    return {name: [m for m in ms if m in wanted] for name, ms in runs.items()
+            if any(m in wanted for m in ms)}
+
+
 # ---- decays ---------------------------------------------------------------------------------
 def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None,
-               loading=None):
+               loading=None, scheme=None):
     """Decays from 10 deg: one archive per run in ``folder`` and summary.json; returns rows.
     ``radiation``: the ship's radiation model ("memory", "single-period"), ``loading`` its
-    loading condition ("water-added", "water-included"); None: the case's."""
+    loading condition ("water-added", "water-included"), ``scheme`` the tanks' shallow-water
+    scheme ("glimm", "conservative"; swe1d and swe2d); None: the case's."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     summary = []
@@ -82,7 +98,7 @@ def run_decays(folder, runs=DECAY_RUNS, duration=300.0, radiation=None,
         for model in models:
             case = with_overrides(load_case(name), fluid__model=model,
                                   decay__duration_s=duration, ship__radiation=radiation,
-                                  ship__loading=loading)
+                                  ship__loading=loading, fluid__scheme=scheme)
             output = folder / f"{name}-{model}-decay.h5"
             result = run_decay(case, output)
             row = {"case": name, "model": model, "archive": output.name,
@@ -154,10 +170,11 @@ def decay_checks(rows):
 # ---- RAOs -----------------------------------------------------------------------------------
 def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
              heights=(2.0, 3.0), workers=None, refine=True, quick_options=None,
-             radiation=None, loading=None):
+             radiation=None, loading=None, scheme=None):
     """RAO sweeps, one archive per case x model x wave height; returns {key: rows}.
     ``radiation``: the ship's radiation model ("memory", "single-period"), ``loading`` its
-    loading condition ("water-added", "water-included"); None: the case's."""
+    loading condition ("water-added", "water-included"), ``scheme`` the tanks' shallow-water
+    scheme ("glimm", "conservative"; swe1d and swe2d); None: the case's."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     results = {}
@@ -166,7 +183,7 @@ def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
             for height in heights:
                 case = with_overrides(load_case(name), fluid__model=model,
                                       waves__height_m=height, ship__radiation=radiation,
-                                      ship__loading=loading)
+                                      ship__loading=loading, fluid__scheme=scheme)
                 output = folder / f"{name}-{model}-H{height:g}-rao.h5"
                 rows = run_sweep(rao_point_function(case, height, **(quick_options or {})),
                                  list(periods), output, variables=SWEEP_VARIABLES,
