@@ -25,10 +25,15 @@ a periodic line (a uniformly heeled ring) needs nothing special.
    end counts as a mirrored or copied neighbour), eta, the normal velocity u and the tangential
    velocity v are linear, with slopes from the monotonised-central limiter (van Leer 1977)
        mc(a, b) = sign(a) min(2|a|, 2|b|, |a + b| / 2) if a b > 0, else 0,
-   of the differences across the two faces (eta_R - eta_L = s_R - s_L + D). The ground is
-   continuous at interior faces: the cell's edge ground lies D/2 above its own at its right face
-   and D/2 below at its left one, so that
-       s_+ = s + sigma/2 - D_right/2,   s_- = s - sigma/2 + D_left/2.
+   of the differences across the two faces (eta_R - eta_L = s_R - s_L + D). The cell's ground
+   is linear with the one slope beta = minmod(D_left, D_right) (a wall or an open end, jump 0,
+   lends the other face's jump), so that
+       s_+ = s + (sigma - beta)/2,   s_- = s - (sigma - beta)/2,   (s_+ + s_-)/2 = s:
+   the edges hold the cell's own water (the condition of positivity; edge grounds offset by
+   D_right/2 and -D_left/2 gave s_+ + s_- = 2 s + (D_left - D_right)/2, at a floor step or a
+   heeled wall cell many times a thin cell's content). Where the ground is linear
+   (D_left = D_right) the ground is continuous at the faces; at a kink (a step, a wall in a
+   heel) the face's hydrostatic reconstruction takes the rest of the jump.
    A cell next to a dry cell, or one whose reconstruction would give a negative edge depth, is
    first order: its edges carry its own state and its edge grounds are its own.
 2. Hancock predictor (second-order cells): both edges advance dt/2 with the cell's flux
@@ -42,9 +47,9 @@ a periodic line (a uniformly heeled ring) needs nothing special.
    the face ground is the higher of the two edge grounds, B_f = max(B_L+, B_R-), and
        s_L^f = max(0, s_L+ - (B_f - B_L+)),   s_R^f = max(0, s_R- - (B_f - B_R-)),
    face depths h = s^f / sqrt(G_f) with G_f = ((sqrt(G_L) + sqrt(G_R)) / 2)^2. Between two
-   second-order cells the edge grounds coincide and nothing is lifted; against a first-order
-   (shoreline) cell the upper ground keeps a dry cell from lending water. A wall or a solid cell
-   poses the mirrored edge state, an open end the copied one.
+   second-order cells on a linear ground the edge grounds coincide and nothing is lifted;
+   against a first-order (shoreline) cell the upper ground keeps a dry cell from lending water.
+   A wall or a solid cell poses the mirrored edge state, an open end the copied one.
 4. Flux: the exact Riemann solution of the face problem at x/t = 0 (Toro 2001; the same bulk
    solver as the random-choice step), F = (h u, h u^2 + G_f h^2/2, h u v); a wall face passes no
    water and no tangential momentum.
@@ -150,8 +155,8 @@ N_FV_FACE_FIELDS = N_FACE_FIELDS + 11
 # whether it is.
 (CV_ROOT, CV_INV, CV_Q, CV_S, CV_HM, CV_UM, CV_VM, CV_SM, CV_BM, CV_HP, CV_UP, CV_VP, CV_SP,
  CV_BP, CV_SFM, CV_SFP, CV_SOURCE, CV_SIGMA, CV_SIGMA_U, CV_SIGMA_V, CV_CANDIDATE,
- CV_GOOD) = range(22)
-N_FV_CELL_FIELDS = 22
+ CV_GOOD, CV_BETA) = range(23)
+N_FV_CELL_FIELDS = 23
 
 # The passes below loop from 0 over separate contiguous rows, with selections instead of
 # branches, so that the compiler runs them four cells or faces at a time (as the random-choice
@@ -188,16 +193,22 @@ def _cell_values(count, h, normal, along, solid, root_out, inverse_out, q_out, s
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _interior_differences(count, spacing, h_left, u_left, v_left, s_left, q_left, root_left,
-                          floor_left, h_right, u_right, v_right, s_right, q_right, root_right,
-                          floor_right, jump_out, deta_out, du_out, dv_out, ok_out, kind_out):
-    """Ground jump, differences and slope flag of ``count`` faces between two fluid cells
+def _interior_jumps(count, spacing, s_left, q_left, root_left, floor_left, s_right, q_right,
+                    root_right, floor_right, jump_out, deta_out):
+    """Ground jump D and the difference of eta of ``count`` faces between two fluid cells
     (views: the cells left of the faces, the cells right of them, the faces' rows)."""
     for f in range(count):
         jump = -0.5 * spacing * (q_left[f] + q_right[f]) \
             + 0.5 * (root_left[f] + root_right[f]) * (floor_right[f] - floor_left[f])
         jump_out[f] = jump
         deta_out[f] = s_right[f] - s_left[f] + jump
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _interior_differences(count, h_left, u_left, v_left, h_right, u_right, v_right, du_out,
+                          dv_out, ok_out, kind_out):
+    """Velocity differences, slope flag and kind of ``count`` faces between two fluid cells."""
+    for f in range(count):
         du_out[f] = u_right[f] - u_left[f]
         dv_out[f] = v_right[f] - v_left[f]
         ok_out[f] = 1.0 if (h_left[f] > 0.0) & (h_right[f] > 0.0) else 0.0
@@ -226,6 +237,20 @@ def _candidates(count, second_order, s, ok_l, ok_r, candidate_out):
     for k in range(count):
         candidate_out[k] = 1.0 if second_order & (s[k] > 0.0) & (ok_l[k] > 0.0) \
             & (ok_r[k] > 0.0) else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _ground_slopes(count, jump_l, jump_r, kind_l, kind_r, beta_out):
+    """The ground slope beta of ``count`` cells, one value for both edges, so that the edge
+    depths s -+ (sigma - beta)/2 average to the cell's own s (the reconstruction holds the
+    cell's water, the condition of positivity); a face that is not interior (wall, open end:
+    jump 0) lends the other face's jump."""
+    for k in range(count):
+        a = jump_l[k] if kind_l[k] == FACE_INTERIOR else jump_r[k]
+        b = jump_r[k] if kind_r[k] == FACE_INTERIOR else jump_l[k]
+        m = min(abs(a), abs(b))
+        m = m if a > 0.0 else -m
+        beta_out[k] = m if a * b > 0.0 else 0.0
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
@@ -330,8 +355,10 @@ def _reconstruct_cells(count, second_order, half, h, u, v, faces, cells):
     _limited_slopes(count, faces[FV_DETA, left], faces[FV_DETA, right], faces[FV_DU, left],
                     faces[FV_DU, right], faces[FV_DV, left], faces[FV_DV, right],
                     cells[CV_SIGMA], cells[CV_SIGMA_U], cells[CV_SIGMA_V])
-    jump_l = faces[FV_JUMP, left]
-    jump_r = faces[FV_JUMP, right]
+    _ground_slopes(count, faces[FV_JUMP, left], faces[FV_JUMP, right], faces[FV_KIND, left],
+                   faces[FV_KIND, right], cells[CV_BETA])
+    jump_l = cells[CV_BETA]
+    jump_r = cells[CV_BETA]
     _predicted_depths(count, half, h, s, inverse, u, cells[CV_SIGMA], cells[CV_SIGMA_U],
                       cells[CV_CANDIDATE], jump_l, jump_r, cells[CV_HM], cells[CV_HP],
                       cells[CV_GOOD])
@@ -484,11 +511,11 @@ def line_faces(h, un, ut, normal, along, floor, solid, spacing, dt, boundary_lo,
     s = cells[CV_S]
     q = cells[CV_Q]
     root = cells[CV_ROOT]
-    _interior_differences(
-        n - 1, spacing, h[:n - 1], un[:n - 1], ut[:n - 1], s[:n - 1], q[:n - 1], root[:n - 1],
-        floor[:n - 1], h[1:], un[1:], ut[1:], s[1:], q[1:], root[1:], floor[1:],
-        faces[FV_JUMP, 1:n], faces[FV_DETA, 1:n], faces[FV_DU, 1:n], faces[FV_DV, 1:n],
-        faces[FV_OK, 1:n], faces[FV_KIND, 1:n])
+    _interior_jumps(n - 1, spacing, s[:n - 1], q[:n - 1], root[:n - 1], floor[:n - 1], s[1:],
+                    q[1:], root[1:], floor[1:], faces[FV_JUMP, 1:n], faces[FV_DETA, 1:n])
+    _interior_differences(n - 1, h[:n - 1], un[:n - 1], ut[:n - 1], h[1:], un[1:], ut[1:],
+                          faces[FV_DU, 1:n], faces[FV_DV, 1:n], faces[FV_OK, 1:n],
+                          faces[FV_KIND, 1:n])
     # The faces the bulk pass does not know: the ends, the seam of a periodic line, solid cells.
     if periodic:
         last = n - 1

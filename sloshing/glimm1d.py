@@ -76,6 +76,21 @@ def check_scheme(scheme):
     return scheme
 
 
+def volume_warning(scheme, handed_back_percent, solver):
+    """The warning once the volume correction of a ``solver`` ("Glimm1D", "Glimm2D") on
+    ``scheme`` has handed back more than ``VOLUME_WARNING_FRACTION`` of the water: with the
+    random choice the sampling moved it; with the conservative scheme the correction only
+    returns what the dry-depth clipping moved (depths set dry below the dry depth, or lifted
+    from below zero), so it names the clipping."""
+    if scheme == "conservative":
+        return (f"the dry-depth clipping has moved {-handed_back_percent:+.1f} % of the water "
+                f"volume so far and the volume correction handed it back (thin water on a dry "
+                f"floor); {solver}.clipped_volume counts it")
+    return (f"the volume correction has handed back {handed_back_percent:.1f} % of the water "
+            f"volume so far (random-choice sampling of strong bores or thin layers); "
+            f"{solver}.volume_added counts it")
+
+
 def _boundary_codes(boundary, scheme="glimm"):
     """(starboard, port) kernel codes from "wall", "open" or {"y_min": ..., "y_max": ...};
     "periodic" (the section closes on itself) with the conservative scheme only."""
@@ -333,10 +348,8 @@ class Glimm1D:
         reference = max(volume, k.volume_of(h, self.cell_width))
         if not self._warned_volume and reference > 0.0 \
                 and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
-            logger.warning("%sthe volume correction has handed back %.1f %% of the water volume "
-                           "so far (random-choice sampling of strong bores or thin layers); "
-                           "Glimm1D.volume_added counts it", self._prefix,
-                           100.0 * self.volume_added / reference)
+            logger.warning("%s%s", self._prefix, volume_warning(
+                self.scheme, 100.0 * self.volume_added / reference, "Glimm1D"))
             self._warned_volume = True
 
     def run(self, h0, u0, t_end, motion=None, t_start=0.0, opening_flow=None, sources=None):

@@ -74,7 +74,7 @@ from . import _kernels as k
 from . import _kernels2d as kd
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
-from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError, check_scheme
+from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError, check_scheme, volume_warning
 from .motion import DeckMotion, ForcingTerms, TankMotion
 from .sources import CellSources
 
@@ -465,9 +465,8 @@ class Glimm2D:
         reference = max(volume, self.volume(h))
         if not self._warned_volume and reference > 0.0 \
                 and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
-            logger.warning("%sthe volume correction has handed back %.1f %% of the water volume "
-                           "so far; Glimm2D.volume_added counts it", self._prefix,
-                           100.0 * self.volume_added / reference)
+            logger.warning("%s%s", self._prefix, volume_warning(
+                self.scheme, 100.0 * self.volume_added / reference, "Glimm2D"))
             self._warned_volume = True
 
     def run(self, h0, u0, v0, t_end, motion=None, t_start=0.0, sources=None):

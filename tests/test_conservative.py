@@ -6,8 +6,11 @@ correction off throughout (``volume_correction=False``), so every figure here is
    volume plus what came in (open sides, ``boundary_inflow``; sources, ``opening_volume``) plus
    what the dry-depth clipping added (``clipped_volume``, negative when it took), to rounding:
    rel 1e-12 (a few hundred steps of sums of O(100) terms at 1e-16 each stay below 1e-13).
-   The identity does not bound the clipping itself; the clipping measured in each case is noted
-   beside it.
+   The clipping itself is bounded too: the reconstruction's edges hold the cell's own water, so
+   under the Courant limit an update never leaves a negative depth (the positivity of the
+   hydrostatic reconstruction, Audusse et al. 2004) and the clipping only takes the water of
+   cells left below the 1e-9 m dry depth: it adds at most rounding (1e-12 of the volume) and
+   takes at most CLIP_TAKEN_RTOL of it.
 2. The inclined periodic film: no walls, no fronts, uniform state, so the exact solution is the
    uniform state accelerated by the along-floor gravity.
 3. Rest: steady heel, trim and accelerations over wedges, planes, cambered floors and solid
@@ -31,6 +34,10 @@ DECK_BREADTH = 22.7        # m, the Ro-Ro vehicle deck's section (the deck grid:
 DECK_FLOOR_Z = -1.0        # m below G, as the Ro-Ro deck tests
 HEEL_6 = math.radians(6.0)
 VOLUME_RTOL = 1e-12
+# Water taken by setting depths below the 1e-9 m dry depth to zero: at most a few such cells
+# a step, each holding < 1e-9 m over its cell, over hundreds of steps: measured up to 1.1e-7 of
+# the volume (the fed deck), 1.3e-8 in the channels.
+CLIP_TAKEN_RTOL = 1e-6
 # At rest a step changes the state by rounding only: ~1e-16 relative per operation over
 # 150-1200 steps, times wave speeds of ~2-6 m/s: measured 1e-15 - 7e-14 m/s. Required 1e-12 m/s
 # (issue 22); the depth may move by rounding of the depth itself (~1e-14 m over these runs),
@@ -55,6 +62,8 @@ def assert_volume_balance(solver, h0, h):
     scale = max(start, abs(inflow))
     balance = solver.volume(h) - solver.clipped_volume - start - inflow
     assert abs(balance) <= VOLUME_RTOL * scale, (balance / scale, solver.clipped_volume / scale)
+    assert -CLIP_TAKEN_RTOL * scale <= solver.clipped_volume <= VOLUME_RTOL * scale, \
+        solver.clipped_volume / scale
     assert solver.volume_added == 0.0
 
 
@@ -65,7 +74,8 @@ def test_stream_running_to_the_wall_keeps_its_volume(roll):
     # running into the starboard wall for 5 s; heeled 6 deg with the starboard side down
     # (TankMotion(roll=-6 deg) accelerates the water towards +y), i.e. down the stream. Glimm
     # keeps 74 % [65-138] and 40.6 % [12-171] (median [range] over 20 starts, issue 22).
-    # Reference: exact conservation. Measured: balance 2e-16; clipping +4.3e-4 of the volume
+    # Reference: exact conservation. Measured: balance 2e-16; clipping 0 (+3.8e-4 of the volume
+    # before the reconstruction's edges were made to hold the cell's water)
     # heeled, 0 level.
     solver = Glimm1D(24, DECK_BREADTH, floor_z=DECK_FLOOR_Z, **CONSERVATIVE)
     h0 = np.where(solver.cell_y < 0.0, 0.1, 0.0)
@@ -78,7 +88,8 @@ def test_column_released_from_the_high_wall_keeps_its_volume():
     # A 0.5 m column over the quarter of the 22.7 m section next to the high wall (starboard,
     # y > 5.675 m; heel +6 deg drives the water towards port), 24 cells, 10 s: it runs down the
     # dry floor, hits the low wall and sloshes back. Glimm keeps 12.9 % [0.1-54] (issue 22).
-    # Reference: exact conservation. Measured: balance 5e-16; clipping +6.7e-5 of the volume.
+    # Reference: exact conservation. Measured: balance 5e-16; clipping -5e-10 of the volume
+    # (+6.7e-5 before the edges held the cell's water).
     solver = Glimm1D(24, DECK_BREADTH, floor_z=DECK_FLOOR_Z, **CONSERVATIVE)
     h0 = np.where(solver.cell_y > 0.25 * DECK_BREADTH, 0.5, 0.0)
     h, u = solver.run(h0, np.zeros(24), 10.0, TankMotion(roll=HEEL_6))
@@ -147,8 +158,10 @@ def test_film_over_a_floor_feature_keeps_its_volume(kind, along):
     # flat, step up, hump within 1.6 %. This channel with Glimm, 20 starts, volume kept median
     # [range]: flat 99.97 % [98.8-101.3], step down 91.2 % [88.3-93.5], step up 95.1 %
     # [90.5-106.9], block 97.8 % [90.7-104.5], hump 96.5 % [89.7-103.0].
-    # Reference: exact conservation. Measured balance <= 1.1e-15; clipping (added) +1.57 % of
-    # the volume at the step down, +0.77 % at the block, <= 1.2e-8 otherwise.
+    # Reference: exact conservation. Measured balance <= 1.1e-15; clipping (taken) <= 1.3e-8 of
+    # the volume (before the edges held the cell's water: +1.57 % added at the step down,
+    # +0.77 % at the block, where the edge depths of the cell above the kink summed to 24 times
+    # its own).
     solver, h0, u0, v0, x = floor_channel(kind, along)
     h, u, v = solver.run(h0, u0, v0, 3.0)
     depth_along = h.mean(axis=1) if along == "x" else h.mean(axis=0)
@@ -162,7 +175,8 @@ def test_dam_break_over_a_low_box_keeps_its_volume(downstream):
     # the floor (0.5 < x < 1.5 m, |y| < 0.5 m), dry or 0.05 m deep downstream (the box then
     # dry), 2 s: the bore overruns the box and reflects. Glimm2D needed 5.5 % of its water
     # handed back (issue 22). Reference: exact conservation. Measured: balance 4e-16 (dry),
-    # 2.6e-14 (wet); clipping +1.1e-3 (dry), +6.2e-4 (wet) of the volume.
+    # 2.6e-14 (wet); clipping -7.8e-10 (dry), -6.0e-11 (wet) of the volume (+1.1e-3, +6.2e-4
+    # before the edges held the cell's water).
     nx, ny, length_x, length_y = 40, 20, 4.0, 2.0
     x, y = np.meshgrid(-0.5 * length_x + (np.arange(nx) + 0.5) * length_x / nx,
                        -0.5 * length_y + (np.arange(ny) + 0.5) * length_y / ny, indexing="ij")
@@ -284,8 +298,8 @@ def test_dam_break_l1_error_and_shock_width(depth_right, n_cells):
     # <= 0.5 dy TV (TV the exact depth's total variation; a second-order scheme smears each
     # discontinuity over ~1-2 cells, so the L1 error is a fraction of a cell times each jump);
     # Stoker shock <= 2 cells from 10 % to 90 % of the jump: at most two cells hold a depth
-    # strictly inside that band (``shock_cells``). Measured L1/(dy TV): Stoker 0.262, 0.274, 0.318, 0.253;
-    # Ritter 0.119, 0.116, 0.114, 0.113. Cells in the band: 2, 1, 1, 2 (the interpolated
+    # strictly inside that band (``shock_cells``). Measured L1/(dy TV): Stoker 0.262, 0.274,
+    # 0.318, 0.253; Ritter 0.119, 0.116, 0.114, 0.113. Cells in the band: 2, 1, 1, 2 (the interpolated
     # 10-90 % distance, ``shock_distance_cells``: 1.818, 1.737, 1.750, 2.012).
     solver, y, h, exact_h = dam_break(depth_right, n_cells)
     dy = solver.cell_width

@@ -293,11 +293,16 @@ def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_with_the_conservative_schem
     """The conservative twin of the xfail above (issue 22): the same fed deck with
     scheme="conservative" and the correction off. Reference: exact conservation - the volume
     is the inflow plus what the dry-depth clipping added, to rounding (rel 1e-12 of the inflow:
-    800 calls of sums of 768 cells at 1e-16 stay below 1e-13). Measured: rel 2e-16 and 5e-16;
-    the clipping added -6e-6 m3 level and +0.146 m3 (0.18 % of the inflow) heeled."""
+    800 calls of sums of 768 cells at 1e-16 stay below 1e-13). Measured: rel 2e-16 and 5e-16.
+    The clipping only takes water left below the 1e-9 m dry depth, never adds (positivity of
+    the reconstruction): measured -6.1e-6 m3 level, -8.7e-6 m3 heeled, of 80 m3 (before the
+    reconstruction's edges held each cell's water, +0.146 m3 heeled); allowed: none added
+    beyond rounding, at most 1e-6 of the inflow taken."""
     solver, h = fed_deck_film(roll_deg, scheme="conservative", volume_correction=False)
     assert solver.volume_added == 0.0
     assert solver.boundary_inflow == 0.0
     balance = solver.volume(h) - solver.clipped_volume - solver.opening_volume
     assert abs(balance) <= 1e-12 * solver.opening_volume, balance / solver.opening_volume
+    assert -1e-6 * solver.opening_volume <= solver.clipped_volume \
+        <= 1e-12 * solver.opening_volume, solver.clipped_volume
     assert np.all(h >= 0.0)

@@ -26,6 +26,12 @@ SCENARIOS = ("roro-s1", "roro-s2", "roro-s3")
 KGS = (9.86, 8.5)
 SEED_HS = 2.45
 
+def flagged_for_volume(row):
+    """Whether a realisation's status flags its water volume (``coupling.dynamics.trust``)."""
+    status = str(row["status"])
+    return "unreliable" in status and ("volume correction" in status or "regression" in status)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
@@ -35,7 +41,8 @@ def main():
     OUTPUT.mkdir(exist_ok=True)
     lines = [f"{'case':8s} {'KG m':>5s} {'capsized':>8s} {'t capsize s':>11s} "
              f"{'deck asympt. m':>14s} {'deck before capsize m':>21s} {'deck max m3':>11s} "
-             f"{'hold end m3':>11s} {'mean heel deg':>13s} {'vol. corr.':>10s}"]
+             f"{'hold end m3':>11s} {'mean heel deg':>13s} {'vol. corr.':>10s} "
+             f"{'unreliable':>10s} {'for volume':>10s}"]
     for kg in KGS:
         for name in SCENARIOS:
             case = load_case(name)
@@ -55,10 +62,15 @@ def main():
                 f"{mean([r['deck_water_volume_max_m3'] for r in rows]):11.0f} "
                 f"{mean([r['hold_water_volume_final_m3'] for r in rows]):11.0f} "
                 f"{mean([r['mean_heel_deg'] for r in rows]):13.2f} "
-                f"{max(r['volume_correction'] for r in rows):10.3f}")
+                f"{max(r['volume_correction'] for r in rows):10.3f} "
+                f"{sum('unreliable' in str(r['status']) for r in rows):10d} "
+                f"{sum(flagged_for_volume(r) for r in rows):10d}")
     print(f"Hs {SEED_HS} m, Tz 6.0 s, {args.seeds} seeds from 1, {args.duration:g} s each; "
           "means over the realisations (deck before capsize and t capsize: over the capsized); "
-          "vol. corr.: the largest fraction of the deck water the volume correction handed back")
+          "vol. corr.: the largest fraction of the deck's Glimm water the volume correction "
+          "handed back (0 for the conservative deck); unreliable: realisations whose status is "
+          "flagged, for any reason, and for the volume (a Glimm correction above 5 %, or a "
+          "conservative correction beyond the dry-depth clipping)")
     print("\n".join(lines))
 
 if __name__ == "__main__":
