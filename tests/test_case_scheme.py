@@ -192,7 +192,7 @@ def test_each_body_is_held_to_its_own_schemes_rule():
         "  water bodies:",
         "    tank 0: swe1d, glimm: volume correction +4.00 % of its water",
         "    compartment deck: swe2d, conservative: volume correction beyond the dry-depth "
-        "clipping 0.01 of its largest volume (limit 1e-10)",
+        "clipping 0.01 of its largest volume (limit 1e-10); the clipping moved +0 %",
         "    compartment lower hold: quasi-static"]
     assert any(line.startswith("  volume correction: 4.00 % of the water volume") for line in lines)
     attributes = trust.attributes("done")
@@ -206,7 +206,8 @@ def test_without_glimm_water_the_summary_has_no_glimm_percentage():
     lines = Trust.of([conservative(0.0, 0.0)]).summary_lines()
     assert lines == ["  water bodies:",
                      "    compartment deck: swe2d, conservative: volume correction beyond the "
-                     "dry-depth clipping 0 of its largest volume (limit 1e-10)"]
+                     "dry-depth clipping 0 of its largest volume (limit 1e-10); the clipping "
+                     "moved +0 %"]
     assert Trust.of([]).attributes("done")["water_bodies"] == "none"
 
 
@@ -253,9 +254,11 @@ def test_a_conservative_tank_runs_with_it_and_the_archive_says_so(tmp_path, caps
         assert parse_case(attributes["case"]).fluid.scheme == "conservative"
         assert 'scheme = "conservative"' in attributes["case"]
         assert attributes["water_bodies"] == f"tank 0: {model}, conservative"
-        assert summary_bodies(out) == [
+        lines = summary_bodies(out)
+        assert len(lines) == 1 and lines[0].startswith(
             f"tank 0: {model}, conservative: volume correction beyond the dry-depth clipping "
-            f"{attributes['volume_beyond_clipping']:.2g} of its largest volume (limit 1e-10)"]
+            f"{attributes['volume_beyond_clipping']:.2g} of its largest volume (limit 1e-10); "
+            "the clipping moved ")
         assert attributes["volume_beyond_clipping"] <= CONSERVATIVE_VOLUME_LIMIT
         assert attributes["volume_correction"] == 0.0
         assert attributes["status"] == "done"
@@ -376,3 +379,13 @@ def test_the_builtins_cover_every_kind_of_water_body():
     assert {"swe1d, glimm", "swe1d, conservative", "swe2d, conservative", "oscillator",
             "quasi-static"} <= kinds
     assert any(expected_labels(load_case(name)) == [] for name in builtin_cases())
+
+
+def test_the_summary_reports_what_the_clipping_moved():
+    # A deck of 10 m3 at most whose clipping took 0.02 m3 (depths left below the dry depth),
+    # which the correction handed back: within the guard (the excess is 0), and the line says
+    # the clipping moved -0.2 % of the largest volume.
+    body = conservative(0.02, -0.02, volume=10.0)
+    assert body.beyond_clipping == 0.0
+    assert body.figure().endswith("the clipping moved -0.2 %")
+    assert Trust.of([body]).status("done") == "done"

@@ -367,3 +367,52 @@ def test_deck_layer_first_mode_amplitude(n_cells, minimum):
     times, signal, period = first_mode_history(n_cells, DECK_BREADTH, 0.3, DECK_FLOOR_Z)
     assert measured_period(times, signal) == pytest.approx(period, rel=0.005)
     assert amplitude_ratio_after(times, signal, period) >= minimum
+
+
+# ---- 6. as the random-choice scheme: friction, threads ---------------------------------------
+def test_periodic_film_with_manning_friction_runs_at_its_terminal_speed():
+    # The periodic 6 deg film of section 2 with Manning's n = 0.02 s/m^(1/3): the uniform state
+    # accelerates at f = g sin(phi) until the bed friction k u^2, k = G n^2 / h^(4/3)
+    # (G = g cos(phi)), balances it. References: (1) the split step's own fixed point: the flux
+    # step adds f dt exactly (section 2), the implicit friction step divides by 1 + dt k |u'|
+    # at the speed u' it is given, so u (u + f dt) = f / k; rel 1e-9 (the approach is
+    # exponential with a time constant of ~1.7 s, run for 60 s; with g sin(phi) for G the
+    # speed would be 0.27 % off). (2) The continuum's normal flow u = h^(2/3) sqrt(tan phi) / n
+    # = 3.49 m/s, which the split step approaches as dt -> 0: within f dt / (2 u) + 10 %
+    # (measured 1.5 %, the first-order splitting error).
+    n_cells, depth, manning = 24, 0.1, 0.02
+    solver = Glimm1D(n_cells, DECK_BREADTH, boundary="periodic", manning=manning,
+                     **CONSERVATIVE)
+    h, u = solver.run(np.full(n_cells, depth), np.zeros(n_cells), 60.0,
+                      TankMotion(roll=-HEEL_6))
+    assert np.ptp(h) <= 1e-12 and np.ptp(u) <= 1e-12
+    along = GRAVITY * math.sin(HEEL_6)
+    k = GRAVITY * math.cos(HEEL_6) * manning ** 2 / depth ** (4.0 / 3.0)
+    gain = along * solver.time_step
+    fixed_point = 0.5 * (-gain + math.sqrt(gain ** 2 + 4.0 * along / k))
+    assert np.mean(u) == pytest.approx(fixed_point, rel=1e-9)
+    terminal = depth ** (2.0 / 3.0) * math.sqrt(math.tan(HEEL_6)) / manning
+    assert np.mean(u) == pytest.approx(terminal, rel=1.1 * gain / (2.0 * terminal))
+
+
+def test_deck_threads_give_bit_identical_results():
+    # parallel=True runs each sweep's lines in blocks over numba's threads; every line is
+    # computed alone and the sums are taken in line order, so the result is the serial one to
+    # the bit (reference: the serial run itself). A 24 m x 12 m deck filled 0.6 m, rolled and
+    # pitched (shorelines move), 4 s.
+    results = []
+    for parallel in (False, True):
+        solver = Glimm2D(48, 24, 24.0, 12.0, floor_z=-3.0, parallel=parallel, **CONSERVATIVE)
+        h, u, v = solver.hydrostatic_state(fill_depth=0.6)
+
+        def motion(t):
+            return DeckMotion(roll=0.05 * math.sin(2.0 * t), roll_rate=0.1 * math.cos(2.0 * t),
+                              roll_acc=-0.2 * math.sin(2.0 * t),
+                              pitch=0.03 * math.sin(1.3 * t),
+                              pitch_rate=0.039 * math.cos(1.3 * t),
+                              pitch_acc=-0.0507 * math.sin(1.3 * t))
+        results.append(solver.run(h, u, v, 4.0, motion) + (solver.steps,))
+    (h0, u0, v0, steps0), (h1, u1, v1, steps1) = results
+    assert steps0 == steps1 > 30
+    assert np.max(np.abs(u0)) > 0.05
+    assert np.array_equal(h0, h1) and np.array_equal(u0, u1) and np.array_equal(v0, v1)

@@ -46,6 +46,9 @@ def test_linear_theory_tends_to_the_quasi_static_moment():
     assert linear_moment_per_radian(omega, depth) == pytest.approx(quasi_static, rel=1e-5)
 
 
+SEQUENCE_STARTS = range(1, 21)
+
+
 @pytest.mark.parametrize("depth", [1.0, 4.0])
 @pytest.mark.parametrize("period_ratio", [1.6, 2.5])
 def test_small_roll_moment_follows_linear_theory(depth, period_ratio):
@@ -55,23 +58,32 @@ def test_small_roll_moment_follows_linear_theory(depth, period_ratio):
     # Tolerance: the discrete first mode is off by up to dy/b (test_glimm_tank), which moves the
     # amplification by 2 (dy/b) D with D = (T1/T)^2 / (1 - (T1/T)^2); plus 0.5 % for the
     # random-choice noise and the nonlinearity of 0.2 deg. In phase: the quadrature part within
-    # the same tolerance.
+    # the same tolerance. A random-choice statistic: the median and every one of 20 sequence
+    # starts (the range) are held to it.
     n_cells = 128
     period = period_ratio * swe_first_mode_period(DEKAT_BREADTH, depth)
     omega = 2 * math.pi / period
     amplitude = math.radians(0.2)
-    solver = Glimm1D(n_cells, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, density=RHO)
-    h, u = solver.hydrostatic_state(fill_depth=depth)
     n_periods = 24
     times = np.linspace(0.0, n_periods * period, n_periods * 40 + 1)
-    history = solver.solve(h, u, times, HarmonicRoll(amplitude, period, ramp_time=12 * period))
     window = times >= (n_periods - 8) * period
     t = times[window]
     basis = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
-    (in_phase, quadrature, _), *_ = np.linalg.lstsq(basis, history.roll_moment[window],
-                                                    rcond=None)
     expected = linear_moment_per_radian(omega, depth) * amplitude
     ratio2 = period_ratio ** -2
     tolerance = 2.0 / n_cells * ratio2 / (1.0 - ratio2) + 0.005
-    assert in_phase == pytest.approx(expected, rel=tolerance)
-    assert abs(quadrature) <= tolerance * abs(expected)
+    in_phase, quadrature = [], []
+    for start in SEQUENCE_STARTS:
+        solver = Glimm1D(n_cells, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, density=RHO,
+                         sequence_start=start)
+        h, u = solver.hydrostatic_state(fill_depth=depth)
+        history = solver.solve(h, u, times, HarmonicRoll(amplitude, period,
+                                                         ramp_time=12 * period))
+        (a, b, _), *_ = np.linalg.lstsq(basis, history.roll_moment[window], rcond=None)
+        in_phase.append(a / expected - 1.0)
+        quadrature.append(b / abs(expected))
+    in_phase, quadrature = np.array(in_phase), np.array(quadrature)
+    assert abs(np.median(in_phase)) <= tolerance
+    assert np.max(np.abs(in_phase)) <= tolerance, (in_phase.min(), in_phase.max(), tolerance)
+    assert abs(np.median(quadrature)) <= tolerance
+    assert np.max(np.abs(quadrature)) <= tolerance, (quadrature.min(), quadrature.max())

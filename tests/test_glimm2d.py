@@ -237,9 +237,9 @@ def rolling_deck(**options):
 
 def test_volume_is_conserved_with_walls():
     # With walls the target is the start volume; the correction keeps it to rounding (rel 1e-12
-    # after ~140 steps) and counts what it gave back. Without it the volume moves by sampling
-    # noise only: a few cells' worth of a wave height (0.1 m x 1 m^2 x a few), over a volume of
-    # 173 m^3 well under 1 %.
+    # after ~140 steps) and counts what it gave back. (Without it the volume moves by sampling
+    # noise: a random-choice statistic, tested over 20 sequence starts in
+    # test_glimm_statistics.py.)
     solver, h, u, v, motion = rolling_deck()
     volume = solver.volume(h)
     h1, u1, v1 = solver.run(h, u, v, 8.0, motion)
@@ -247,10 +247,6 @@ def test_volume_is_conserved_with_walls():
     assert solver.volume(h1) == pytest.approx(volume, rel=1e-12)
     assert solver.volume_added != 0.0
     assert solver.boundary_inflow == 0.0
-    raw, h, u, v, motion = rolling_deck(volume_correction=False)
-    h2, _, _ = raw.run(h, u, v, 8.0, motion)
-    assert raw.volume_added == 0.0
-    assert abs(raw.volume(h2) - volume) < 0.01 * volume
 
 
 def test_open_side_bookkeeping_follows_the_water_out():

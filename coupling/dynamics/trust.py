@@ -76,9 +76,13 @@ class WaterBody:
             share = 100.0 * self.handed_back / self.volume if self.volume > 0.0 else 0.0
             return f"{self.label}: volume correction {share:+.2f} % of its water"
         if self.scheme == "conservative":
+            # The clipping itself is reported, not judged: it takes the water of depths left
+            # below the dry depth (a film thinning out on a dry floor), which is physics at the
+            # scale of that depth, and the correction returns it to the wet cells.
+            clipped = 100.0 * self.clipped / self.volume if self.volume > 0.0 else 0.0
             return (f"{self.label}: volume correction beyond the dry-depth clipping "
                     f"{self.beyond_clipping:.2g} of its largest volume (limit "
-                    f"{CONSERVATIVE_VOLUME_LIMIT:g})")
+                    f"{CONSERVATIVE_VOLUME_LIMIT:g}); the clipping moved {clipped:+.2g} %")
         return self.label
 
 
