@@ -74,36 +74,31 @@ def _decay(model, duration, output=None, **fluid):
     return run_decay(case, output)
 
 
-# Sampling sensitivity of the reference (measured, 60 s coupled dekat-4m decays from 10 deg,
-# 128 cells across, sequence_start 1, 2, 3, 5, 7, 11, 50, 100, 333, 1000, 2024, 4096):
-#   swe1d: period 11.828 s, std 0.014 s (range 0.049 s); amplitude after two cycles 1.736 deg,
-#          std 0.029 deg (range 0.085 deg); pairs of runs differ by up to 0.115 deg of roll
-#          (median 0.057 deg) over the 60 s;
-#   swe2d (cells_x 2): period 11.822 s, std 0.012 s; amplitude 1.757 deg, std 0.032 deg.
 # With x-uniform water the 2-D x-sweeps are trivial, so swe2d is the 1-D scheme with its own
-# sampling ((7, 3) on the y-sweeps instead of (5, 3)) and the split step's time-step rule: one
-# more draw from the same spread, not the same numbers. Two independent draws differ with
-# std sqrt(2) * 0.014 s and sqrt(2) * 0.029 deg; the tolerances are three of those: 0.06 s and
-# 0.12 deg (measured at sequence_start 1: 0.005 s and 0.045 deg), and for the whole history
-# 0.2 deg (1.7 times the largest 1-D pair difference; measured 0.096 deg).
-PERIOD_TOLERANCE = 0.06        # s
-AMPLITUDE_TOLERANCE = 0.12     # deg, after two cycles
-HISTORY_TOLERANCE = 0.2        # deg, largest roll difference over the run
+# time-step rule (the split step's) and, for Glimm, its own sampling ((7, 3) on the y-sweeps
+# instead of (5, 3)). The conservative scheme has no sampling: the two decays agree to rounding
+# (measured: period and amplitude to 1e-14; allowed 1e-9 s and 1e-9 deg, the rounding of some
+# 1e5 steps of 128 cells). Glimm's decays are random-choice statistics: compared over 20
+# sequence starts, median and range. Measured (12 starts, an earlier kernel): swe1d period std
+# 0.014 s, amplitude after two cycles std 0.029 deg; two independent medians of 20 differ with
+# std sqrt(2/20) times those, so the median tolerances below (0.02 s, 0.04 deg) are 4.5 of
+# those; the ranges (max - min) of 20 draws, ~3.7 std each, within 0.06 s and 0.12 deg.
 CELLS = 128
+STARTS = range(1, 21)
 
 
-def test_x_uniform_deck_water_reproduces_the_swe1d_coupled_decay(tmp_path):
-    line = _decay("swe1d", 60.0, cells=CELLS)
+def test_x_uniform_conservative_deck_water_reproduces_the_swe1d_coupled_decay(tmp_path):
+    line = _decay("swe1d", 60.0, cells=CELLS, scheme="conservative")
     output = tmp_path / "swe2d.h5"
-    deck = _decay("swe2d", 60.0, output, cells_x=2, cells_y=CELLS)
+    deck = _decay("swe2d", 60.0, output, cells_x=2, cells_y=CELLS, scheme="conservative")
     assert line.decay is not None and deck.decay is not None
     assert deck.history.status == "done"
-    assert deck.decay.period == pytest.approx(line.decay.period, abs=PERIOD_TOLERANCE)
+    assert deck.decay.period == pytest.approx(line.decay.period, abs=1e-9)
     assert math.degrees(amplitude_after_cycles(deck.decay)) == pytest.approx(
-        math.degrees(amplitude_after_cycles(line.decay)), abs=AMPLITUDE_TOLERANCE)
+        math.degrees(amplitude_after_cycles(line.decay)), abs=1e-9)
     np.testing.assert_array_equal(deck.history.time, line.history.time)
     roll_difference = np.abs(deck.history.state[:, 2] - line.history.state[:, 2])
-    assert math.degrees(roll_difference.max()) < HISTORY_TOLERANCE
+    assert math.degrees(roll_difference.max()) < 1e-9
     # The water really sloshed (bores across the tank), and it stayed uniform along x exactly:
     # the forcing is the same at every x, so every row of the deck is the same row.
     data = read_archive(output)
@@ -123,6 +118,24 @@ def test_x_uniform_deck_water_reproduces_the_swe1d_coupled_decay(tmp_path):
     for name in ("fluid_force_x", "fluid_pitch_moment", "fluid_yaw_moment"):
         # mirror symmetry about x = 0 (previous test): rounding only
         assert np.abs(data["variables"][name]["values"]).max() <= 1e-12 * roll_moment, name
+
+
+def test_x_uniform_glimm_deck_water_reproduces_the_swe1d_decay_statistics():
+    statistics = {}
+    for model, grid in (("swe1d", {"cells": CELLS}), ("swe2d", {"cells_x": 2,
+                                                                 "cells_y": CELLS})):
+        periods, amplitudes = [], []
+        for start in STARTS:
+            result = _decay(model, 60.0, scheme="glimm", sequence_start=start, **grid)
+            assert result.decay is not None and result.history.status == "done"
+            periods.append(result.decay.period)
+            amplitudes.append(math.degrees(amplitude_after_cycles(result.decay)))
+        statistics[model] = np.array(periods), np.array(amplitudes)
+    (line_periods, line_amplitudes), (deck_periods, deck_amplitudes) = statistics.values()
+    assert np.median(deck_periods) == pytest.approx(np.median(line_periods), abs=0.02)
+    assert np.median(deck_amplitudes) == pytest.approx(np.median(line_amplitudes), abs=0.04)
+    assert np.ptp(deck_periods) == pytest.approx(np.ptp(line_periods), abs=0.06)
+    assert np.ptp(deck_amplitudes) == pytest.approx(np.ptp(line_amplitudes), abs=0.12)
 
 
 def test_cells_along_x_only_add_identical_rows():
