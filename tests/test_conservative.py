@@ -197,7 +197,8 @@ def test_dam_break_over_a_low_box_keeps_its_volume(downstream):
 ], ids=["dekat-wedge-1m-5deg", "deck-wedge-0.3m-6deg", "dekat-plane-4m-5deg"])
 def test_heeled_section_stays_at_rest(n_cells, breadth, floor_z, fill, heel):
     # Reference: the discrete equilibrium (hydrostatic_state) is steady; 20 s (150-1230 steps).
-    # Wedges: 19 and 12 dry cells. Measured max|u|: 6.9e-14, 1.0e-15, 1.4e-14 m/s.
+    # Wedges: 19 and 12 dry cells. Measured max|u|: 6.9e-14, 1.0e-15, 1.4e-14 m/s (the wedges
+    # 4.9e-14 and 1.5e-15 since each cell's ground has one slope).
     solver = Glimm1D(n_cells, breadth, floor_z=floor_z, **CONSERVATIVE)
     motion = TankMotion(roll=heel)
     h_eq, u_eq = solver.hydrostatic_state(fill_depth=fill, motion=motion)
@@ -238,7 +239,9 @@ def test_deck_stays_at_rest(deck, fill, motion, min_dry):
     # Reference: the discrete equilibrium (hydrostatic_state) is steady; 20 s (150-310 steps).
     # Decks: test_glimm2d's cambered deck with solids; a flat 20 m x 5 m deck (40 x 10) trimmed
     # 2 deg by the bow; the Ro-Ro vehicle deck (75 m x 22.7 m, 32 x 24) heeled 6 deg.
-    # Measured max(|u|, |v|): 4.6e-14, 4.3e-14, 1.4e-14, 4.5e-14, 1.9e-15, 1.6e-15, 2.7e-15 m/s.
+    # Measured max(|u|, |v|): 4.6e-14, 4.3e-14, 1.4e-14, 4.5e-14, 1.9e-15, 1.6e-15, 2.7e-15 m/s
+    # (the cambered wedge 3.9e-14, the Ro-Ro deck wedge 9.6e-16 since each cell's ground has one
+    # slope).
     if deck == "cambered":
         solver = cambered_deck()
     elif deck == "trimmed":
