@@ -1244,6 +1244,53 @@ def _second_pass_parallel(use_left_face, xi, dt, dt_over_dy, depth, velocity, ce
     return clipped_sum, total_sum, wet.sum(), np.all(finite == 1)
 
 
+@njit(cache=True, inline="always")
+def any_rate(rates):
+    """Whether any source group has a nonzero rate (then every step applies the sources)."""
+    for group in range(rates.shape[0]):
+        if rates[group] != 0.0:
+            return True
+    return False
+
+
+@njit(cache=True, inline="always")
+def sources_and_correction(depth, velocity, cell_width, dt, has_openings, source_cells,
+                           source_weights, source_offsets, source_rates, source_velocities,
+                           source_passed, volume_correction, target_volume, opening_volume,
+                           total_depth, n_wet):
+    """The end of a 1-D step (both schemes): the openings' sources, then the volume correction
+    to ``target_volume`` (the start volume plus what came through open sides) plus
+    ``opening_volume`` (what the openings passed before this step) and what they pass in it.
+    ``total_depth`` and ``n_wet`` are the update's sums (out of date once sources acted).
+    Returns (the openings' volume after this step, volume the correction added), m^3 per m."""
+    if has_openings:
+        opening_volume += apply_sources(depth, velocity, source_cells, source_weights,
+                                        source_offsets, source_rates, source_velocities, dt,
+                                        cell_width, source_passed)
+        total_depth = -1.0          # the sums of the update are out of date
+        n_wet = -1
+    added = 0.0
+    if volume_correction:
+        added = correct_volume(depth, velocity, cell_width, target_volume + opening_volume,
+                               total_depth, n_wet)
+    return opening_volume, added
+
+
+@njit(cache=True, inline="always")
+def store_diagnostics(diagnostics, steps, added_volume, max_courant, t, dt, status, inflow,
+                      clipped_volume, opening_volume):
+    """A 1-D call's totals into its diagnostics (both schemes)."""
+    diagnostics[DIAG_STEPS] += steps
+    diagnostics[DIAG_VOLUME_ADDED] += added_volume
+    diagnostics[DIAG_MAX_COURANT] = max_courant
+    diagnostics[DIAG_TIME] = t
+    diagnostics[DIAG_LAST_DT] = dt
+    diagnostics[DIAG_STATUS] = status
+    diagnostics[DIAG_BOUNDARY_INFLOW] += inflow
+    diagnostics[DIAG_CLIPPED_VOLUME] += clipped_volume
+    diagnostics[DIAG_OPENING_VOLUME] += opening_volume
+
+
 @njit(cache=True, error_model="numpy")
 def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, cfl, gravity,
                     weights, motion_table, boundary_left, boundary_right, sequence_index, k1, k2,
@@ -1289,10 +1336,7 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
     clipped_volume = 0.0
     inflow = 0.0
     opening_volume = 0.0
-    has_openings = False
-    for group in range(source_rates.shape[0]):
-        if source_rates[group] != 0.0:
-            has_openings = True
+    has_openings = any_rate(source_rates)
     max_courant = diagnostics[DIAG_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
@@ -1342,28 +1386,16 @@ def advance_glimm1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end
             status = STATUS_NONFINITE_STATE
             break
         clipped_volume += clipped * cell_width
-        if has_openings:
-            opening_volume += apply_sources(depth, velocity, source_cells, source_weights,
-                                            source_offsets, source_rates, source_velocities, dt,
-                                            cell_width, source_passed)
-            total_depth = -1.0          # the sums of the second pass are out of date
-            n_wet = -1
-        if volume_correction:
-            added_volume += correct_volume(depth, velocity, cell_width,
-                                           target_volume + inflow + opening_volume,
-                                           total_depth, n_wet)
+        opening_volume, added = sources_and_correction(
+            depth, velocity, cell_width, dt, has_openings, source_cells, source_weights,
+            source_offsets, source_rates, source_velocities, source_passed, volume_correction,
+            target_volume + inflow, opening_volume, total_depth, n_wet)
+        added_volume += added
         sequence_index += 1
         steps += 1
         t = t_end if dt == remaining else t + dt
-    diagnostics[DIAG_STEPS] += steps
-    diagnostics[DIAG_VOLUME_ADDED] += added_volume
-    diagnostics[DIAG_MAX_COURANT] = max_courant
-    diagnostics[DIAG_TIME] = t
-    diagnostics[DIAG_LAST_DT] = dt
-    diagnostics[DIAG_STATUS] = status
-    diagnostics[DIAG_BOUNDARY_INFLOW] += inflow
-    diagnostics[DIAG_CLIPPED_VOLUME] += clipped_volume
-    diagnostics[DIAG_OPENING_VOLUME] += opening_volume
+    store_diagnostics(diagnostics, steps, added_volume, max_courant, t, dt, status, inflow,
+                      clipped_volume, opening_volume)
     return status, sequence_index
 
 

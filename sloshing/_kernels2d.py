@@ -65,10 +65,10 @@ from ._kernels import (BOUNDARY_OPEN, BOUNDARY_WALL, FACE_AL, FACE_AR, FACE_G, F
                        TERM_ROLL_ACC_NORMAL, TERM_ROLL_ACC_TANGENTIAL, TERM_TRANSLATION,
                        _cell_sums, _reconstruct_jump, _sample_record,
                        _sampled_state, _solve_face_record, _steps_to, _store_face, _wall_depth,
-                       correct_volume, van_der_corput_kernel)
+                       any_rate, correct_volume, van_der_corput_kernel)
 
 # See "Cache" above; tests/test_glimm2d.py prints the new value when _kernels.py has changed.
-KERNELS_1D_DIGEST = "595fdfeffb65ba18"
+KERNELS_1D_DIGEST = "12958219a1d5ede7"
 
 
 def kernels_1d_digest():
@@ -947,6 +947,64 @@ def _sweep_update2d(parallel, use_left_face, xi, dt_over_d, dry_depth, depth, no
     return clipped, total, n_wet, finite
 
 
+@njit(cache=CACHE_2D, inline="always")
+def friction2d(parallel, dt, manning2, depth, normal_velocity, tangential_velocity, floor_level,
+               solid, along, across, coefficients):
+    """Bed friction over every line of a layout (both schemes), over numba's threads or not."""
+    if parallel:
+        _friction_parallel2d(dt, manning2, depth, normal_velocity, tangential_velocity,
+                             floor_level, solid, along, across, coefficients)
+    else:
+        _friction_serial2d(dt, manning2, depth, normal_velocity, tangential_velocity,
+                           floor_level, solid, along, across, coefficients)
+
+
+@njit(cache=CACHE_2D, inline="always")
+def sources_and_correction2d(depth, normal_velocity, tangential_velocity, y_lines, cell_area, dt,
+                             has_sources, source_cells, source_weights, source_offsets,
+                             source_rates, source_velocities, source_passed, volume_correction,
+                             target_volume, opening_volume, total_depth, n_wet):
+    """The end of a deck step (both schemes), the state in the layout of its second sweep
+    (``y_lines``: lines along y): the openings' sources, then the volume correction to
+    ``target_volume`` (start volume plus what came through open sides) plus ``opening_volume``
+    (what the openings passed before this step) and what they pass in it. Returns (the
+    openings' volume after this step, volume the correction added), m^3."""
+    if has_sources:
+        opening_volume += _apply_sources2d(depth, normal_velocity, tangential_velocity, y_lines,
+                                           source_cells, source_weights, source_offsets,
+                                           source_rates, source_velocities, dt, cell_area,
+                                           source_passed)
+        total_depth = -1.0          # the sums of the second sweep are out of date
+        n_wet = -1
+    added = 0.0
+    if volume_correction:
+        added = correct_volume(depth.reshape(depth.size), normal_velocity.reshape(depth.size),
+                               cell_area, target_volume + opening_volume, total_depth, n_wet)
+        if added < 0.0:
+            # A lowering may have emptied cells: correct_volume zeroed their normal velocity.
+            # (Told by what it took, not by the sums, which sources leave out of date.)
+            _zero_dry_velocity2d(depth, tangential_velocity)
+    return opening_volume, added
+
+
+@njit(cache=CACHE_2D, inline="always")
+def store_diagnostics2d(diagnostics, steps, added_volume, max_courant, t, dt, status, inflow,
+                        clipped_volume, speed_x, speed_y, retries, opening_volume):
+    """A deck call's totals into its diagnostics (both schemes)."""
+    diagnostics[DIAG2D_STEPS] += steps
+    diagnostics[DIAG2D_VOLUME_ADDED] += added_volume
+    diagnostics[DIAG2D_MAX_COURANT] = max_courant
+    diagnostics[DIAG2D_TIME] = t
+    diagnostics[DIAG2D_LAST_DT] = dt
+    diagnostics[DIAG2D_STATUS] = status
+    diagnostics[DIAG2D_BOUNDARY_INFLOW] += inflow
+    diagnostics[DIAG2D_CLIPPED_VOLUME] += clipped_volume
+    diagnostics[DIAG2D_SPEED_X] = speed_x
+    diagnostics[DIAG2D_SPEED_Y] = speed_y
+    diagnostics[DIAG2D_RETRIES] += retries
+    diagnostics[DIAG2D_OPENING_VOLUME] += opening_volume
+
+
 @njit(cache=CACHE_2D, error_model="numpy")
 def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, solid, cell_x,
                     cell_y, dx, dy, t_start, t_end, cfl, gravity, weights, motion_table,
@@ -1031,10 +1089,7 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
     clipped_volume = 0.0
     inflow = 0.0
     opening_volume = 0.0
-    has_sources = False
-    for group in range(source_rates.shape[0]):
-        if source_rates[group] != 0.0:
-            has_sources = True
+    has_sources = any_rate(source_rates)
     max_courant = diagnostics[DIAG2D_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
@@ -1145,27 +1200,13 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
             break
         clipped_volume += (clipped1 + clipped2) * cell_area
         if manning2 > 0.0:
-            if parallel:
-                _friction_parallel2d(dt, manning2, h2, un2, ut2, lev2, sol2, along2, across2,
-                                     sweep_rows[second])
-            else:
-                _friction_serial2d(dt, manning2, h2, un2, ut2, lev2, sol2, along2, across2,
-                                   sweep_rows[second])
-        if has_sources:
-            # The state is in the second sweep's layout.
-            opening_volume += _apply_sources2d(h2, un2, ut2, second == SWEEP2D_Y, source_cells,
-                                               source_weights, source_offsets, source_rates,
-                                               source_velocities, dt, cell_area, source_passed)
-            total_depth = -1.0          # the sums of the second sweep are out of date
-            n_wet = -1
-        if volume_correction:
-            added = correct_volume(h2.reshape(h2.size), un2.reshape(un2.size), cell_area,
-                                   target_volume + inflow + opening_volume, total_depth, n_wet)
-            added_volume += added
-            if added < 0.0:
-                # A lowering may have emptied cells: correct_volume zeroed their normal velocity.
-                # (Told by what it took, not by the sums, which sources leave out of date.)
-                _zero_dry_velocity2d(h2, ut2)
+            friction2d(parallel, dt, manning2, h2, un2, ut2, lev2, sol2, along2, across2,
+                       sweep_rows[second])
+        opening_volume, added = sources_and_correction2d(
+            h2, un2, ut2, second == SWEEP2D_Y, cell_area, dt, has_sources, source_cells,
+            source_weights, source_offsets, source_rates, source_velocities, source_passed,
+            volume_correction, target_volume + inflow, opening_volume, total_depth, n_wet)
+        added_volume += added
         sequence_index += 1
         steps += 1
         t = t_end if dt == remaining else t + dt
@@ -1173,18 +1214,9 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
         _transpose_into2d(h_x, depth)
         _transpose_into2d(un_x, velocity_x)
         _transpose_into2d(ut_x, velocity_y)
-    diagnostics[DIAG2D_STEPS] += steps
-    diagnostics[DIAG2D_VOLUME_ADDED] += added_volume
-    diagnostics[DIAG2D_MAX_COURANT] = max_courant
-    diagnostics[DIAG2D_TIME] = t
-    diagnostics[DIAG2D_LAST_DT] = dt
-    diagnostics[DIAG2D_STATUS] = status
-    diagnostics[DIAG2D_BOUNDARY_INFLOW] += inflow
-    diagnostics[DIAG2D_CLIPPED_VOLUME] += clipped_volume
-    diagnostics[DIAG2D_SPEED_X] = last_speed[SWEEP2D_X]
-    diagnostics[DIAG2D_SPEED_Y] = last_speed[SWEEP2D_Y]
-    diagnostics[DIAG2D_RETRIES] += retries
-    diagnostics[DIAG2D_OPENING_VOLUME] += opening_volume
+    store_diagnostics2d(diagnostics, steps, added_volume, max_courant, t, dt, status, inflow,
+                        clipped_volume, last_speed[SWEEP2D_X], last_speed[SWEEP2D_Y], retries,
+                        opening_volume)
     return status, sequence_index
 
 

@@ -84,26 +84,21 @@ from pathlib import Path
 import numpy as np
 from numba import njit, prange
 
-from ._kernels import (BOUNDARY_OPEN, BOUNDARY_WALL, DIAG_BOUNDARY_INFLOW, DIAG_CLIPPED_VOLUME,
-                       DIAG_LAST_DT, DIAG_MAX_COURANT, DIAG_OPENING_VOLUME, DIAG_STATUS,
-                       DIAG_STEPS, DIAG_TIME, DIAG_VOLUME_ADDED, FACE_AL, FACE_AR, FACE_G,
+from ._kernels import (BOUNDARY_OPEN, DIAG_LAST_DT, DIAG_MAX_COURANT, FACE_AL, FACE_AR, FACE_G,
                        FACE_HL, FACE_HR, FACE_HS, FACE_LEFT_HI, FACE_LEFT_LO, FACE_RIGHT_HI,
-                       FACE_RIGHT_LO, FACE_SPEED, FACE_UL, FACE_UR, FACE_US, N_DIAGNOSTICS,
-                       N_FACE_FIELDS, STATUS_NONFINITE_STATE, STATUS_NONPOSITIVE_NORMAL_GRAVITY,
-                       STATUS_OK, STATUS_STEP_LIMIT, _column_forcing, _friction, _sample_record,
-                       _solve_face_record, _steps_to, apply_sources, correct_volume,
-                       forcing_coefficients, interpolate_motion)
-from ._kernels2d import (DIAG2D_BOUNDARY_INFLOW, DIAG2D_CLIPPED_VOLUME, DIAG2D_LAST_DT,
-                         DIAG2D_MAX_COURANT, DIAG2D_OPENING_VOLUME, DIAG2D_RETRIES,
-                         DIAG2D_SPEED_X, DIAG2D_SPEED_Y, DIAG2D_STATUS, DIAG2D_STEPS,
-                         DIAG2D_TIME, DIAG2D_VOLUME_ADDED, N_SWEEP2D_COEFFICIENTS, SIDE2D_X_MAX,
-                         SIDE2D_X_MIN, SIDE2D_Y_MAX, SIDE2D_Y_MIN, SWEEP2D_X, SWEEP2D_Y,
-                         _apply_sources2d, _friction_line2d, _sweep_forcing2d,
-                         _transpose_into2d, _zero_dry_velocity2d, deck_forcing_coefficients2d,
-                         interpolate_deck_motion2d, sweep_coefficients2d)
+                       FACE_RIGHT_LO, FACE_UL, FACE_UR, FACE_US, N_DIAGNOSTICS, N_FACE_FIELDS,
+                       STATUS_NONFINITE_STATE, STATUS_NONPOSITIVE_NORMAL_GRAVITY, STATUS_OK,
+                       STATUS_STEP_LIMIT, _column_forcing, _friction, _sample_record,
+                       _solve_face_record, _steps_to, any_rate, forcing_coefficients,
+                       interpolate_motion, sources_and_correction, store_diagnostics)
+from ._kernels2d import (DIAG2D_LAST_DT, DIAG2D_MAX_COURANT, DIAG2D_SPEED_X, DIAG2D_SPEED_Y,
+                         N_SWEEP2D_COEFFICIENTS, SIDE2D_X_MAX, SIDE2D_X_MIN, SIDE2D_Y_MAX,
+                         SIDE2D_Y_MIN, SWEEP2D_X, SWEEP2D_Y, _sweep_forcing2d, _transpose_into2d,
+                         deck_forcing_coefficients2d, friction2d, interpolate_deck_motion2d,
+                         sources_and_correction2d, store_diagnostics2d, sweep_coefficients2d)
 
 # See "Cache" above; tests/test_conservative.py prints the new value when a dependency changed.
-DEPENDENCY_DIGEST = "b8cb60eda14c6abc"
+DEPENDENCY_DIGEST = "f61473e700ae1581"
 
 
 def dependency_digest():
@@ -682,10 +677,7 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
     clipped_volume = 0.0
     inflow = 0.0
     opening_volume = 0.0
-    has_openings = False
-    for group in range(source_rates.shape[0]):
-        if source_rates[group] != 0.0:
-            has_openings = True
+    has_openings = any_rate(source_rates)
     max_courant = diagnostics[DIAG_MAX_COURANT]
     speed = diagnostics[DIAG_FV_LAST_SPEED] * (1.0 + STEP_SPEED_MARGIN)
     if not speed > 0.0:
@@ -741,27 +733,15 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
                 if depth[i] > 0.0:
                     velocity[i] = _friction(depth[i], velocity[i], normal[i], dt, manning2,
                                             laminar)
-        if has_openings:
-            opening_volume += apply_sources(depth, velocity, source_cells, source_weights,
-                                            source_offsets, source_rates, source_velocities, dt,
-                                            cell_width, source_passed)
-            total_depth = -1.0
-            n_wet = -1
-        if volume_correction:
-            added_volume += correct_volume(depth, velocity, cell_width,
-                                           target_volume + inflow + opening_volume,
-                                           total_depth, n_wet)
+        opening_volume, added = sources_and_correction(
+            depth, velocity, cell_width, dt, has_openings, source_cells, source_weights,
+            source_offsets, source_rates, source_velocities, source_passed, volume_correction,
+            target_volume + inflow, opening_volume, total_depth, n_wet)
+        added_volume += added
         steps += 1
         t = t_end if dt == remaining else t + dt
-    diagnostics[DIAG_STEPS] += steps
-    diagnostics[DIAG_VOLUME_ADDED] += added_volume
-    diagnostics[DIAG_MAX_COURANT] = max_courant
-    diagnostics[DIAG_TIME] = t
-    diagnostics[DIAG_LAST_DT] = dt
-    diagnostics[DIAG_STATUS] = status
-    diagnostics[DIAG_BOUNDARY_INFLOW] += inflow
-    diagnostics[DIAG_CLIPPED_VOLUME] += clipped_volume
-    diagnostics[DIAG_OPENING_VOLUME] += opening_volume
+    store_diagnostics(diagnostics, steps, added_volume, max_courant, t, dt, status, inflow,
+                      clipped_volume, opening_volume)
     diagnostics[DIAG_FV_LAST_SPEED] = speed / (1.0 + STEP_SPEED_MARGIN)
     diagnostics[DIAG_FV_RETRIES] += retries
     return status
@@ -960,10 +940,7 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
     clipped_volume = 0.0
     inflow = 0.0
     opening_volume = 0.0
-    has_sources = False
-    for group in range(source_rates.shape[0]):
-        if source_rates[group] != 0.0:
-            has_sources = True
+    has_sources = any_rate(source_rates)
     max_courant = diagnostics[DIAG2D_MAX_COURANT]
     while t < t_end:
         if steps >= max_steps:
@@ -1082,21 +1059,13 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
             break
         clipped_volume += (clipped1 + clipped2) * cell_area
         if manning2 > 0.0:
-            for line in range(h2.shape[0]):
-                _friction_line2d(line, dt, manning2, h2, un2, ut2, lev2, sol2, along2, across2,
-                                 sweep_rows[second])
-        if has_sources:
-            opening_volume += _apply_sources2d(h2, un2, ut2, second == SWEEP2D_Y, source_cells,
-                                               source_weights, source_offsets, source_rates,
-                                               source_velocities, dt, cell_area, source_passed)
-            total_depth = -1.0
-            n_wet = -1
-        if volume_correction:
-            added = correct_volume(h2.reshape(h2.size), un2.reshape(un2.size), cell_area,
-                                   target_volume + inflow + opening_volume, total_depth, n_wet)
-            added_volume += added
-            if added < 0.0:
-                _zero_dry_velocity2d(h2, ut2)
+            friction2d(parallel, dt, manning2, h2, un2, ut2, lev2, sol2, along2, across2,
+                       sweep_rows[second])
+        opening_volume, added = sources_and_correction2d(
+            h2, un2, ut2, second == SWEEP2D_Y, cell_area, dt, has_sources, source_cells,
+            source_weights, source_offsets, source_rates, source_velocities, source_passed,
+            volume_correction, target_volume + inflow, opening_volume, total_depth, n_wet)
+        added_volume += added
         sequence_index += 1
         steps += 1
         t = t_end if dt == remaining else t + dt
@@ -1108,16 +1077,7 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
         depth[:, :] = h_y
         velocity_y[:, :] = un_y
         velocity_x[:, :] = ut_y
-    diagnostics[DIAG2D_STEPS] += steps
-    diagnostics[DIAG2D_VOLUME_ADDED] += added_volume
-    diagnostics[DIAG2D_MAX_COURANT] = max_courant
-    diagnostics[DIAG2D_TIME] = t
-    diagnostics[DIAG2D_LAST_DT] = dt
-    diagnostics[DIAG2D_STATUS] = status
-    diagnostics[DIAG2D_BOUNDARY_INFLOW] += inflow
-    diagnostics[DIAG2D_CLIPPED_VOLUME] += clipped_volume
-    diagnostics[DIAG2D_SPEED_X] = speed[SWEEP2D_X]
-    diagnostics[DIAG2D_SPEED_Y] = speed[SWEEP2D_Y]
-    diagnostics[DIAG2D_RETRIES] += retries
-    diagnostics[DIAG2D_OPENING_VOLUME] += opening_volume
+    store_diagnostics2d(diagnostics, steps, added_volume, max_courant, t, dt, status, inflow,
+                        clipped_volume, speed[SWEEP2D_X], speed[SWEEP2D_Y], retries,
+                        opening_volume)
     return status, sequence_index

@@ -26,9 +26,11 @@ import pytest
 from conftest import DEKAT_4M_CASE
 from coupling.app.cases import builtin_cases, load_case, parse_case, with_overrides
 from coupling.app.cli import main
+from coupling.app.scenario import run_scenario
 from coupling.dynamics.trust import (CONSERVATIVE_VOLUME_LIMIT, VOLUME_CORRECTION_LIMIT, Trust,
                                      WaterBody)
 from coupling.results.archive import read_archive
+from sloshing import Glimm1D, Glimm2D
 from sloshing.glimm1d import SCHEMES
 
 SHALLOW = ("swe1d", "swe2d")
@@ -285,7 +287,6 @@ def test_a_fixed_ship_compartment_is_judged_on_the_largest_volume_it_held():
     start, 0.6 x 0.46 x 0.3 m), not by what is left at the end, as a free ship's run does (the
     fixed-ship run used the last volume: a compartment drained by the end would have divided
     by almost nothing)."""
-    from coupling.app.scenario import run_scenario
     text = load_case("bucket-drain").to_toml()
     head, tail = text.split("[[compartments]]", 1)
     tail = tail.replace('model = "quasi-static"', 'model = "swe1d"', 1)
@@ -354,7 +355,6 @@ def test_water_dropped_from_a_handed_in_state_is_clipping_that_took(plane, schem
     ``clipped_volume`` (added by the clipping, negative when it took; the kernels'), so
     volume_added + clipped_volume = 0 to rounding (before the sign was fixed: twice the dropped
     water)."""
-    from sloshing import Glimm1D, Glimm2D
     if plane == "1d":
         solver = Glimm1D(32, 10.0, scheme=scheme)
         h = np.full(32, 0.5)
