@@ -75,7 +75,11 @@ solved a step whose exact waves would cross more than ``cfl`` of a cell is redon
 
 On the deck the sweeps alternate X-Y and Y-X from step to step (as the random-choice deck), each
 over the full step with the forcing at mid-step; the first sweep writes its result transposed
-into the other layout, so its input stays intact and a step can be redone.
+into the other layout, so its input stays intact and a step can be redone. A sweep solves its
+lines in batches: the lines of a batch are laid end to end with one solid cell between two of
+them (its faces are the two lines' end faces, walls or open ends as the sides are), so that
+every pass of ``line_faces`` runs once per batch, not once per line; per cell the arithmetic is
+that of one line at a time.
 """
 import hashlib
 import math
@@ -200,14 +204,20 @@ def _interior_jumps(count, spacing, s_left, q_left, root_left, floor_left, s_rig
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _interior_differences(count, h_left, u_left, v_left, h_right, u_right, v_right, du_out,
-                          dv_out, ok_out, kind_out):
-    """Velocity differences, slope flag and kind of ``count`` faces between two fluid cells."""
+def _interior_differences(count, h_left, u_left, h_right, u_right, du_out, ok_out, kind_out):
+    """Normal-velocity differences, slope flag and kind of ``count`` faces between two fluid
+    cells."""
     for f in range(count):
         du_out[f] = u_right[f] - u_left[f]
-        dv_out[f] = v_right[f] - v_left[f]
         ok_out[f] = 1.0 if (h_left[f] > 0.0) & (h_right[f] > 0.0) else 0.0
         kind_out[f] = FACE_INTERIOR
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _tangential_differences(count, v_left, v_right, dv_out):
+    """Tangential-velocity differences of ``count`` faces between two fluid cells."""
+    for f in range(count):
+        dv_out[f] = v_right[f] - v_left[f]
 
 
 @njit(cache=CACHE_FV, inline="always")
@@ -249,12 +259,17 @@ def _ground_slopes(count, jump_l, jump_r, kind_l, kind_r, beta_out):
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _limited_slopes(count, deta_l, deta_r, du_l, du_r, dv_l, dv_r, sigma_out, sigma_u_out,
-                    sigma_v_out):
-    """Step 1: the limited slopes of eta, u and v of ``count`` cells."""
+def _limited_slopes(count, deta_l, deta_r, du_l, du_r, sigma_out, sigma_u_out):
+    """Step 1: the limited slopes of eta and u of ``count`` cells."""
     for k in range(count):
         sigma_out[k] = _mc(deta_l[k], deta_r[k])
         sigma_u_out[k] = _mc(du_l[k], du_r[k])
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _tangential_slopes(count, dv_l, dv_r, sigma_v_out):
+    """Step 1: the limited slopes of v of ``count`` cells."""
+    for k in range(count):
         sigma_v_out[k] = _mc(dv_l[k], dv_r[k])
 
 
@@ -335,11 +350,12 @@ def _edge_grounds(count, jump_l, jump_r, good, bm_out, bp_out):
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _reconstruct_cells(count, second_order, half, h, u, v, faces, cells):
+def _reconstruct_cells(count, second_order, tangential, half, h, u, v, faces, cells):
     """Steps 1 and 2 of the scheme for the ``count`` cells of a line (its face and cell
     records, whose values and differences are filled): edge states after the Hancock
     predictor, edge-ground offsets and the centred source; a cell that cannot be second order
-    keeps its own state at both edges."""
+    keeps its own state at both edges. The tangential velocity only if ``tangential`` (else
+    its rows keep the zeros they hold)."""
     s = cells[CV_S]
     root = cells[CV_ROOT]
     inverse = cells[CV_INV]
@@ -348,8 +364,9 @@ def _reconstruct_cells(count, second_order, half, h, u, v, faces, cells):
     _candidates(count, second_order, s, faces[FV_OK, left], faces[FV_OK, right],
                 cells[CV_CANDIDATE])
     _limited_slopes(count, faces[FV_DETA, left], faces[FV_DETA, right], faces[FV_DU, left],
-                    faces[FV_DU, right], faces[FV_DV, left], faces[FV_DV, right],
-                    cells[CV_SIGMA], cells[CV_SIGMA_U], cells[CV_SIGMA_V])
+                    faces[FV_DU, right], cells[CV_SIGMA], cells[CV_SIGMA_U])
+    if tangential:
+        _tangential_slopes(count, faces[FV_DV, left], faces[FV_DV, right], cells[CV_SIGMA_V])
     _ground_slopes(count, faces[FV_JUMP, left], faces[FV_JUMP, right], faces[FV_KIND, left],
                    faces[FV_KIND, right], cells[CV_BETA])
     jump_l = cells[CV_BETA]
@@ -359,8 +376,9 @@ def _reconstruct_cells(count, second_order, half, h, u, v, faces, cells):
                       cells[CV_GOOD])
     _predicted_velocities(count, half, s, inverse, u, cells[CV_SIGMA], cells[CV_SIGMA_U],
                           jump_l, jump_r, cells[CV_GOOD], cells[CV_UM], cells[CV_UP])
-    _predicted_tangential(count, half, u, v, cells[CV_SIGMA_V], cells[CV_GOOD], cells[CV_VM],
-                          cells[CV_VP])
+    if tangential:
+        _predicted_tangential(count, half, u, v, cells[CV_SIGMA_V], cells[CV_GOOD],
+                              cells[CV_VM], cells[CV_VP])
     _edge_potentials(count, s, root, cells[CV_SIGMA], cells[CV_HM], cells[CV_HP],
                      cells[CV_GOOD], cells[CV_SM], cells[CV_SP], cells[CV_SOURCE])
     _edge_grounds(count, jump_l, jump_r, cells[CV_GOOD], cells[CV_BM], cells[CV_BP])
@@ -405,20 +423,24 @@ def _face_depths(count, hp_l, sp_l, bp_l, root_l, inverse_l, hm_r, sm_r, bm_r, r
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _face_velocities(count, hl, up_l, vp_l, hr, um_r, vm_r, ul_out, vl_out, ur_out, vr_out):
-    """The face states' velocities of ``count`` faces between two fluid cells: the edges', none
-    on a dry side."""
+def _face_velocities(count, hl, up_l, hr, um_r, ul_out, ur_out):
+    """The face states' normal velocities of ``count`` faces between two fluid cells: the
+    edges', none on a dry side (and the tangential ones likewise, ``_face_tangential``)."""
     for f in range(count):
-        wl = hl[f] > 0.0
-        wr = hr[f] > 0.0
-        ul_out[f] = up_l[f] if wl else 0.0
-        vl_out[f] = vp_l[f] if wl else 0.0
-        ur_out[f] = um_r[f] if wr else 0.0
-        vr_out[f] = vm_r[f] if wr else 0.0
+        ul_out[f] = up_l[f] if hl[f] > 0.0 else 0.0
+        ur_out[f] = um_r[f] if hr[f] > 0.0 else 0.0
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def _interior_faces(count, first_cell, first_face, cells, faces):
+def _face_tangential(count, hl, vp_l, hr, vm_r, vl_out, vr_out):
+    """The face states' tangential velocities of ``count`` faces between two fluid cells."""
+    for f in range(count):
+        vl_out[f] = vp_l[f] if hl[f] > 0.0 else 0.0
+        vr_out[f] = vm_r[f] if hr[f] > 0.0 else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _interior_faces(count, first_cell, first_face, tangential, cells, faces):
     """Step 3 of the scheme for ``count`` faces between two fluid cells, from face
     ``first_face`` whose left cell is ``first_cell`` and right cell the next one (modulo the
     line: the seam of a periodic line): the hydrostatic reconstruction of the two edge states
@@ -435,10 +457,11 @@ def _interior_faces(count, first_cell, first_face, cells, faces):
                  cells[CV_ROOT, lo], cells[CV_INV, lo], cells[CV_HM, hi], cells[CV_SM, hi],
                  cells[CV_BM, hi], cells[CV_ROOT, hi], faces[FV_JUMP, at], faces[FACE_HL, at],
                  faces[FACE_HR, at], faces[FACE_G, at])
-    _face_velocities(count, faces[FACE_HL, at], cells[CV_UP, lo], cells[CV_VP, lo],
-                     faces[FACE_HR, at], cells[CV_UM, hi], cells[CV_VM, hi],
-                     faces[FACE_UL, at], faces[FV_VL, at], faces[FACE_UR, at],
-                     faces[FV_VR, at])
+    _face_velocities(count, faces[FACE_HL, at], cells[CV_UP, lo], faces[FACE_HR, at],
+                     cells[CV_UM, hi], faces[FACE_UL, at], faces[FACE_UR, at])
+    if tangential:
+        _face_tangential(count, faces[FACE_HL, at], cells[CV_VP, lo], faces[FACE_HR, at],
+                         cells[CV_VM, hi], faces[FV_VL, at], faces[FV_VR, at])
 
 
 @njit(cache=CACHE_FV, inline="always")
@@ -489,17 +512,38 @@ def _face_fluxes(count, hl, ul, vl, hr, ur, vr, gravity, h_star, u_star, al, ar,
         flux_hv[f] = mass * v0 if through else 0.0
 
 
+# Columns of the per-line sums of ``line_update`` (and of a deck sweep).
+LINE_CLIPPED, LINE_DEPTH, LINE_WET, LINE_FINITE, LINE_SPEED, LINE_FLUX, LINE_POSITIVE = range(7)
+N_LINE_SUMS = 7
+
+
+@njit(cache=CACHE_FV, inline="always")
+def _end_face(faces, cells, normal, f, cell, fluid_right):
+    """Step 3 at a face that is not interior: dry if no fluid touches it, else the wall or open
+    face of its fluid cell ``cell``."""
+    kind = faces[FV_KIND, f]
+    if kind == FACE_NONE:
+        _store_dry_face(faces, f)
+    else:
+        _ghost_face(faces, cells, normal, f, kind, cell, fluid_right)
+
+
 @njit(cache=CACHE_FV, error_model="numpy")
 def line_faces(h, un, ut, normal, along, floor, solid, spacing, dt, boundary_lo, boundary_hi,
-               second_order, cells, faces):
-    """Steps 1-4 of the scheme (module note) on one line of n cells: the cell record
-    (``cells``, N_FV_CELL_FIELDS x n) and the face record with its fluxes (``faces``,
-    N_FV_FACE_FIELDS x (n + 1); face f lies before cell f). ``normal`` and ``along`` are G and f
-    of each cell (G > 0 in every fluid cell, which the caller checks), ``floor`` the floor
-    elevation b, ``solid`` nonzero where a cell holds no water. Returns (fastest exact wave
-    speed, h u at x/t = 0 through the first face if open minus that through the last face if
-    open, m^2/s)."""
+               second_order, tangential, line_cells, cells, faces):
+    """Steps 1-4 of the scheme on a batch of lines of ``line_cells`` cells each, laid end to
+    end with one solid cell between two lines (one line: ``line_cells`` = its length), so that
+    every pass runs once over the batch whatever the lines' length: the cell record
+    (``cells``, N_FV_CELL_FIELDS x at least n) and the face record with its fluxes (``faces``,
+    N_FV_FACE_FIELDS x at least n + 1; face f lies before cell f) of the batch's n cells. A
+    line's first and last faces are its ends, ``boundary_lo`` and ``boundary_hi``; the solid
+    cell between two lines only keeps them apart. ``normal`` and ``along`` are G and f of each
+    cell (G > 0 in every fluid cell, which the caller checks), ``floor`` the floor elevation b,
+    ``solid`` nonzero where a cell holds no water. ``tangential`` False: ``ut`` is zero and
+    the records' tangential rows hold zeros (a tank section), so its work is left out. Returns
+    the fastest exact wave speed."""
     n = h.shape[0]
+    stride = line_cells + 1
     periodic = boundary_lo == BOUNDARY_PERIODIC
     n_solid = _cell_values(n, h, normal, along, solid, cells[CV_ROOT], cells[CV_INV],
                            cells[CV_Q], cells[CV_S])
@@ -508,10 +552,12 @@ def line_faces(h, un, ut, normal, along, floor, solid, spacing, dt, boundary_lo,
     root = cells[CV_ROOT]
     _interior_jumps(n - 1, spacing, s[:n - 1], q[:n - 1], root[:n - 1], floor[:n - 1], s[1:],
                     q[1:], root[1:], floor[1:], faces[FV_JUMP, 1:n], faces[FV_DETA, 1:n])
-    _interior_differences(n - 1, h[:n - 1], un[:n - 1], ut[:n - 1], h[1:], un[1:], ut[1:],
-                          faces[FV_DU, 1:n], faces[FV_DV, 1:n], faces[FV_OK, 1:n],
-                          faces[FV_KIND, 1:n])
-    # The faces the bulk pass does not know: the ends, the seam of a periodic line, solid cells.
+    _interior_differences(n - 1, h[:n - 1], un[:n - 1], h[1:], un[1:], faces[FV_DU, 1:n],
+                          faces[FV_OK, 1:n], faces[FV_KIND, 1:n])
+    if tangential:
+        _tangential_differences(n - 1, ut[:n - 1], ut[1:], faces[FV_DV, 1:n])
+    # The faces the bulk pass does not know: the lines' ends, the seam of a periodic line,
+    # solid cells.
     if periodic:
         last = n - 1
         jump = -0.5 * spacing * (q[last] + q[0]) + 0.5 * (root[last] + root[0]) \
@@ -524,54 +570,52 @@ def line_faces(h, un, ut, normal, along, floor, solid, spacing, dt, boundary_lo,
             faces[FV_DV, f] = ut[0] - ut[last]
             faces[FV_OK, f] = 1.0 if (h[0] > 0.0) & (h[last] > 0.0) else 0.0
     else:
-        kind = FACE_NONE if solid[0] != 0 else (
-            FACE_OPEN if boundary_lo == BOUNDARY_OPEN else FACE_WALL)
-        _set_face_kind(faces, 0, kind, un[0], True)
-        kind = FACE_NONE if solid[n - 1] != 0 else (
-            FACE_OPEN if boundary_hi == BOUNDARY_OPEN else FACE_WALL)
-        _set_face_kind(faces, n, kind, un[n - 1], False)
-    if n_solid > 0:
-        for f in range(1, n):
-            left_fluid = solid[f - 1] == 0
-            right_fluid = solid[f] == 0
-            if not (left_fluid and right_fluid):
-                kind = FACE_WALL if left_fluid or right_fluid else FACE_NONE
-                _set_face_kind(faces, f, kind, un[f] if right_fluid else un[f - 1],
-                               right_fluid)
-    _reconstruct_cells(n, second_order, 0.5 * dt / spacing, h, un, ut, faces, cells)
-    _interior_faces(n - 1, 0, 1, cells, faces)
+        end_lo = FACE_OPEN if boundary_lo == BOUNDARY_OPEN else FACE_WALL
+        end_hi = FACE_OPEN if boundary_hi == BOUNDARY_OPEN else FACE_WALL
+        for lo in range(0, n, stride):
+            hi = lo + line_cells
+            _set_face_kind(faces, lo, FACE_NONE if solid[lo] != 0 else end_lo, un[lo], True)
+            _set_face_kind(faces, hi, FACE_NONE if solid[hi - 1] != 0 else end_hi, un[hi - 1],
+                           False)
+    # Solid cells inside the lines (beyond the ones that separate them).
+    inner_solid = n_solid > (n + 1) // stride - 1
+    if inner_solid:
+        for lo in range(0, n, stride):
+            for f in range(lo + 1, lo + line_cells):
+                left_fluid = solid[f - 1] == 0
+                right_fluid = solid[f] == 0
+                if not (left_fluid and right_fluid):
+                    kind = FACE_WALL if left_fluid or right_fluid else FACE_NONE
+                    _set_face_kind(faces, f, kind, un[f] if right_fluid else un[f - 1],
+                                   right_fluid)
+    _reconstruct_cells(n, second_order, tangential, 0.5 * dt / spacing, h, un, ut, faces, cells)
+    _interior_faces(n - 1, 0, 1, tangential, cells, faces)
     if periodic:
-        _interior_faces(1, n - 1, 0, cells, faces)
+        _interior_faces(1, n - 1, 0, tangential, cells, faces)
         for row in range(N_FV_FACE_FIELDS):
             faces[row, n] = faces[row, 0]
     else:
-        for f in (0, n):
-            kind = faces[FV_KIND, f]
-            if kind == FACE_NONE:
-                _store_dry_face(faces, f)
-            else:
-                _ghost_face(faces, cells, normal, f, kind, 0 if f == 0 else n - 1, f == 0)
-    if n_solid > 0:
-        for f in range(1, n):
-            kind = faces[FV_KIND, f]
-            if kind == FACE_NONE:
-                _store_dry_face(faces, f)
-            elif kind == FACE_WALL:
-                right_fluid = solid[f] == 0
-                _ghost_face(faces, cells, normal, f, kind, f if right_fluid else f - 1,
-                            right_fluid)
+        for lo in range(0, n, stride):
+            hi = lo + line_cells
+            _end_face(faces, cells, normal, lo, lo, True)
+            _end_face(faces, cells, normal, hi, hi - 1, False)
+    if inner_solid:
+        for lo in range(0, n, stride):
+            for f in range(lo + 1, lo + line_cells):
+                kind = faces[FV_KIND, f]
+                if kind == FACE_NONE:
+                    _store_dry_face(faces, f)
+                elif kind == FACE_WALL:
+                    right_fluid = solid[f] == 0
+                    _ghost_face(faces, cells, normal, f, kind, f if right_fluid else f - 1,
+                                right_fluid)
     fastest = _solve_face_record(0, n + 1, faces)
     _face_fluxes(n + 1, faces[FACE_HL], faces[FACE_UL], faces[FV_VL], faces[FACE_HR],
                  faces[FACE_UR], faces[FV_VR], faces[FACE_G], faces[FACE_HS], faces[FACE_US],
                  faces[FACE_AL], faces[FACE_AR], faces[FACE_LEFT_LO], faces[FACE_LEFT_HI],
                  faces[FACE_RIGHT_LO], faces[FACE_RIGHT_HI], faces[FV_KIND], faces[FV_FLUX_H],
                  faces[FV_FLUX_HU], faces[FV_FLUX_HV])
-    flux = 0.0
-    if faces[FV_KIND, 0] == FACE_OPEN:
-        flux += faces[FV_FLUX_H, 0]
-    if faces[FV_KIND, n] == FACE_OPEN:
-        flux -= faces[FV_FLUX_H, n]
-    return fastest, flux
+    return fastest
 
 
 @njit(cache=CACHE_FV, inline="always")
@@ -586,48 +630,95 @@ def _store_dry_face(faces, f):
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
-def line_update(h, un, ut, solid, dt_over_d, dry_depth, cells, faces, out_h, out_un, out_ut,
-                out_stride):
-    """Step 5 of the scheme on one line from the records ``line_faces`` left: the new state of
-    every fluid cell into out_h[k * out_stride] (and out_un, out_ut), which may be the input
-    itself (stride 1) or a column of the other layout. A depth below ``dry_depth`` is set dry.
-    Returns (clipped depth sum: + where water was added by clipping, depth sum, wet cells,
-    all finite)."""
-    n = h.shape[0]
-    clipped = 0.0
-    total = 0.0
-    n_wet = 0
+def _updated_cells(count, dt_over_d, dry_depth, h, un, flux_h_l, flux_h_r, flux_hu_l,
+                   flux_hu_r, sfp, sfm, source, depth_out, velocity_out):
+    """Step 5's new depth and normal velocity of ``count`` cells (views: the faces left and
+    right of the cells; a cell the update leaves below ``dry_depth`` gets velocity 0). Returns
+    whether all are finite."""
     finite = True
-    flux_h = faces[FV_FLUX_H]
-    flux_hu = faces[FV_FLUX_HU]
-    flux_hv = faces[FV_FLUX_HV]
-    for k in range(n):
-        m = k * out_stride
-        if solid[k] != 0:
-            out_h[m] = h[k]
-            out_un[m] = 0.0
-            out_ut[m] = 0.0
-            continue
+    for k in range(count):
         hk = h[k]
-        depth = hk - dt_over_d * (flux_h[k + 1] - flux_h[k])
-        sfp = cells[CV_SFP, k]
-        sfm = cells[CV_SFM, k]
-        momentum = hk * un[k] - dt_over_d * (flux_hu[k + 1] - flux_hu[k]) \
-            + dt_over_d * (0.5 * (sfp * sfp - sfm * sfm) + cells[CV_SOURCE, k])
-        tangential = hk * ut[k] - dt_over_d * (flux_hv[k + 1] - flux_hv[k])
-        if depth >= dry_depth and depth > 0.0:
-            out_h[m] = depth
-            out_un[m] = momentum / depth
-            out_ut[m] = tangential / depth
-            total += depth
-            n_wet += 1
-        else:
-            clipped -= depth
-            out_h[m] = 0.0
-            out_un[m] = 0.0
-            out_ut[m] = 0.0
-        finite = finite and math.isfinite(depth) and math.isfinite(momentum)
-    return clipped, total, n_wet, finite
+        depth = hk - dt_over_d * (flux_h_r[k] - flux_h_l[k])
+        momentum = hk * un[k] - dt_over_d * (flux_hu_r[k] - flux_hu_l[k]) \
+            + dt_over_d * (0.5 * (sfp[k] * sfp[k] - sfm[k] * sfm[k]) + source[k])
+        wet = (depth >= dry_depth) & (depth > 0.0)
+        depth_out[k] = depth
+        velocity_out[k] = momentum / (depth if wet else 1.0) if wet else 0.0
+        finite = finite & math.isfinite(depth) & math.isfinite(momentum)
+    return finite
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _updated_tangential(count, dt_over_d, dry_depth, h, ut, flux_hv_l, flux_hv_r, depth,
+                        velocity_out):
+    """Step 5's new tangential velocity of ``count`` cells of new depth ``depth``."""
+    for k in range(count):
+        wet = (depth[k] >= dry_depth) & (depth[k] > 0.0)
+        momentum = h[k] * ut[k] - dt_over_d * (flux_hv_r[k] - flux_hv_l[k])
+        velocity_out[k] = momentum / (depth[k] if wet else 1.0) if wet else 0.0
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def line_update(h, un, ut, solid, dt_over_d, dry_depth, tangential, line_cells, cells, faces,
+                out_h, out_un, out_ut, out_first, out_line_stride, out_cell_stride, sums,
+                first_line):
+    """Step 5 of the scheme on the batch of lines ``line_faces`` left its records for: the new
+    state of cell k of the batch's line l into out_h[out_first + l out_line_stride + k
+    out_cell_stride] (and out_un, out_ut; flat), which may be the input itself (one line,
+    strides 1) or a line or a column of another array. A depth below ``dry_depth`` is set dry.
+    Row ``first_line`` + l of ``sums`` (LINE_*) gets line l's clipped depth sum (+ where
+    clipping added water), depth sum, wet cells, whether all is finite and h u at x/t = 0
+    through its first face if open minus that through its last face if open (m^2/s).
+    ``tangential`` False: the tangential velocity is zero (``line_faces``). The new state is
+    formed in the cell record's edge rows (no longer needed), four cells at a time, then
+    copied out line by line."""
+    n = h.shape[0]
+    stride = line_cells + 1
+    flux_h = faces[FV_FLUX_H]
+    new_h = cells[CV_HM]
+    new_un = cells[CV_HP]
+    new_ut = cells[CV_UM]
+    finite = _updated_cells(n, dt_over_d, dry_depth, h, un, flux_h[:n], flux_h[1:n + 1],
+                            faces[FV_FLUX_HU, :n], faces[FV_FLUX_HU, 1:n + 1], cells[CV_SFP],
+                            cells[CV_SFM], cells[CV_SOURCE], new_h, new_un)
+    if tangential:
+        _updated_tangential(n, dt_over_d, dry_depth, h, ut, faces[FV_FLUX_HV, :n],
+                            faces[FV_FLUX_HV, 1:n + 1], new_h, new_ut)
+    for line in range((n + 1) // stride):
+        base = line * stride
+        m = out_first + line * out_line_stride
+        clipped = 0.0
+        total = 0.0
+        n_wet = 0
+        for k in range(base, base + line_cells):
+            depth = new_h[k]
+            if solid[k] != 0:
+                out_h[m] = h[k]
+                out_un[m] = 0.0
+                out_ut[m] = 0.0
+            elif depth >= dry_depth and depth > 0.0:
+                out_h[m] = depth
+                out_un[m] = new_un[k]
+                out_ut[m] = new_ut[k] if tangential else 0.0
+                total += depth
+                n_wet += 1
+            else:
+                clipped -= depth
+                out_h[m] = 0.0
+                out_un[m] = 0.0
+                out_ut[m] = 0.0
+            m += out_cell_stride
+        flux = 0.0
+        if faces[FV_KIND, base] == FACE_OPEN:
+            flux += flux_h[base]
+        if faces[FV_KIND, base + line_cells] == FACE_OPEN:
+            flux -= flux_h[base + line_cells]
+        row = sums[first_line + line]
+        row[LINE_CLIPPED] = clipped
+        row[LINE_DEPTH] = total
+        row[LINE_WET] = n_wet
+        row[LINE_FINITE] = 1.0 if finite else 0.0
+        row[LINE_FLUX] = flux
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
@@ -661,6 +752,7 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
     n = depth.shape[0]
     cells = np.zeros((N_FV_CELL_FIELDS, n))
     faces = np.zeros((N_FV_FACE_FIELDS, n + 1))
+    sums = np.zeros((1, N_LINE_SUMS))
     tangential = np.zeros(n)
     floor = np.zeros(n)
     solid = np.zeros(n, dtype=np.uint8)
@@ -700,12 +792,11 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
             break
         accepted = False
         fastest = 0.0
-        flux = 0.0
         for attempt in range(MAX_STEP_ATTEMPTS):
             dt = _steps_to(remaining, dt_cap)
-            fastest, flux = line_faces(depth, velocity, tangential, normal, along, floor, solid,
-                                       cell_width, dt, boundary_left, boundary_right,
-                                       second_order, cells, faces)
+            fastest = line_faces(depth, velocity, tangential, normal, along, floor, solid,
+                                 cell_width, dt, boundary_left, boundary_right, second_order,
+                                 False, n, cells, faces)
             if fastest * dt <= cfl * cell_width * (1.0 + 1e-12):
                 accepted = True
                 break
@@ -720,11 +811,13 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
         if courant > max_courant:
             max_courant = courant
         speed = fastest * (1.0 + STEP_SPEED_MARGIN)
-        inflow += dt * flux
-        clipped, total_depth, n_wet, finite = line_update(
-            depth, velocity, tangential, solid, dt / cell_width, dry_depth, cells, faces, depth,
-            velocity, tangential, 1)
-        if not finite:
+        line_update(depth, velocity, tangential, solid, dt / cell_width, dry_depth, False, n,
+                    cells, faces, depth, velocity, tangential, 0, 0, 1, sums, 0)
+        inflow += dt * sums[0, LINE_FLUX]
+        clipped = sums[0, LINE_CLIPPED]
+        total_depth = sums[0, LINE_DEPTH]
+        n_wet = int(sums[0, LINE_WET])
+        if sums[0, LINE_FINITE] == 0.0:
             status = STATUS_NONFINITE_STATE
             break
         clipped_volume += clipped * cell_width
@@ -750,96 +843,138 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
 # --------------------------------------------------------------------------------------------
 # 2-D: the deck plane, dimensionally split
 # --------------------------------------------------------------------------------------------
+# A sweep runs its lines in batches of about this many cells (separators included): every
+# pass of ``line_faces`` runs once per batch, so a short line costs no more per cell than a
+# long one (called once per line, a pass's some 170 array arguments cost about 5 us per line),
+# and a batch's records (some 60 rows, about 1 MB) stay in one core's cache between the passes.
+# 512 to 4096 measured within the timing noise of each other on 32 x 24 to 256 x 256 decks.
+BATCH_CELLS = 2048
+
+# Rows of a batch's gathered state: depth, normal and tangential velocity, floor elevation, G
+# and f_n.
+BATCH_H, BATCH_UN, BATCH_UT, BATCH_FLOOR, BATCH_NORMAL, BATCH_ALONG = range(6)
+N_BATCH_ROWS = 6
+
+
 @njit(cache=CACHE_FV, error_model="numpy")
-def _line_forcing(count, c, along, position_t, level, h, un, ut, solid, normal_out, along_out):
-    """G and f_n of the ``count`` cells of one line of a sweep with coefficients ``c``; returns
-    False if G <= 0 in a fluid cell."""
+def _gather_lines(first_line, count, c, along, across, level, h, un, ut, floor, solid, batch,
+                  batch_solid, sums):
+    """Lines ``first_line`` ... + ``count`` - 1 of a sweep with coefficients ``c`` laid end to
+    end into the batch rows (``line_faces``' layout), with their G and f_n; each line's
+    LINE_POSITIVE in ``sums``. Returns False if G <= 0 in a fluid cell."""
+    n = h.shape[1]
+    stride = n + 1
     positive = True
-    for k in range(count):
-        f_n, g_normal = _sweep_forcing2d(c, along[k], position_t, level[k] + 0.5 * h[k], un[k],
-                                         ut[k])
-        normal_out[k] = g_normal
-        along_out[k] = f_n
-        positive = positive & ((solid[k] != 0) | (g_normal > 0.0))
+    for line in range(count):
+        source = first_line + line
+        base = line * stride
+        position_t = across[source]
+        line_positive = True
+        for k in range(n):
+            cell = base + k
+            hk = h[source, k]
+            f_n, g_normal = _sweep_forcing2d(c, along[k], position_t,
+                                             level[source, k] + 0.5 * hk, un[source, k],
+                                             ut[source, k])
+            batch[BATCH_H, cell] = hk
+            batch[BATCH_UN, cell] = un[source, k]
+            batch[BATCH_UT, cell] = ut[source, k]
+            batch[BATCH_FLOOR, cell] = floor[source, k]
+            batch[BATCH_NORMAL, cell] = g_normal
+            batch[BATCH_ALONG, cell] = f_n
+            batch_solid[cell] = solid[source, k]
+            line_positive = line_positive & ((solid[source, k] != 0) | (g_normal > 0.0))
+        sums[source, LINE_POSITIVE] = 1.0 if line_positive else 0.0
+        positive = positive and line_positive
+        if line + 1 < count:
+            separator = base + n
+            batch[BATCH_H, separator] = 0.0
+            batch[BATCH_UN, separator] = 0.0
+            batch[BATCH_UT, separator] = 0.0
+            batch[BATCH_FLOOR, separator] = 0.0
+            batch[BATCH_NORMAL, separator] = 1.0
+            batch[BATCH_ALONG, separator] = 0.0
+            batch_solid[separator] = 1
     return positive
 
 
-# Columns of a sweep's per-line sums.
-LINE_CLIPPED, LINE_DEPTH, LINE_WET, LINE_FINITE, LINE_SPEED, LINE_FLUX, LINE_POSITIVE = range(7)
-N_LINE_SUMS = 7
-
-
 @njit(cache=CACHE_FV, error_model="numpy")
-def _sweep_line(line, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl, lo,
-                hi, second_order, dry_depth, transposed, work, cells, faces, out_h, out_un,
-                out_ut, sums):
-    """One line of a sweep, faces and update together (its records stay in the cache): the
-    new state into line ``line`` of the out arrays (same layout) or into their column
-    ``line`` (``transposed``: the other layout), never into the input, so that a step can be
-    redone. A line whose fastest wave exceeds ``cfl`` is not updated (the step is redone)."""
-    n = h.shape[1]
-    n_lines = h.shape[0]
-    row = sums[line]
-    row[LINE_POSITIVE] = 1.0 if _line_forcing(n, c, along, across[line], level[line], h[line],
-                                              un[line], ut[line], solid[line], work[0],
-                                              work[1]) else 0.0
-    if row[LINE_POSITIVE] == 0.0:
+def _sweep_batch(first_line, count, c, along, across, level, h, un, ut, floor, solid, spacing,
+                 dt, cfl, lo, hi, second_order, dry_depth, transposed, batch, batch_solid,
+                 cells, faces, out_h, out_un, out_ut, sums):
+    """Lines ``first_line`` ... + ``count`` - 1 of a sweep, faces and update together (their
+    records stay in the cache): the new state into the same lines of the out arrays (same
+    layout) or into their columns (``transposed``: the other layout), never into the input, so
+    that a step can be redone. A batch with a fastest wave beyond ``cfl`` is not updated (the
+    step is redone)."""
+    n_lines, n = h.shape
+    size = count * (n + 1) - 1
+    if not _gather_lines(first_line, count, c, along, across, level, h, un, ut, floor, solid,
+                         batch, batch_solid, sums):
         return
-    speed, flux = line_faces(h[line], un[line], ut[line], work[0], work[1], floor[line],
-                             solid[line], spacing, dt, lo, hi, second_order, cells, faces)
-    row[LINE_SPEED] = speed
-    row[LINE_FLUX] = flux
+    speed = line_faces(batch[BATCH_H, :size], batch[BATCH_UN, :size], batch[BATCH_UT, :size],
+                       batch[BATCH_NORMAL, :size], batch[BATCH_ALONG, :size],
+                       batch[BATCH_FLOOR, :size], batch_solid[:size], spacing, dt, lo, hi,
+                       second_order, True, n, cells, faces)
+    # The sweep takes the largest over its lines.
+    sums[first_line, LINE_SPEED] = speed
     if speed * dt > cfl * spacing * (1.0 + 1e-12):
         return
     if transposed:
-        # Line ``line`` of this layout is column ``line`` of the other: (n, n_lines).
-        clipped, total, n_wet, finite = line_update(
-            h[line], un[line], ut[line], solid[line], dt / spacing, dry_depth, cells, faces,
-            out_h.reshape(out_h.size)[line:], out_un.reshape(out_un.size)[line:],
-            out_ut.reshape(out_ut.size)[line:], n_lines)
+        # Line l of this layout is column l of the other: (n, n_lines).
+        out_first, line_stride, cell_stride = first_line, 1, n_lines
     else:
-        clipped, total, n_wet, finite = line_update(
-            h[line], un[line], ut[line], solid[line], dt / spacing, dry_depth, cells, faces,
-            out_h[line], out_un[line], out_ut[line], 1)
-    row[LINE_CLIPPED] = clipped
-    row[LINE_DEPTH] = total
-    row[LINE_WET] = n_wet
-    row[LINE_FINITE] = 1.0 if finite else 0.0
+        out_first, line_stride, cell_stride = first_line * n, n, 1
+    line_update(batch[BATCH_H, :size], batch[BATCH_UN, :size], batch[BATCH_UT, :size],
+                batch_solid[:size], dt / spacing, dry_depth, True, n, cells, faces,
+                out_h.reshape(out_h.size), out_un.reshape(out_un.size),
+                out_ut.reshape(out_ut.size), out_first, line_stride, cell_stride, sums,
+                first_line)
+
+
+@njit(cache=CACHE_FV, error_model="numpy")
+def _sweep_chunk(chunk, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl, lo,
+                 hi, second_order, dry_depth, transposed, scratch, out_h, out_un, out_ut):
+    """The batches of chunk ``chunk`` (one per block of the scratch) of a sweep, in order."""
+    batch, batch_solid, cells, faces, sums = scratch
+    n_chunks = batch.shape[0]
+    n_lines, n = h.shape
+    per_batch = _lines_per_batch(n_lines, n)
+    n_batches = (n_lines + per_batch - 1) // per_batch
+    for index in range(chunk * n_batches // n_chunks, (chunk + 1) * n_batches // n_chunks):
+        first_line = index * per_batch
+        _sweep_batch(first_line, min(per_batch, n_lines - first_line), c, along, across, level,
+                     h, un, ut, floor, solid, spacing, dt, cfl, lo, hi, second_order,
+                     dry_depth, transposed, batch[chunk], batch_solid[chunk], cells[chunk],
+                     faces[chunk], out_h, out_un, out_ut, sums)
 
 
 @njit(cache=CACHE_FV, error_model="numpy", parallel=True)
 def _sweep_lines_parallel(c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
                           lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un,
                           out_ut):
-    work, cells, faces, sums = scratch
-    n_blocks = work.shape[0]
-    n_lines = h.shape[0]
-    for block in prange(n_blocks):
-        for line in range(block * n_lines // n_blocks, (block + 1) * n_lines // n_blocks):
-            _sweep_line(line, c, along, across, level, h, un, ut, floor, solid, spacing, dt,
-                        cfl, lo, hi, second_order, dry_depth, transposed, work[block],
-                        cells[block], faces[block], out_h, out_un, out_ut, sums)
+    for chunk in prange(scratch[0].shape[0]):
+        _sweep_chunk(chunk, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
+                     lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un, out_ut)
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
 def _sweep_lines_serial(c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
                         lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un,
                         out_ut):
-    work, cells, faces, sums = scratch
-    for line in range(h.shape[0]):
-        _sweep_line(line, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
-                    lo, hi, second_order, dry_depth, transposed, work[0], cells[0], faces[0],
-                    out_h, out_un, out_ut, sums)
+    for chunk in range(scratch[0].shape[0]):
+        _sweep_chunk(chunk, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl,
+                     lo, hi, second_order, dry_depth, transposed, scratch, out_h, out_un, out_ut)
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
 def _sweep(parallel, c, along, across, level, h, un, ut, floor, solid, spacing, dt, cfl, lo,
            hi, second_order, dry_depth, transposed, scratch, out_h, out_un, out_ut):
-    """One sweep over all lines (``_sweep_line``). Returns (G > 0 in every fluid cell, fastest
+    """One sweep over all lines (``_sweep_batch``). Returns (G > 0 in every fluid cell, fastest
     wave speed, open-end flux, clipped depth, depth sum, wet cells, all finite), the sums taken
     over the lines in line order whatever the threads, so that a run is bit-identical with and
     without ``parallel``."""
-    sums = scratch[3]
+    sums = scratch[4]
     sums[:, :] = 0.0
     if parallel:
         _sweep_lines_parallel(c, along, across, level, h, un, ut, floor, solid, spacing, dt,
@@ -868,11 +1003,22 @@ def _sweep(parallel, c, along, across, level, h, un, ut, floor, solid, spacing, 
 
 
 @njit(cache=CACHE_FV)
-def _fv_scratch2d(n_blocks, n_lines, n):
-    """Per layout: per block of lines (one per thread) the line's forcing, cell and face
-    records; per line its sums."""
-    return (np.zeros((n_blocks, 2, n)), np.zeros((n_blocks, N_FV_CELL_FIELDS, n)),
-            np.zeros((n_blocks, N_FV_FACE_FIELDS, n + 1)), np.zeros((n_lines, N_LINE_SUMS)))
+def _lines_per_batch(n_lines, n):
+    """Lines of n cells in a batch of a sweep (``BATCH_CELLS``)."""
+    return max(1, min(n_lines, BATCH_CELLS // (n + 1)))
+
+
+@njit(cache=CACHE_FV)
+def _fv_scratch2d(n_chunks, n_lines, n):
+    """Per layout: per chunk of batches (one per thread; no more chunks than batches) a batch's
+    gathered state, cell and face records; per line its sums. The batches, and so the result,
+    do not depend on the number of chunks."""
+    per_batch = _lines_per_batch(n_lines, n)
+    n_chunks = max(1, min(n_chunks, (n_lines + per_batch - 1) // per_batch))
+    size = per_batch * (n + 1) - 1
+    return (np.zeros((n_chunks, N_BATCH_ROWS, size)), np.zeros((n_chunks, size), dtype=np.uint8),
+            np.zeros((n_chunks, N_FV_CELL_FIELDS, size)),
+            np.zeros((n_chunks, N_FV_FACE_FIELDS, size + 1)), np.zeros((n_lines, N_LINE_SUMS)))
 
 
 @njit(cache=CACHE_FV, error_model="numpy")
@@ -910,7 +1056,7 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
     spare_hy = np.empty((nx, ny))
     spare_uny = np.empty((nx, ny))
     spare_uty = np.empty((nx, ny))
-    n_blocks = max(1, min(n_blocks, min(nx, ny))) if parallel else 1
+    n_blocks = max(1, n_blocks) if parallel else 1
     scratch_x = _fv_scratch2d(n_blocks, ny, nx)
     scratch_y = _fv_scratch2d(n_blocks, nx, ny)
     coefficients = np.zeros((3, 6))

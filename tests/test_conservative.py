@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 from sloshing import DeckMotion, Glimm1D, Glimm2D, TankMotion
+from sloshing import _kernels as kernels
 from sloshing import _kernels_fv as kfv
 from sloshing.riemann import sample, star_state
 
@@ -399,13 +400,17 @@ def test_periodic_film_with_manning_friction_runs_at_its_terminal_speed():
 
 
 def test_deck_threads_give_bit_identical_results():
-    # parallel=True runs each sweep's lines in blocks over numba's threads; every line is
-    # computed alone and the sums are taken in line order, so the result is the serial one to
-    # the bit (reference: the serial run itself). A 24 m x 12 m deck filled 0.6 m, rolled and
-    # pitched (shorelines move), 4 s.
+    # parallel=True runs each sweep's batches of lines in chunks over numba's threads; the
+    # batches do not depend on the threads, every line is computed as alone (the test below)
+    # and the sums are taken in line order, so the result is the serial one to the bit
+    # (reference: the serial run itself). A 48 m x 24 m deck of 0.5 m cells filled 0.6 m,
+    # rolled and pitched (shorelines move), 4 s; both sweeps have 3 batches.
+    nx, ny = 96, 48
+    assert -(-ny // kfv._lines_per_batch(ny, nx)) >= 3
+    assert -(-nx // kfv._lines_per_batch(nx, ny)) >= 3
     results = []
     for parallel in (False, True):
-        solver = Glimm2D(48, 24, 24.0, 12.0, floor_z=-3.0, parallel=parallel, **CONSERVATIVE)
+        solver = Glimm2D(nx, ny, 48.0, 24.0, floor_z=-3.0, parallel=parallel, **CONSERVATIVE)
         h, u, v = solver.hydrostatic_state(fill_depth=0.6)
 
         def motion(t):
@@ -419,3 +424,60 @@ def test_deck_threads_give_bit_identical_results():
     assert steps0 == steps1 > 30
     assert np.max(np.abs(u0)) > 0.05
     assert np.array_equal(h0, h1) and np.array_equal(u0, u1) and np.array_equal(v0, v1)
+
+
+@pytest.mark.parametrize("boundary", [kernels.BOUNDARY_WALL, kernels.BOUNDARY_OPEN])
+def test_lines_in_a_batch_are_solved_as_alone(boundary):
+    # A deck sweep lays its lines end to end with one solid cell between two of them, so that
+    # every pass runs once per batch (``line_faces``). Reference: each line through the same
+    # kernels on its own; required bit-equal (the same arithmetic per cell), fluxes through the
+    # open ends per line included. Three lines of 7 cells: a dam break, a moving layer with a
+    # dry cell and a solid cell inside, a heeled layer over a floor step.
+    n = 7
+    rng = np.random.default_rng(3)
+    depth = np.array([[1.0, 1.0, 1.0, 0.2, 0.2, 0.2, 0.2],
+                      [0.3, 0.0, 0.4, 0.0, 0.5, 0.5, 0.1],
+                      [0.6, 0.55, 0.5, 0.45, 0.4, 0.35, 0.3]])
+    normal_velocity = rng.uniform(-0.5, 0.5, depth.shape) * (depth > 0)
+    tangential_velocity = rng.uniform(-0.3, 0.3, depth.shape) * (depth > 0)
+    floor = np.zeros(depth.shape)
+    floor[2, 4:] = 0.1
+    solid = np.zeros(depth.shape, dtype=np.uint8)
+    solid[1, 3] = 1
+    normal = np.full(depth.shape, GRAVITY) + np.linspace(-0.2, 0.2, n)
+    along = np.zeros(depth.shape)
+    along[2] = -GRAVITY * math.sin(HEEL_6)
+    spacing, dt = 0.5, 0.02
+
+    def solve(rows, line_cells, h, un, ut, nrm, alg, flr, sol):
+        size = h.shape[0]
+        cells = np.zeros((kfv.N_FV_CELL_FIELDS, size))
+        faces = np.zeros((kfv.N_FV_FACE_FIELDS, size + 1))
+        speed = kfv.line_faces(h, un, ut, nrm, alg, flr, sol, spacing, dt, boundary, boundary,
+                               True, True, line_cells, cells, faces)
+        out = np.zeros((3, rows * line_cells))
+        sums = np.zeros((rows, kfv.N_LINE_SUMS))
+        kfv.line_update(h, un, ut, sol, dt / spacing, 1e-9, True, line_cells, cells, faces,
+                        out[0], out[1], out[2], 0, line_cells, 1, sums, 0)
+        return speed, out.reshape(3, rows, line_cells), sums
+
+    def batched(field, gap):
+        return np.concatenate([np.append(row, gap) for row in field])[:-1]
+
+    speed, out, sums = solve(3, n, batched(depth, 0.0), batched(normal_velocity, 0.0),
+                             batched(tangential_velocity, 0.0), batched(normal, 1.0),
+                             batched(along, 0.0), batched(floor, 0.0),
+                             batched(solid, 1).astype(np.uint8))
+    speeds = []
+    for line in range(3):
+        alone_speed, alone, alone_sums = solve(
+            1, n, depth[line].copy(), normal_velocity[line].copy(),
+            tangential_velocity[line].copy(), normal[line].copy(), along[line].copy(),
+            floor[line].copy(), solid[line].copy())
+        speeds.append(alone_speed)
+        assert np.array_equal(out[:, line], alone[:, 0]), line
+        assert np.array_equal(sums[line], alone_sums[0]), line
+    assert speed == max(speeds)
+    assert np.max(np.abs(out[1])) > 0.1
+    if boundary == kernels.BOUNDARY_OPEN:
+        assert np.count_nonzero(sums[:, kfv.LINE_FLUX]) == 3
