@@ -14,11 +14,19 @@ Columns: grid, time steps, best wall time, ns per cell*step, speed relative to P
 wall time / this row's), volume change of the result relative to the initial volume, and the
 mean |h_Glimm - h_PyClaw| over the cells (m; a check that both solved the same problem).
 
+Table 2, small decks: the cost per cell*step of the two schemes of Glimm2D (one thread) on the
+grids of the coupled runs, where a sweep's lines are short or few: 32 x 24 (the Ro-Ro vehicle
+deck), 2 x 128 and 8 x 128 (decks uniform or nearly so along the ship), 64 x 64. The problem: a
+box of 0.5 m cells, walls, 1 m of water over the quarter x < 0, y < 0 of it (over the half y < 0
+on grids 4 or fewer cells long) and 0.5 m elsewhere, at rest, run to 30 s (the bores reflect
+many times). Columns: steps, best wall time, ns per cell*step, and conservative / random choice.
+
 Timing: PyClaw single-threaded (OMP_NUM_THREADS = 1); time.perf_counter, best of 3 repeats (1
 with --quick) after one untimed warm-up run of each solver, so numba compilation is never timed.
 
-Cost: about two minutes in full (64^2 to 256^2; the work grows as cells^1.5), under 15 s with
---quick (64^2 and 128^2, one repeat). Run by hand from the repository root:
+Cost: about two minutes in full (64^2 to 256^2; the work grows as cells^1.5; table 2 some 5 s),
+under 15 s with --quick (64^2 and 128^2, one repeat; table 2 with one repeat). Run by hand from
+the repository root:
 
     .venv/bin/python benchmarks/bench_dam_break_2d.py            # full
     .venv/bin/python benchmarks/bench_dam_break_2d.py --quick
@@ -50,6 +58,9 @@ RADIUS = 0.5         # m
 DEPTH_INSIDE = 1.0   # m
 DEPTH_OUTSIDE = 0.5  # m
 T_END = 0.6          # s
+SMALL_DECKS = [(32, 24), (2, 128), (8, 128), (64, 64)]
+SMALL_CELL = 0.5     # m
+SMALL_T_END = 30.0   # s
 
 
 def initial_depth(n):
@@ -71,6 +82,29 @@ def time_glimm(n, repeats, parallel, scheme="glimm"):
         if attempt:
             best = min(best, wall)
     return solver.steps, best, h
+
+
+def small_deck_depth(nx, ny):
+    """Table 2's initial depth (module note)."""
+    x = (np.arange(nx) + 0.5 - 0.5 * nx) * SMALL_CELL
+    y = (np.arange(ny) + 0.5 - 0.5 * ny) * SMALL_CELL
+    deep = (y[None, :] < 0.0) & ((x[:, None] < 0.0) | (nx <= 4))
+    return np.where(deep, DEPTH_INSIDE, DEPTH_OUTSIDE)
+
+
+def time_small_deck(nx, ny, scheme, repeats):
+    """(steps, best wall s) of Glimm2D with ``scheme`` on table 2's problem, one thread."""
+    h0 = small_deck_depth(nx, ny)
+    zeros = np.zeros_like(h0)
+    best = math.inf
+    for attempt in range(repeats + 1):                  # the first is the untimed warm-up
+        solver = Glimm2D(nx, ny, nx * SMALL_CELL, ny * SMALL_CELL, g=GRAVITY, scheme=scheme)
+        start = time.perf_counter()
+        solver.run(h0, zeros, zeros, SMALL_T_END)
+        wall = time.perf_counter() - start
+        if attempt:
+            best = min(best, wall)
+    return solver.steps, best
 
 
 def new_pyclaw_controller(pyclaw, riemann, n):
@@ -156,6 +190,21 @@ def main(argv=None):
                  "Glimm2D step is two sweeps, as is a split PyClaw step.",
                  "dV/V0 = volume change at the end; mean |dh| = mean over the cells of "
                  "|h_Glimm2D - h_PyClaw| at the end (the bores' positions, a cell or two)."])
+    small_repeats = 1 if args.quick else 5
+    small_rows = []
+    for nx, ny in SMALL_DECKS:
+        cost = {}
+        for scheme in SCHEMES:
+            steps, wall = time_small_deck(nx, ny, scheme, small_repeats)
+            cost[scheme] = wall / (steps * nx * ny) * 1e9
+            small_rows.append([f"Glimm2D {scheme}, 1 thread", f"{nx} x {ny}", steps,
+                               f"{wall:.3f}", f"{cost[scheme]:.1f}", ""])
+        small_rows[-1][-1] = f"{cost['conservative'] / cost['glimm']:.2f}"
+    print_table(f"Small decks, best of {small_repeats}",
+                ["solver", "grid", "steps", "wall s", "ns/cell*step", "conservative/glimm"],
+                small_rows,
+                ["conservative/glimm = the conservative scheme's ns per cell*step over the "
+                 "random choice's on the same grid."])
     print(f"\ntotal benchmark time {time.perf_counter() - started:.1f} s")
 
 
