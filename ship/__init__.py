@@ -3,7 +3,7 @@
 Knows nothing about water inside the ship: the coupling hands it a force and moment each step.
 
 * ``PrismaticHull``: exact large-angle hydrostatics of a constant section;
-* ``StationHull``, ``read_offsets``, ``builtin_hull``: hulls from offsets (sections at stations),
+* ``StationHull``, ``read_offsets``, ``builtin_hull``, ``builtin_hulls``: hulls from offsets (sections at stations),
   exact large-angle hydrostatics with free trim and sinkage; ``Hydrostatics``: upright particulars;
 * ``GZCurve``, ``RollModel``, ``simulate_roll``: the 1-DOF nonlinear roll equation;
 * ``ShipModel``, ``ShipIntegrator``, ``simulate_ship``: sway-heave-roll about G;
@@ -16,7 +16,8 @@ Knows nothing about water inside the ship: the coupling hands it a force and mom
 from .decay import DecayAnalysis, DecayError, analyse_decay
 from .dynamics import ShipHistory, ShipIntegrator, ShipModel, ShipState, simulate_ship
 from .hull import HullError, Hydrostatics, PrismaticHull
-from .offsets import StationHull, builtin_hull, read_offsets
+from .catalogue import builtin_hull, builtin_hulls
+from .offsets import StationHull, read_offsets
 from .response import HarmonicFit, RAOPoint, harmonic_response, rao_point
 from .roll import GZCurve, RollHistory, RollModel, simulate_roll
 from .waves import (ExcitationTable, FroudeKrylovExcitation, Sea, WaveError, WaveForcing,
@@ -26,5 +27,5 @@ __all__ = ["DecayAnalysis", "DecayError", "ExcitationTable", "FroudeKrylovExcita
            "GZCurve", "HarmonicFit", "HullError", "Hydrostatics", "PrismaticHull", "RAOPoint",
            "RollHistory", "RollModel", "Sea", "ShipHistory", "ShipIntegrator", "ShipModel",
            "ShipState", "StationHull", "WaveError", "WaveForcing", "analyse_decay",
-           "builtin_hull", "froude_krylov_section", "harmonic_response", "jonswap_spectrum",
+           "builtin_hull", "builtin_hulls", "froude_krylov_section", "harmonic_response", "jonswap_spectrum",
            "rao_point", "read_offsets", "simulate_roll", "simulate_ship", "wavenumber"]

@@ -55,7 +55,7 @@ import sys
 
 import numpy as np
 
-from .hull import HullError
+from .hydrostatics import HullError
 from .radiation import _wetted_contour
 
 log = logging.getLogger(__name__)

@@ -41,7 +41,7 @@ import numpy as np
 
 from ._checks import finite_positive
 from ._kernels import stations_submerged, submerged_section
-from .hull import HullError
+from .hydrostatics import HullError
 from .integrate import rk4_step, step_count
 from .memory import MemoryConvolution
 from .roll import GZCurve, capsize_status

@@ -83,7 +83,7 @@ from scipy.integrate import simpson
 from scipy.interpolate import CubicSpline
 from scipy.special import sici
 
-from .hull import HullError
+from .hydrostatics import HullError
 
 log = logging.getLogger(__name__)
 

@@ -66,7 +66,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ._kernels import submerged_section
-from .hull import HullError, Hydrostatics, PrismaticHull, waterline_chords
+from .hydrostatics import HullError, Hydrostatics, waterline_chords
 
 __all__ = ["FloatingPosition", "Hydrostatics", "StationHull", "builtin_hull", "builtin_hulls",
            "read_offsets", "wigley_hull", "write_offsets"]
@@ -825,46 +825,6 @@ def wigley_hull(length=100.0, breadth=10.0, draft=6.25, depth=10.0, stations=21,
         starboard = [(-half, depth)] + [(-half * f, zk) for f, zk in zip(shape[:0:-1], z[:0:-1])]
         sections.append(np.array(port + starboard))
     return StationHull(x, sections, name="wigley", rule=rule)
-
-
-def _box_barge():
-    """The box-flooding case's barge: 40 m x 12 m x 5 m, square bilges (two identical
-    stations at +-20 m: exact)."""
-    return PrismaticHull.box(length=40.0, breadth=12.0, depth=5.0).as_stations(name="box-barge")
-
-
-def _dekat_tanker():
-    from .seed_hulls import dekat_tanker_hull
-    return dekat_tanker_hull()
-
-
-def _vassalos_roro():
-    from .seed_hulls import vassalos_roro_hull
-    return vassalos_roro_hull()
-
-
-# name -> factory (no arguments, returns a StationHull): a fixed table, no run-time registry.
-_BUILTIN = {
-    "wigley": wigley_hull,
-    "box-barge": _box_barge,
-    "dekat-tanker": _dekat_tanker,
-    "vassalos-roro": _vassalos_roro,
-}
-
-
-def builtin_hulls():
-    """The registered built-in hull names, sorted."""
-    return sorted(_BUILTIN)
-
-
-def builtin_hull(name):
-    """A built-in hull by name (a new object each call): see ``builtin_hulls()``."""
-    try:
-        factory = _BUILTIN[name]
-    except (KeyError, TypeError):
-        raise HullError(f"builtin hull = {name!r}: unknown, known are "
-                        f"{', '.join(builtin_hulls())}") from None
-    return factory()
 
 
 # ---- helpers ----------------------------------------------------------------------------------

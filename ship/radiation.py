@@ -43,7 +43,7 @@ from scipy.special import exp1
 
 from ._checks import finite_positive
 from ._kernels import clip_below
-from .hull import HullError
+from .hydrostatics import HullError
 
 log = logging.getLogger(__name__)
 

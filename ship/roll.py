@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from .hull import HullError
+from .hydrostatics import HullError
 from .integrate import rk4_step, step_count
 
 

@@ -24,12 +24,13 @@ at the perpendiculars):
 The two parameters solved for are listed per ship in ``ASSUMPTIONS`` (the others are chosen).
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import fsolve
+from scipy.optimize import brentq, fsolve
 
 from ._kernels import submerged_section
+from .offsets import StationHull
 
 RHO_SEA = 1025.0
 END_BREADTH_FRACTION = 0.004
@@ -104,8 +105,6 @@ def design_hydrostatics(x, sections, draft):
 def solve_form(base, unknowns, volume, metacentre):
     """``base`` with the two FormParameters fields ``unknowns`` set so that the offsets meet
     ``volume`` (m3) and KM = ``metacentre`` (m) at the design draft."""
-    from dataclasses import replace
-
     def residual(values):
         form = replace(base, **dict(zip(unknowns, values)))
         v, kb, bm, _ = design_hydrostatics(*form_offsets(form), base.draft)
@@ -150,7 +149,6 @@ def roro_damaged_waterline(hull):
     hull's volume below it less the hold box's (full breadth, from the double bottom to the
     waterline) equals the intact volume at the published draft. The seed's scenario (1) puts
     the same water, about 4,000 t, into the intact hold; this gives 4,041 t."""
-    from scipy.optimize import brentq
     p, hold = RORO_PUBLISHED, RORO_LOWER_HOLD
     area = (hold["x_max"] - hold["x_min"]) * p["breadth"]
     intact = hull.hydrostatics(p["draft"]).volume
@@ -223,7 +221,6 @@ def roro_assumptions(form, vehicle_deck):
 def dekat_tanker_hull():
     """The de Kat tanker's equivalent hull (``ship.builtin_hull("dekat-tanker")``); its
     ``assumptions`` list the source of every number."""
-    from .offsets import StationHull
     form = dekat_tanker_form()
     return StationHull(*form_offsets(form), name="dekat-tanker",
                        assumptions=dekat_assumptions(form))
@@ -232,7 +229,6 @@ def dekat_tanker_hull():
 def vassalos_roro_hull():
     """The numerical Ro-Ro's equivalent hull (``ship.builtin_hull("vassalos-roro")``); its
     vehicle deck lies ``roro_vehicle_deck(hull)`` m above the keel."""
-    from .offsets import StationHull
     form = vassalos_roro_form()
     offsets = form_offsets(form)
     deck = roro_vehicle_deck(StationHull(*offsets, name="vassalos-roro"))

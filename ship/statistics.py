@@ -24,7 +24,7 @@ Conventions (stated because they differ between texts):
   its peak), NaN elsewhere: outside that band the ratio divides leakage by leakage.
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.signal import welch
@@ -142,7 +142,6 @@ def response_statistics(time, signal, wave, name="", units="", wave_units="m",
 
 def with_rao(response, wave, significant=SIGNIFICANT_FRACTION):
     """``response`` with its RAO estimate against ``wave`` (statistics of one window)."""
-    from dataclasses import replace
     if response.omega.shape != wave.omega.shape or not np.allclose(response.omega, wave.omega):
         raise ValueError("the response and wave statistics must share their frequencies (same "
                          "window, sampling and segment length)")

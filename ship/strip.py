@@ -59,7 +59,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .dynamics import HEAVE, ROLL, SWAY, ShipModel, damped_roll_period
-from .hull import HullError
+from .hydrostatics import HullError
 from .memory import RadiationMemory
 from .memory import memory_frequencies as default_memory_frequencies
 from .strip_stations import hull_hydrodynamics, hull_key, hull_waterline_beam

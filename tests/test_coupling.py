@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
-from coupling.dynamics.fluids import Tank, make_fluid
+from coupling.dynamics.fluids import Tank
+from coupling.dynamics.ladder import make_fluid
 from ship import PrismaticHull, ShipModel, ShipState, simulate_ship
 
 G = 9.81

@@ -9,7 +9,8 @@ import pytest
 
 from conftest import DEKAT_4M_CASE
 from coupling.app.cases import CaseError, FluidCase, parse_case, with_overrides
-from coupling.dynamics.fluids import SweWater, Tank, make_fluid
+from coupling.dynamics.fluids import SweWater, Tank
+from coupling.dynamics.ladder import make_fluid
 from coupling.app.scenario import fluids_for, prepare
 from sloshing.glimm1d import DEFAULT_CFL
 

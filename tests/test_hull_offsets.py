@@ -10,7 +10,8 @@ from coupling.flooding.geometry import box_water
 from ship import (HullError, Hydrostatics, PrismaticHull, StationHull, builtin_hull,
                   read_offsets)
 from ship import offsets
-from ship.offsets import builtin_hulls, wigley_hull, write_offsets
+from ship.catalogue import builtin_hulls
+from ship.offsets import wigley_hull, write_offsets
 
 RHO = 1025.0
 

@@ -360,7 +360,8 @@ def test_coupled_predictor_corrector_stays_second_order_with_memory(memory_ship,
     # measured 3.96 and 4.16, more than 3.5 required. (The trapezoid convolution is second
     # order itself.)
     from coupling.dynamics.coupled import CoupledShip, simulate_coupled
-    from coupling.dynamics.fluids import Tank, make_fluid
+    from coupling.dynamics.fluids import Tank
+    from coupling.dynamics.ladder import make_fluid
     tank = Tank(breadth=31.76, length=82.5, height=20.87, floor_z=-4.8, fill_depth=16.0)
     model = dataclasses.replace(memory_ship.model, draft=hull.draft(MASS + tank.mass))
     runs = {}

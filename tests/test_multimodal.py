@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from coupling.dynamics.fluids import FrozenWater, Tank, impulsive_roll_inertia, make_fluid
+from coupling.dynamics.fluids import FrozenWater, Tank, impulsive_roll_inertia
+from coupling.dynamics.ladder import make_fluid
 from sloshing import TankMotion
 
 G = 9.81

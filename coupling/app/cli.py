@@ -610,7 +610,7 @@ def _validate(args):
 def _hull(args):
     """``hull NAME``: a built-in hull (its name wins), else a case (built-in or TOML file)."""
     import numpy as np
-    from ship.offsets import builtin_hulls
+    from ship import builtin_hulls
     from coupling.app.hull_report import (CaseReportError, case_lines, case_report,
                                           hull_report, plot_case_report, plot_report,
                                           report_lines)

@@ -33,7 +33,8 @@ from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWri
 from coupling.app.cases import SEA_NAME, CaseError, case_hull, own_mass_and_kg, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
-from coupling.dynamics.fluids import Tank, make_fluid
+from coupling.dynamics.fluids import Tank
+from coupling.dynamics.ladder import make_fluid
 from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
 from coupling.flooding import (SEA, BoxCompartment, DeckCompartment, FloodingGraph, FloodWater,
                                Opening, Pose, Shape, SweCompartment)

@@ -555,14 +555,3 @@ class OscillatorWater(SlidingMassWater):
         moment = y1 * force_z - self.slosh_z * force_y
         earth_y, earth_z = ship_to_earth(motion.roll, force_y, force_z)
         return fixed + np.array([earth_y, earth_z, moment])
-
-
-def make_fluid(model, tank, g=9.81, **options):
-    """The fluid model named ``model`` (one of FLUID_MODELS) for ``tank``."""
-    from coupling.dynamics.multimodal import MultimodalWater    # it imports this module
-    classes = {"frozen": FrozenWater, "quasi-static": QuasiStaticWater,
-               "oscillator": OscillatorWater, "multimodal": MultimodalWater,
-               "swe1d": SweWater, "swe2d": DeckWater}
-    if model not in classes:
-        raise ValueError(f"fluid model {model!r}: must be one of {', '.join(FLUID_MODELS)}")
-    return classes[model](tank, g, **options)
