@@ -6,6 +6,12 @@ import numpy as np
 
 from . import _kernels as k
 
+# The apparent acceleration in the tank, for the fluid models outside this package that
+# evaluate it as the solvers do (the compiled kernels themselves, not copies): the number of its
+# terms (``ForcingTerms``), its value at a point and its affine coefficients at one instant.
+N_TERMS = k.N_TERMS
+apparent_acceleration = k.apparent_acceleration
+forcing_coefficients = k.forcing_coefficients
 
 # Units of the fields of the motion records, for their messages.
 _MOTION_UNITS = {"roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2", "pitch": "rad",

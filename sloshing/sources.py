@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._kernels import correct_volume
+
 
 @dataclass(frozen=True)
 class CellSources:
@@ -123,7 +125,6 @@ def lower_level(depth, velocities, cell_size, volume):
     after all. ``depth`` and ``velocities`` (a tuple of arrays shaped like it) are not changed;
     ``cell_size`` as for the rates (cell width in 1-D, m, with volumes per metre; cell area in
     2-D). Returns (depth, velocities, volume removed)."""
-    from ._kernels import correct_volume
     flat = np.array(depth, dtype=float).ravel()
     before = float(np.sum(flat)) * cell_size
     scratch = np.zeros_like(flat)

@@ -62,9 +62,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ship import HullError, PrismaticHull, StationHull, builtin_hull, read_offsets
+from ship.dekat import BILGE_DECREMENT_N_PER_DEG, PUBLISHED
+from ship.waves import jonswap_peak_period
 from sloshing.glimm1d import DEFAULT_CFL, SCHEMES
 
 from coupling.dynamics.fluids import FLUID_MODELS
+from coupling.flooding.openings import PLANES, SHAPES, OpeningError, Shape
 
 
 MAX_DECK_CELLS = 1_000_000          # swe2d grid, cells_x * cells_y
@@ -79,8 +83,6 @@ class CaseError(ValueError):
 
 def _dekat_ship():
     """The built-in de Kat tanker's ship keys, from ship.dekat (one place for its numbers)."""
-    from ship import builtin_hull
-    from ship.dekat import BILGE_DECREMENT_N_PER_DEG, PUBLISHED
     # The equivalent hull on the published Lpp (ship.seed_hulls: meets Delta, T, B, D and GM
     # 9.50 m at KG 10.0 m), with radiation memory; the 261.8 m box of earlier releases stays
     # reachable as hull = "" with length_m = 261.8 (docs/ship-model.md).
@@ -657,7 +659,6 @@ _COMPARTMENT_RANGE = {"x": ("x_min_m", "x_max_m"), "y": ("y_min_m", "y_max_m"),
 
 
 def _validate_opening(where, o, compartments, to_sea, ship):
-    from coupling.flooding.openings import PLANES, SHAPES, OpeningError, Shape
     if o.plane not in PLANES:
         raise CaseError(f"{where}.plane = {o.plane!r}: must be one of {', '.join(PLANES)}")
     if o.shape not in SHAPES:
@@ -733,7 +734,6 @@ def own_mass_and_kg(case):
 
 def hull_of(name):
     """The hull a ``ship.hull`` value names: a built-in hull or an offsets file."""
-    from ship import HullError, builtin_hull, read_offsets
     if not isinstance(name, str):
         raise CaseError(f"ship.hull = {name!r}: must be a string (a built-in hull or a file)")
     try:
@@ -746,7 +746,6 @@ def hull_of(name):
 
 def _inline_hull(stations, name):
     """The StationHull of ``[[ship.stations]]`` (a list of {x_m, y_m, z_m} tables)."""
-    from ship import HullError, StationHull
     try:
         return StationHull.from_table(stations, name=name, where="ship")
     except HullError as error:
@@ -756,7 +755,6 @@ def _inline_hull(stations, name):
 def case_hull(case):
     """The hull of a case: given inline (``[[ship.stations]]``), named by ``ship.hull`` (built-in
     or offsets file), or the box of ``ship.length_m`` x ``breadth_m`` x ``depth_m``."""
-    from ship import PrismaticHull
     s = case.ship
     if case.hull_stations:
         return _inline_hull([asdict(station) for station in case.hull_stations], case.name)
@@ -857,7 +855,6 @@ def _zero_crossing_resolved(waves):
     resolved case holds the peak period."""
     if not isinstance(waves, dict) or "zero_crossing_period_s" not in waves:
         return waves
-    from ship.waves import jonswap_peak_period
     waves = dict(waves)
     tz = waves.pop("zero_crossing_period_s")
     if "peak_period_s" in waves:

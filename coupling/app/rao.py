@@ -15,7 +15,8 @@ from functools import partial
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from ship import Sea, ShipState, WaveForcing, harmonic_response, rao_point as normalise
+from ship import (GZCurve, RollModel, Sea, ShipState, WaveForcing, harmonic_response,
+                  rao_point as normalise, simulate_roll)
 
 from coupling.results.archive import RAO_VARIABLES, Variable
 from coupling.app.cases import parse_case, with_overrides
@@ -151,7 +152,6 @@ def linear_roll_point(period, inertia, damping, stiffness, moment, time_step=0.0
     """Reference point function: the linear 1-DOF roll (I + A) phi_dd + B phi_d + C phi =
     M cos(omega t) (SI units) run in the time domain until steady; checks the sweep machinery
     against the frequency-domain solution."""
-    from ship import GZCurve, RollModel, simulate_roll
     heel = np.linspace(0.0, 1.0, 11)
     displacement, g = 1e5, 9.81
     # A linear GZ = GM phi with Delta g GM = C.

@@ -26,12 +26,14 @@ from ship import Sea, ShipState, WaveForcing, analyse_decay
 from ship.statistics import (SIGNIFICANT_FRACTION, TRANSIENT_FRACTION, TRANSIENT_PERIODS,
                              response_statistics)
 from ship.strip import strip_theory_ship
+from ship.dekat import assumption_lines
+from ship.integrate import step_count
 from sloshing import Glimm1D, Glimm2D
 
 from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels,
                                       Snapshots, Variable, abandon_status)
 from coupling.app.cases import SEA_NAME, CaseError, case_hull, own_mass_and_kg, with_overrides
-from coupling.dynamics.coupled import CoupledShip, simulate_coupled, tank_motion
+from coupling.dynamics.coupled import CoupledHistory, CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.dynamics.fluids import Tank
 from coupling.dynamics.ladder import make_fluid
@@ -158,7 +160,6 @@ def ship_description(prepared):
         return (f"ship held fixed upright at rest, the sea at "
                 f"{prepared.case.flooding.sea_level_above_keel_m:g} m above the keel (a "
                 "flooding rig: no ship dynamics)")
-    from ship.dekat import assumption_lines
     hull_lines = list(getattr(prepared.strip.model.hull, "assumptions", ()))
     return "\n".join(hull_lines + assumption_lines(prepared.strip, prepared.case.ship.builtin))
 
@@ -645,8 +646,6 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
     """Flooding alone, the ship held upright at rest (``flooding.ship_motion = "fixed"``): the
     reference point O on the keel at the centre line, the calm sea at
     ``sea_level_above_keel_m``; the water's loads (about O) are recorded, not applied."""
-    from ship.integrate import step_count
-    from coupling.dynamics.coupled import CoupledHistory
     attributes = {**attributes, "ship_model": ship_description(prepare(case))}
     writer, _ = _open_archive(case, output, attributes, 0.0, waves=sea is not None)
     try:

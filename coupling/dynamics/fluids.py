@@ -30,7 +30,7 @@ import numpy as np
 from ship import PrismaticHull
 from ship.integrate import rk4_step
 from sloshing import Glimm1D, Glimm2D, TankMotion
-from sloshing._kernels import N_TERMS, apparent_acceleration
+from sloshing.motion import N_TERMS, apparent_acceleration
 from sloshing.glimm1d import DEFAULT_CFL
 
 from coupling.dynamics.forced_tank import linear_first_mode_period

@@ -79,7 +79,7 @@ import numpy as np
 
 from ship.integrate import rk4_step
 from sloshing import TankMotion
-from sloshing._kernels import forcing_coefficients
+from sloshing.motion import forcing_coefficients
 
 from coupling.dynamics.fluids import (ALL_TERMS, SlidingMassWater, impulsive_roll_inertia,
                                       ship_to_earth)

@@ -19,10 +19,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from ship._kernels import submerged_section
+from ship.boxes import box_level, box_water, earth_height, submerged_section
 from sloshing.glimm1d import SCHEMES
+from sloshing import DeckMotion, TankMotion
+from sloshing.sources import CellSources, footprint_weights, lower_level
 
-from .geometry import box_level, box_water, earth_height
+from coupling.dynamics.fluids import DeckWater, SweWater, Tank, ship_to_earth
+
 
 
 class CompartmentError(ValueError):
@@ -189,7 +192,6 @@ class SweCompartment(BoxCompartment):
         super().__post_init__()
         self._check_cells("cells", self.cells)
         self._check_scheme()
-        from coupling.dynamics.fluids import SweWater
         object.__setattr__(self, "water", SweWater(self._tank(), n_cells=int(self.cells),
                                                    scheme=self.scheme))
         object.__setattr__(self, "_footprints", {})
@@ -206,7 +208,6 @@ class SweCompartment(BoxCompartment):
                                    f"be one of {', '.join(SCHEMES)}")
 
     def _tank(self):
-        from coupling.dynamics.fluids import Tank
         return Tank(breadth=self.breadth, length=self.length, height=self.height,
                     floor_z=self.floor, fill_depth=self.depth_upright(self.initial_volume),
                     center_y=0.5 * (self.y_min + self.y_max))
@@ -288,7 +289,6 @@ class SweCompartment(BoxCompartment):
         return (x - half_u, x + half_u), (y - half_v, y + half_v)    # horizontal: u x, v y
 
     def _footprint(self, opening):
-        from sloshing.sources import footprint_weights
         wall = self.wall_of(opening)
         if wall in ("y_min", "y_max"):
             return np.array([0 if wall == "y_min" else int(self.cells) - 1]), np.array([1.0])
@@ -326,7 +326,6 @@ class SweCompartment(BoxCompartment):
         (u, v)). ``trim`` (rad, held): one cross-section has no along-ship direction and
         ignores it; a deck grid takes it as a steady pitch. Returns (new state, volume each
         group passed, m3, + in)."""
-        from sloshing.sources import CellSources
         sources = CellSources.of(
             (*self.footprint(opening), flow / self._per_length, velocity)
             for opening, flow, velocity in groups)
@@ -343,7 +342,6 @@ class SweCompartment(BoxCompartment):
         """(``state`` with ``volume`` m3 taken away by a uniform lowering of the level over its
         wet cells, the volume taken m3): water an opening delivered that its other side could
         not give after all (``sloshing.sources.lower_level``)."""
-        from sloshing.sources import lower_level
         depth, *velocities = state
         cell_size = self.water.column_area / self._per_length
         depth, velocities, removed = lower_level(depth, velocities, cell_size,
@@ -374,7 +372,6 @@ class DeckCompartment(SweCompartment):
         self._check_cells("cells", self.cells)
         self._check_cells("cells_x", self.cells_x)
         self._check_scheme()
-        from coupling.dynamics.fluids import DeckWater
         water = DeckWater(self._tank(), n_cells_x=int(self.cells_x), n_cells_y=int(self.cells),
                           center_x=0.5 * (self.x_min + self.x_max), scheme=self.scheme)
         object.__setattr__(self, "water", water)
@@ -395,7 +392,6 @@ class DeckCompartment(SweCompartment):
         return self.x_min + self.length * np.arange(int(self.cells_x) + 1) / int(self.cells_x)
 
     def _footprint(self, opening):
-        from sloshing.sources import footprint_weights
         wall = self.wall_of(opening)
         (x_low, x_high), (y_low, y_high) = self._spans(opening)
         nx, ny = int(self.cells_x), int(self.cells)
@@ -425,7 +421,6 @@ class DeckCompartment(SweCompartment):
         if trim == 0.0:
             return motion
         from dataclasses import replace as with_fields
-        from sloshing import DeckMotion
 
         def pitched(t):
             m = motion(t) if callable(motion) else motion
@@ -440,7 +435,6 @@ class DeckCompartment(SweCompartment):
                 "x_max": (-speed, 0.0)}.get(self.wall_of(opening), (0.0, 0.0))
 
     def loads_of(self, state, motion):
-        from coupling.dynamics.fluids import ship_to_earth
         loads = self.solver.loads(*state, motion)
         earth_y, earth_z = ship_to_earth(motion.roll, loads.force_y, loads.force_z)
         return np.array([earth_y, earth_z, loads.roll_moment])
@@ -454,5 +448,4 @@ def is_shallow_water(compartment):
 
 
 def _tank_motion(roll):
-    from sloshing import TankMotion
     return TankMotion(roll=roll)

@@ -23,6 +23,9 @@ from functools import partial
 
 import numpy as np
 
+from ship.roll import weather_criterion_roll_period
+from sloshing import SloshingError
+
 from coupling.results.archive import Variable
 
 from .outcomes import OUTCOME_ATTRIBUTES
@@ -65,7 +68,6 @@ def case_at_kg(case, kg):
     formula keeps the radius of gyration in proportion to the breadth, where the case's own
     period held fixed would give the stiffer ship a larger roll inertia."""
     from coupling.app.cases import case_hull, own_mass_and_kg, with_overrides
-    from ship.roll import weather_criterion_roll_period
     case = with_overrides(case, ship__vcg_m=float(kg))
     hull = case_hull(case)
     mass, vcg = own_mass_and_kg(case)
@@ -90,7 +92,6 @@ def survival_point(case_toml, duration, point):
     case = realisation_case(parse_case(case_toml, "survival case"), significant_height, seed,
                             duration)
     row = {"significant_height_m": float(significant_height), "seed": int(seed)}
-    from sloshing import SloshingError
     try:
         result = run_scenario(case, output=None)
     except (CaseError, ValueError, ArithmeticError, SloshingError) as error:

@@ -27,6 +27,7 @@ from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, linear_first_mode_
 from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
 from coupling.app.scenario import amplitude_after_cycles, run_decay
 from coupling.app.sweep import run_sweep
+from coupling.validation.figures import decay_figure, rao_figure, ship_description, sloshing_figure
 
 logger = logging.getLogger(__name__)
 
@@ -292,8 +293,6 @@ def sloshing_checks(rows):
 # ---- everything -----------------------------------------------------------------------------
 def validate(folder, quick=False, workers=None):
     """Run the suite into ``folder``, write the figures, return the list of Checks."""
-    from coupling.validation.figures import (decay_figure, rao_figure, ship_description,
-                                             sloshing_figure)
     folder = Path(folder)
     if quick:
         decays = run_decays(folder / "decays", QUICK_DECAY_RUNS, duration=60.0)
