@@ -2,7 +2,7 @@
 ``[[compartments]].scheme`` for flooded compartments and decks) and the trust check that holds
 each scheme to its own rule (coupling/dynamics/trust.py).
 
-References: the case layout's documented defaults (coupling/app/cases.py, docs/model-ladder.md,
+References: the case layout's documented defaults (coupling/case/, docs/model-ladder.md,
 docs/flooding.md: tanks "glimm", compartments "conservative"); the scheme names of
 ``sloshing.glimm1d.SCHEMES``; the trust rules as documented (docs/archives.md): a Glimm body's
 net correction above ``VOLUME_CORRECTION_LIMIT`` (5 %) of the Glimm water, a conservative body's

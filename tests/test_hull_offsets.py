@@ -352,7 +352,7 @@ def test_prismatic_hull_hydrostatics_and_gz_signatures():
 
 
 def test_box_barge_is_the_box_flooding_barge():
-    # Reference: coupling/app/cases/box-flooding.toml: 40 x 12 x 5 m, 984 t floats at T = 2.0 m
+    # Reference: coupling/case/builtin/box-flooding.toml: 40 x 12 x 5 m, 984 t floats at T = 2.0 m
     # with GM 4.5 m at KG 2.5 m (box: KB = 1, BM = B^2 / (12 T) = 6). Exact: rel 1e-12.
     hull = builtin_hull("box-barge")
     assert isinstance(hull, StationHull) and hull.name == "box-barge"

@@ -14,7 +14,7 @@ from ship import HullError, WaveError
 from sloshing import SloshingError
 
 from coupling.results.archive import ArchiveError
-from coupling.app.cases import CaseError, builtin_cases, load_case, with_overrides
+from coupling.case import CaseError, builtin_cases, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.app.sweep import SweepError
 from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, forced_roll_run,
@@ -497,7 +497,7 @@ def _rao(args):
     if args.wave_height is not None and not args.wave_height > 0:
         raise InputError(f"--wave-height = {args.wave_height:g} m: must be > 0")
     case = load_case(args.case)
-    from coupling.app.cases import BREAKING_STEEPNESS, breaking_period, steepness
+    from coupling.case import BREAKING_STEEPNESS, breaking_period, steepness
     height = case.waves.height_m if args.wave_height is None else args.wave_height
     if steepness(height, min(periods)) > BREAKING_STEEPNESS:
         raise InputError(f"--periods = {args.periods!r}: at {min(periods):g} s the {height:g} m "

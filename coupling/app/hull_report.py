@@ -17,7 +17,7 @@ from ship import builtin_hull
 from ship.seed_hulls import DESIGN_CONDITIONS
 
 from coupling.flooding.geometry import box_level, box_water
-from coupling.app.cases import case_hull, own_mass_and_kg
+from coupling.case import case_hull, own_mass_and_kg
 
 logger = logging.getLogger(__name__)
 

@@ -19,7 +19,7 @@ from ship import (GZCurve, RollModel, Sea, ShipState, WaveForcing, harmonic_resp
                   rao_point as normalise, simulate_roll)
 
 from coupling.results.archive import RAO_VARIABLES, Variable
-from coupling.app.cases import parse_case, with_overrides
+from coupling.case import parse_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
 from coupling.app.scenario import fluids_for, prepare
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies

@@ -32,7 +32,7 @@ from sloshing import Glimm1D, Glimm2D
 
 from coupling.results.archive import (TIME_DIMENSION, TIME_VARIABLES, ArchiveWriter, Axis, Labels,
                                       Snapshots, Variable, abandon_status)
-from coupling.app.cases import SEA_NAME, CaseError, case_hull, own_mass_and_kg, with_overrides
+from coupling.case import SEA_NAME, CaseError, case_hull, own_mass_and_kg, with_overrides
 from coupling.dynamics.coupled import CoupledHistory, CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.dynamics.fluids import Tank

@@ -21,7 +21,7 @@ from matplotlib.artist import Artist  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
 from coupling.results.archive import read_archive  # noqa: E402
-from coupling.app.cases import parse_case  # noqa: E402
+from coupling.case import parse_case  # noqa: E402
 
 SUFFIXES = (".gif", ".mp4")
 DPI = 80                      # 640 x 640 pixel frames

@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 
 from ship.statistics import record_statistics  # noqa: E402
 
-from coupling.app.cases import CaseError, parse_case  # noqa: E402
+from coupling.case import CaseError, parse_case  # noqa: E402
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
 
 

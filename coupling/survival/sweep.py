@@ -26,6 +26,7 @@ import numpy as np
 from ship.roll import weather_criterion_roll_period
 from sloshing import SloshingError
 
+from coupling.case import CaseError, case_hull, own_mass_and_kg, parse_case, with_overrides
 from coupling.results.archive import Variable
 
 from .outcomes import OUTCOME_ATTRIBUTES
@@ -67,7 +68,6 @@ def case_at_kg(case, kg):
     (``ship.roll.weather_criterion_roll_period``, as the built-in Ro-Ro cases take it): the same
     formula keeps the radius of gyration in proportion to the breadth, where the case's own
     period held fixed would give the stiffer ship a larger roll inertia."""
-    from coupling.app.cases import case_hull, own_mass_and_kg, with_overrides
     case = with_overrides(case, ship__vcg_m=float(kg))
     hull = case_hull(case)
     mass, vcg = own_mass_and_kg(case)
@@ -79,14 +79,12 @@ def case_at_kg(case, kg):
 
 def realisation_case(case, significant_height, seed, duration):
     """The case of one realisation: the sea's height and seed, the run's duration set."""
-    from coupling.app.cases import with_overrides
     return with_overrides(case, waves__significant_height_m=float(significant_height),
                           waves__seed=int(seed), run__duration_s=float(duration))
 
 
 def survival_point(case_toml, duration, point):
     """One realisation, ``point`` = (Hs m, seed): its row (``survival_variables``)."""
-    from coupling.app.cases import CaseError, parse_case
     from coupling.app.scenario import run_scenario
     significant_height, seed = point
     case = realisation_case(parse_case(case_toml, "survival case"), significant_height, seed,
@@ -127,7 +125,6 @@ def run_survival(case, heights, seeds, duration, output, *, workers=None, schedu
     """The survivability sweep of ``case`` (module docstring): ``seeds`` realisations of
     ``duration`` s per significant height in ``heights`` (m), seeds from the case's own,
     archived to ``output`` (resumable); returns the rows sorted by (height, seed)."""
-    from coupling.app.cases import with_overrides
     from coupling.app.sweep import SURVIVAL_LAYOUT, run_sweep
     case = with_overrides(case, run__duration_s=float(duration))
     return run_sweep(survival_point_function(case, duration),

@@ -21,7 +21,7 @@ import numpy as np
 
 from sloshing import Glimm1D
 
-from coupling.app.cases import load_case, with_overrides
+from coupling.case import load_case, with_overrides
 from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, linear_first_mode_period,
                                            swe_first_mode_period)
 from coupling.app.rao import SWEEP_VARIABLES, rao_point_function

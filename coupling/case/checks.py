@@ -1,0 +1,341 @@
+"""The rules a case must meet, each in one place: ``_validate(case)`` raises ``CaseError``
+naming the key, its value and what is allowed; openings and shapes are checked by the flooding
+layer's own constructors, their errors wrapped."""
+import math
+
+from sloshing.glimm1d import SCHEMES
+
+from coupling.dynamics.fluids import FLUID_MODELS
+from coupling.flooding.openings import OpeningError, PLANES, Shape, SHAPES
+from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, JONSWAP_MIN_COMPONENTS,
+                                  LOADING_CONDITIONS, MAX_DECK_CELLS, RADIATION_MODELS, SEA_NAME)
+from coupling.case.derived import breaking_period, BREAKING_STEEPNESS, own_mass_and_kg, steepness
+
+
+# ---- validation --------------------------------------------------------------------------------
+def _number(where, value, kind=float):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise CaseError(f"{where} = {value!r}: must be a number")
+    if kind is int:
+        if isinstance(value, float) and not value.is_integer():
+            raise CaseError(f"{where} = {value!r}: must be an integer")
+        return int(value)
+    value = float(value)
+    if not math.isfinite(value):
+        raise CaseError(f"{where} = {value!r}: must be finite")
+    return value
+
+
+def _require(condition, where, value, unit, allowed):
+    if not condition:
+        unit_text = f" {unit}" if unit else ""
+        # numbers as the case would write them; names (strings) quoted, as TOML has them
+        text = repr(value) if isinstance(value, str) else f"{value:g}"
+        raise CaseError(f"{where} = {text}{unit_text}: {allowed}")
+
+
+def _validate(case):
+    ship = case.ship
+    # A ship held fixed (a flooding test rig) needs its geometry only.
+    dynamic = ("mass_kg", "vcg_m", "roll_period_s") if not case.ship_fixed else ()
+    for name in ("length_m", "breadth_m", "depth_m", *dynamic, "coefficient_period_s"):
+        value = getattr(ship, name)
+        _require(value > 0.0, f"ship.{name}", value, "", "must be > 0 (give it, or set "
+                 "ship.builtin)" if math.isnan(value) else "must be > 0")
+    _require(0.0 <= ship.bilge_radius_m <= min(0.5 * ship.breadth_m, ship.depth_m),
+             "ship.bilge_radius_m", ship.bilge_radius_m, "m",
+             "must lie between 0 and the smaller of half the breadth and the depth")
+    if dynamic:
+        _require(ship.vcg_m < ship.depth_m, "ship.vcg_m", ship.vcg_m, "m",
+                 f"must lie below the deck ({ship.depth_m:g} m)")
+    _require(ship.viscous_decrement_per_deg >= 0.0, "ship.viscous_decrement_per_deg",
+             ship.viscous_decrement_per_deg, "1/deg", "must be >= 0")
+    _require(16 <= ship.panels <= 400, "ship.panels", ship.panels, "", "must lie in 16..400")
+    if ship.loading not in LOADING_CONDITIONS:
+        raise CaseError(f"ship.loading = {ship.loading!r}: must be one of "
+                        f"{', '.join(LOADING_CONDITIONS)}")
+    if ship.radiation not in RADIATION_MODELS:
+        raise CaseError(f"ship.radiation = {ship.radiation!r}: must be one of "
+                        f"{', '.join(RADIATION_MODELS)}")
+    for name in ("roll_period_s", "coefficient_period_s") if dynamic else \
+            ("coefficient_period_s",):
+        _require(0.5 <= getattr(ship, name) <= 60.0, f"ship.{name}", getattr(ship, name), "s",
+                 "must lie between 0.5 and 60 s")
+    for i, tank in enumerate(case.tanks):
+        where = f"tanks[{i}]"
+        for name in ("breadth_m", "length_m", "height_m", "density_kg_m3"):
+            _require(getattr(tank, name) > 0.0, f"{where}.{name}", getattr(tank, name), "",
+                     "must be > 0")
+        _require(tank.fill_depth_m > 0.0, f"{where}.fill_depth_m", tank.fill_depth_m, "m",
+                 "must be > 0 (a tank without water is not a tank case)")
+        _require(tank.fill_depth_m < tank.height_m, f"{where}.fill_depth_m", tank.fill_depth_m,
+                 "m", f"must be below the tank top ({tank.height_m:g} m above its floor)")
+        _require(tank.floor_above_keel_m >= 0.0, f"{where}.floor_above_keel_m",
+                 tank.floor_above_keel_m, "m", "must be >= 0 (inside the hull)")
+        _require(tank.floor_above_keel_m + tank.height_m <= ship.depth_m + 1e-9,
+                 f"{where}.height_m", tank.height_m, "m",
+                 f"the tank top must not rise above the deck ({ship.depth_m:g} m above the "
+                 f"keel; floor at {tank.floor_above_keel_m:g} m)")
+        _require(abs(tank.center_y_m) + 0.5 * tank.breadth_m <= 0.5 * ship.breadth_m + 1e-9,
+                 f"{where}.breadth_m", tank.breadth_m, "m",
+                 f"the tank must fit inside the ship's breadth {ship.breadth_m:g} m")
+        _require(tank.length_m <= ship.length_m, f"{where}.length_m", tank.length_m, "m",
+                 f"must not exceed the ship length {ship.length_m:g} m")
+        # The lid is not modelled: the surface heeled statically to the decay's start angle
+        # must stay below it.
+        top = tank.fill_depth_m + 0.5 * tank.breadth_m * math.tan(
+            math.radians(min(abs(case.decay.roll0_deg), 60.0)))
+        _require(top < tank.height_m, f"{where}.fill_depth_m", tank.fill_depth_m, "m",
+                 f"heeled to decay.roll0_deg = {case.decay.roll0_deg:g} deg its surface would "
+                 f"reach the lid ({top:.2f} m >= {tank.height_m:g} m above the floor); the lid "
+                 "is not modelled")
+    fluid = case.fluid
+    if fluid.model not in FLUID_MODELS:
+        raise CaseError(f"fluid.model = {fluid.model!r}: must be one of "
+                        f"{', '.join(FLUID_MODELS)}")
+    _require(8 <= fluid.cells <= 100_000, "fluid.cells", fluid.cells, "", "must lie in 8..100000")
+    # Glimm2D needs two cells a side; across, as many as the 1-D model; the grid's size bounds
+    # the memory of a run and of its depth snapshots (8 bytes a cell each).
+    _require(2 <= fluid.cells_x <= 100_000, "fluid.cells_x", fluid.cells_x, "",
+             "must lie in 2..100000 (cells along the ship, swe2d)")
+    _require(8 <= fluid.cells_y <= 100_000, "fluid.cells_y", fluid.cells_y, "",
+             "must lie in 8..100000 (cells across the ship, swe2d)")
+    _require(fluid.cells_x * fluid.cells_y <= MAX_DECK_CELLS, "fluid.cells_x * fluid.cells_y",
+             fluid.cells_x * fluid.cells_y, "", f"must be at most {MAX_DECK_CELLS} (swe2d)")
+    _require(0.0 < fluid.cfl <= 0.5, "fluid.cfl", fluid.cfl, "", "must lie in (0, 0.5]")
+    _require(fluid.sequence_start >= 0, "fluid.sequence_start", fluid.sequence_start, "",
+             "must be >= 0")
+    _require(1 <= fluid.modes <= 200, "fluid.modes", fluid.modes, "", "must lie in 1..200")
+    _require(fluid.scheme in SCHEMES, "fluid.scheme", fluid.scheme, "",
+             f"must be one of {', '.join(SCHEMES)} (the shallow-water scheme, swe1d and swe2d)")
+    _require(0.0 <= fluid.oscillator_damping_ratio < 1.0, "fluid.oscillator_damping_ratio",
+             fluid.oscillator_damping_ratio, "", "must lie in [0, 1)")
+    for name, unit, law in (("manning_s_m13", "s/m^(1/3)", "Manning"),
+                            ("laminar_viscosity_m2_s", "m2/s", "laminar")):
+        value = getattr(fluid, name)
+        _require(math.isfinite(value) and value >= 0.0, f"fluid.{name}", value, unit,
+                 f"must be finite and >= 0 (0: no {law} bed friction)")
+    for title, section in (("decay", case.decay), ("run", case.run)):
+        _require(0.0 < section.duration_s <= 1e6, f"{title}.duration_s", section.duration_s, "s",
+                 "must lie in (0, 1e6]")
+        _require(0.0 < section.time_step_s <= 1.0, f"{title}.time_step_s", section.time_step_s,
+                 "s", "must lie in (0, 1]")
+        _require(section.duration_s >= section.time_step_s, f"{title}.duration_s",
+                 section.duration_s, "s",
+                 f"must be at least one time step ({title}.time_step_s = "
+                 f"{section.time_step_s:g} s)")
+        _require(section.record_every >= 1, f"{title}.record_every", section.record_every, "",
+                 "must be >= 1")
+    _require(0.0 < abs(case.decay.roll0_deg) <= 60.0, "decay.roll0_deg", case.decay.roll0_deg,
+             "deg", "must be nonzero and at most 60")
+    for title in ("decay", "run"):
+        interval = getattr(case, title).snapshot_every_s
+        _require(interval >= 0.0, f"{title}.snapshot_every_s", interval, "s", "must be >= 0")
+    waves = case.waves
+    if waves.kind not in ("none", "regular", "jonswap"):
+        raise CaseError(f"waves.kind = {waves.kind!r}: must be none, regular or jonswap")
+    for name in ("height_m", "significant_height_m"):
+        _require(getattr(waves, name) > 0.0, f"waves.{name}", getattr(waves, name), "m",
+                 "must be > 0")
+    for name in ("period_s", "peak_period_s"):
+        _require(0.5 <= getattr(waves, name) <= 60.0, f"waves.{name}", getattr(waves, name), "s",
+                 "must lie between 0.5 and 60 s")
+    if waves.kind == "regular":
+        _require(steepness(waves.height_m, waves.period_s) <= BREAKING_STEEPNESS,
+                 "waves.period_s", waves.period_s, "s",
+                 f"the {waves.height_m:g} m wave would be steeper than breaking (H/lambda = "
+                 f"{steepness(waves.height_m, waves.period_s):.3f} > 1/7); the shortest period "
+                 f"for that height is {breaking_period(waves.height_m):.2f} s")
+    _require(1.0 <= waves.gamma <= 7.0, "waves.gamma", waves.gamma, "", "must lie in [1, 7]")
+    _require(waves.seed >= 0, "waves.seed", waves.seed, "", "must be >= 0")
+    _require(1 <= waves.components <= 10_000, "waves.components", waves.components, "",
+             "must lie in 1..10000")
+    if waves.kind == "jonswap":
+        # The components share 0.2..5 omega_p in equal bins d_omega = 4.8 omega_p / components.
+        # Equally spaced frequencies would repeat the record after 2 pi / d_omega =
+        # components Tp / 4.8; the random offset of each frequency inside its bin breaks the
+        # exact repetition but adds no resolution, so a record longer than that holds no new
+        # frequencies and a lightly damped roll resonance sees only the few lines inside it.
+        # Fewer than JONSWAP_MIN_COMPONENTS (50: about 10 peak periods) is refused.
+        _require(waves.components >= JONSWAP_MIN_COMPONENTS, "waves.components",
+                 waves.components, "",
+                 f"a JONSWAP sea needs {JONSWAP_MIN_COMPONENTS}..10000 components (fewer repeat "
+                 f"the record too soon: equally spaced components repeat after 2 pi / d_omega = "
+                 f"components x Tp / 4.8 = {waves.components * waves.peak_period_s / 4.8:.3g} s "
+                 f"here, {JONSWAP_MIN_COMPONENTS * waves.peak_period_s / 4.8:.3g} s at "
+                 f"{JONSWAP_MIN_COMPONENTS}, and the jitter inside each bin adds no frequencies)")
+    _validate_flooding(case)
+    _validate_no_overlap(case)
+    if dynamic and ship.loading == "water-included":
+        own_mass_and_kg(case)               # the ship left when the water is taken out
+    return case
+
+
+def _spaces(case):
+    """(where, its key to name, box (x, y, z ranges, m from G's x / the centre line / the
+    keel)) of every tank and compartment: tanks are centred on G's x."""
+    out = []
+    for i, t in enumerate(case.tanks):
+        out.append((f"tanks[{i}]", "center_y_m",
+                    ((-0.5 * t.length_m, 0.5 * t.length_m),
+                     (t.center_y_m - 0.5 * t.breadth_m, t.center_y_m + 0.5 * t.breadth_m),
+                     (t.floor_above_keel_m, t.floor_above_keel_m + t.height_m))))
+    for i, c in enumerate(case.compartments):
+        out.append((f"compartments[{i}]", "y_min_m",
+                    ((c.x_min_m, c.x_max_m), (c.y_min_m, c.y_max_m),
+                     (c.floor_above_keel_m, c.ceiling_above_keel_m))))
+    return out
+
+
+def _validate_no_overlap(case):
+    """Tanks and compartments may touch but not share volume (1 mm tolerance)."""
+    spaces = _spaces(case)
+    for j, (where_j, key_j, box_j) in enumerate(spaces):
+        for where_i, _, box_i in spaces[:j]:
+            if all(min(a[1], b[1]) - max(a[0], b[0]) > 1e-3 for a, b in zip(box_i, box_j)):
+                value = getattr(case.tanks[int(where_j[6:-1])] if where_j.startswith("tanks")
+                                else case.compartments[int(where_j[13:-1])], key_j)
+                raise CaseError(f"{where_j}.{key_j} = {value!r} m: the space overlaps "
+                                f"{where_i} (tanks lie centred on G's x; spaces may touch, "
+                                "not overlap)")
+
+
+def _validate_flooding(case):
+    ship, flooding = case.ship, case.flooding
+    if flooding.ship_motion not in ("free", "fixed"):
+        raise CaseError(f"flooding.ship_motion = {flooding.ship_motion!r}: must be free or fixed")
+    if case.openings and not case.compartments:
+        raise CaseError("openings: given without compartments ([[compartments]])")
+    if flooding.ship_motion == "fixed":
+        _require(math.isfinite(flooding.sea_level_above_keel_m),
+                 "flooding.sea_level_above_keel_m", flooding.sea_level_above_keel_m, "m",
+                 "must be given for a fixed ship (may be < 0: the sea below the keel)")
+    elif not math.isnan(flooding.sea_level_above_keel_m):
+        raise CaseError(f"flooding.sea_level_above_keel_m = "
+                        f"{flooding.sea_level_above_keel_m:g} m: only for ship_motion = "
+                        "\"fixed\" (a free ship floats at its own waterline)")
+    _require(1e4 <= flooding.atmospheric_pressure_pa <= 1e6, "flooding.atmospheric_pressure_pa",
+             flooding.atmospheric_pressure_pa, "Pa", "must lie in [1e4, 1e6]")
+    _require(1 <= flooding.substeps <= 1000, "flooding.substeps", flooding.substeps, "",
+             "must lie in 1..1000")
+    half_length, half_breadth = 0.5 * ship.length_m, 0.5 * ship.breadth_m
+    names = {}
+    for i, c in enumerate(case.compartments):
+        where = f"compartments[{i}]"
+        if c.name in names or c.name == SEA_NAME or not c.name:
+            raise CaseError(f"{where}.name = {c.name!r}: must be non-empty, not "
+                            f"{SEA_NAME!r} and unique")
+        names[c.name] = c
+        for low, high, bound, axis in (("x_min_m", "x_max_m", half_length, "length"),
+                                       ("y_min_m", "y_max_m", half_breadth, "breadth")):
+            a, b = getattr(c, low), getattr(c, high)
+            _require(b > a, f"{where}.{high}", b, "m", f"must exceed {low} = {a:g} m")
+            _require(-bound - 1e-9 <= a and b <= bound + 1e-9, f"{where}.{low}", a, "m",
+                     f"the compartment ({low} to {high}) must lie inside the ship's {axis}, "
+                     f"{-bound:g} to {bound:g} m")
+        _require(c.floor_above_keel_m >= 0.0, f"{where}.floor_above_keel_m",
+                 c.floor_above_keel_m, "m", "must be >= 0 (inside the hull)")
+        _require(c.ceiling_above_keel_m > c.floor_above_keel_m, f"{where}.ceiling_above_keel_m",
+                 c.ceiling_above_keel_m, "m",
+                 f"must lie above the floor ({c.floor_above_keel_m:g} m)")
+        _require(c.ceiling_above_keel_m <= ship.depth_m + 1e-9, f"{where}.ceiling_above_keel_m",
+                 c.ceiling_above_keel_m, "m", f"must not rise above the deck ({ship.depth_m:g} m)")
+        _require(0.0 <= c.fill_depth_m < c.ceiling_above_keel_m - c.floor_above_keel_m,
+                 f"{where}.fill_depth_m", c.fill_depth_m, "m",
+                 "must lie in [0, the compartment's height)")
+        if c.model not in COMPARTMENT_MODELS:
+            raise CaseError(f"{where}.model = {c.model!r}: must be one of "
+                            f"{', '.join(COMPARTMENT_MODELS)}")
+        for key in ("cells", "cells_x"):
+            value = getattr(c, key)
+            if isinstance(value, bool) or not isinstance(value, int) \
+                    or not 2 <= value <= 100_000:
+                raise CaseError(f"{where}.{key} = {value!r}: must be an integer in 2..100000")
+        _require(c.scheme in SCHEMES, f"{where}.scheme", c.scheme, "",
+                 f"must be one of {', '.join(SCHEMES)} (the shallow-water scheme, swe1d and "
+                 "swe2d)")
+        if c.model == "swe2d" and c.cells * c.cells_x > MAX_DECK_CELLS:
+            raise CaseError(f"{where}.cells_x = {c.cells_x!r}: cells_x * cells = "
+                            f"{c.cells * c.cells_x} must be at most {MAX_DECK_CELLS} (swe2d)")
+    opening_names = set()
+    for i, o in enumerate(case.openings):
+        where = f"openings[{i}]"
+        if o.name in opening_names or not o.name:
+            raise CaseError(f"{where}.name = {o.name!r}: must be non-empty and unique")
+        opening_names.add(o.name)
+        known = ", ".join([SEA_NAME, *names])
+        if o.first != SEA_NAME and o.first not in names:
+            raise CaseError(f"{where}.first = {o.first!r}: no such compartment (known: {known})")
+        if o.second == SEA_NAME:
+            raise CaseError(f"{where}.second = {o.second!r}: the sea is always first (flow "
+                            "positive into the ship)")
+        if o.second not in names:
+            raise CaseError(f"{where}.second = {o.second!r}: no such compartment (known: "
+                            f"{', '.join(names)})")
+        if o.first == o.second:
+            raise CaseError(f"{where}.second = {o.second!r}: must differ from first")
+        _validate_opening(where, o, [names[n] for n in (o.first, o.second) if n in names],
+                          o.first == SEA_NAME, ship)
+
+
+_PLANE_FACES = {   # plane: (centre key, compartment faces, hull faces, in-plane axes)
+    "side": ("center_y_m", ("y_min_m", "y_max_m"), "y", ("x", "z")),
+    "transverse": ("center_x_m", ("x_min_m", "x_max_m"), "x", ("y", "z")),
+    "horizontal": ("center_z_above_keel_m", ("floor_above_keel_m", "ceiling_above_keel_m"), "z",
+                   ("x", "y")),
+}
+_COMPARTMENT_RANGE = {"x": ("x_min_m", "x_max_m"), "y": ("y_min_m", "y_max_m"),
+                      "z": ("floor_above_keel_m", "ceiling_above_keel_m")}
+
+
+def _validate_opening(where, o, compartments, to_sea, ship):
+    if o.plane not in PLANES:
+        raise CaseError(f"{where}.plane = {o.plane!r}: must be one of {', '.join(PLANES)}")
+    if o.shape not in SHAPES:
+        raise CaseError(f"{where}.shape = {o.shape!r}: must be one of {', '.join(SHAPES)}")
+    _require(0.0 < o.discharge_coefficient <= 1.5, f"{where}.discharge_coefficient",
+             o.discharge_coefficient, "", "must lie in (0, 1.5]")
+    sizes = ("diameter_m",) if o.shape == "circular" else ("width_m", "height_m")
+    for name in ("width_m", "height_m", "diameter_m"):
+        value = getattr(o, name)
+        if name in sizes:
+            _require(value > 0.0, f"{where}.{name}", value, "m",
+                     "must be > 0" if not math.isnan(value) else
+                     f"must be given (> 0) for a {o.shape} opening")
+        elif not math.isnan(value):
+            raise CaseError(f"{where}.{name} = {value:g} m: not used by a {o.shape} opening "
+                            f"(give {' and '.join(sizes)})")
+    _require(0.0 <= o.side_angle_deg < 80.0, f"{where}.side_angle_deg", o.side_angle_deg, "deg",
+             "must lie in [0, 80) (trapezoid sides flaring outward going up)")
+    _require(0.0 <= o.opens_at_s < math.inf, f"{where}.opens_at_s", o.opens_at_s, "s",
+             "must be >= 0 (the time the opening opens)")
+    try:
+        shape = Shape(o.shape, width=o.width_m, height=o.height_m, diameter=o.diameter_m,
+                      side_angle=math.radians(o.side_angle_deg))
+    except OpeningError as error:
+        raise CaseError(f"{where}: {error}") from None
+    key, faces, hull_axis, axes = _PLANE_FACES[o.plane]
+    centre = {"x": o.center_x_m, "y": o.center_y_m, "z": o.center_z_above_keel_m}
+    position = getattr(o, key)
+    tolerance = 1e-6
+    for c in compartments:
+        bounds = [getattr(c, face) for face in faces]
+        if min(abs(position - b) for b in bounds) > tolerance:
+            raise CaseError(f"{where}.{key} = {position:g} m: outside the boundary of compartment "
+                            f"{c.name!r} ({o.plane} openings lie on its {faces[0]} "
+                            f"{bounds[0]:g} or {faces[1]} {bounds[1]:g})")
+        half = shape.half_extent
+        for axis, extent in zip(axes, half):
+            low, high = (getattr(c, k) for k in _COMPARTMENT_RANGE[axis])
+            if centre[axis] - extent < low - tolerance or centre[axis] + extent > high + tolerance:
+                name = {"x": "center_x_m", "y": "center_y_m", "z": "center_z_above_keel_m"}[axis]
+                raise CaseError(f"{where}.{name} = {centre[axis]:g} m: the opening (half size "
+                                f"{extent:g} m along {axis}) reaches outside the boundary of "
+                                f"compartment {c.name!r} ({low:g} to {high:g} m along {axis})")
+    if to_sea:
+        hull = {"x": (-0.5 * ship.length_m, 0.5 * ship.length_m),
+                "y": (-0.5 * ship.breadth_m, 0.5 * ship.breadth_m), "z": (0.0, ship.depth_m)}
+        if min(abs(position - b) for b in hull[hull_axis]) > tolerance:
+            raise CaseError(f"{where}.{key} = {position:g} m: an opening to the sea must lie on "
+                            f"the hull ({hull_axis} = {hull[hull_axis][0]:g} or "
+                            f"{hull[hull_axis][1]:g} m)")

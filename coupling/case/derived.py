@@ -1,0 +1,77 @@
+"""Quantities derived from a case: the ship's own mass and KG (tank water counted or not), its
+hull, and the breaking limit of its waves."""
+import math
+from dataclasses import asdict
+
+from ship import builtin_hull, HullError, PrismaticHull, read_offsets, StationHull
+
+from coupling.case.schema import CaseError
+
+
+# Regular waves steeper than this (height over deep-water length) break (Michell's limit,
+# about 0.142); the linear excitation and the undisturbed incident wave mean nothing there.
+BREAKING_STEEPNESS = 1.0 / 7.0
+
+
+def breaking_period(height, g=9.81):
+    """The shortest period (s) at which a regular deep-water wave of ``height`` (m) does not
+    break: H / (g T^2 / 2 pi) = BREAKING_STEEPNESS."""
+    return math.sqrt(2.0 * math.pi * height / (g * BREAKING_STEEPNESS))
+
+
+def steepness(height, period, g=9.81):
+    """H / lambda of a regular deep-water wave (lambda = g T^2 / 2 pi)."""
+    return height / (g * period ** 2 / (2.0 * math.pi))
+
+
+def own_mass_and_kg(case):
+    """(mass kg, KG m) of the ship without its tank water, from ``ship.mass_kg`` and
+    ``ship.vcg_m`` as ``ship.loading`` reads them: as they are ("water-added"), or with the tank
+    water - solid, at the centroid of its upright volume - taken out ("water-included")."""
+    s = case.ship
+    if s.loading == "water-added" or not case.tanks:
+        return s.mass_kg, s.vcg_m
+    masses = [t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m for t in case.tanks]
+    heights = [t.floor_above_keel_m + 0.5 * t.fill_depth_m for t in case.tanks]
+    own = s.mass_kg - sum(masses)
+    if not own > 0.0:
+        raise CaseError(f"ship.mass_kg = {s.mass_kg:g} kg: with ship.loading = "
+                        f"'water-included' it must exceed the tank water ({sum(masses):g} kg)")
+    kg = (s.mass_kg * s.vcg_m - sum(m * z for m, z in zip(masses, heights))) / own
+    if not 0.0 < kg < s.depth_m:
+        raise CaseError(f"ship.vcg_m = {s.vcg_m:g} m: with ship.loading = 'water-included' the "
+                        f"ship's own KG would be {kg:.4g} m, outside the hull (0 to "
+                        f"{s.depth_m:g} m)")
+    return own, kg
+
+
+def hull_of(name):
+    """The hull a ``ship.hull`` value names: a built-in hull or an offsets file."""
+    if not isinstance(name, str):
+        raise CaseError(f"ship.hull = {name!r}: must be a string (a built-in hull or a file)")
+    try:
+        if name.lower().endswith((".csv", ".toml")):
+            return read_offsets(name)
+        return builtin_hull(name)
+    except HullError as error:
+        raise CaseError(f"ship.hull = {name!r}: {error}") from None
+
+
+def _inline_hull(stations, name):
+    """The StationHull of ``[[ship.stations]]`` (a list of {x_m, y_m, z_m} tables)."""
+    try:
+        return StationHull.from_table(stations, name=name, where="ship")
+    except HullError as error:
+        raise CaseError(str(error)) from None
+
+
+def case_hull(case):
+    """The hull of a case: given inline (``[[ship.stations]]``), named by ``ship.hull`` (built-in
+    or offsets file), or the box of ``ship.length_m`` x ``breadth_m`` x ``depth_m``."""
+    s = case.ship
+    if case.hull_stations:
+        return _inline_hull([asdict(station) for station in case.hull_stations], case.name)
+    if s.hull:
+        return hull_of(s.hull)
+    return PrismaticHull.box(length=s.length_m, breadth=s.breadth_m, depth=s.depth_m,
+                             bilge_radius=s.bilge_radius_m)

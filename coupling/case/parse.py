@@ -1,0 +1,222 @@
+"""Case files in: TOML text or a file to a checked ``Case`` (``parse_case``, ``load_case``), the
+built-in cases (``builtin_cases``), and a case with some keys changed (``with_overrides``)."""
+import math
+import tomllib
+from dataclasses import fields, replace
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ship.waves import jonswap_peak_period
+
+from coupling.case.schema import (Case, CaseError, CompartmentCase, DecayCase, DISCHARGE_PRESETS,
+                                  FloodingCase, FluidCase, OpeningCase, RunCase, ShipCase,
+                                  StationCase, TankCase, WavesCase)
+from coupling.case.ships import BUILTIN_SHIPS
+from coupling.case.derived import _inline_hull, hull_of
+from coupling.case.checks import _number, _require, _validate
+
+
+def _table(where, raw, cls, required=()):
+    if not isinstance(raw, dict):
+        raise CaseError(f"{where}: must be a table")
+    names = {f.name: f for f in fields(cls)}
+    unknown = sorted(set(raw) - set(names))
+    if unknown:
+        raise CaseError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(names)})")
+    missing = [name for name in required if name not in raw]
+    if missing:
+        raise CaseError(f"{where}.{missing[0]}: missing (required: {', '.join(required)})")
+    values = {}
+    for name, value in raw.items():
+        kind = names[name].type            # str, bool, int or float (real types)
+        if kind is bool:
+            if not isinstance(value, bool):
+                raise CaseError(f"{where}.{name} = {value!r}: must be true or false")
+            values[name] = value
+        elif kind is str:
+            if not isinstance(value, str):
+                raise CaseError(f"{where}.{name} = {value!r}: must be a string")
+            values[name] = value
+        elif (kind is float and isinstance(value, float) and math.isnan(value)
+              and isinstance(names[name].default, float) and math.isnan(names[name].default)):
+            values[name] = value           # "not given", as the resolved case writes it
+        else:
+            values[name] = _number(f"{where}.{name}", value, kind)
+    return cls(**values)
+
+
+def _hull_dimensions(name, ship_raw, hull=None):
+    """length_m, breadth_m and depth_m of the hull ``name`` (or of ``hull``, given inline);
+    CaseError if the case gives other values for them itself."""
+    hull = hull_of(name) if hull is None else hull
+    sections = hull.sections if hasattr(hull, "sections") else [hull.section]
+    dimensions = {"length_m": float(hull.length),
+                  "breadth_m": float(max(np.ptp(np.asarray(s)[:, 0]) for s in sections)),
+                  "depth_m": float(hull.depth if hasattr(hull, "depth")
+                                   else np.max(hull.section[:, 1]))}
+    builtin = BUILTIN_SHIPS.get(ship_raw.get("builtin", ""), {})
+    for key, value in dimensions.items():
+        given = ship_raw.get(key)
+        if given is not None and given != builtin.get(key) and \
+                not math.isclose(float(given), value, rel_tol=1e-9):
+            raise CaseError(f"ship.{key} = {given!r}: the hull {name!r} has {value:.6g} m "
+                            "(leave it out: the hull gives it)")
+    return dimensions
+
+
+def parse_case(text, source="case"):
+    """A Case from TOML text; CaseError names the first bad field."""
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise CaseError(f"{source}: not valid TOML ({error})") from None
+    allowed = ("name", "description", "ship", "tanks", "fluid", "decay", "run", "waves",
+               "flooding", "compartments", "openings")
+    unknown = sorted(set(raw) - set(allowed))
+    if unknown:
+        raise CaseError(f"{unknown[0]}: unknown key (allowed: {', '.join(allowed)})")
+    ship_raw = dict(raw.get("ship", {})) if isinstance(raw.get("ship", {}), dict) else None
+    if ship_raw is None:
+        raise CaseError("ship: must be a table")
+    builtin = ship_raw.get("builtin", "")
+    if not isinstance(builtin, str):
+        raise CaseError(f"ship.builtin = {builtin!r}: must be a string, one of "
+                        f"{', '.join(BUILTIN_SHIPS)}")
+    if builtin:
+        if builtin not in BUILTIN_SHIPS:
+            raise CaseError(f"ship.builtin = {builtin!r}: must be one of "
+                            f"{', '.join(BUILTIN_SHIPS)}")
+        ship_raw = {**BUILTIN_SHIPS[builtin], **ship_raw}
+    stations = ship_raw.pop("stations", None)
+    hull_stations = ()
+    if stations is not None:
+        if ship_raw.get("hull"):
+            raise CaseError(f"ship.stations: given with ship.hull = {ship_raw['hull']!r}: give "
+                            "the hull either inline ([[ship.stations]]) or by name, not both")
+        name = raw.get("name", Path(source).stem)
+        hull = _inline_hull(stations, name if isinstance(name, str) else "inline")
+        hull_stations = tuple(StationCase(float(x), tuple(float(v) for v in section[:, 0]),
+                                          tuple(float(v) for v in section[:, 1]))
+                              for x, section in zip(hull.stations, hull.sections))
+        ship_raw = {**ship_raw, **_hull_dimensions("inline", ship_raw, hull)}
+    elif ship_raw.get("hull"):
+        ship_raw = {**ship_raw, **_hull_dimensions(ship_raw["hull"], ship_raw)}
+    tanks_raw = raw.get("tanks", [])
+    if not isinstance(tanks_raw, list):
+        raise CaseError("tanks: must be an array of tables ([[tanks]])")
+    tank_required = ("breadth_m", "length_m", "height_m", "floor_above_keel_m", "fill_depth_m")
+    for key in ("name", "description"):
+        if not isinstance(raw.get(key, ""), str):
+            raise CaseError(f"{key} = {raw[key]!r}: must be a string")
+    case = Case(
+        name=raw.get("name", Path(source).stem),
+        description=raw.get("description", ""),
+        ship=_table("ship", ship_raw, ShipCase),
+        tanks=tuple(_table(f"tanks[{i}]", t, TankCase, tank_required)
+                    for i, t in enumerate(tanks_raw)),
+        fluid=_table("fluid", raw.get("fluid", {}), FluidCase),
+        decay=_table("decay", raw.get("decay", {}), DecayCase),
+        run=_table("run", raw.get("run", {}), RunCase),
+        waves=_table("waves", _zero_crossing_resolved(raw.get("waves", {})), WavesCase),
+        flooding=_table("flooding", raw.get("flooding", {}), FloodingCase),
+        compartments=_array(raw, "compartments", CompartmentCase,
+                            ("name", "x_min_m", "x_max_m", "y_min_m", "y_max_m",
+                             "floor_above_keel_m", "ceiling_above_keel_m")),
+        openings=_array(_discharge_presets_resolved(raw), "openings", OpeningCase,
+                        ("name", "first", "second", "plane", "center_y_m",
+                         "center_z_above_keel_m")),
+        hull_stations=hull_stations,
+    )
+    return _validate(case)
+
+
+def _zero_crossing_resolved(waves):
+    """``waves`` with a JONSWAP ``zero_crossing_period_s`` replaced by the peak period it gives
+    at the sea's gamma (``ship.waves.jonswap_peak_period``, DNV-RP-C205 eq. 3.5.5.2), so the
+    resolved case holds the peak period."""
+    if not isinstance(waves, dict) or "zero_crossing_period_s" not in waves:
+        return waves
+    waves = dict(waves)
+    tz = waves.pop("zero_crossing_period_s")
+    if "peak_period_s" in waves:
+        raise CaseError(f"waves.zero_crossing_period_s = {tz!r}: give either "
+                        "zero_crossing_period_s or peak_period_s, not both")
+    tz = _number("waves.zero_crossing_period_s", tz)
+    gamma = _number("waves.gamma", waves.get("gamma", WavesCase.gamma))
+    _require(0.5 <= tz <= 60.0, "waves.zero_crossing_period_s", tz, "s", "must lie in [0.5, 60]")
+    _require(1.0 <= gamma <= 7.0, "waves.gamma", gamma, "", "must lie in [1, 7]")
+    waves["peak_period_s"] = jonswap_peak_period(tz, gamma)
+    return waves
+
+
+def _discharge_presets_resolved(raw):
+    """``raw`` with every opening's ``discharge_preset`` replaced by the discharge coefficient
+    it names (the resolved case then holds the number)."""
+    openings = raw.get("openings", [])
+    if not isinstance(openings, list):
+        return raw
+    resolved = []
+    for i, opening in enumerate(openings):
+        if isinstance(opening, dict) and "discharge_preset" in opening:
+            opening = dict(opening)
+            preset = opening.pop("discharge_preset")
+            where = f"openings[{i}]"
+            if "discharge_coefficient" in opening:
+                raise CaseError(f"{where}.discharge_preset = {preset!r}: give either "
+                                "discharge_preset or discharge_coefficient, not both")
+            if preset not in DISCHARGE_PRESETS:
+                raise CaseError(f"{where}.discharge_preset = {preset!r}: must be one of "
+                                f"{', '.join(DISCHARGE_PRESETS)}")
+            opening["discharge_coefficient"] = DISCHARGE_PRESETS[preset]
+        resolved.append(opening)
+    return {**raw, "openings": resolved}
+
+
+def _array(raw, key, cls, required):
+    items = raw.get(key, [])
+    if not isinstance(items, list):
+        raise CaseError(f"{key}: must be an array of tables ([[{key}]])")
+    return tuple(_table(f"{key}[{i}]", item, cls, required) for i, item in enumerate(items))
+
+
+def builtin_cases():
+    """Names of the built-in cases (the .toml files shipped in coupling/cases)."""
+    folder = resources.files("coupling.case") / "builtin"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def load_case(name_or_path):
+    """A built-in case by name, or a case file by path."""
+    if name_or_path in builtin_cases():
+        text = (resources.files("coupling.case") / "builtin"
+                / f"{name_or_path}.toml").read_text()
+        return parse_case(text, f"{name_or_path}.toml")
+    path = Path(name_or_path)
+    if not path.suffix and not path.exists():
+        raise CaseError(f"case {name_or_path!r}: not a built-in case (built-in: "
+                        f"{', '.join(builtin_cases())}) nor a file")
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise CaseError(f"case file {str(path)!r}: no such file") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
+        raise CaseError(f"case file {str(path)!r}: cannot be read ({error.__class__.__name__})") \
+            from None
+    return parse_case(text, str(path))
+
+
+def with_overrides(case, **changes):
+    """The case with some scenario fields replaced (from command-line flags), re-validated.
+    Keys are ``section__field``, e.g. ``decay__roll0_deg=5``."""
+    sections = {}
+    for key, value in changes.items():
+        if value is None:
+            continue
+        section, field = key.split("__")
+        sections.setdefault(section, {})[field] = value
+    updated = case
+    for section, values in sections.items():
+        updated = replace(updated, **{section: replace(getattr(updated, section), **values)})
+    return _validate(updated)
