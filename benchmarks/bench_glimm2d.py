@@ -426,11 +426,11 @@ def bench_realtime(quick):
 
 def bench_cli(quick):
     """The coupled decay the CLI runs (``sloshroll decay dekat-4m --fluid MODEL``), through the
-    Python API the CLI uses (coupling.app.scenario.run_decay, no archive)."""
+    Python API the CLI uses (coupling.run.scenario.run_decay, no archive)."""
     try:
         from coupling.app.cases import load_case, with_overrides
         from coupling.dynamics.fluids import FLUID_MODELS
-        from coupling.app.scenario import run_decay
+        from coupling.run.scenario import run_decay
         case = load_case("dekat-4m")
     except Exception as error:                                  # noqa: BLE001 - report it
         print(f"\n3b. sloshroll decay dekat-4m --fluid swe2d: not available ({error}).")
@@ -461,7 +461,7 @@ def bench_cli(quick):
         f"3b. sloshroll decay dekat-4m --fluid MODEL: the coupled roll decay (best of {repeats})",
         ["fluid", "cells", "sim s", "ship dt s", "wall s", "real-time x", "roll period s"],
         rows,
-        ["Timed through coupling.app.scenario.run_decay (what the CLI calls), no archive written, "
+        ["Timed through coupling.run.scenario.run_decay (what the CLI calls), no archive written, "
          "after a 2 s warm-up run; the ship",
          "integrator, the water and the coupling per ship step. "
          f"Load average {load_before} before, {load()} after."])

@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from coupling.app.cases import load_case, with_overrides
-from coupling.app.rao import SWEEP_VARIABLES, rao_point, rao_point_function
-from coupling.app.sweep import run_sweep
+from coupling.run.rao import SWEEP_VARIABLES, rao_point, rao_point_function
+from coupling.run.sweep import run_sweep
 
 
 def sweep_rate(case, periods, workers, folder):

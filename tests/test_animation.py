@@ -7,7 +7,7 @@ import matplotlib.animation as manimation
 import pytest
 from PIL import Image
 
-from coupling.results.animation import AnimationError, animate_archive
+from coupling.views.animation import AnimationError, animate_archive
 from coupling.results.archive import read_archive
 from coupling.app.cli import main
 

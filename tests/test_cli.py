@@ -223,7 +223,7 @@ def test_rao_plot_draws_failed_points_as_marks_not_values(tmp_path, capsys):
     steepness is allowed at 14 s) plots no values, only marks, and its title counts them."""
     import matplotlib
     matplotlib.use("Agg")
-    from coupling.results import plotting
+    from coupling.views import plotting
     output = tmp_path / "rao.h5"
     assert main(["rao", "dekat-4m", "--fluid", "quasi-static", "--periods", "14", "--no-refine",
                  "--wave-height", "40", "--workers", "1", "-o", str(output)]) == 0

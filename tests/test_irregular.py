@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from coupling.results import plotting
+from coupling.views import plotting
 from coupling.results.archive import read_archive
 from coupling.app.cases import CaseError, parse_case, with_overrides
 from coupling.app.cli import main

@@ -43,20 +43,7 @@ RANKS = {
 }
 DEFERRED_IMPORTS_ALLOWED = ("coupling.app.cli",)
 
-KNOWN_VIOLATIONS = {
-    # (kind, importing module, imported module)
-    ("across", "coupling.results.animation", "coupling.case"),
-    ("across", "coupling.results.plotting", "coupling.case"),
-    ("deferred", "coupling.results.plotting", "coupling.survival.sweep"),
-    ("deferred", "coupling.survival.sweep", "coupling.app.scenario"),
-    ("deferred", "coupling.survival.sweep", "coupling.app.sweep"),
-    ("up", "coupling.results.plotting", "coupling.survival.sweep"),
-    ("up", "coupling.survival.sweep", "coupling.app.scenario"),
-    ("up", "coupling.survival.sweep", "coupling.app.sweep"),
-    ("up", "coupling.validation.suite", "coupling.app.rao"),
-    ("up", "coupling.validation.suite", "coupling.app.scenario"),
-    ("up", "coupling.validation.suite", "coupling.app.sweep"),
-}
+KNOWN_VIOLATIONS = set()      # (kind, importing module, imported module)
 
 
 def module_name(path):

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from coupling.app.cases import parse_case  # noqa: E402
 from coupling.app.cli import main  # noqa: E402
 from coupling.results.archive import read_archive  # noqa: E402
-from coupling.results.plotting import SURFACE_PANEL_TITLE, archive_figure  # noqa: E402
+from coupling.views.plotting import SURFACE_PANEL_TITLE, archive_figure  # noqa: E402
 
 CURVE = re.compile(r"^t = ([0-9.]+) s, roll ([+-][0-9.]+) deg$")
 

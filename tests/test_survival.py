@@ -10,7 +10,8 @@ from coupling.app.cli import main
 from coupling.results.archive import read_archive
 from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
 from coupling.survival.outcomes import capsize_time
-from coupling.survival.sweep import run_survival, summarise
+from coupling.run.survival import run_survival
+from coupling.survival.summary import summarise
 
 
 def test_capsize_criterion_roll_beyond_30_degrees_at_once():
@@ -169,9 +170,9 @@ def test_survival_bad_input_is_one_line_and_exit_code_2(arguments, message, caps
 def test_a_realisation_that_cannot_run_is_a_failed_row(short_case, monkeypatch):
     """A solver failure in one realisation gives a row with status "failed: ...", counted as
     failed and left out of the capsize fraction, instead of ending the sweep."""
-    import coupling.app.scenario as scenario
+    import coupling.run.scenario as scenario
     from sloshing import SloshingError
-    from coupling.survival.sweep import survival_point
+    from coupling.run.survival import survival_point
 
     def broken(case, output=None):
         raise SloshingError("non-finite state at t = 31.000 s")
@@ -201,7 +202,7 @@ def test_a_resumed_survival_sweep_keeps_capsized_realisations(tmp_path):
     """Capsized rows are finished points: rerunning a finished sweep, or resuming one, runs
     nothing again (calls counted in files), whether a realisation survived or capsized."""
     from functools import partial
-    from coupling.app.sweep import SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES, run_sweep
+    from coupling.run.sweep import SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES, run_sweep
     from coupling.results.archive import Variable
     calls = tmp_path / "calls"
     calls.mkdir()
@@ -220,8 +221,8 @@ def test_a_realisation_ending_otherwise_is_failed_not_survived(short_case, monke
     """A run that ends neither done nor capsized (here the hull left its hydrostatic range, as
     a sinking ship does) is a failed row, not a survivor."""
     from types import SimpleNamespace
-    import coupling.app.scenario as scenario
-    from coupling.survival.sweep import survival_point
+    import coupling.run.scenario as scenario
+    from coupling.run.survival import survival_point
     outcomes = {name: 0.0 for name in ("capsize_time_s", "time_to_capsize_s",
                                        "deck_water_height_asymptotic_m",
                                        "deck_water_height_before_capsize_m",

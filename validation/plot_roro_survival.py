@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 
 from coupling.app.cases import parse_case  # noqa: E402
 from coupling.results.archive import read_archive  # noqa: E402
-from coupling.survival.sweep import CONFIDENCE, archive_rows, summarise  # noqa: E402
+from coupling.survival.summary import CONFIDENCE, archive_rows, summarise  # noqa: E402
 
 HERE = Path(__file__).parent
 SEED_POINT_HS = 2.45     # m: the seed's point on the survivability boundary (Tz 6.0 s)

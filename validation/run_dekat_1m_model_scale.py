@@ -74,7 +74,7 @@ import numpy as np
 
 from coupling.app.cases import load_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
-from coupling.app.scenario import amplitude_after_cycles, fluids_for, prepare
+from coupling.run.scenario import amplitude_after_cycles, fluids_for, prepare
 from ship import ShipState, analyse_decay
 
 SCALE = 82.5
@@ -116,7 +116,7 @@ def loading_lines(label, case):
 
 
 def decay(case):
-    """The case's decay (the coupled loop of coupling.app.scenario.run_decay, without an archive),
+    """The case's decay (the coupled loop of coupling.run.scenario.run_decay, without an archive),
     with the water's speeds over the first two roll cycles (t <= 20 s): the largest
     mass-weighted rms speed sqrt(sum h u^2 / sum h) and the largest cell speed where the layer
     is at least half the fill deep (m/s; nan for models without a velocity field)."""

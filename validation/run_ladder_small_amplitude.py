@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from coupling.app.cases import load_case, with_overrides
-from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
-from coupling.app.scenario import amplitude_after_cycles, run_decay
-from coupling.app.sweep import run_sweep
+from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
+from coupling.run.scenario import amplitude_after_cycles, run_decay
+from coupling.run.sweep import run_sweep
 
 FILLS = ("dekat-1m", "dekat-4m", "dekat-16m")
 MODELS = ("multimodal", "swe1d")

@@ -19,7 +19,8 @@ import time
 from pathlib import Path
 
 from coupling.app.cases import load_case
-from coupling.survival.sweep import case_at_kg, finite_mean as mean, run_survival
+from coupling.run.survival import case_at_kg, run_survival
+from coupling.survival.summary import finite_mean as mean
 
 OUTPUT = Path(__file__).parent / "output"
 SCENARIOS = ("roro-s1", "roro-s2", "roro-s3")

@@ -21,7 +21,8 @@ import time
 from pathlib import Path
 
 from coupling.app.cases import load_case
-from coupling.survival.sweep import case_at_kg, run_survival, summarise, summary_table
+from coupling.run.survival import case_at_kg, run_survival
+from coupling.survival.summary import summarise, summary_table
 
 OUTPUT = Path(__file__).parent / "output"
 

@@ -16,7 +16,7 @@ from sloshing import SloshingError
 from coupling.results.archive import ArchiveError
 from coupling.case import CaseError, builtin_cases, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
-from coupling.app.sweep import SweepError
+from coupling.run.sweep import SweepError
 from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, forced_roll_run,
                                            linear_first_mode_period, swe_first_mode_period)
 
@@ -341,7 +341,7 @@ def _timed(args, section, runner):
 
 
 def _decay(args):
-    from coupling.app.scenario import amplitude_after_cycles, run_decay
+    from coupling.run.scenario import amplitude_after_cycles, run_decay
     case, output, result, wall = _timed(args, "decay", run_decay)
     history = result.history
     print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, fluid model "
@@ -365,7 +365,7 @@ def _decay(args):
               f"{decay.p:.4f}, q = {decay.q_per_degree:.5f} /deg")
         damping = result.roll_damping
         if damping is not None:
-            from coupling.app.scenario import EQUIVALENT_DAMPING_AMPLITUDE_DEG
+            from coupling.run.scenario import EQUIVALENT_DAMPING_AMPLITUDE_DEG
             print(f"  roll damping for I + A44 = {damping['inertia']:.4g} kg m2: B1 = "
                   f"{damping['B1']:.4g} N m s/rad, B2 = {damping['B2']:.4g} N m s2/rad2, "
                   f"equivalent linear B44 = {damping['Be']:.4g} N m s/rad at "
@@ -387,7 +387,7 @@ def _decay(args):
 
 def _energy_lines(result, model):
     """The energy budget of a run: where the energy of the start (and the waves' work) went."""
-    from coupling.app.scenario import WATER_ENERGY, energy_budget
+    from coupling.run.scenario import WATER_ENERGY, energy_budget
     budget = energy_budget(result.history)
     if budget is None:
         return []
@@ -409,7 +409,7 @@ def _energy_lines(result, model):
 
 
 def _run_scenario(args):
-    from coupling.app.scenario import run_scenario
+    from coupling.run.scenario import run_scenario
     case, output, result, wall = _timed(args, "run", run_scenario)
     history = result.history
     roll = history.state[:, 2]
@@ -491,8 +491,8 @@ def _periods(text):
 
 
 def _rao(args):
-    from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
-    from coupling.app.sweep import run_sweep
+    from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
+    from coupling.run.sweep import run_sweep
     periods = _periods(args.periods)
     if args.wave_height is not None and not args.wave_height > 0:
         raise InputError(f"--wave-height = {args.wave_height:g} m: must be > 0")
@@ -541,8 +541,9 @@ def _rao(args):
 
 
 def _survival(args):
-    from coupling.survival.sweep import run_survival, summarise, summary_table
-    from coupling.app.scenario import damage_time
+    from coupling.run.survival import run_survival
+    from coupling.survival.summary import summarise, summary_table
+    from coupling.run.scenario import damage_time
     heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
     if not 1 <= args.seeds <= 10_000:
         raise InputError(f"--seeds = {args.seeds}: must lie in 1..10000")
@@ -689,7 +690,7 @@ def _output_argument(text, source, suffix):
 
 
 def _animate(args):
-    from coupling.results.animation import AnimationError, animate_archive
+    from coupling.views.animation import AnimationError, animate_archive
     source = _archive_argument(args.archive)
     output = _output_argument(args.output, source, ".gif")
     try:
@@ -703,7 +704,7 @@ def _animate(args):
 
 
 def _export(args):
-    from coupling.results.export import export_csv
+    from coupling.views.export import export_csv
     source = _archive_argument(args.archive)
     folder = Path(args.csv)
     if folder.exists() and not folder.is_dir():
@@ -730,7 +731,7 @@ def _cases(args):
 def _map_times(text):
     """The --times of ``plot``: None, or 1 to MAX_MAPS finite times (s) of the snapshots shown
     (tank surface curves or deck depth maps)."""
-    from coupling.results.plotting import MAX_MAPS
+    from coupling.views.plotting import MAX_MAPS
     if text is None:
         return None
     try:
@@ -747,7 +748,7 @@ def _map_times(text):
 
 
 def _plot(args):
-    from coupling.results.plotting import plot_archive
+    from coupling.views.plotting import plot_archive
     source = _archive_argument(args.archive)
     output = Path(args.output) if args.output else source.with_suffix(".png")
     formats = ("png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp")

@@ -1,2 +1,2 @@
-"""coupling.results: HDF5 result archives (written as they go, finished atomically), CSV export,
-plots and free-surface animations read back from those archives."""
+"""coupling.results: HDF5 result archives (written as they go, finished atomically) and read
+back. What a user looks at from them (plots, animations, CSV export) is ``coupling.views``."""

@@ -5,8 +5,9 @@ survivability sweep over sea states.
 * ``outcomes``: a flooding run's record reduced to what a survival study reports - water on
   deck and in the hold against time, the asymptotic mean height of water on deck, heel, time to
   capsize (``flooding_outcomes``);
-* ``sweep``: N seeded realisations per significant wave height, their capsize fraction with
-  binomial confidence limits and mean asymptotic water height (``sloshroll survival``).
+* ``summary``: a survivability sweep's rows per significant wave height: capsize fraction with
+  binomial confidence limits and mean asymptotic water height (the sweep itself, N seeded
+  realisations per height, is ``coupling.run.survival``; ``sloshroll survival``).
 """
 from .capsize import CapsizeCriterion
 from .outcomes import OUTCOME_ATTRIBUTES, FloodRecord, flooding_outcomes

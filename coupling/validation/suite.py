@@ -24,9 +24,9 @@ from sloshing import Glimm1D
 from coupling.case import load_case, with_overrides
 from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, linear_first_mode_period,
                                            swe_first_mode_period)
-from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
-from coupling.app.scenario import amplitude_after_cycles, run_decay
-from coupling.app.sweep import run_sweep
+from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
+from coupling.run.scenario import amplitude_after_cycles, run_decay
+from coupling.run.sweep import run_sweep
 from coupling.validation.figures import decay_figure, rao_figure, ship_description, sloshing_figure
 
 logger = logging.getLogger(__name__)

@@ -16,6 +16,7 @@ import numpy as np  # noqa: E402
 from ship.statistics import record_statistics  # noqa: E402
 
 from coupling.case import CaseError, parse_case  # noqa: E402
+from coupling.survival.summary import CONFIDENCE, archive_rows, summarise  # noqa: E402
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
 
 
@@ -444,7 +445,6 @@ def _survival(variables, attributes):
     """Survival sweep: the asymptotic mean height of water on deck of every realisation (dots:
     survived, crosses: capsized - up to its capsize) and the mean per height, against Hs; and
     the capsize fraction per height with its exact binomial confidence band."""
-    from coupling.survival.sweep import CONFIDENCE, archive_rows, summarise
     rows = archive_rows(variables)
     summaries = summarise(rows)
     hs = np.array([r["significant_height_m"] for r in rows])

@@ -1,37 +1,31 @@
 """The survivability sweep: for each significant wave height, N independent seeded realisations of
 a damaged run of fixed duration; the fraction that capsize and the water they carry on deck.
 
-Each realisation is the case's own run scenario (``coupling.app.scenario.run_scenario``) with
+Each realisation is the case's own run scenario (``coupling.run.scenario.run_scenario``) with
 the sea's significant height set, the sea's seed set to the case's seed + k (k = 0..N-1, so a
 realisation is the same whichever height grid it is part of) and the run's duration the sweep's;
 it is reduced to one row (``survival_variables``: the outcomes of ``coupling.survival.outcomes``
 and the run's status). A realisation that ends neither "done" nor "capsized" (a solver failure,
 the hull sunk out of its hydrostatic range, a compartment pressed full) is a failed row, left
 out of the capsize fraction and counted apart. The rows go through the sweep engine
-(``coupling.app.sweep.run_sweep`` with ``SURVIVAL_LAYOUT``): local process pool or
+(``coupling.run.sweep.run_sweep`` with ``SURVIVAL_LAYOUT``): local process pool or
 dask.distributed, every finished realisation appended at once, resumable, the final archive
 sorted by (height, seed).
 
-Per height (``summarise``): the capsize fraction k / n with its exact (Clopper-Pearson) binomial
-confidence interval (``scipy.stats.binomtest``), the mean asymptotic height of water on deck
-over all realisations (a capsized realisation's window ends at its capsize) and over the
-survivors, and the mean time to capsize of those that capsized.
+The summary per height is ``coupling.survival.summary``'s.
 """
 import math
-from dataclasses import dataclass
 from functools import partial
-
-import numpy as np
 
 from ship.roll import weather_criterion_roll_period
 from sloshing import SloshingError
 
 from coupling.case import CaseError, case_hull, own_mass_and_kg, parse_case, with_overrides
 from coupling.results.archive import Variable
+from coupling.survival.outcomes import OUTCOME_ATTRIBUTES
+from coupling.run import scenario
+from coupling.run.sweep import SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES, run_sweep
 
-from .outcomes import OUTCOME_ATTRIBUTES
-
-CONFIDENCE = 0.95
 DEFAULT_DURATION_S = 3600.0
 
 # The outcomes a row keeps (coupling.survival.outcomes) and their units.
@@ -44,7 +38,6 @@ _ROW_OUTCOMES = {"capsized": "1", "capsize_time_s": "s", "time_to_capsize_s": "s
 
 def survival_variables():
     """The archive variables of a survival sweep row (with the engine's point fields)."""
-    from coupling.app.sweep import SURVIVAL_POINT_VARIABLES
     variables = dict(SURVIVAL_POINT_VARIABLES)
     for name, units in _ROW_OUTCOMES.items():
         variables[name] = Variable(units, OUTCOME_ATTRIBUTES[name],
@@ -85,13 +78,13 @@ def realisation_case(case, significant_height, seed, duration):
 
 def survival_point(case_toml, duration, point):
     """One realisation, ``point`` = (Hs m, seed): its row (``survival_variables``)."""
-    from coupling.app.scenario import run_scenario
     significant_height, seed = point
     case = realisation_case(parse_case(case_toml, "survival case"), significant_height, seed,
                             duration)
     row = {"significant_height_m": float(significant_height), "seed": int(seed)}
     try:
-        result = run_scenario(case, output=None)
+        # through the module, so that a test can stand in for the run
+        result = scenario.run_scenario(case, output=None)
     except (CaseError, ValueError, ArithmeticError, SloshingError) as error:
         # one realisation that cannot be run is a failed row, not the end of the sweep
         row.update({name: math.nan for name in _ROW_OUTCOMES})
@@ -125,7 +118,6 @@ def run_survival(case, heights, seeds, duration, output, *, workers=None, schedu
     """The survivability sweep of ``case`` (module docstring): ``seeds`` realisations of
     ``duration`` s per significant height in ``heights`` (m), seeds from the case's own,
     archived to ``output`` (resumable); returns the rows sorted by (height, seed)."""
-    from coupling.app.sweep import SURVIVAL_LAYOUT, run_sweep
     case = with_overrides(case, run__duration_s=float(duration))
     return run_sweep(survival_point_function(case, duration),
                      survival_points(heights, seeds, case.waves.seed), output,
@@ -140,71 +132,3 @@ def run_survival(case, heights, seeds, duration, output, *, workers=None, schedu
 def survival_points(heights, seeds, first_seed=0):
     """(Hs, seed) of every realisation: ``seeds`` seeds from ``first_seed`` per height."""
     return [(float(h), int(first_seed) + k) for h in heights for k in range(int(seeds))]
-
-
-@dataclass(frozen=True)
-class HeightSummary:
-    significant_height: float        # m
-    runs: int
-    capsized: int
-    failed: int                      # realisations that could not be run (left out)
-    fraction: float                  # capsized / runs
-    low: float                       # the fraction's confidence interval (CONFIDENCE)
-    high: float
-    deck_height: float               # m, mean asymptotic height of water on deck, all runs
-    deck_height_survivors: float     # m, over the survivors (nan: none)
-    time_to_capsize: float           # s after the damage, mean over the capsized (nan: none)
-
-
-def finite_mean(values):
-    """Mean of the finite ``values`` (nan where a value does not apply), nan if none."""
-    values = [float(v) for v in values if math.isfinite(v)]
-    return float(np.mean(values)) if values else math.nan
-
-
-def archive_rows(variables):
-    """The rows of a survival archive's ``variables`` (``read_archive(...)["variables"]``), as
-    the sweep returned them: text status, numbers as float."""
-    names = [n for n in variables if variables[n]["dims"] == ("realisation",)]
-    count = np.asarray(variables["realisation"]["values"]).size
-    return [{n: (str(variables[n]["values"][i]) if n == "status"
-                 else float(variables[n]["values"][i])) for n in names} for i in range(count)]
-
-
-def summarise(rows, confidence=CONFIDENCE):
-    """Per significant height (increasing), a HeightSummary of the sweep's rows."""
-    from scipy.stats import binomtest
-    heights = sorted({round(float(r["significant_height_m"]), 9) for r in rows})
-    out = []
-    for h in heights:
-        group = [r for r in rows if round(float(r["significant_height_m"]), 9) == h]
-        ran = [r for r in group if not str(r["status"]).startswith("failed")]
-        n, k = len(ran), sum(int(r["capsized"]) for r in ran)
-        if n:
-            interval = binomtest(k, n).proportion_ci(confidence_level=confidence,
-                                                     method="exact")
-            low, high = float(interval.low), float(interval.high)
-        else:
-            low = high = math.nan
-
-        mean = finite_mean
-        out.append(HeightSummary(
-            h, n, k, len(group) - n, k / n if n else math.nan, low, high,
-            mean([float(r["deck_water_height_asymptotic_m"]) for r in ran]),
-            mean([float(r["deck_water_height_asymptotic_m"]) for r in ran
-                  if not int(r["capsized"])]),
-            mean([float(r["time_to_capsize_s"]) for r in ran if int(r["capsized"])])))
-    return out
-
-
-def summary_table(summaries, confidence=CONFIDENCE):
-    """The per-height table as text lines (units in the header)."""
-    lines = [f"  {'Hs m':>5s} {'runs':>4s} {'capsized':>8s} {'P(capsize)':>10s} "
-             f"{f'{100 * confidence:.0f} % interval':>15s} {'deck water m':>12s} "
-             f"{'(survivors)':>11s} {'t capsize s':>11s}"]
-    for s in summaries:
-        lines.append(f"  {s.significant_height:5.2f} {s.runs:4d} {s.capsized:8d} "
-                     f"{s.fraction:10.2f}   {s.low:5.2f} - {s.high:5.2f} {s.deck_height:12.3f} "
-                     f"{s.deck_height_survivors:11.3f} {s.time_to_capsize:11.0f}"
-                     + (f"  ({s.failed} failed)" if s.failed else ""))
-    return lines

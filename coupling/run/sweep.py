@@ -1,0 +1,358 @@
+"""Sweeps: independent runs, one per point, executed in parallel and archived as each finishes,
+resumable; period sweeps (RAOs) have their grid refined around the roll peak.
+
+A sweep is a picklable ``point(p) -> dict`` (the values of one archive row, ``status``
+included), a list of points ``p`` and a :class:`SweepLayout` saying how points become archive
+rows. It runs
+
+* in this process (``workers=1``),
+* on a local process pool (``workers=N``, default all cores; each worker is spawned with one
+  numba/BLAS thread so the cores are not oversubscribed), or
+* on a dask.distributed cluster (``scheduler="tcp://host:8786"``, or a ``distributed.Client``):
+  the engine a user with many machines already runs; nothing here needs it otherwise.
+
+Every finished point is appended to the archive at once (``NAME.h5.partial``, flushed per
+row), so a killed sweep loses no finished point; rerunning with the same output reads what is
+there (finished or partial archive), skips the points already done and computes the rest. At
+the end the rows are written sorted by the layout's key into the final archive (atomic rename),
+so a resumed sweep and an uninterrupted one give the same archive.
+
+Layouts (:class:`SweepLayout`). A layout names the archive dimension, the row values that
+identify a point (``fields``, written into its row) and the ``key`` that identifies a finished
+row when resuming and orders the final archive. Its coordinate is either
+
+* the point itself: :data:`PERIOD_LAYOUT` (the default), points are wave periods in s, the
+  dimension is ``period`` (``PERIOD_DIMENSION``), rows are keyed by the period rounded to
+  1e-9 s; the only layout with refinement (``refine_variable``); or
+* a running index (``indexed=True``): :data:`SURVIVAL_LAYOUT`, points are (significant wave
+  height Hs in m, seed) pairs, the dimension is ``realisation`` and the identifying fields
+  ``significant_height_m`` and ``seed`` are data variables (the caller declares them among
+  ``variables``, e.g. ``{**SURVIVAL_POINT_VARIABLES, ...}``). The finished archive numbers its
+  rows 0..n-1 in key order (Hs, then seed); the partial one numbers them in the order they
+  finished (resuming reads the fields, never the index).
+"""
+import logging
+import math
+import numbers
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Callable, Hashable, Iterable, Optional
+
+import numpy as np
+
+from coupling.results.archive import (PARTIAL_SUFFIX, PERIOD_DIMENSION, RESERVED_ATTRIBUTES,
+                                      ArchiveError, ArchiveWriter, Variable, abandon_status,
+                                      read_archive)
+
+logger = logging.getLogger(__name__)
+
+THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                    "MKL_NUM_THREADS")
+
+
+class SweepError(ValueError):
+    """A sweep that cannot run as asked (message names the problem)."""
+
+
+@dataclass(frozen=True)
+class SweepLayout:
+    """How the points of a sweep become archive rows (see the module docstring).
+
+    dimension: (name, units, long_name) of the archive dimension.
+    fields: point -> {name: value}, the row values that identify the point, set in its row
+        over what the point function returns. Not indexed: they hold the coordinate (under the
+        dimension name); indexed: they must be among the sweep's ``variables`` (archived).
+    key: row -> a hashable, orderable key (of a fresh row and of one read back from the
+        archive alike: round floats, ``int()`` integers); identifies a finished row when
+        resuming and orders the final archive.
+    indexed: False: the coordinate is the point itself; True: a running index, 0..n-1 in key
+        order in the finished archive.
+    prepare: the caller's points -> the points to run (checked, raising :class:`SweepError`,
+        and normalised, e.g. periods rounded); None: as given. Points with one key run once,
+        in key order.
+    finished: the row statuses (prefixes) of a point that is done and is kept when resuming;
+        any other row (failed, interrupted) is computed again.
+    """
+    dimension: tuple
+    fields: Callable[[Any], dict]
+    key: Callable[[dict], Hashable]
+    indexed: bool = False
+    prepare: Optional[Callable[[Iterable], list]] = None
+    finished: tuple = ("done",)
+
+
+def _key(period):
+    return round(float(period), 9)
+
+
+def _period_points(periods):
+    periods = sorted({_key(p) for p in periods})
+    if not periods or not all(p > 0 and math.isfinite(p) for p in periods):
+        raise SweepError(f"periods = {periods!r}: need at least one finite period > 0 s")
+    return periods
+
+
+def _period_fields(period):
+    return {PERIOD_DIMENSION[0]: float(period)}
+
+
+def _period_key(row):
+    return _key(row[PERIOD_DIMENSION[0]])
+
+
+PERIOD_LAYOUT = SweepLayout(PERIOD_DIMENSION, fields=_period_fields, key=_period_key,
+                            prepare=_period_points)
+
+REALISATION_DIMENSION = ("realisation", "1",
+                         "realisation number, in the order of (significant height, seed)")
+SURVIVAL_POINT_VARIABLES = MappingProxyType({
+    "significant_height_m": Variable("m", "significant wave height Hs of the irregular sea"),
+    "seed": Variable("1", "seed of the random phases of the sea realisation", kind="int"),
+})
+
+
+def _survival_points(points):
+    checked = []
+    for point in points:
+        try:
+            height, seed = point
+        except (TypeError, ValueError):
+            raise SweepError(f"survival point {point!r}: must be a pair (Hs in m, seed)") \
+                from None
+        if not (isinstance(height, numbers.Real) and not isinstance(height, bool)
+                and math.isfinite(height) and height > 0):
+            raise SweepError(f"survival point {point!r}: Hs must be a finite height > 0 m")
+        if not isinstance(seed, numbers.Integral) or isinstance(seed, bool):
+            raise SweepError(f"survival point {point!r}: the seed must be an integer")
+        checked.append((_key(height), int(seed)))
+    if not checked:
+        raise SweepError("survival sweep: need at least one (Hs, seed) point")
+    return checked
+
+
+def _survival_fields(point):
+    height, seed = point
+    return {"significant_height_m": float(height), "seed": int(seed)}
+
+
+def _survival_key(row):
+    return _key(row["significant_height_m"]), int(row["seed"])
+
+
+# A realisation that capsized is as finished as one that survived.
+SURVIVAL_LAYOUT = SweepLayout(REALISATION_DIMENSION, fields=_survival_fields, key=_survival_key,
+                              indexed=True, prepare=_survival_points,
+                              finished=("done", "capsized"))
+
+
+def _previous_rows(output, case, dimension=PERIOD_DIMENSION[0]):
+    """Rows already computed for this case: from the finished archive or the partial one."""
+    output = Path(output)
+    for path in (output.with_name(output.name + PARTIAL_SUFFIX), output):
+        if not path.is_file():
+            continue
+        try:
+            data = read_archive(path)
+        except (ArchiveError, OSError) as error:
+            logger.warning("cannot read %s (%s): starting afresh", path, error)
+            continue
+        if data["attributes"].get("case") != case:
+            raise SweepError(f"{path} holds a sweep of another case: remove it or choose "
+                             "another output")
+        variables = data["variables"]
+        count = data["dimensions"].get(dimension, 0)
+        rows = []
+        for i in range(count):
+            rows.append({name: (v["values"][i].item() if hasattr(v["values"][i], "item")
+                                else v["values"][i])
+                         for name, v in variables.items() if v["dims"] == (dimension,)})
+        return rows
+    return []
+
+
+class _Executor:
+    """Runs point(p) for many points and yields (p, row) as they finish."""
+
+    def __init__(self, workers, scheduler):
+        self.workers = workers
+        self.scheduler = scheduler
+        self._pool = None
+        self._client = None
+        self._own_client = False
+
+    def __enter__(self):
+        if self.scheduler is not None:
+            try:
+                from distributed import Client
+            except ImportError:
+                raise SweepError("--scheduler needs dask.distributed: pip install "
+                                 "'distributed'") from None
+            if isinstance(self.scheduler, Client):
+                self._client = self.scheduler
+            else:
+                try:
+                    self._client = Client(self.scheduler, timeout=10)
+                except (OSError, TimeoutError, ValueError) as error:
+                    # ValueError: not an address (e.g. no port)
+                    raise SweepError(f"--scheduler {self.scheduler}: cannot connect "
+                                     f"({error}); give the scheduler's address as "
+                                     "tcp://host:port") from None
+                self._own_client = True
+        elif self.workers > 1:
+            saved = {name: os.environ.get(name) for name in THREAD_VARIABLES}
+            os.environ.update({name: "1" for name in THREAD_VARIABLES})
+            try:
+                # Spawned workers read the thread limits at import; fork would inherit a numpy
+                # already initialised with all cores.
+                self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
+                self._pool.submit(int, 0).result()       # start them under the limits
+            finally:
+                for name, value in saved.items():
+                    if value is None:
+                        os.environ.pop(name, None)
+                    else:
+                        os.environ[name] = value
+        return self
+
+    def __exit__(self, *exc):
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+        if self._own_client:
+            self._client.close()
+
+    def run(self, point, points):
+        if self._client is not None:
+            from distributed import as_completed as dask_completed
+            futures = {self._client.submit(point, p, pure=False): p for p in points}
+            for future in dask_completed(futures):
+                yield futures[future], future.result()
+        elif self._pool is not None:
+            futures = {self._pool.submit(point, p): p for p in points}
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+        else:
+            for p in points:
+                yield p, point(p)
+
+
+def _refinement(rows, peak_variable, min_spacing):
+    """Periods to add around the peak of ``peak_variable``: the midpoints to its neighbours,
+    where they are further apart than ``min_spacing``."""
+    done = sorted((r for r in rows if str(r.get("status", "")).startswith("done")
+                   and np.isfinite(r.get(peak_variable, np.nan))), key=lambda r: r["period"])
+    if len(done) < 3:
+        return []
+    values = [r[peak_variable] for r in done]
+    k = int(np.argmax(values))
+    if k in (0, len(done) - 1):
+        return []               # the peak lies at the end of the range: nothing to bisect
+    new = []
+    for j in (k - 1, k + 1):
+        if 0 <= j < len(done):
+            a, b = done[min(j, k)]["period"], done[max(j, k)]["period"]
+            if b - a > 2.0 * min_spacing:
+                new.append(0.5 * (a + b))
+    return new
+
+
+def _points(points, layout, variables):
+    """The distinct points to run in key order, as {key: point}; checks their fields."""
+    points = layout.prepare(points) if layout.prepare is not None else list(points)
+    name = layout.dimension[0]
+    allowed = set(variables) if layout.indexed else {name, *variables}
+    keyed = {}
+    for p in points:
+        fields = layout.fields(p)
+        if layout.indexed == (name in fields) or not set(fields) <= allowed:
+            need = f"its fields among variables, {name} not one of them" if layout.indexed \
+                else f"{name} among its fields, the others among variables"
+            raise SweepError(f"point {p!r} has fields {sorted(fields)}: the {name} layout "
+                             f"needs {need} (variables: {', '.join(variables)})")
+        keyed.setdefault(layout.key(fields), p)
+    if not keyed:
+        raise SweepError(f"no points to run (layout {name})")
+    return dict(sorted(keyed.items(), key=lambda item: item[0]))
+
+
+def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_start=0,
+              attributes=None, workers=None, scheduler=None, refine_variable=None,
+              refine_spacing=0.05, refine_rounds=4, progress=None, layout=PERIOD_LAYOUT):
+    """Run ``point`` at every point, archive to ``output`` (see the module docstring); returns
+    the rows sorted by the layout's key. ``layout``: :class:`SweepLayout` (default
+    :data:`PERIOD_LAYOUT`: ``points`` are periods in s). ``refine_variable`` (period layout
+    only): bisect around its peak until the neighbours are within ``2 refine_spacing`` (at most
+    ``refine_rounds`` rounds)."""
+    if refine_variable is not None and layout != PERIOD_LAYOUT:
+        raise SweepError(f"refine_variable = {refine_variable!r}: refinement is for period "
+                         f"sweeps, not the {layout.dimension[0]} layout")
+    todo = _points(points, layout, variables)
+    workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if workers < 1:
+        raise SweepError(f"--workers = {workers}: must be >= 1")
+    dimension = layout.dimension[0]
+    rows = {layout.key(r): r for r in _previous_rows(output, case, dimension)}
+    extra = {name: value for name, value in (attributes or {}).items()
+             if name not in RESERVED_ATTRIBUTES}
+    writer = ArchiveWriter(output, dimension=layout.dimension, variables=variables, case=case,
+                           fluid_model=fluid_model, sequence_start=sequence_start,
+                           attributes=extra, flush_interval=0.0)
+
+    def append(row):
+        if layout.indexed:
+            row[dimension] = writer.rows      # the order of completion, until the final rewrite
+        writer.append(**{name: row[name] for name in [dimension, *variables]})
+
+    try:
+        # Reuse finished points of the same case and layout; anything else is computed again.
+        kept = [r for r in rows.values() if str(r.get("status", "")).startswith(layout.finished)
+                and all(name in r for name in variables)]
+        rows = {layout.key(r): r for r in kept}
+        for row in kept:
+            append(row)
+        todo = [p for key, p in todo.items() if key not in rows]
+        if rows:
+            logger.info("resuming %s: %d points done, %d to run", output, len(rows), len(todo))
+        done_count, total = 0, len(todo)
+        with _Executor(workers, scheduler) as executor:
+            rounds = 0
+            while todo:
+                for p, row in executor.run(point, todo):
+                    row = dict(row, **layout.fields(p))
+                    rows[layout.key(row)] = row
+                    append(row)
+                    done_count += 1
+                    if progress is not None:
+                        progress(done_count, total)
+                todo = []
+                if refine_variable is not None and rounds < refine_rounds:
+                    todo = [p for p in (_key(p) for p in _refinement(list(rows.values()),
+                                                                    refine_variable,
+                                                                    refine_spacing))
+                            if p not in rows]
+                    total += len(todo)
+                    rounds += 1
+    except BaseException as error:
+        writer.abandon(abandon_status(error))
+        raise
+    writer.finish()
+    ordered = [rows[key] for key in sorted(rows)]
+    if layout.indexed:
+        for index, row in enumerate(ordered):
+            row[dimension] = index
+    _write_sorted(output, ordered, layout.dimension, variables, case, fluid_model,
+                  sequence_start, extra)
+    return ordered
+
+
+def _write_sorted(output, rows, dimension, variables, case, fluid_model, sequence_start,
+                  extra):
+    """Rewrite the finished archive with its rows in key order (atomic, like any archive)."""
+    with ArchiveWriter(output, dimension=dimension, variables=variables, case=case,
+                       fluid_model=fluid_model, sequence_start=sequence_start,
+                       attributes=extra, flush_interval=math.inf) as writer:
+        for row in rows:
+            writer.append(**{name: row[name] for name in [dimension[0], *variables]})
