@@ -28,7 +28,8 @@ import coupling.flooding.graph
 import sloshing.glimm2d
 from sloshing.glimm1d import SCHEMES
 from coupling.app.cases import load_case, with_overrides
-from coupling.run.scenario import excitation_periods, prepare, run_scenario, sea_of
+from coupling.run.build import excitation_periods, prepare, sea_of
+from coupling.run.scenario import run_scenario
 from coupling.run.survival import case_at_kg, run_survival
 
 # At the seed's KG (9.86 m) the flooded ship has no upright stability and capsizes within a

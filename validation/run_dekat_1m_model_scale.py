@@ -74,7 +74,8 @@ import numpy as np
 
 from coupling.app.cases import load_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
-from coupling.run.scenario import amplitude_after_cycles, fluids_for, prepare
+from coupling.run.build import fluids_for, prepare
+from coupling.run.analysis import amplitude_after_cycles
 from ship import ShipState, analyse_decay
 
 SCALE = 82.5

@@ -21,7 +21,8 @@ import numpy as np
 
 from coupling.app.cases import load_case, with_overrides
 from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
-from coupling.run.scenario import amplitude_after_cycles, run_decay
+from coupling.run.analysis import amplitude_after_cycles
+from coupling.run.scenario import run_decay
 from coupling.run.sweep import run_sweep
 
 FILLS = ("dekat-1m", "dekat-4m", "dekat-16m")

@@ -341,7 +341,8 @@ def _timed(args, section, runner):
 
 
 def _decay(args):
-    from coupling.run.scenario import amplitude_after_cycles, run_decay
+    from coupling.run.analysis import amplitude_after_cycles
+    from coupling.run.scenario import run_decay
     case, output, result, wall = _timed(args, "decay", run_decay)
     history = result.history
     print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, fluid model "
@@ -365,7 +366,7 @@ def _decay(args):
               f"{decay.p:.4f}, q = {decay.q_per_degree:.5f} /deg")
         damping = result.roll_damping
         if damping is not None:
-            from coupling.run.scenario import EQUIVALENT_DAMPING_AMPLITUDE_DEG
+            from coupling.run.analysis import EQUIVALENT_DAMPING_AMPLITUDE_DEG
             print(f"  roll damping for I + A44 = {damping['inertia']:.4g} kg m2: B1 = "
                   f"{damping['B1']:.4g} N m s/rad, B2 = {damping['B2']:.4g} N m s2/rad2, "
                   f"equivalent linear B44 = {damping['Be']:.4g} N m s/rad at "
@@ -387,7 +388,7 @@ def _decay(args):
 
 def _energy_lines(result, model):
     """The energy budget of a run: where the energy of the start (and the waves' work) went."""
-    from coupling.run.scenario import WATER_ENERGY, energy_budget
+    from coupling.run.analysis import WATER_ENERGY, energy_budget
     budget = energy_budget(result.history)
     if budget is None:
         return []

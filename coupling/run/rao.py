@@ -21,7 +21,7 @@ from ship import (GZCurve, RollModel, Sea, ShipState, WaveForcing, harmonic_resp
 from coupling.results.archive import RAO_VARIABLES, Variable
 from coupling.case import parse_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
-from coupling.run.scenario import fluids_for, prepare
+from coupling.run.build import fluids_for, prepare
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 
 RAO_EXTRA_VARIABLES = {

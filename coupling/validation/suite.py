@@ -25,7 +25,8 @@ from coupling.case import load_case, with_overrides
 from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, linear_first_mode_period,
                                            swe_first_mode_period)
 from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
-from coupling.run.scenario import amplitude_after_cycles, run_decay
+from coupling.run.analysis import amplitude_after_cycles
+from coupling.run.scenario import run_decay
 from coupling.run.sweep import run_sweep
 from coupling.validation.figures import decay_figure, rao_figure, ship_description, sloshing_figure
 
