@@ -80,10 +80,10 @@ def load():
 def coupling_grid():
     """(cells_x, cells_y, where from): the swe2d grid of coupling's FluidCase defaults."""
     try:
-        from coupling.app.cases import FluidCase
+        from coupling.case import FluidCase
         defaults = {f.name: f.default for f in dataclasses.fields(FluidCase)}
         return int(defaults["cells_x"]), int(defaults["cells_y"]), \
-            "coupling.app.cases.FluidCase defaults"
+            "coupling.case.FluidCase defaults"
     except (ImportError, KeyError, TypeError, ValueError):
         return (*COUPLING_GRID_FALLBACK, "coupling has no swe2d grid defaults: assumed")
 
