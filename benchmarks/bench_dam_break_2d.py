@@ -69,19 +69,25 @@ def initial_depth(n):
     return np.where(radius <= RADIUS, DEPTH_INSIDE, DEPTH_OUTSIDE)
 
 
-def time_glimm(n, repeats, parallel, scheme="glimm"):
-    """(steps, best wall s, final depth) of Glimm2D with ``scheme`` on n x n cells."""
-    h0 = initial_depth(n)
+def best_run(make_solver, h0, t_end, repeats):
+    """(steps, best wall s, final depth) of the Glimm2D runs of ``h0`` at rest to ``t_end``,
+    each on a solver built afresh by ``make_solver()``; the first run is the untimed warm-up."""
     zeros = np.zeros_like(h0)
     best = math.inf
-    for attempt in range(repeats + 1):                  # the first is the untimed warm-up
-        solver = Glimm2D(n, n, SIDE, SIDE, g=GRAVITY, parallel=parallel, scheme=scheme)
+    for attempt in range(repeats + 1):
+        solver = make_solver()
         start = time.perf_counter()
-        h, _, _ = solver.run(h0, zeros, zeros, T_END)
+        h, _, _ = solver.run(h0, zeros, zeros, t_end)
         wall = time.perf_counter() - start
         if attempt:
             best = min(best, wall)
     return solver.steps, best, h
+
+
+def time_glimm(n, repeats, parallel, scheme="glimm"):
+    """(steps, best wall s, final depth) of Glimm2D with ``scheme`` on n x n cells."""
+    return best_run(lambda: Glimm2D(n, n, SIDE, SIDE, g=GRAVITY, parallel=parallel,
+                                    scheme=scheme), initial_depth(n), T_END, repeats)
 
 
 def small_deck_depth(nx, ny):
@@ -94,17 +100,10 @@ def small_deck_depth(nx, ny):
 
 def time_small_deck(nx, ny, scheme, repeats):
     """(steps, best wall s) of Glimm2D with ``scheme`` on table 2's problem, one thread."""
-    h0 = small_deck_depth(nx, ny)
-    zeros = np.zeros_like(h0)
-    best = math.inf
-    for attempt in range(repeats + 1):                  # the first is the untimed warm-up
-        solver = Glimm2D(nx, ny, nx * SMALL_CELL, ny * SMALL_CELL, g=GRAVITY, scheme=scheme)
-        start = time.perf_counter()
-        solver.run(h0, zeros, zeros, SMALL_T_END)
-        wall = time.perf_counter() - start
-        if attempt:
-            best = min(best, wall)
-    return solver.steps, best
+    steps, best, _ = best_run(lambda: Glimm2D(nx, ny, nx * SMALL_CELL, ny * SMALL_CELL,
+                                              g=GRAVITY, scheme=scheme),
+                              small_deck_depth(nx, ny), SMALL_T_END, repeats)
+    return steps, best
 
 
 def new_pyclaw_controller(pyclaw, riemann, n):
