@@ -55,6 +55,7 @@ import sys
 
 import numpy as np
 
+from .constants import GRAVITY, RHO_SEA
 from .hydrostatics import HullError
 from .radiation import _wetted_contour
 
@@ -286,7 +287,7 @@ def hull_mesh(hull, draft, length_panels=LENGTH_PANELS, girth_panels=GIRTH_PANEL
     return mesh, lid_mesh
 
 
-def hull_hydrodynamics_3d(hull, draft, omega, reference_z, rho=1025.0, g=9.81,
+def hull_hydrodynamics_3d(hull, draft, omega, reference_z, rho=RHO_SEA, g=GRAVITY,
                           length_panels=LENGTH_PANELS, girth_panels=GIRTH_PANELS, lid=True, mesh=None,
                           x_range=None, n_threads=1):
     """Whole-ship (added mass (n, 3, 3), damping (n, 3, 3), excitation (n, 3) complex) at the

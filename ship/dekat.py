@@ -43,12 +43,11 @@ What is assumed (source in the table below the code):
 import math
 from dataclasses import dataclass
 
+from .constants import GRAVITY, RHO_SEA
 from .hull import PrismaticHull
 from .strip import strip_theory_ship
 from .waves import ExcitationTable
 
-RHO_SEA = 1025.0
-GRAVITY = 9.81
 
 PUBLISHED = {
     "length_between_perpendiculars": (310.20, "m", "de Kat (1996)"),

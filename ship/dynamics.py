@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .constants import GRAVITY, RHO_SEA
 from ._checks import finite_positive
 from ._kernels import stations_submerged, submerged_section
 from .hydrostatics import HullError
@@ -87,8 +88,8 @@ class ShipModel:
     roll_quadratic_damping: float = 0.0   # N m s^2/rad^2
     restoring: object = "hull"        # "hull" or a GZCurve
     draft: float = None               # m, upright calm-water equilibrium draft
-    rho: float = 1025.0               # kg/m^3
-    g: float = 9.81                   # m/s^2
+    rho: float = RHO_SEA               # kg/m^3
+    g: float = GRAVITY                   # m/s^2
     memory: object = None             # ship.memory.RadiationMemory or None
     _mass_matrix_inverse: np.ndarray = field(init=False, repr=False, compare=False)
     _total_mass: np.ndarray = field(init=False, repr=False, compare=False)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from .constants import RHO_SEA
 from ._kernels import clip_below, submerged_section
 from .hydrostatics import HullError, Hydrostatics, waterline_chords
 from .offsets import StationHull
@@ -93,11 +94,11 @@ class PrismaticHull:
         _, centroid_y, centroid_z = self._submerged(heel, self._level_for(heel, area))
         return centroid_y, centroid_z
 
-    def draft(self, displacement, rho=1025.0):
+    def draft(self, displacement, rho=RHO_SEA):
         """Upright equilibrium draft (m) for a mass ``displacement`` (kg)."""
         return self._level_for(0.0, displacement / (rho * self.length))
 
-    def gz(self, heel, displacement, vcg, lcg=None, rho=1025.0):
+    def gz(self, heel, displacement, vcg, lcg=None, rho=RHO_SEA):
         """Righting lever GZ (m, positive when righting) at the heel angles (rad), at constant
         displacement (kg), G at height ``vcg`` (m) above the keel on the centre line.
 
@@ -123,7 +124,7 @@ class PrismaticHull:
             out[k] = -vcg * math.sin(phi) - y_b
         return out if np.ndim(heel) else float(out[0])
 
-    def upright(self, displacement, vcg, rho=1025.0):
+    def upright(self, displacement, vcg, rho=RHO_SEA):
         """Upright particulars: draft T, KB, BM, GM (m), the longitudinal BML and GML (m; the
         waterplane's inertia about its mid-length, width L^3 / 12, over the volume) and the
         waterplane area (m2)."""

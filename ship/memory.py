@@ -83,6 +83,7 @@ from scipy.integrate import simpson
 from scipy.interpolate import CubicSpline
 from scipy.special import sici
 
+from .constants import GRAVITY
 from .hydrostatics import HullError
 
 log = logging.getLogger(__name__)
@@ -113,7 +114,7 @@ def _matrix3(name, value):
     return matrix
 
 
-def irregular_frequencies(beam, draft, top, g=9.81):
+def irregular_frequencies(beam, draft, top, g=GRAVITY):
     """Rectangle estimates (rad/s) of the irregular frequencies below ``top``: the interior
     Dirichlet eigenvalues K_n = (n pi / b) coth(n pi T / b), omega_n = sqrt(g K_n), n = 1, 2, ...
     (n = 1 is ``ship.radiation.first_irregular_frequency``)."""
@@ -128,7 +129,7 @@ def irregular_frequencies(beam, draft, top, g=9.81):
         n += 1
 
 
-def memory_frequencies(beam, draft, g=9.81, points=GRID_POINTS, top=GRID_TOP):
+def memory_frequencies(beam, draft, g=GRAVITY, points=GRID_POINTS, top=GRID_TOP):
     """The default frequency table (rad/s) for a section of waterline ``beam`` and ``draft`` (m):
     ``points`` frequencies k W / points (k = 1..points) up to W = top sqrt(2 g / beam), less those
     within a quarter spacing of an irregular-frequency estimate."""

@@ -65,11 +65,12 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from .constants import RHO_SEA
 from ._kernels import submerged_section
 from .hydrostatics import HullError, Hydrostatics, waterline_chords
 
-__all__ = ["FloatingPosition", "Hydrostatics", "StationHull", "builtin_hull", "builtin_hulls",
-           "read_offsets", "wigley_hull", "write_offsets"]
+__all__ = ["FloatingPosition", "Hydrostatics", "StationHull", "read_offsets",
+           "wigley_hull", "write_offsets"]
 
 _EPS = np.finfo(float).eps
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(3)
@@ -411,7 +412,7 @@ class StationHull:
         """Volume of the whole hull (m3): the trapezoidal / Simpson sum of the section areas."""
         return float(self._weights[0] @ [_shoelace(p) for p in self._sections])
 
-    def draft(self, displacement, rho=1025.0):
+    def draft(self, displacement, rho=RHO_SEA):
         """Upright, even-keel draft (m) for a mass ``displacement`` (kg)."""
         volume = self._volume(displacement, rho)
         lo, hi = self._z_min, self._z_max
@@ -451,7 +452,7 @@ class StationHull:
         """``hydrostatics`` at each draft (m): a list of ``Hydrostatics``."""
         return [self.hydrostatics(d) for d in np.atleast_1d(np.asarray(drafts, dtype=float))]
 
-    def upright(self, displacement, vcg, rho=1025.0):
+    def upright(self, displacement, vcg, rho=RHO_SEA):
         """As ``PrismaticHull.upright``: draft, KB, BM, GM, BML, GML (m) and waterplane_area
         (m2) at the upright even-keel draft of ``displacement`` (kg), G at ``vcg`` (m)."""
         h = self.hydrostatics(self.draft(displacement, rho))
@@ -477,7 +478,7 @@ class StationHull:
                                 f"({self._stations[0]:g} and {self._stations[-1]:g} m)")
         return volume, lcg
 
-    def floating_position(self, displacement, vcg, lcg=None, heel=0.0, rho=1025.0, tcg=0.0,
+    def floating_position(self, displacement, vcg, lcg=None, heel=0.0, rho=RHO_SEA, tcg=0.0,
                           trim=None):
         """The free-floating position (``FloatingPosition``) at ``heel`` (rad) of a ship of mass
         ``displacement`` (kg), G at (lcg, tcg, vcg) (m, ship axes); ``lcg=None``: the LCB of the
@@ -493,7 +494,7 @@ class StationHull:
             return self._fixed_trim(volume, heel, trim, lcg, vcg, tcg)
         return self._free(volume, heel, lcg, vcg, tcg, None)[0]
 
-    def equilibrium(self, displacement, vcg, lcg=None, heel=0.0, rho=1025.0, tcg=0.0):
+    def equilibrium(self, displacement, vcg, lcg=None, heel=0.0, rho=RHO_SEA, tcg=0.0):
         """(draft, trim): the free-trim equilibrium at ``heel`` (rad) - draft (m) = level /
         cos(trim), the waterline's height above the keel point at amidships in the heeled
         section (the amidships draft when upright), trim (rad, bow down +). See
@@ -501,21 +502,21 @@ class StationHull:
         position = self.floating_position(displacement, vcg, lcg, heel, rho, tcg)
         return position.draft, position.trim
 
-    def gz(self, heel, displacement, vcg, lcg=None, rho=1025.0):
+    def gz(self, heel, displacement, vcg, lcg=None, rho=RHO_SEA):
         """Righting lever GZ (m, positive righting) at the heel angles (rad), at constant
         displacement (kg), with free sinkage and trim at every heel: GZ = Y_G - Y_B, the earth
         transverse distance between the weight and buoyancy lines; G at (lcg, 0, vcg),
         ``lcg=None`` the upright even-keel LCB (so the upright ship floats at even keel)."""
         return self._gz_curve(heel, displacement, vcg, lcg, rho, None)
 
-    def gz_fixed_trim(self, heel, displacement, vcg, trim=0.0, rho=1025.0):
+    def gz_fixed_trim(self, heel, displacement, vcg, trim=0.0, rho=RHO_SEA):
         """GZ (m) with free sinkage but the trim held at ``trim`` (rad): the fixed-trim curve
         (the longitudinal moment is then not balanced unless the hull is fore-aft symmetric)."""
         trim = _finite("trim", trim, "rad")
         _check_trim(trim)
         return self._gz_curve(heel, displacement, vcg, None, rho, trim)
 
-    def kn(self, heel, displacement, rho=1025.0, lcg=None, vcg=0.0):
+    def kn(self, heel, displacement, rho=RHO_SEA, lcg=None, vcg=0.0):
         """Cross curves KN (m): the earth transverse lever of buoyancy about the keel point K
         at amidships, KN = -Y_B = GZ + KG sin(heel) (tcg = 0), with free trim and sinkage.
         The trim balance depends on KG (B and G must share an earth vertical, and G's height

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import exp1
 
+from .constants import GRAVITY, RHO_SEA
 from ._checks import finite_positive
 from ._kernels import clip_below
 from .hydrostatics import HullError
@@ -360,13 +361,13 @@ def _validated_frequencies(omega):
     return frequencies
 
 
-def first_irregular_frequency(beam, draft, g=9.81):
+def first_irregular_frequency(beam, draft, g=GRAVITY):
     """First irregular frequency (rad/s) of a rectangle of waterline beam b and draft T (m):
     the lowest interior sloshing-like eigenvalue K = (pi/b) coth(pi T/b), omega = sqrt(g K)."""
     return math.sqrt(g * math.pi / beam / math.tanh(math.pi * draft / beam))
 
 
-def section_hydrodynamics(section, draft, omega, reference_z, rho=1025.0, g=9.81, panels=64,
+def section_hydrodynamics(section, draft, omega, reference_z, rho=RHO_SEA, g=GRAVITY, panels=64,
                           remove_irregular_frequencies=True):
     """Added mass, radiation damping and beam-wave exciting forces of an upright section.
 

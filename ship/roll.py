@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from .constants import GRAVITY, RHO_SEA
 from .hydrostatics import HullError
 from .integrate import rk4_step, step_count
 
@@ -47,7 +48,7 @@ class GZCurve:
                                                                    extrapolate=True))
 
     @classmethod
-    def from_hull(cls, hull, displacement, vcg, rho=1025.0, max_heel=math.radians(90.0),
+    def from_hull(cls, hull, displacement, vcg, rho=RHO_SEA, max_heel=math.radians(90.0),
                   points=91, fixed_trim=None):
         """The hull's GZ table from 0 to ``max_heel`` (``points`` heels): free trim where the
         hull has it (``hull.gz``), or the trim held at ``fixed_trim`` (rad; a ``StationHull``'s
@@ -88,7 +89,7 @@ class RollModel:
     quadratic_damping: float
     displacement: float
     gz: GZCurve
-    g: float = 9.81
+    g: float = GRAVITY
 
     def __post_init__(self):
         if not (math.isfinite(self.inertia) and self.inertia > 0.0):

@@ -30,9 +30,9 @@ import numpy as np
 from scipy.optimize import brentq, fsolve
 
 from ._kernels import submerged_section
+from .constants import RHO_SEA
 from .offsets import StationHull
 
-RHO_SEA = 1025.0
 END_BREADTH_FRACTION = 0.004
 SECTION_POINTS = 24          # polygon points on each side below the waterline
 

@@ -58,6 +58,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from .constants import GRAVITY, RHO_SEA
 from .dynamics import HEAVE, ROLL, SWAY, ShipModel, damped_roll_period
 from .hydrostatics import HullError
 from .memory import RadiationMemory
@@ -190,7 +191,7 @@ def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels, cache_dir=
     return table
 
 
-def ship_memory(hull, draft, vcg, rho=1025.0, g=9.81, panels=64, frequencies=None,
+def ship_memory(hull, draft, vcg, rho=RHO_SEA, g=GRAVITY, panels=64, frequencies=None,
                 cache_dir=None):
     """The ``RadiationMemory`` of the hull at ``draft`` (whole ship, about G at ``vcg``) from the
     2-D BEM on ``frequencies`` (rad/s; default ``ship.memory.memory_frequencies`` for the
@@ -214,8 +215,8 @@ _SHIPS_KEPT = 8
 
 
 def strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period=10.0,
-                      viscous_decrement_per_deg=0.0, carried_mass=0.0, panels=64, rho=1025.0,
-                      g=9.81, radiation="single-period", memory_frequencies=None,
+                      viscous_decrement_per_deg=0.0, carried_mass=0.0, panels=64, rho=RHO_SEA,
+                      g=GRAVITY, radiation="single-period", memory_frequencies=None,
                       cache_dir=None):
     """The ship (mass kg and KG ``vcg`` m without tank water; intact roll period s) with
     ``carried_mass`` kg of tank water on board, as ``StripShip`` (``_strip_theory_ship``); the

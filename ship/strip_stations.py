@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from .constants import GRAVITY, RHO_SEA
 from .radiation import section_hydrodynamics
 
 MIN_BREADTH_FRACTION = 0.01
@@ -51,7 +52,7 @@ def waterline_breadth(section, draft):
     return max(crossings) - min(crossings) if crossings else 0.0
 
 
-def strip_coefficients(stations, sections, draft, omega, reference_z, rho=1025.0, g=9.81,
+def strip_coefficients(stations, sections, draft, omega, reference_z, rho=RHO_SEA, g=GRAVITY,
                        panels=64):
     """``StripCoefficients`` of the hull given by ``stations`` (x, m, increasing) and their
     section polygons, upright at ``draft`` (m above the keel), at the frequencies ``omega``."""
@@ -80,7 +81,7 @@ def strip_coefficients(stations, sections, draft, omega, reference_z, rho=1025.0
                              np.trapezoid(excitation, x, axis=0), x[active])
 
 
-def hull_hydrodynamics(hull, draft, omega, reference_z, rho=1025.0, g=9.81, panels=64):
+def hull_hydrodynamics(hull, draft, omega, reference_z, rho=RHO_SEA, g=GRAVITY, panels=64):
     """Whole-ship (added mass (n, 3, 3), damping (n, 3, 3), excitation (n, 3) complex) at the
     frequencies ``omega``: a prism's one section times its length, or strip theory over a
     ``StationHull``'s stations (``strip_coefficients``). Solved with one BLAS thread: a

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
+from .constants import GRAVITY, RHO_SEA
 from ._checks import finite_positive
 from ._kernels import clip_below
 
@@ -39,7 +40,7 @@ def _positive(name, value, unit):
     return finite_positive(name, value, unit, WaveError)
 
 
-def wavenumber(omega, depth=math.inf, g=9.81):
+def wavenumber(omega, depth=math.inf, g=GRAVITY):
     """Wavenumber k (rad/m) of the linear dispersion relation omega^2 = g k tanh(k depth)."""
     omega = _positive("omega", omega, "rad/s")
     deep = omega * omega / g
@@ -94,7 +95,7 @@ class Sea:
     omegas: np.ndarray
     phases: np.ndarray
     depth: float = math.inf
-    g: float = 9.81
+    g: float = GRAVITY
     description: str = ""
     band: tuple = None
     wavenumbers: np.ndarray = field(init=False, repr=False, compare=False)
@@ -117,7 +118,7 @@ class Sea:
             [wavenumber(w, self.depth, self.g) for w in arrays[1]]))
 
     @classmethod
-    def regular(cls, height, period, phase=0.0, depth=math.inf, g=9.81):
+    def regular(cls, height, period, phase=0.0, depth=math.inf, g=GRAVITY):
         """One regular wave: height H = 2 a (m), period (s), phase epsilon (rad)."""
         height = _positive("wave_height", height, "m")
         period = _positive("wave_period", period, "s")
@@ -128,7 +129,7 @@ class Sea:
     @classmethod
     def jonswap(cls, significant_height, peak_period=None, zero_crossing_period=None,
                 gamma=3.3, seed=0, components=200, omega_range=(0.2, 5.0),
-                depth=math.inf, g=9.81):
+                depth=math.inf, g=GRAVITY):
         """Irregular JONSWAP sea by superposition: ``components`` equal frequency bins over
         omega_range x omega_p, each at a frequency drawn uniformly inside its bin (so the record
         does not repeat after 2 pi / d_omega) with amplitude sqrt(2 S d_omega) and a uniform
@@ -229,8 +230,8 @@ def _phi2(beta):
     return np.where(small, series, direct)
 
 
-def froude_krylov_section(section, draft, vcg, wavenumber_value, depth=math.inf, rho=1025.0,
-                          g=9.81):
+def froude_krylov_section(section, draft, vcg, wavenumber_value, depth=math.inf, rho=RHO_SEA,
+                          g=GRAVITY):
     """Froude-Krylov force per unit length and per metre of wave amplitude on the upright
     section (polygon, z from the keel), closed form.
 
@@ -274,8 +275,8 @@ class FroudeKrylovExcitation:
     draft: float
     vcg: float
     depth: float = math.inf
-    rho: float = 1025.0
-    g: float = 9.81
+    rho: float = RHO_SEA
+    g: float = GRAVITY
     source: str = "Froude-Krylov, closed form over the wetted section polygon (no diffraction)"
 
     def coefficients(self, omega):

@@ -37,6 +37,8 @@ from scipy.optimize import brentq
 from . import _kernels as k
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
+from .constants import DENSITY, GRAVITY
+from .periods import linear_first_mode_period, swe_first_mode_period
 from .motion import ForcingTerms, TankMotion, motion_at, motion_table
 from .sources import CellSources
 
@@ -171,8 +173,8 @@ class Glimm1D:
         2.5 s.
     """
 
-    def __init__(self, n_cells, length, g=9.81, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
-                 center_y=0.0, sequence_start=1, *, density=1025.0, terms=None,
+    def __init__(self, n_cells, length, g=GRAVITY, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
+                 center_y=0.0, sequence_start=1, *, density=DENSITY, terms=None,
                  dry_depth=1e-9, volume_correction=True, manning=0.0, laminar_viscosity=0.0,
                  k1=5, k2=3, parallel=False, max_steps=100_000_000, label="",
                  scheme="glimm"):
@@ -300,9 +302,8 @@ class Glimm1D:
         ratio = self.volume(h) / self.length ** 2
         if ratio > SHALLOW_FILL_RATIO_LIMIT:
             mean_depth = ratio * self.length
-            swe = 2.0 * self.length / math.sqrt(self.g * mean_depth)
-            omega2 = math.pi * self.g / self.length * math.tanh(math.pi * mean_depth / self.length)
-            linear = 2.0 * math.pi / math.sqrt(omega2)
+            swe = swe_first_mode_period(self.length, mean_depth, self.g)
+            linear = linear_first_mode_period(self.length, mean_depth, self.g)
             logger.warning("%sfill ratio h/b = %.3f > %.2f: shallow-water sloshing has no "
                            "dispersion; its first-mode period %.2f s is shorter than the linear "
                            "%.2f s (use the oscillator model for deep fills)",

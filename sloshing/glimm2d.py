@@ -74,7 +74,9 @@ from . import _kernels as k
 from . import _kernels2d as kd
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
+from .constants import DENSITY, GRAVITY
 from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError, check_scheme, volume_warning
+from .periods import linear_first_mode_period, swe_first_mode_period
 from .motion import DeckMotion, ForcingTerms, TankMotion
 from .sources import CellSources
 
@@ -225,10 +227,10 @@ class Glimm2D:
         the step into sweeps alternating X-Y and Y-X.
     """
 
-    def __init__(self, nx, ny, length_x, length_y, g=9.81, cfl=DEFAULT_CFL, boundary="wall",
+    def __init__(self, nx, ny, length_x, length_y, g=GRAVITY, cfl=DEFAULT_CFL, boundary="wall",
                  floor_z=0.0, center_y=0.0, sequence_start=1, *, center_x=0.0,
                  floor_elevation=None, solid=None, manning=0.0, volume_correction=True, k1=5,
-                 k2=3, k1_y=7, k2_y=3, terms=None, density=1025.0, dry_depth=1e-9,
+                 k2=3, k1_y=7, k2_y=3, terms=None, density=DENSITY, dry_depth=1e-9,
                  parallel=False, max_steps=100_000_000, label="", scheme="glimm"):
         self.scheme = check_scheme(scheme)
         self.nx = _grid_count("nx", nx)
@@ -417,9 +419,8 @@ class Glimm2D:
             ratio = mean_depth / length
             if ratio > SHALLOW_FILL_RATIO_LIMIT and all(codes[i] == k.BOUNDARY_WALL
                                                         for i in sides):
-                swe = 2.0 * length / math.sqrt(self.g * mean_depth)
-                omega2 = math.pi * self.g / length * math.tanh(math.pi * mean_depth / length)
-                linear = 2.0 * math.pi / math.sqrt(omega2)
+                swe = swe_first_mode_period(length, mean_depth, self.g)
+                linear = linear_first_mode_period(length, mean_depth, self.g)
                 logger.warning("%sfill ratio h/L_%s = %.3f > %.2f: shallow-water sloshing has no "
                                "dispersion; its first-mode period along %s %.2f s is shorter "
                                "than the linear %.2f s (use the oscillator model for deep "

@@ -1,11 +1,12 @@
 """Shared fixtures. Kernels compile once per session (numba's on-disk cache keeps them between
 sessions); the tanks here are small so the suite stays fast."""
-import math
 import os
 import shutil
 import tempfile
 
 import pytest
+
+from sloshing import periods
 
 
 def pytest_configure(config):
@@ -28,8 +29,8 @@ def dekat_breadth():
 
 
 def swe_first_mode_period(breadth, depth):
-    """Linear long-wave (shallow-water) first-mode period 2 b / sqrt(g h)."""
-    return 2.0 * breadth / math.sqrt(GRAVITY * depth)
+    """Linear long-wave (shallow-water) first-mode period 2 b / sqrt(g h) at GRAVITY."""
+    return periods.swe_first_mode_period(breadth, depth, GRAVITY)
 
 
 # A case with the de Kat compartment filled 4 m, as TOML text (tests edit it to make bad cases).

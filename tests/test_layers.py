@@ -29,6 +29,9 @@ from pathlib import Path
 
 import pytest
 
+from ship import constants as ship_constants
+from sloshing import constants as sloshing_constants
+
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("sloshing", "ship", "coupling")
 RANKS = {
@@ -206,3 +209,11 @@ def test_the_walk_sees_a_wrong_import(tmp_path, source, kind, monkeypatch):
     (tmp_path / "coupling" / "app" / "cli.py").write_text("")
     monkeypatch.setattr(__import__(__name__), "ROOT", tmp_path)
     assert any(k == kind and s == "sloshing.probe" for k, s, _ in violations())
+
+
+def test_the_two_independent_packages_default_to_one_set_of_constants():
+    """``sloshing`` cannot import ``ship`` (they share rank 0), so it holds its own defaults of
+    the sea-water density and gravity; they must be the very numbers of ``ship.constants``
+    (compared exactly: a default that differs in the last bit would change results)."""
+    assert sloshing_constants.DENSITY == ship_constants.RHO_SEA
+    assert sloshing_constants.GRAVITY == ship_constants.GRAVITY

@@ -10,15 +10,16 @@ import sys
 import time
 from pathlib import Path
 
+from ship.constants import GRAVITY
 from ship import HullError, WaveError
 from sloshing import SloshingError
+from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
 from coupling.results.archive import ArchiveError
 from coupling.case import CaseError, builtin_cases, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
-from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, forced_roll_run,
-                                           linear_first_mode_period, swe_first_mode_period)
+from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
 
 EXIT_BAD_INPUT = 2
 
@@ -211,7 +212,7 @@ def _check_slosh(args):
 def _slosh(args):
     _check_slosh(args)
     c = DEKAT_COMPARTMENT
-    g = 9.81
+    g = GRAVITY
     swe_period = swe_first_mode_period(c.breadth, args.fill, g)
     linear_period = linear_first_mode_period(c.breadth, args.fill, g)
     result = forced_roll_run(fill_depth=args.fill,

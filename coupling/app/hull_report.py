@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ship import builtin_hull
+from ship.constants import RHO_SEA
 from ship.seed_hulls import DESIGN_CONDITIONS
 
 from coupling.flooding.geometry import box_level, box_water
@@ -21,7 +22,6 @@ from coupling.case import case_hull, own_mass_and_kg
 
 logger = logging.getLogger(__name__)
 
-RHO_SEA = 1025.0
 GZ_HEELS_DEG = np.arange(0.0, 91.0, 5.0)
 
 

@@ -3,6 +3,7 @@ hull, and the breaking limit of its waves."""
 import math
 from dataclasses import asdict
 
+from ship.constants import GRAVITY
 from ship import builtin_hull, HullError, PrismaticHull, read_offsets, StationHull
 
 from coupling.case.schema import CaseError
@@ -13,13 +14,13 @@ from coupling.case.schema import CaseError
 BREAKING_STEEPNESS = 1.0 / 7.0
 
 
-def breaking_period(height, g=9.81):
+def breaking_period(height, g=GRAVITY):
     """The shortest period (s) at which a regular deep-water wave of ``height`` (m) does not
     break: H / (g T^2 / 2 pi) = BREAKING_STEEPNESS."""
     return math.sqrt(2.0 * math.pi * height / (g * BREAKING_STEEPNESS))
 
 
-def steepness(height, period, g=9.81):
+def steepness(height, period, g=GRAVITY):
     """H / lambda of a regular deep-water wave (lambda = g T^2 / 2 pi)."""
     return height / (g * period ** 2 / (2.0 * math.pi))
 

@@ -4,6 +4,7 @@ stores. The layout and its keys: ``coupling.case``."""
 import math
 from dataclasses import asdict, dataclass
 
+from ship.constants import RHO_SEA
 from sloshing.glimm1d import DEFAULT_CFL
 
 
@@ -53,7 +54,7 @@ class TankCase:
     floor_above_keel_m: float
     fill_depth_m: float
     center_y_m: float = 0.0
-    density_kg_m3: float = 1025.0
+    density_kg_m3: float = RHO_SEA
 
 
 @dataclass(frozen=True)

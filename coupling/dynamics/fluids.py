@@ -27,13 +27,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ship.constants import GRAVITY, RHO_SEA
 from ship import PrismaticHull
 from ship.integrate import rk4_step
 from sloshing import Glimm1D, Glimm2D, TankMotion
 from sloshing.motion import N_TERMS, apparent_acceleration
+from sloshing.periods import linear_first_mode_period
 from sloshing.glimm1d import DEFAULT_CFL
 
-from coupling.dynamics.forced_tank import linear_first_mode_period
 
 logger = logging.getLogger(__name__)
 
@@ -54,7 +55,7 @@ class Tank:
     floor_z: float
     fill_depth: float
     center_y: float = 0.0
-    density: float = 1025.0
+    density: float = RHO_SEA
     name: str = ""
 
     @property
@@ -121,7 +122,7 @@ class FluidModel:
     name = ""
     instantaneous = True
 
-    def __init__(self, tank, g=9.81):
+    def __init__(self, tank, g=GRAVITY):
         self.tank = tank
         self.g = g
         # A rigid block breadth x fill: its own roll inertia about its centroid.
@@ -198,7 +199,7 @@ class QuasiStaticWater(FluidModel):
     # their rounding ~1e-16 |p| / h^2 in J' (1e-7 m/rad2 for |p| ~ 10 m)
     DIFFERENCE_STEP = 1e-4
 
-    def __init__(self, tank, g=9.81):
+    def __init__(self, tank, g=GRAVITY):
         super().__init__(tank, g)
         self.centroidal_inertia = 0.0          # a point mass: no rotation of its own
         self._tank_hull = PrismaticHull(tank.length, tank.section())
@@ -335,7 +336,7 @@ class SweWater(ShallowWater):
     solver's, "glimm" (random choice, the default) or "conservative" (finite volumes)."""
     name = "swe1d"
 
-    def __init__(self, tank, g=9.81, n_cells=128, cfl=DEFAULT_CFL, sequence_start=1,
+    def __init__(self, tank, g=GRAVITY, n_cells=128, cfl=DEFAULT_CFL, sequence_start=1,
                  manning=0.0, laminar_viscosity=0.0, scheme="glimm"):
         solver = Glimm1D(n_cells, tank.breadth, g=g, cfl=cfl, boundary="wall",
                          floor_z=tank.floor_z, center_y=tank.center_y,
@@ -383,7 +384,7 @@ class DeckWater(ShallowWater):
     "glimm" (random choice, the default) or "conservative" (finite volumes)."""
     name = "swe2d"
 
-    def __init__(self, tank, g=9.81, n_cells_x=8, n_cells_y=128, cfl=DEFAULT_CFL,
+    def __init__(self, tank, g=GRAVITY, n_cells_x=8, n_cells_y=128, cfl=DEFAULT_CFL,
                  sequence_start=1, manning=0.0, center_x=0.0, scheme="glimm"):
         solver = Glimm2D(n_cells_x, n_cells_y, tank.length, tank.breadth, g=g, cfl=cfl,
                          boundary="wall", floor_z=tank.floor_z, center_y=tank.center_y,
@@ -487,7 +488,7 @@ class OscillatorWater(SlidingMassWater):
     Valid for deep fills (h/b > ~0.15), where plain shallow water has no dispersion."""
     name = "oscillator"
 
-    def __init__(self, tank, g=9.81, damping_ratio=0.02):
+    def __init__(self, tank, g=GRAVITY, damping_ratio=0.02):
         super().__init__(tank, g)
         b, h = tank.breadth, tank.fill_depth
         ratio = math.pi * h / b

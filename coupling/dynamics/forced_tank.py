@@ -11,7 +11,9 @@ import numpy as np
 
 from scipy.interpolate import CubicSpline
 
+from ship.constants import GRAVITY, RHO_SEA
 from sloshing import Glimm1D, HarmonicRoll, TankMotion
+from sloshing.periods import swe_first_mode_period
 
 
 @dataclass(frozen=True)
@@ -30,17 +32,6 @@ class Compartment:
 
 
 DEKAT_COMPARTMENT = Compartment()
-
-
-def swe_first_mode_period(breadth, fill_depth, g):
-    """First-mode sloshing period of plain shallow water, 2 b / sqrt(g h), s."""
-    return 2.0 * breadth / math.sqrt(g * fill_depth)
-
-
-def linear_first_mode_period(breadth, fill_depth, g):
-    """First-mode period from linear theory, omega^2 = (pi g / b) tanh(pi h / b), s."""
-    omega2 = math.pi * g / breadth * math.tanh(math.pi * fill_depth / breadth)
-    return 2.0 * math.pi / math.sqrt(omega2)
 
 
 def quasi_static_roll_moment(solver, volume, roll):
@@ -90,8 +81,8 @@ class ForcedRollResult:
 
 
 def forced_roll_run(compartment=DEKAT_COMPARTMENT, fill_depth=4.0, roll_amplitude=math.radians(3),
-                    period=None, n_periods=20, analysed_periods=5, n_cells=128, g=9.81,
-                    density=1025.0, sequence_start=1):
+                    period=None, n_periods=20, analysed_periods=5, n_cells=128, g=GRAVITY,
+                    density=RHO_SEA, sequence_start=1):
     """Roll the compartment harmonically about G (smooth start over two periods) and return the
     roll moment of the water. ``period`` None: the shallow-water first sloshing mode."""
     if period is None:

@@ -2,12 +2,13 @@
 from the frozen weight to the 2-D shallow-water deck. Above both modules that define the rungs
 (``fluids`` and ``multimodal``, which builds on ``fluids``), so neither imports the other back.
 """
+from ship.constants import GRAVITY
 from coupling.dynamics.fluids import (FLUID_MODELS, DeckWater, FrozenWater, OscillatorWater,
                                       QuasiStaticWater, SweWater)
 from coupling.dynamics.multimodal import MultimodalWater
 
 
-def make_fluid(model, tank, g=9.81, **options):
+def make_fluid(model, tank, g=GRAVITY, **options):
     """The fluid model named ``model`` (one of FLUID_MODELS) for ``tank``."""
     classes = {"frozen": FrozenWater, "quasi-static": QuasiStaticWater,
                "oscillator": OscillatorWater, "multimodal": MultimodalWater,

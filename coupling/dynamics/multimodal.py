@@ -77,13 +77,14 @@ import math
 
 import numpy as np
 
+from ship.constants import GRAVITY
 from ship.integrate import rk4_step
 from sloshing import TankMotion
 from sloshing.motion import forcing_coefficients
+from sloshing.periods import linear_first_mode_period
 
 from coupling.dynamics.fluids import (ALL_TERMS, SlidingMassWater, impulsive_roll_inertia,
                                       ship_to_earth)
-from coupling.dynamics.forced_tank import linear_first_mode_period
 
 logger = logging.getLogger(__name__)
 
@@ -120,7 +121,7 @@ class MultimodalWater(SlidingMassWater):
     stiffness; ``steps_per_period``: RK4 substeps per period of the highest mode."""
     name = "multimodal"
 
-    def __init__(self, tank, g=9.81, modes=DEFAULT_MODES, damping_ratio=0.02,
+    def __init__(self, tank, g=GRAVITY, modes=DEFAULT_MODES, damping_ratio=0.02,
                  heave_modulation=True, steps_per_period=50):
         super().__init__(tank, g)
         if int(modes) != modes or modes < 1:

@@ -68,6 +68,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ship.constants import GRAVITY, RHO_SEA
 from .compartments import is_shallow_water
 from .openings import wetted_area
 
@@ -109,7 +110,7 @@ class FloodingGraph:
     """Compartments (``BoxCompartment``) and openings (``Opening``, side a may be SEA); ``sea``
     a ``ship.Sea`` (waves) or None (calm); rho kg/m3, g m/s2, p_atm Pa."""
 
-    def __init__(self, compartments, openings, sea=None, rho=1025.0, g=9.81,
+    def __init__(self, compartments, openings, sea=None, rho=RHO_SEA, g=GRAVITY,
                  p_atm=ATMOSPHERIC_PRESSURE, substeps=1):
         self.compartments = list(compartments)
         self.openings = list(openings)

@@ -41,6 +41,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ship.constants import GRAVITY, RHO_SEA
+
 SHAPES = ("rectangular", "circular", "trapezoidal", "triangular")
 PLANES = ("side", "transverse", "horizontal")
 # In-plane axes of each plane (ship axes): side - x along, z up (the side shell, a longitudinal
@@ -163,7 +165,7 @@ def _height_breakpoints(level_a, pressure_a, level_b, pressure_b, rho, g):
 
 
 def hydraulic_flow(shape, eta0, gradient, level_a, pressure_a, level_b, pressure_b, cd,
-                   rho=1025.0, g=9.81):
+                   rho=RHO_SEA, g=GRAVITY):
     """Flow (m3/s, + from side a to side b) through ``shape`` whose earth height is
     eta0 + gradient . (u, v) (m; the gradient is 2 numbers, dimensionless), between side a
     (water level ``level_a`` m, gauge air pressure ``pressure_a`` Pa) and side b.
@@ -280,7 +282,7 @@ class Opening:
         _, y, z = self.center
         return y * math.cos(roll) - z * math.sin(roll)
 
-    def flow(self, roll, level_a, pressure_a, level_b, pressure_b, rho=1025.0, g=9.81,
+    def flow(self, roll, level_a, pressure_a, level_b, pressure_b, rho=RHO_SEA, g=GRAVITY,
              trim=0.0):
         eta0, gradient = self.height(roll, trim)
         return hydraulic_flow(self.shape, eta0, gradient, level_a, pressure_a, level_b,

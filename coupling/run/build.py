@@ -12,15 +12,14 @@ from ship import Sea
 from ship.dekat import assumption_lines
 from ship.strip import strip_theory_ship
 
+from ship.constants import GRAVITY, RHO_SEA
+
 from coupling.case import case_hull, own_mass_and_kg, SEA_NAME
 from coupling.dynamics.fluids import Tank
 from coupling.dynamics.ladder import make_fluid
 from coupling.flooding import (BoxCompartment, DeckCompartment, FloodingGraph, Opening, SEA, Shape,
                                SweCompartment)
 
-
-GRAVITY = 9.81
-RHO_SEA = 1025.0
 
 
 @dataclass

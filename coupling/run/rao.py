@@ -15,6 +15,7 @@ from functools import partial
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from ship.constants import GRAVITY
 from ship import (GZCurve, RollModel, Sea, ShipState, WaveForcing, harmonic_response,
                   rao_point as normalise, simulate_roll)
 
@@ -153,7 +154,7 @@ def linear_roll_point(period, inertia, damping, stiffness, moment, time_step=0.0
     M cos(omega t) (SI units) run in the time domain until steady; checks the sweep machinery
     against the frequency-domain solution."""
     heel = np.linspace(0.0, 1.0, 11)
-    displacement, g = 1e5, 9.81
+    displacement, g = 1e5, GRAVITY
     # A linear GZ = GM phi with Delta g GM = C.
     model = RollModel(inertia, damping, 0.0, displacement,
                       GZCurve(heel, stiffness / (displacement * g) * heel), g)

@@ -17,6 +17,7 @@ The summary per height is ``coupling.survival.summary``'s.
 import math
 from functools import partial
 
+from ship.constants import RHO_SEA
 from ship.roll import weather_criterion_roll_period
 from sloshing import SloshingError
 
@@ -64,7 +65,7 @@ def case_at_kg(case, kg):
     case = with_overrides(case, ship__vcg_m=float(kg))
     hull = case_hull(case)
     mass, vcg = own_mass_and_kg(case)
-    upright = hull.upright(mass, vcg, 1025.0)
+    upright = hull.upright(mass, vcg, RHO_SEA)
     period = weather_criterion_roll_period(case.ship.length_m, case.ship.breadth_m,
                                            upright["draft"], upright["GM"])
     return with_overrides(case, ship__roll_period_s=period, ship__coefficient_period_s=period)

@@ -19,11 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ship.constants import GRAVITY
 from sloshing import Glimm1D
+from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
 from coupling.case import load_case, with_overrides
-from coupling.dynamics.forced_tank import (DEKAT_COMPARTMENT, linear_first_mode_period,
-                                           swe_first_mode_period)
+from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT
 from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
 from coupling.run.analysis import amplitude_after_cycles
 from coupling.run.scenario import run_decay
@@ -49,7 +50,6 @@ RAO_RUNS = {"dekat-intact": ["frozen"], "dekat-1m": ["quasi-static", "swe1d"],
 QUICK_RAO_RUNS = {"dekat-intact": ["frozen"], "dekat-4m": ["swe1d"],
                   "dekat-16m": ["oscillator"]}
 BREADTH = DEKAT_COMPARTMENT.breadth
-GRAVITY = 9.81
 
 
 @dataclass(frozen=True)

@@ -20,12 +20,13 @@ import numpy as np  # noqa: E402
 from matplotlib.artist import Artist  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
+from ship.constants import RHO_SEA  # noqa: E402
+
 from coupling.results.archive import read_archive  # noqa: E402
 from coupling.case import parse_case  # noqa: E402
 
 SUFFIXES = (".gif", ".mp4")
 DPI = 80                      # 640 x 640 pixel frames
-SEA_DENSITY = 1025.0          # kg/m3, only for the fallback draft of an archive without one
 
 
 class AnimationError(ValueError):
@@ -53,7 +54,7 @@ def _draft(attributes, case):
         return float(match.group(1))
     ship = case.ship
     water = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m for t in case.tanks)
-    return (ship.mass_kg + water) / (SEA_DENSITY * ship.length_m * ship.breadth_m)
+    return (ship.mass_kg + water) / (RHO_SEA * ship.length_m * ship.breadth_m)
 
 
 def _to_earth(points, roll, vcg):
