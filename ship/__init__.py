@@ -11,7 +11,9 @@ Knows nothing about water inside the ship: the coupling hands it a force and mom
   their loads;
 * ``analyse_decay``, ``harmonic_response``, ``rao_point``: decay and RAO analysis;
 * ``ship.radiation``: 2-D BEM hydrodynamics of a section; ``ship.strip``: a ship model from a
-  hull with them; ``ship.dekat``: the intact de Kat (1996) tanker, every assumption stated.
+  hull with them; ``ship.dekat``: the intact de Kat (1996) tanker, every assumption stated;
+* ``ship.free_trim``: the free-trim GZ curve and slope GM of a G that moves with heel and trim;
+  ``ship.boxes``: a box of water clipped by a level plane; ``ship.constants``: RHO_SEA, GRAVITY.
 """
 from .decay import DecayAnalysis, DecayError, analyse_decay
 from .dynamics import ShipHistory, ShipIntegrator, ShipModel, ShipState, simulate_ship

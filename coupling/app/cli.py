@@ -351,7 +351,7 @@ def _decay(args):
     for tank in case.tanks:
         print(f"  tank {tank.breadth_m:g} m x {tank.length_m:g} m, fill {tank.fill_depth_m:g} m "
               f"(h/b = {tank.fill_depth_m / tank.breadth_m:.3f}, "
-              f"{tank.fill_depth_m * tank.breadth_m * tank.length_m:,.0f} m3)")
+              f"{tank.volume_m3:,.0f} m3)")
     decay = result.decay
     if decay is None:
         print(f"  decay analysis: not possible ({result.decay_error})")

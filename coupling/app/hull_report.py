@@ -5,22 +5,20 @@ curve, as text and as a figure (units on every column and axis).
 free-trim GZ curves of the ship without its tank water, with the water frozen (a solid at the
 centroid of its upright volume) and with the water level at every heel (the quasi-static static
 answer: the weight at the centroid of the tank box clipped by the horizontal plane holding the
-water's volume - ``coupling.flooding.geometry.box_level`` / ``box_water``, floor, walls and lid
+water's volume - ``ship.boxes.box_level`` / ``box_water``, floor, walls and lid
 included: the exact large-angle free-surface effect, not the GM-reduction formula)."""
-import logging
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ship import builtin_hull
+from ship.boxes import box_level, box_water
 from ship.constants import RHO_SEA
+from ship.free_trim import SLOPE_HEEL_DEG, free_trim_gz, free_trim_hull, slope_gm
 from ship.seed_hulls import DESIGN_CONDITIONS
 
-from coupling.flooding.geometry import box_level, box_water
 from coupling.case import case_hull, own_mass_and_kg
-
-logger = logging.getLogger(__name__)
 
 GZ_HEELS_DEG = np.arange(0.0, 91.0, 5.0)
 
@@ -129,11 +127,6 @@ STATIC_ANSWERS = {"frozen": "frozen", "quasi-static": "level water",
                   "multimodal": "level water to first order in heel, short of its free-surface "
                                 "moment by 2/(pi^4 N^3) for N modes (4e-5 at 8)"}
 OSCILLATOR_SHARE = 96.0 / math.pi ** 4
-# Heel of the slope estimate of GM (and twice it): GZ / sin(heel) = GM + c heel^2 + ...
-SLOPE_HEEL_DEG = 1.0
-# Fixed-point iterations on the trim (the water's centroid depends on it) and their tolerance.
-TRIM_ITERATIONS = 30
-TRIM_TOLERANCE = 1e-12
 
 
 class CaseReportError(ValueError):
@@ -143,9 +136,9 @@ class CaseReportError(ValueError):
 def _free_trim_hull(hull, case):
     """A hull with ``floating_position`` (free trim and sinkage at any heel, off-centre G): the
     StationHull itself, or a prism as two identical stations (exact)."""
-    if hasattr(hull, "floating_position"):
+    stations = free_trim_hull(hull, case.ship.hull or f"{case.name} box")
+    if stations is hull:
         return hull, []
-    stations = hull.as_stations(name=case.ship.hull or f"{case.name} box")
     lines = [f"box {hull.length:g} m long from the case's ship keys (breadth "
              f"{case.ship.breadth_m:g} m, depth {case.ship.depth_m:g} m, bilge radius "
              f"{case.ship.bilge_radius_m:g} m), as two identical stations (exact)"]
@@ -204,36 +197,6 @@ def case_tanks(case, lcg):
     return out
 
 
-def _curve(hull, mass, centre_of_gravity, heels, rho):
-    """GZ (m) at ``heels`` (rad) with free trim and sinkage, G at ``centre_of_gravity(heel,
-    trim)`` = (x, y, z) (hull axes, m): at each heel the trim is iterated until the G it gives
-    yields it back. Returns (gz, trim rad, draft m) arrays."""
-    gz, trims, drafts = (np.empty(len(heels)) for _ in range(3))
-    trim = 0.0
-    for k, heel in enumerate(heels):
-        for _ in range(TRIM_ITERATIONS):
-            x, y, z = centre_of_gravity(float(heel), trim)
-            position = hull.floating_position(mass, z, x, heel=float(heel), rho=rho, tcg=y)
-            change, trim = abs(position.trim - trim), position.trim
-            if change <= TRIM_TOLERANCE:
-                break
-        else:
-            logger.warning("heel %.1f deg: the trim moved %.3g rad in the last of %d iterations",
-                           math.degrees(heel), change, TRIM_ITERATIONS)
-        gz[k], trims[k], drafts[k] = position.gz, position.trim, position.draft
-    return gz, trims, drafts
-
-
-def slope_gm(hull, mass, centre_of_gravity, rho, heel_deg=SLOPE_HEEL_DEG):
-    """GM (m) from the GZ curve's slope: s(h) = GZ(h) / sin(h) at h and 2h, Richardson's
-    (4 s(h) - s(2h)) / 3 (the heel^2 term gone). Returns (GM, |s(2h) - s(h)| / 3): the second
-    is the size of the heel^2 term at h that the extrapolation removed."""
-    heels = np.radians([heel_deg, 2.0 * heel_deg])
-    gz = _curve(hull, mass, centre_of_gravity, heels, rho)[0]
-    s1, s2 = gz / np.sin(heels)
-    return (4.0 * s1 - s2) / 3.0, abs(s2 - s1) / 3.0
-
-
 def case_report(case, drafts=None, rho=RHO_SEA, heels_deg=GZ_HEELS_DEG):
     """A dict with the case's hull, its hydrostatics at ``drafts`` (m; default 60 to 120 % of
     the loaded draft) and the loadings: "ship" (without its tank water), "frozen" (the water a
@@ -246,8 +209,7 @@ def case_report(case, drafts=None, rho=RHO_SEA, heels_deg=GZ_HEELS_DEG):
                               "= \"fixed\"): no floating ship to report")
     hull, notes = _free_trim_hull(case_hull(case), case)
     ship_mass, kg = (float(v) for v in own_mass_and_kg(case))
-    water_mass = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m
-                     for t in case.tanks)
+    water_mass = sum(t.mass_kg for t in case.tanks)
     mass = ship_mass + water_mass
     loaded_draft = hull.draft(mass, rho)
     lcg = hull.hydrostatics(loaded_draft).lcb        # the loaded ship floats at even keel
@@ -281,7 +243,7 @@ def case_report(case, drafts=None, rho=RHO_SEA, heels_deg=GZ_HEELS_DEG):
         upright = hull.floating_position(m, g_of(0.0, 0.0)[2], g_of(0.0, 0.0)[0], rho=rho,
                                          tcg=g_of(0.0, 0.0)[1])
         km = hull.hydrostatics(hull.draft(m, rho)).km
-        gz, trims, floating = _curve(hull, m, g_of, heels, rho)
+        gz, trims, floating = free_trim_gz(hull, m, g_of, heels, rho)
         solid = km - g_of(0.0, 0.0)[2]
         loadings[key] = {"mass": m, "kg": g_of(0.0, 0.0)[2], "tcg": g_of(0.0, 0.0)[1],
                          "draft": upright.draft, "trim": upright.trim, "km": km,

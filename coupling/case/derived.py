@@ -32,7 +32,7 @@ def own_mass_and_kg(case):
     s = case.ship
     if s.loading == "water-added" or not case.tanks:
         return s.mass_kg, s.vcg_m
-    masses = [t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m for t in case.tanks]
+    masses = [t.mass_kg for t in case.tanks]
     heights = [t.floor_above_keel_m + 0.5 * t.fill_depth_m for t in case.tanks]
     own = s.mass_kg - sum(masses)
     if not own > 0.0:

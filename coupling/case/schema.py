@@ -56,6 +56,16 @@ class TankCase:
     center_y_m: float = 0.0
     density_kg_m3: float = RHO_SEA
 
+    @property
+    def volume_m3(self):
+        """The water's volume at rest, m3."""
+        return self.breadth_m * self.length_m * self.fill_depth_m
+
+    @property
+    def mass_kg(self):
+        """The water's mass, kg (the product in this order, as every run has taken it)."""
+        return self.density_kg_m3 * self.breadth_m * self.length_m * self.fill_depth_m
+
 
 @dataclass(frozen=True)
 class FluidCase:
@@ -159,6 +169,11 @@ class CompartmentCase:
     # swe1d, swe2d: flood water enters, drains and runs thin over dry floors, where Glimm's
     # sampling moves the most volume; the conservative scheme needs no correction for it.
     scheme: str = COMPARTMENT_SCHEME
+
+    @property
+    def initial_volume_m3(self):
+        """The water in the compartment at the start (at rest, upright), m3."""
+        return self.fill_depth_m * (self.x_max_m - self.x_min_m) * (self.y_max_m - self.y_min_m)
 
 
 @dataclass(frozen=True)

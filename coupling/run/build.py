@@ -56,8 +56,7 @@ def tanks_of(case):
 
 def initial_flood_mass(case):
     """Mass (kg) of the water in the compartments at the start."""
-    return RHO_SEA * sum(c.fill_depth_m * (c.x_max_m - c.x_min_m) * (c.y_max_m - c.y_min_m)
-                         for c in case.compartments)
+    return RHO_SEA * sum(c.initial_volume_m3 for c in case.compartments)
 
 
 def flooding_of(case, reference_z, sea=None):
@@ -68,7 +67,7 @@ def flooding_of(case, reference_z, sea=None):
     for c in case.compartments:
         box = (c.name, c.x_min_m, c.x_max_m, c.y_min_m, c.y_max_m,
                c.floor_above_keel_m - reference_z, c.ceiling_above_keel_m - reference_z,
-               c.air_pipe, c.fill_depth_m * (c.x_max_m - c.x_min_m) * (c.y_max_m - c.y_min_m))
+               c.air_pipe, c.initial_volume_m3)
         if c.model == "swe1d":
             compartments.append(SweCompartment(*box, cells=c.cells, jet=c.jet_inflow,
                                                scheme=c.scheme))

@@ -53,7 +53,7 @@ def _draft(attributes, case):
     if match:
         return float(match.group(1))
     ship = case.ship
-    water = sum(t.density_kg_m3 * t.breadth_m * t.length_m * t.fill_depth_m for t in case.tanks)
+    water = sum(t.mass_kg for t in case.tanks)
     return (ship.mass_kg + water) / (RHO_SEA * ship.length_m * ship.breadth_m)
 
 
