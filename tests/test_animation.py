@@ -7,6 +7,9 @@ import matplotlib.animation as manimation
 import pytest
 from PIL import Image
 
+from ship.constants import RHO_SEA
+
+from coupling.case import case_hull, load_case, own_mass_and_kg
 from coupling.views.animation import AnimationError, animate_archive
 from coupling.results.archive import read_archive
 from coupling.app.cli import main
@@ -25,6 +28,15 @@ def test_one_gif_frame_per_snapshot(decay_archive, tmp_path):
     assert animate_archive(decay_archive, output) == SNAPSHOTS
     assert _gif_frames(output) == SNAPSHOTS
     assert output.stat().st_size > 20_000        # 640 x 640 frames with a moving ship
+
+
+def test_the_archive_keeps_the_loaded_draft_the_waterline_is_drawn_at(decay_archive):
+    """Reference: the hull's own draft for the ship's mass plus its tank water (Archimedes,
+    solved by the hull); the ship model floats at exactly that draft (rtol 1e-12: one solve)."""
+    case = load_case("dekat-4m")
+    mass = own_mass_and_kg(case)[0] + sum(t.mass_kg for t in case.tanks)
+    draft = read_archive(decay_archive)["attributes"]["loaded_draft_m"]
+    assert draft == pytest.approx(case_hull(case).draft(mass, RHO_SEA), rel=1e-12)
 
 
 def test_every_second_snapshot_and_max_frames(decay_archive, tmp_path):

@@ -1,7 +1,7 @@
 """The layers of the code: every import points down (docs/architecture.md).
 
 Reference: the layer order below, read from the code's own imports (the AST of every module of
-``sloshing``, ``ship`` and ``coupling``, imports at any depth):
+``sloshing``, ``ship``, ``coupling`` and ``sloshroll``, imports at any depth):
 
     rank 0  sloshing, ship            the water and the ship; neither imports the other
     rank 1  coupling.dynamics         the fluid ladder, the coupled time loop, trust
@@ -13,6 +13,7 @@ Reference: the layer order below, read from the code's own imports (the AST of e
     rank 6  coupling.views            plots, animation, export
             coupling.validation       the checks behind ``sloshroll validate``
     rank 7  coupling.app              the command line and the hull report
+    rank 8  sloshroll                 the public face: load_case, run_decay, ... re-exported
 
 A module may import a module of a lower rank, or of its own package (sub-package); never one
 of a higher rank or of another package of its own rank. Besides: no import circle between
@@ -33,7 +34,7 @@ from ship import constants as ship_constants
 from sloshing import constants as sloshing_constants
 
 ROOT = Path(__file__).resolve().parent.parent
-PACKAGES = ("sloshing", "ship", "coupling")
+PACKAGES = ("sloshing", "ship", "coupling", "sloshroll")
 RANKS = {
     "sloshing": 0, "ship": 0,
     "coupling.dynamics": 1,
@@ -43,6 +44,7 @@ RANKS = {
     "coupling.run": 5,
     "coupling.views": 6, "coupling.validation": 6,
     "coupling.app": 7,
+    "sloshroll": 8,
 }
 DEFERRED_IMPORTS_ALLOWED = ("coupling.app.cli",)
 

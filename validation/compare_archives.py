@@ -35,7 +35,9 @@ path of the object they name), every attribute's type, shape and value (byte for
 numbers), except the attributes that legitimately differ between runs and revisions: by name,
 ``created`` and ``creator`` exactly, and any name matching ``VOLATILE_ATTRIBUTE_PATTERN``
 (wall-clock times, hosts, users, git revisions); the names actually excluded are printed. CSV
-files byte for byte (the first differing line is shown). It exits 1 if anything differs, 0 if
+files byte for byte (the first differing line is shown). ``--added NAME`` names an attribute the
+change under test adds: side B may carry it where side A has none (counted and printed, not a
+difference). It exits 1 if anything differs, 0 if
 all is identical.
 
 Cost (measured on 2 cores, another job running): ``run`` about 2 minutes (22 commands of 2-9 s,
@@ -268,12 +270,16 @@ def _members(group, prefix=""):
     return found
 
 
-def _compare_attributes(a, b, path, excluded):
+def _compare_attributes(a, b, path, excluded, added=frozenset()):
     """Differences between the attributes of HDF5 objects a and b; adds the names left out to
-    ``excluded``."""
+    ``excluded``. An attribute named in ``added`` may be on side B alone (the change adds it);
+    where both have it, it is compared like any other."""
     differences = []
     names_a, names_b = set(a.attrs.keys()), set(b.attrs.keys())
     for name in sorted(names_a | names_b):
+        if name in added and name in names_b and name not in names_a:
+            excluded.add(f"{name} (added on side B)")
+            continue
         if volatile(name):
             excluded.add(name)
             if (name in names_a) != (name in names_b):
@@ -335,11 +341,12 @@ def _compare_values(a, b, path):
     return [text]
 
 
-def compare_archives(path_a, path_b, excluded):
+def compare_archives(path_a, path_b, excluded, added=frozenset()):
     """One text per difference between two HDF5 files; ``excluded`` collects the names of the
-    attributes left out as volatile. Returns (differences, number of datasets compared)."""
+    attributes left out as volatile or as ``added`` on side B. Returns (differences, number of
+    datasets compared)."""
     with _open(path_a) as a, _open(path_b) as b:
-        differences = _compare_attributes(a, b, "/", excluded)
+        differences = _compare_attributes(a, b, "/", excluded, added)
         members_a, members_b = _members(a), _members(b)
         compared = 0
         for path in sorted(set(members_a) | set(members_b)):
@@ -354,7 +361,7 @@ def compare_archives(path_a, path_b, excluded):
                 continue
             if object_a is None:
                 continue
-            differences += _compare_attributes(object_a, object_b, path, excluded)
+            differences += _compare_attributes(object_a, object_b, path, excluded, added)
             if kind_a != "dataset":
                 continue
             compared += 1
@@ -379,9 +386,10 @@ def compare_csv(path_a, path_b):
     return [f"{len(lines_a)} vs {len(lines_b)} lines (bytes {len(data_a)} vs {len(data_b)})"]
 
 
-def compare_folders(folder_a, folder_b):
+def compare_folders(folder_a, folder_b, added=frozenset()):
     """(differences as (file, text), files compared, datasets compared, {excluded attribute
-    name: number of files it was left out of})."""
+    name: number of files it was left out of}); ``added``: attribute names side B may carry
+    alone."""
     files_a, files_b = _files(folder_a), _files(folder_b)
     differences, excluded_in, files, datasets = [], {}, 0, 0
     for name in sorted(files_a | files_b):
@@ -395,7 +403,7 @@ def compare_folders(folder_a, folder_b):
             continue
         excluded = set()
         try:
-            found, compared = compare_archives(path_a, path_b, excluded)
+            found, compared = compare_archives(path_a, path_b, excluded, added)
         except OSError as error:
             differences.append((name, f"cannot be read ({error})"))
             continue
@@ -422,6 +430,9 @@ def main():
         "compare", help="compare the archives and CSV files of two run folders")
     compare_parser.add_argument("folder_a", metavar="DIR_A", type=Path)
     compare_parser.add_argument("folder_b", metavar="DIR_B", type=Path)
+    compare_parser.add_argument("--added", action="append", default=[], metavar="NAME",
+                                help="an attribute the change adds: side B may carry it where "
+                                     "side A has none (repeatable); reported, not a difference")
     args = parser.parse_args()
 
     if args.command == "run":
@@ -469,7 +480,8 @@ def main():
     for folder in (args.folder_a, args.folder_b):
         if not folder.is_dir():
             parser.error(f"{folder} is not a folder")
-    differences, files, datasets, excluded = compare_folders(args.folder_a, args.folder_b)
+    differences, files, datasets, excluded = compare_folders(args.folder_a, args.folder_b,
+                                                             frozenset(args.added))
     print(f"A = {args.folder_a}\nB = {args.folder_b}")
     print(f"attributes excluded by name (exactly {', '.join(VOLATILE_ATTRIBUTES)}, or matching "
           f"/{VOLATILE_ATTRIBUTE_PATTERN.pattern}/): found "

@@ -75,7 +75,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                           progress)
     # The ship first (a fraction of a second): bad ship data must fail before any file exists.
     prepared = prepare(case)
-    attributes = {**attributes, "ship_model": ship_description(prepared)}
+    attributes = {**attributes, "ship_model": ship_description(prepared),
+                  "loaded_draft_m": float(prepared.strip.model.draft)}
     writer, with_snapshots = _open_archive(case, output, attributes, snapshot_interval,
                                            waves=sea is not None)
     try:

@@ -8,7 +8,6 @@ Z = vcg + y sin(roll) + (z - vcg) cos(roll) (relative to the keel at rest; sway 
 not drawn). The tank water's surface at cell y lies at z = floor + depth (depth normal to the
 floor). Writers: .gif (Pillow, always there) and .mp4 (ffmpeg, when installed)."""
 import math
-import re
 from pathlib import Path
 
 import matplotlib
@@ -47,11 +46,10 @@ def _writer(output, fps):
 
 
 def _draft(attributes, case):
-    """The loaded draft (m): from the archive's ship model description, else the box estimate
-    (ship plus tank water) / (rho L B)."""
-    match = re.search(r"^draft = ([0-9.eE+-]+) m", attributes.get("ship_model", ""), re.M)
-    if match:
-        return float(match.group(1))
+    """The loaded draft (m): the archive's ``loaded_draft_m``, else (an archive written before
+    it was kept) the box estimate (ship plus tank water) / (rho L B)."""
+    if "loaded_draft_m" in attributes:
+        return float(attributes["loaded_draft_m"])
     ship = case.ship
     water = sum(t.mass_kg for t in case.tanks)
     return (ship.mass_kg + water) / (RHO_SEA * ship.length_m * ship.breadth_m)
