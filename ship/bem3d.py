@@ -44,9 +44,8 @@ Conventions, mapped explicitly from Capytaine's to the project's (``ship.radiati
   (Froude-Krylov plus diffraction): X = conj(X_capytaine).
 
 Cost: one dense complex system of the N hull + lid panels per frequency (Green function
-matrices ~ N^2, LU ~ N^3), shared by the three radiation problems and the diffraction one.
-Measured on one core: 2150 panels (the de Kat tanker at 40 x 32) 3 s per frequency, 4000
-(60 x 40) 10 s, 6400 (80 x 48) 30 s; memory ~ 3 x 16 N^2 bytes. The solver threads are
+matrices ~ N^2, LU ~ N^3), shared by the three radiation problems and the diffraction one
+(docs/costs.md: seconds to tens of seconds a frequency for the tanker). The solver threads are
 limited to ``n_threads`` (threadpoolctl; default one core).
 """
 import logging

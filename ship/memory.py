@@ -70,9 +70,7 @@ for the three are one matrix-vector product per step, made once and reused by th
 stage term K(0) v_s is added per stage. The history starts at the integrator's start (the ship
 at rest before it: a decay released from a held heel starts with no memory force). Stages at
 other c (a caller asking for accelerations in between) are evaluated the slow way, with K at
-those offsets. Cost on the de Kat box at dt = 0.05 s (2246 kernel samples): about 11 us for the
-history product and 2 us a stage, 20 us a step; a 300 s decay takes 1.7 times as long as
-without memory.
+those offsets (docs/costs.md gives what a step costs).
 """
 import logging
 import math

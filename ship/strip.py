@@ -24,8 +24,7 @@ decrement, build the ``ShipModel`` and the wave excitation table:
 * "single-period" (default): constant A and B at ``coefficient_period``, as above;
 * "memory": the Cummins equation (``ship.memory``): the BEM is solved once on the frequency
   table ``ship.memory.memory_frequencies`` (77 frequencies for the de Kat box, 0.024 to 1.93
-  rad/s; measured 2.4 s at 64 panels, 0.03 s a frequency, and 0.4 s more for the transform) at
-  the model's draft, cleaned as the single-period coefficients (heave decoupled, damping
+  rad/s) at the model's draft, cleaned as the single-period coefficients (heave decoupled, damping
   positive semi-definite), and turned into a ``RadiationMemory``: the model's mass matrix has
   A_inf and its radiation damping is the memory force; ``damping`` stays zero (no linear
   damping beyond radiation) and the quadratic viscous term is kept. The table is kept in memory
@@ -39,8 +38,8 @@ stations, the draft, G, rho, g, the panel count, the frequencies, and the source
 old table. Float64 arrays stored as they are, so a table read back is bit-identical to the one
 computed and the run's results do not depend on whether the cache was warm. A file that cannot
 be read is computed again (a warning is logged) and replaced; written under a temporary name and
-renamed, so parallel processes never see half a file. A 41-station tanker costs ~35 s of BEM
-per draft; read back, 5 ms. The rigid roll inertia is still sized with
+renamed, so parallel processes never see half a file (docs/costs.md: tens of seconds of BEM
+per draft for a station hull, milliseconds read back). The rigid roll inertia is still sized with
   the single-period coefficients at the roll period (the intact ship's damped roll period of
   the linearised equations at that period is the given one; with memory the linearised ship's
   A(omega), B(omega) at its own roll frequency are the same numbers to the back-transform's
@@ -79,8 +78,8 @@ class StripShip:
 
     def excitation(self, periods):
         """Wave excitation table (whole ship, per m of wave amplitude) at ``periods`` (s,
-        increasing) from the BEM at the model's draft; a BEM solve costs ~0.1 s a period per
-        distinct section, so ask for the periods a run needs (the coefficient period's is
+        increasing) from the BEM at the model's draft; each period is a BEM solve per distinct
+        section (docs/costs.md), so ask for the periods a run needs (the coefficient period's is
         already at hand). The table is kept like the memory's (``_coefficient_table``: in
         this process, and in ``cache_dir``), so the realisations of a sweep solve it once."""
         periods = np.atleast_1d(np.asarray(periods, dtype=float))

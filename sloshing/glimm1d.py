@@ -168,9 +168,8 @@ class Glimm1D:
     label : names the solver's water in its log messages (e.g. "tanks[1]"); default none.
     parallel : run each step over numba's threads (NUMBA_NUM_THREADS), with results
         bit-identical to one thread. Off by default: it pays from about 2000 cells on an idle
-        machine (dam break, 2000 cells, 2 cores: 0.55 s against 0.67 s), but numba's OpenMP
-        threads wait by spinning, so on a machine whose other core is busy the same run took
-        2.5 s.
+        machine, but numba's OpenMP threads wait by spinning, so on a machine whose other core
+        is busy it is several times slower (docs/costs.md).
     """
 
     def __init__(self, n_cells, length, g=GRAVITY, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,

@@ -61,10 +61,7 @@ The check runs in ``append``, so a slow stream (an RAO sweep, a row a minute) is
 append and a fast one (a time-domain run) about once a second; a killed run loses the rows
 appended since the last write (call ``flush()`` before a long pause). ``flush_interval=0`` writes
 every append, ``math.inf`` only every ``buffer_rows`` rows. The cost is in writing row by row, not
-in flushing: measured (7 variables, HDF5 2.0, local disk) ~14 us per buffered append (~70 000
-appends/s, snapshots of 200 cells every 10th row included), against ~600 us per append with
-``flush_interval=0`` (~1 600 appends/s), of which ``H5Fflush`` is ~20 us and the per-dataset resize
-and write the rest.
+in flushing (docs/costs.md has the measured figures).
 
 Killed runs (SIGKILL of the writer, tested). SWMR keeps the file on disk consistent between
 flushes: what remains is ``out.h5.partial`` with ``complete = 0`` holding every row of the last
