@@ -28,7 +28,7 @@ from sloshing import _kernels as kernels
 from sloshing import _kernels_fv as kfv
 from sloshing.riemann import sample, star_state
 
-from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
+from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, cambered_deck, swe_first_mode_period
 
 CONSERVATIVE = dict(g=GRAVITY, scheme="conservative", volume_correction=False)
 DECK_BREADTH = 22.7        # m, the Ro-Ro vehicle deck's section (the deck grid: 24 cells across)
@@ -211,19 +211,6 @@ def test_heeled_section_stays_at_rest(n_cells, breadth, floor_z, fill, heel):
     assert np.array_equal(h > 0.0, h_eq > 0.0)
 
 
-def cambered_deck():
-    """test_glimm2d's cambered deck: 20 m x 10 m, 40 x 20 cells, floor 3 m below G, camber
-    (0.15 m crown), sheer (1 % along x), a solid casing off centre and a solid corner cell."""
-    nx, ny, length_x, length_y = 40, 20, 20.0, 10.0
-    x, y = np.meshgrid(-0.5 * length_x + (np.arange(nx) + 0.5) * length_x / nx,
-                       -0.5 * length_y + (np.arange(ny) + 0.5) * length_y / ny, indexing="ij")
-    camber = 0.15 * (1.0 - (2.0 * y / length_y) ** 2) + 0.01 * x
-    solid = (np.abs(x - 2.0) < 1.6) & (np.abs(y) < 1.1)
-    solid[0, 0] = True
-    return Glimm2D(nx, ny, length_x, length_y, floor_z=-3.0, floor_elevation=camber,
-                   solid=solid, **CONSERVATIVE)
-
-
 @pytest.mark.parametrize("deck, fill, motion, min_dry", [
     ("cambered", 0.5, DeckMotion(roll=math.radians(5.0), pitch=math.radians(2.0)), 40),
     ("cambered", 0.3, DeckMotion(roll=math.radians(5.0), pitch=math.radians(2.0)), 200),
@@ -244,7 +231,7 @@ def test_deck_stays_at_rest(deck, fill, motion, min_dry):
     # (the cambered wedge 3.9e-14, the Ro-Ro deck wedge 9.6e-16 since each cell's ground has one
     # slope).
     if deck == "cambered":
-        solver = cambered_deck()
+        solver = cambered_deck(**CONSERVATIVE)
     elif deck == "trimmed":
         solver = Glimm2D(40, 10, 20.0, 5.0, floor_z=-2.0, **CONSERVATIVE)
     else:

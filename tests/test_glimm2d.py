@@ -12,7 +12,7 @@ from sloshing import _kernels as kernels
 from sloshing import _kernels2d as kernels2d
 from sloshing.riemann import sample, star_state
 
-from conftest import GRAVITY
+from conftest import GRAVITY, assert_bit_identical, cambered_deck, on_each_thread_count
 
 # Dam break (test_dam_break.py): 1 m against 0.1 m, 2 m of channel, 0.2 s.
 DAM_T = 0.2
@@ -170,19 +170,6 @@ def test_first_modes_of_a_rectangular_tank_ring_at_the_long_wave_period(m, n):
 # 740-920 steps; these runs take about 300), 5e-12 allowed.
 ROUNDING_VELOCITY = 5e-12   # m/s
 ROUNDING_DEPTH = 1e-12      # m
-
-
-def cambered_deck(**options):
-    """A 20 m x 10 m deck, floor 3 m below G, with camber (0.15 m crown), sheer (1 % along x),
-    a solid casing off centre and a solid corner cell."""
-    nx, ny, length_x, length_y = 40, 20, 20.0, 10.0
-    x, y = np.meshgrid(-0.5 * length_x + (np.arange(nx) + 0.5) * length_x / nx,
-                       -0.5 * length_y + (np.arange(ny) + 0.5) * length_y / ny, indexing="ij")
-    camber = 0.15 * (1.0 - (2.0 * y / length_y) ** 2) + 0.01 * x
-    solid = (np.abs(x - 2.0) < 1.6) & (np.abs(y) < 1.1)
-    solid[0, 0] = True
-    return Glimm2D(nx, ny, length_x, length_y, g=GRAVITY, floor_z=-3.0, floor_elevation=camber,
-                   solid=solid, **options)
 
 
 @pytest.mark.parametrize("fill, motion", [
@@ -410,22 +397,14 @@ def test_forcing_is_the_rigid_body_apparent_acceleration_with_pitch():
 def test_threads_and_serial_give_bit_identical_results():
     # Serially, on one numba thread and on all of them: the same bits (state and volume
     # correction), in a rolled and pitched deck with shorelines.
-    numba = pytest.importorskip("numba")
-    threads = numba.get_num_threads()
-    results = []
-    try:
-        for parallel, n_threads in ((False, threads), (True, 1), (True, threads)):
-            numba.set_num_threads(n_threads)
-            solver, h, u, v, motion = rolling_deck(parallel=parallel)
-            h, u, v = solver.run(h, u, v, 6.0, motion)
-            results.append((h, u, v, solver.volume_added, solver.sequence_index))
-    finally:
-        numba.set_num_threads(threads)
+    def run(parallel):
+        solver, h, u, v, motion = rolling_deck(parallel=parallel)
+        h, u, v = solver.run(h, u, v, 6.0, motion)
+        return h, u, v, solver.volume_added, solver.sequence_index
+
+    results = on_each_thread_count(run)
     assert np.max(np.abs(results[0][1])) > 0.05
-    for h, u, v, added, index in results[1:]:
-        assert np.array_equal(h, results[0][0]) and np.array_equal(u, results[0][1])
-        assert np.array_equal(v, results[0][2])
-        assert added == results[0][3] and index == results[0][4]
+    assert_bit_identical(results)
 
 
 def test_sequence_start_reproduces_a_run_and_the_index_carries_on():

@@ -10,7 +10,7 @@ import pytest
 from sloshing import Glimm1D, Glimm2D, HarmonicRoll, TankMotion
 from sloshing.sources import CellSources
 
-from conftest import GRAVITY
+from conftest import GRAVITY, assert_bit_identical, on_each_thread_count
 
 
 def flat(solver, i, j):
@@ -229,23 +229,14 @@ def test_outflow_leaves_at_the_cells_velocity(sequence_start):
 def test_threads_and_serial_give_bit_identical_results_with_sources():
     # As test_glimm2d's thread test, with openings: serially, on one numba thread and on all of
     # them, the same bits in the state and in what every group passed.
-    numba = pytest.importorskip("numba")
-    threads = numba.get_num_threads()
-    results = []
-    try:
-        for parallel, n_threads in ((False, threads), (True, 1), (True, threads)):
-            numba.set_num_threads(n_threads)
-            solver, h, u, v, sources, roll = sloshing_deck(parallel=parallel)
-            h, u, v = solver.run(h, u, v, 4.0, roll, sources=sources)
-            results.append((h, u, v, solver.source_passed, solver.opening_volume,
-                            solver.volume_added))
-    finally:
-        numba.set_num_threads(threads)
+    def run(parallel):
+        solver, h, u, v, sources, roll = sloshing_deck(parallel=parallel)
+        h, u, v = solver.run(h, u, v, 4.0, roll, sources=sources)
+        return h, u, v, solver.source_passed, solver.opening_volume, solver.volume_added
+
+    results = on_each_thread_count(run)
     assert np.max(np.abs(results[0][2])) > 0.05
-    for h, u, v, passed, opening, added in results[1:]:
-        assert np.array_equal(h, results[0][0]) and np.array_equal(u, results[0][1])
-        assert np.array_equal(v, results[0][2]) and np.array_equal(passed, results[0][3])
-        assert opening == results[0][4] and added == results[0][5]
+    assert_bit_identical(results)
 
 
 # ---- bad input -------------------------------------------------------------------------------

@@ -6,7 +6,8 @@ import pytest
 
 from sloshing import Glimm1D, HarmonicRoll, TankMotion
 
-from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
+from conftest import (DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, assert_bit_identical,
+                      on_each_thread_count, swe_first_mode_period)
 
 
 def resonant_run(fill=1.0, periods=10, **options):
@@ -147,21 +148,13 @@ def test_public_interface_of_design_section_4():
 def test_threads_and_serial_give_bit_identical_results():
     # A tank of 1100 cells (three chunks of the parallel passes) rolled into bores: serially, on
     # one numba thread and on all of them the same bits, volume correction included.
-    numba = pytest.importorskip("numba")
-    threads = numba.get_num_threads()
-    results = []
-    try:
-        for parallel, n_threads in ((False, threads), (True, 1), (True, threads)):
-            numba.set_num_threads(n_threads)
-            solver = Glimm1D(1100, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z,
-                             parallel=parallel)
-            h, u = solver.hydrostatic_state(fill_depth=1.0)
-            period = swe_first_mode_period(DEKAT_BREADTH, 1.0)
-            h, u = solver.run(h, u, 1.5 * period, HarmonicRoll(math.radians(3.0), period))
-            results.append((h, u, solver.volume_added))
-    finally:
-        numba.set_num_threads(threads)
+    def run(parallel):
+        solver = Glimm1D(1100, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, parallel=parallel)
+        h, u = solver.hydrostatic_state(fill_depth=1.0)
+        period = swe_first_mode_period(DEKAT_BREADTH, 1.0)
+        h, u = solver.run(h, u, 1.5 * period, HarmonicRoll(math.radians(3.0), period))
+        return h, u, solver.volume_added
+
+    results = on_each_thread_count(run)
     assert np.max(np.abs(results[0][1])) > 0.5
-    for h, u, added in results[1:]:
-        assert np.array_equal(h, results[0][0]) and np.array_equal(u, results[0][1])
-        assert added == results[0][2]
+    assert_bit_identical(results)

@@ -21,23 +21,14 @@ import argparse
 import logging
 from pathlib import Path
 
-from coupling.validation.suite import RAO_RUNS, rao_checks, run_raos, selected_runs
+from coupling.validation.suite import RAO_RUNS, add_model_options, rao_checks, run_raos, selected_runs
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", default="validation/output/dekat_raos")
     parser.add_argument("--workers", type=int, default=None, help="default: all cores")
-    parser.add_argument("--radiation", choices=("memory", "single-period"), default=None,
-                        help="the ship's radiation model (default: the cases', memory)")
-    parser.add_argument("--loading", choices=("water-added", "water-included"), default=None,
-                        help="what the published 202,600 t and KG 10 m describe (default: the "
-                             "cases', water-added: the ship without its tank water)")
-    parser.add_argument("--scheme", choices=("glimm", "conservative"), default=None,
-                        help="the tanks' shallow-water scheme for swe1d (default: the cases', "
-                             "glimm)")
-    parser.add_argument("--models", default=None,
-                        help="comma-separated fluid models to run (default: all of the table)")
+    add_model_options(parser)
     args = parser.parse_args()
     logging.basicConfig(level=logging.ERROR, format="%(levelname)s: %(message)s")
     results = run_raos(Path(args.output), selected_runs(RAO_RUNS, args.models),

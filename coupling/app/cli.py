@@ -47,6 +47,17 @@ def _finite(text):
     return value
 
 
+def _sweep_options(command, default_output):
+    """The archive and the workers of a resumable sweep (rao, survival)."""
+    command.add_argument("-o", "--output", metavar="FILE.h5",
+                         help=f"archive (default: {default_output}); rerun to resume")
+    where = command.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="local worker processes (default: all cores)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="dask.distributed scheduler, e.g. tcp://host:8786")
+
+
 def _parser():
     parser = _Parser(prog="sloshroll", description="Water sloshing inside a rolling ship.")
     from coupling.results.archive import creator
@@ -96,13 +107,7 @@ def _parser():
                      help="wave height H = 2 zeta_a, m (default: the case's, 2)")
     rao.add_argument("--no-refine", action="store_true",
                      help="do not bisect the period grid around the roll peak")
-    rao.add_argument("-o", "--output", metavar="FILE.h5",
-                     help="archive (default: CASE-MODEL-rao.h5); rerun to resume")
-    where = rao.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None, metavar="N",
-                       help="local worker processes (default: all cores)")
-    where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="dask.distributed scheduler, e.g. tcp://host:8786")
+    _sweep_options(rao, "CASE-MODEL-rao.h5")
     survival = commands.add_parser(
         "survival", help="survivability sweep of a damaged case: N seeded realisations per "
                          "significant wave height, capsize probability and water on deck; "
@@ -119,13 +124,7 @@ def _parser():
     survival.add_argument("--duration", type=_finite, default=3600.0, metavar="S",
                           help="simulated time of every realisation, s (default 3600, one hour "
                                "at full scale)")
-    survival.add_argument("-o", "--output", metavar="FILE.h5",
-                          help="archive (default: CASE-survival.h5); rerun to resume")
-    where = survival.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None, metavar="N",
-                       help="local worker processes (default: all cores)")
-    where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="dask.distributed scheduler, e.g. tcp://host:8786")
+    _sweep_options(survival, "CASE-survival.h5")
     validate = commands.add_parser("validate", help="run every validation case, write the "
                                                     "figures, print the pass/fail table")
     validate.add_argument("--quick", action="store_true",

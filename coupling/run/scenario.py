@@ -63,11 +63,35 @@ class RunResult:
         return self.trust.status(self.history.status) if self.trust else self.history.status
 
 
+@dataclass(frozen=True)
+class _Finished:
+    """What a run loop hands back to ``run_decay`` / ``run_scenario``."""
+    history: CoupledHistory
+    trust: Trust
+    statistics: object = None      # a JONSWAP run's statistics (RunResult.statistics), or None
+    statistics_error: str = ""
+    analysis: object = None        # what ``analyse`` returned, or None
+    outcomes: dict = None          # a free ship's flooding outcomes, or None
+
+
+def _archive_row(t, state, loads, volume, energy, start_energy):
+    """One row of the archive's time series, the same for the free ship's loop and the fixed
+    ship's: the ship's state (sway, heave, roll and their rates), the water's force and roll
+    moment on it and its volume, and the energy budget (a row of ``CoupledShip.energies``) with
+    the water's dissipation since the start, whose total energy was ``start_energy``."""
+    return dict(time=t, roll=state[2], roll_rate=state[5], sway=state[0], heave=state[1],
+                fluid_roll_moment=loads[2], fluid_volume=volume, sway_velocity=state[3],
+                heave_velocity=state[4], fluid_force_y=loads[0], fluid_force_z=loads[1],
+                ship_energy=energy[0], system_energy=energy[1], fluid_sloshing_energy=energy[2],
+                ship_damping_dissipation=energy[3], wave_work=energy[4],
+                water_dissipation=water_dissipation(energy, start_energy))
+
+
 def _run(case, state, duration, time_step, record_every, sea, output, attributes,
          snapshot_interval, progress, analyse=None, watch_capsize=False):
     """The coupled run; ``analyse(history, prepared) -> (result, attributes)``, if given, runs
-    before the archive is finished (its attributes join the archive's): returns (history,
-    trust, statistics, statistics error, its result, flooding outcomes or None).
+    before the archive is finished (its attributes join the archive's): returns ``_Finished``
+    (its ``analysis`` is that result).
     ``watch_capsize``: a flooding run stops at the capsize criterion (``coupling.survival``;
     not for decays, which may start beyond its 30 deg)."""
     if case.ship_fixed:
@@ -123,13 +147,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                 extra.update(_flooding_record(flood.graph, t, flood.pose(s)))
             if sea is not None:
                 extra["wave_elevation"] = float(sea.elevation(0.0, t))
-            writer.append(time=t, roll=s[2], roll_rate=s[5], sway=s[0], heave=s[1],
-                          fluid_roll_moment=loads[2], fluid_volume=volume,
-                          sway_velocity=s[3], heave_velocity=s[4], fluid_force_y=loads[0],
-                          fluid_force_z=loads[1], ship_energy=energy[0],
-                          system_energy=energy[1], fluid_sloshing_energy=energy[2],
-                          ship_damping_dissipation=energy[3], wave_work=energy[4],
-                          water_dissipation=water_dissipation(energy, start_energy), **extra)
+            writer.append(**_archive_row(t, s, loads, volume, energy, start_energy), **extra)
             if with_snapshots and t >= next_snapshot[0] - 1e-9:
                 if snapshot_name and len(fluids) == 1:
                     writer.append_snapshot(time_snapshot=t,
@@ -171,7 +189,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if outcomes is not None:
             final.update(outcome_attributes(outcomes, criterion))
         writer.finish(final)
-    return history, trust, statistics, statistics_error, analysis, outcomes
+    return _Finished(history, trust, statistics, statistics_error, analysis, outcomes)
 
 
 def damage_time(case):
@@ -205,13 +223,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
             rows.append((t, loads, volume, energy))
             if writer is not None:
                 waves = {} if sea is None else {"wave_elevation": float(sea.elevation(0.0, t))}
-                writer.append(time=t, roll=0.0, roll_rate=0.0, sway=0.0, heave=0.0,
-                              fluid_roll_moment=loads[2], fluid_volume=volume,
-                              sway_velocity=0.0, heave_velocity=0.0, fluid_force_y=loads[0],
-                              fluid_force_z=loads[1], ship_energy=0.0, system_energy=energy[1],
-                              fluid_sloshing_energy=0.0, ship_damping_dissipation=0.0,
-                              wave_work=0.0,
-                              water_dissipation=water_dissipation(energy, rows[0][3][1]),
+                writer.append(**_archive_row(t, still, loads, volume, energy, rows[0][3][1]),
                               **_flooding_record(flood.graph, t, flood.pose(still)), **waves)
 
         record(0.0)
@@ -236,7 +248,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         raise
     if writer is not None:
         writer.finish(trust.attributes(status))
-    return history, trust, None, "", None, None
+    return _Finished(history, trust)
 
 
 def run_decay(case, output=None, progress=None):
@@ -249,10 +261,11 @@ def run_decay(case, output=None, progress=None):
     state = ShipState(roll=math.radians(d.roll0_deg))
     attributes = {"scenario": "decay", "roll0_deg": float(d.roll0_deg),
                   "time_step_s": float(d.time_step_s)}
-    history, trust, _, _, (decay, error, damping), _ = _run(
-        case, state, d.duration_s, d.time_step_s, d.record_every, None, output, attributes,
-        d.snapshot_every_s, progress, analyse=_decay_analysis)
-    return RunResult(history, output, decay, error, trust, roll_damping=damping)
+    finished = _run(case, state, d.duration_s, d.time_step_s, d.record_every, None, output,
+                    attributes, d.snapshot_every_s, progress, analyse=_decay_analysis)
+    decay, error, damping = finished.analysis
+    return RunResult(finished.history, output, decay, error, finished.trust,
+                     roll_damping=damping)
 
 
 def run_scenario(case, output=None, progress=None):
@@ -265,8 +278,8 @@ def run_scenario(case, output=None, progress=None):
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    history, trust, statistics, error, _, outcomes = _run(
-        case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea, output,
-        attributes, r.snapshot_every_s, progress, watch_capsize=True)
-    return RunResult(history, output, trust=trust, statistics=statistics,
-                     statistics_error=error, outcomes=outcomes)
+    finished = _run(case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea, output,
+                    attributes, r.snapshot_every_s, progress, watch_capsize=True)
+    return RunResult(finished.history, output, trust=finished.trust,
+                     statistics=finished.statistics, statistics_error=finished.statistics_error,
+                     outcomes=finished.outcomes)

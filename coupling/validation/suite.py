@@ -71,6 +71,21 @@ KNOWN_4M_RAO_EDGES = "validation/README.md, de Kat RAOs"
 KNOWN_16M_PERIOD = "validation/README.md, de Kat roll decays"
 
 
+def add_model_options(parser):
+    """The options the de Kat decay and RAO scripts share (argparse): the ship's radiation
+    model, what the published loading describes, the tanks' scheme and the fluid models."""
+    parser.add_argument("--radiation", choices=("memory", "single-period"), default=None,
+                        help="the ship's radiation model (default: the cases', memory)")
+    parser.add_argument("--loading", choices=("water-added", "water-included"), default=None,
+                        help="what the published 202,600 t and KG 10 m describe (default: the "
+                             "cases', water-added: the ship without its tank water)")
+    parser.add_argument("--scheme", choices=("glimm", "conservative"), default=None,
+                        help="the tanks' shallow-water scheme for swe1d (default: the cases', "
+                             "glimm)")
+    parser.add_argument("--models", default=None,
+                        help="comma-separated fluid models to run (default: all of the table)")
+
+
 def selected_runs(runs, models=None):
     """``runs`` ({case: models}) kept to the comma-separated ``models`` (None: all); an unknown
     model name is a ValueError naming it."""
