@@ -15,23 +15,15 @@ from ship.constants import GRAVITY, RHO_SEA
 from sloshing import Glimm1D, HarmonicRoll, TankMotion
 from sloshing.periods import swe_first_mode_period
 
-
-@dataclass(frozen=True)
-class Compartment:
-    """A rectangular tank across the ship (lengths in m)."""
-    breadth: float = 31.76          # across the ship
-    length: float = 82.50           # along the ship
-    height: float = 20.87           # floor to lid: depth 26.07 m less floor height 5.20 m
-    floor_above_keel: float = 5.20
-    vcg_above_keel: float = 10.0    # KG of the ship (G is the origin of ship axes)
-
-    @property
-    def floor_z(self):
-        """Height of the floor relative to G, m (negative: below G)."""
-        return self.floor_above_keel - self.vcg_above_keel
+from coupling.dynamics.fluids import Tank
 
 
-DEKAT_COMPARTMENT = Compartment()
+# de Kat's compartment as a tank across the ship (m): 31.76 m wide, 82.50 m long, 20.87 m from
+# floor to lid (depth 26.07 m less the floor's 5.20 m above the keel), the floor 5.20 m above the
+# keel and G at KG 10.0 m (G is the origin of ship axes); filled 4 m, the resonant case (a forced
+# run takes its own fill_depth).
+DEKAT_COMPARTMENT = Tank(breadth=31.76, length=82.50, height=20.87, floor_z=5.20 - 10.0,
+                         fill_depth=4.0, name="de Kat compartment")
 
 
 def quasi_static_roll_moment(solver, volume, roll):
