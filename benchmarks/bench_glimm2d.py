@@ -428,7 +428,7 @@ def bench_cli(quick):
     """The coupled decay the CLI runs (``sloshroll decay dekat-4m --fluid MODEL``), through the
     Python API the CLI uses (coupling.run.scenario.run_decay, no archive)."""
     try:
-        from coupling.app.cases import load_case, with_overrides
+        from coupling.case import load_case, with_overrides
         from coupling.dynamics.fluids import FLUID_MODELS
         from coupling.run.scenario import run_decay
         case = load_case("dekat-4m")

@@ -27,7 +27,7 @@ from bench_dam_break_2d import time_glimm, time_pyclaw
 import coupling.flooding.graph
 import sloshing.glimm2d
 from sloshing.glimm1d import SCHEMES
-from coupling.app.cases import load_case, with_overrides
+from coupling.case import load_case, with_overrides
 from coupling.run.build import excitation_periods, prepare, sea_of
 from coupling.run.scenario import run_scenario
 from coupling.run.survival import case_at_kg, run_survival

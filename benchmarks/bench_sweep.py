@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from coupling.app.cases import load_case, with_overrides
+from coupling.case import load_case, with_overrides
 from coupling.run.rao import SWEEP_VARIABLES, rao_point, rao_point_function
 from coupling.run.sweep import run_sweep
 

@@ -138,7 +138,7 @@ def _rectangle_moments(rect_y, rect_z, s, c, heel, level):
 def box_integrals(x_min, x_max, y_min, y_max, floor, ceiling, level, roll, trim):
     """Volume and first moments (x, y, z; about the box's centre, ship axes) of the part of a
     box (ship axes relative to a reference point) below the earth height ``level`` at heel
-    ``roll`` and trim ``trim`` (coupling.flooding.geometry: the section clipped at every x by
+    ``roll`` and trim ``trim`` (ship.boxes: the section clipped at every x by
     the inclined waterline, Simpson's rule exact between the x where it passes a corner)."""
     sr = math.sin(roll)
     cr = math.cos(roll)

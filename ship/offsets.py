@@ -1,7 +1,7 @@
 """Hulls from offsets: stations along the ship, one closed section polygon at each, with exact
 large-angle hydrostatics at any heel, free trim and sinkage.
 
-Axes and attitude (as ``coupling.flooding.geometry``): ship axes x forward from amidships, y to
+Axes and attitude (as ``ship.boxes``): ship axes x forward from amidships, y to
 port, z up from the keel. Heel phi positive lifts port, trim theta positive puts the bow (+x)
 down, earth <- ship = R_y(theta) R_x(phi) (roll applied after trim), so a ship point (x, y, z)
 is at the earth height

@@ -1,5 +1,5 @@
 """The BEM tables of the radiation memory kept on disk (ship.strip, ``cache_dir``), the in-process
-ship memo, and where the command line keeps them (coupling.app.scenario.bem_cache_dir).
+ship memo, and where the command line keeps them (coupling.run.build.bem_cache_dir).
 
 Reference: a cached table must be the computed one bit for bit (float64 stored as it is), so a
 run cannot depend on whether the cache was warm: every comparison here is exact (rtol = atol =
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import ship.strip as strip_module
-from coupling.app.scenario import bem_cache_dir
+from coupling.run.build import bem_cache_dir
 from ship import PrismaticHull, builtin_hull
 from ship.strip import ship_memory, strip_theory_ship
 from ship.strip_stations import strip_coefficients

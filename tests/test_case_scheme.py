@@ -24,9 +24,9 @@ import numpy as np
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.app.cases import builtin_cases, load_case, parse_case, with_overrides
+from coupling.case import builtin_cases, load_case, parse_case, with_overrides
 from coupling.app.cli import main
-from coupling.app.scenario import run_scenario
+from coupling.run.scenario import run_scenario
 from coupling.dynamics.trust import (CONSERVATIVE_VOLUME_LIMIT, VOLUME_CORRECTION_LIMIT, Trust,
                                      WaterBody)
 from coupling.results.archive import read_archive

@@ -2,7 +2,7 @@
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.app.cases import CaseError, builtin_cases, load_case, parse_case
+from coupling.case import CaseError, builtin_cases, load_case, parse_case
 
 TANK = DEKAT_4M_CASE
 

@@ -1,5 +1,5 @@
 """The energy budget of a coupled run (coupling.dynamics.coupled.CoupledShip.energies,
-coupling.app.scenario.energy_budget): energy at the start plus the waves' work = what the ship's
+coupling.run.analysis.energy_budget): energy at the start plus the waves' work = what the ship's
 damping took out + what the water dissipated + what is left.
 
 References: energy conservation. Water that moves with the ship as a rigid block (frozen)
@@ -15,8 +15,9 @@ start energy over 300 s (measured 54 %, the ship's damping 46 %).
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.app.cases import parse_case, with_overrides
-from coupling.app.scenario import energy_budget, run_decay, run_scenario
+from coupling.case import parse_case, with_overrides
+from coupling.run.analysis import energy_budget
+from coupling.run.scenario import run_decay, run_scenario
 from coupling.results.archive import read_archive
 
 CASE = parse_case(DEKAT_4M_CASE.replace('builtin = "dekat-tanker"',

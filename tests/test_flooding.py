@@ -197,10 +197,10 @@ def test_air_vents_through_a_neighbour_with_an_air_pipe():
 def test_opening_heights_follow_heel_and_trim(plane):
     """Under heel and trim an opening's centre height and its gradient over the plane give the
     earth height of every point of its outline (reference: the attitude R_y(trim) R_x(roll),
-    coupling.flooding.geometry.earth_height), to rounding (atol 1e-12 m); its top is the
+    ship.boxes.earth_height), to rounding (atol 1e-12 m); its top is the
     highest of them (the polygon's corners)."""
     from coupling.flooding import Opening, Shape
-    from coupling.flooding.geometry import earth_height
+    from ship.boxes import earth_height
     from coupling.flooding.openings import PLANE_AXES
     opening = Opening("o", -1, 0, Shape("trapezoidal", width=1.0, height=0.6), plane,
                       (12.0, -4.0, 1.5), 0.68)

@@ -1,4 +1,4 @@
-"""Box compartment water under heel and trim (``coupling.flooding.geometry``).
+"""Box compartment water under heel and trim (``ship.boxes``).
 
 References, each independent of the module's piecewise-Simpson integration:
 * the 2-D ``BoxCompartment`` (level by root finding on ``ship._kernels.submerged_section``) at
@@ -17,7 +17,7 @@ import pytest
 from scipy import integrate
 
 from coupling.flooding import BoxCompartment
-from coupling.flooding.geometry import box_level, box_water, earth_height
+from ship.boxes import box_level, box_water, earth_height
 from ship._kernels import submerged_section
 
 DEG = math.pi / 180.0

@@ -16,9 +16,9 @@ from scipy import integrate
 from scipy.optimize import brentq
 
 from coupling.results.archive import read_archive
-from coupling.app.cases import load_case, parse_case, with_overrides
+from coupling.case import load_case, parse_case, with_overrides
 from coupling.app.cli import main
-from coupling.app.scenario import run_scenario
+from coupling.run.scenario import run_scenario
 from ship import PrismaticHull
 
 from test_flooding_swe import toml_of
@@ -308,9 +308,9 @@ def free_trim_of_the_box(case, volume):
     trimmed waterline (mean draft T at mid-length, T = total mass / (rho L B)); its centre of
     buoyancy is at x_B = L^2 tan(t) / (12 T), z_B = (T^2 + L^2 tan^2(t) / 12) / (2 T) (ship
     axes, keel origin); the water's centroid comes from the exact box hydrostatics under the
-    trim (coupling.flooding.geometry); the trim t puts the total G and B on one vertical:
+    trim (ship.boxes); the trim t puts the total G and B on one vertical:
     X_G = X_B with X = x cos(t) + z sin(t)."""
-    from coupling.flooding.geometry import box_level, box_water
+    from ship.boxes import box_level, box_water
     s, c = case.ship, case.compartments[0]
     mass_water = RHO * volume
     total = s.mass_kg + mass_water

@@ -14,14 +14,14 @@ import numpy as np
 import pytest
 
 from coupling.results.archive import read_archive
-from coupling.app.cases import CaseError, load_case, parse_case
+from coupling.case import CaseError, load_case, parse_case
 from coupling.app.cli import main
-from coupling.app.scenario import run_scenario
+from coupling.run.scenario import run_scenario
 
 
 def toml_of(raw):
     """TOML text of a raw case dict (tables, arrays of tables, scalars)."""
-    from coupling.app.cases import _toml_value
+    from coupling.case.schema import _toml_value
     lines = [f"{k} = {_toml_value(v)}" for k, v in raw.items() if not isinstance(v, (dict, list))]
     for key, value in raw.items():
         if isinstance(value, dict):

@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 
 from coupling.results.archive import read_archive
-from coupling.app.cases import parse_case
+from coupling.case import parse_case
 from coupling.flooding import FloodWater
-from coupling.app.scenario import flooding_of, run_scenario
+from coupling.run.build import flooding_of
+from coupling.run.scenario import run_scenario
 
 RIG = """
 name = "two-space-rig"

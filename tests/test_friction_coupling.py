@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.app.cases import CaseError, FluidCase, parse_case, with_overrides
+from coupling.case import CaseError, FluidCase, parse_case, with_overrides
 from coupling.dynamics.fluids import SweWater, Tank
 from coupling.dynamics.ladder import make_fluid
-from coupling.app.scenario import fluids_for, prepare
+from coupling.run.build import fluids_for, prepare
 from sloshing.glimm1d import DEFAULT_CFL
 
 G = 9.81

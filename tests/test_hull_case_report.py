@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from coupling.app.cases import load_case, parse_case
+from coupling.case import load_case, parse_case
 from coupling.app.cli import main
 from coupling.app.hull_report import SLOPE_HEEL_DEG, case_lines, case_report
 

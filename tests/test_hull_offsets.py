@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from coupling.flooding.geometry import box_water
+from ship.boxes import box_water
 from ship import (HullError, Hydrostatics, PrismaticHull, StationHull, builtin_hull,
                   read_offsets)
 from ship import offsets
@@ -75,7 +75,7 @@ def test_two_identical_stations_reproduce_the_prismatic_hull(prism):
 @pytest.mark.parametrize("level, heel_deg, trim_deg", [
     (2.0, 0.0, 3.0), (1.5, 20.0, 4.0), (2.5, 35.0, -6.0), (0.4, 10.0, 8.0)])
 def test_heeled_and_trimmed_box_equals_the_exact_box_integrals(level, heel_deg, trim_deg):
-    # Reference: coupling.flooding.geometry.box_water, the exact piecewise-Simpson box
+    # Reference: ship.boxes.box_water, the exact piecewise-Simpson box
     # integral (split where the plane passes a corner), an independent code. The station hull's
     # Gauss pieces are cut where the waterline passes a vertex height, so a prism is integrated
     # exactly under heel and trim too, deck and bilge corners crossed along the length

@@ -10,9 +10,10 @@ from scipy.integrate import quad
 
 from coupling.views import plotting
 from coupling.results.archive import read_archive
-from coupling.app.cases import CaseError, parse_case, with_overrides
+from coupling.case import CaseError, parse_case, with_overrides
 from coupling.app.cli import main
-from coupling.app.scenario import STATISTICS_ATTRIBUTES, run_decay, run_scenario
+from coupling.run.record import STATISTICS_ATTRIBUTES
+from coupling.run.scenario import run_decay, run_scenario
 from ship import GZCurve, RollModel, Sea, simulate_roll
 from ship.statistics import TRANSIENT_PERIODS, record_statistics, response_statistics
 from ship.waves import jonswap_spectrum
@@ -51,7 +52,7 @@ def _predicted_significant_deg(zeta=ZETA):
 @pytest.fixture(scope="module")
 def linear_roll():
     """An hour of the seeded linear roll, RK4 at 0.1 s (ship.roll.simulate_roll, the pattern of
-    coupling.app.rao.linear_roll_point), with its statistics against the wave record."""
+    coupling.run.rao.linear_roll_point), with its statistics against the wave record."""
     sea = Sea.jonswap(HS, peak_period=TP, seed=1, components=400)
     heel = np.linspace(0.0, 1.0, 11)
     displacement, g = 1e5, 9.81

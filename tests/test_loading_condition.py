@@ -10,8 +10,8 @@ gives for its whole displacement, hull.draft, to the solver's tolerance, rel 1e-
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.app.cases import CaseError, own_mass_and_kg, parse_case
-from coupling.app.scenario import prepare
+from coupling.case import CaseError, own_mass_and_kg, parse_case
+from coupling.run.build import prepare
 
 SINGLE = DEKAT_4M_CASE.replace('builtin = "dekat-tanker"',
                                'builtin = "dekat-tanker"\nradiation = "single-period"')

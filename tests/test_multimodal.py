@@ -280,8 +280,8 @@ def test_the_case_keys_reach_the_model_and_bad_ones_are_one_line():
     """fluid.model = "multimodal" with fluid.modes from a case (the key round-trips in the
     resolved case); modes outside 1..200 are refused naming the field."""
     from conftest import DEKAT_4M_CASE
-    from coupling.app.cases import CaseError, parse_case
-    from coupling.app.scenario import fluids_for, prepare
+    from coupling.case import CaseError, parse_case
+    from coupling.run.build import fluids_for, prepare
     text = DEKAT_4M_CASE + '\n[fluid]\nmodel = "multimodal"\nmodes = 3\n'
     case = parse_case(text.replace('builtin = "dekat-tanker"',
                                    'builtin = "dekat-tanker"\nradiation = "single-period"'))

@@ -14,7 +14,7 @@ import pytest
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from coupling.app.cases import parse_case  # noqa: E402
+from coupling.case import parse_case  # noqa: E402
 from coupling.app.cli import main  # noqa: E402
 from coupling.results.archive import read_archive  # noqa: E402
 from coupling.views.plotting import SURFACE_PANEL_TITLE, archive_figure  # noqa: E402

@@ -18,8 +18,9 @@ import numpy as np
 import pytest
 
 from conftest import DEKAT_4M_CASE
-from coupling.app.cases import parse_case, with_overrides
-from coupling.app.scenario import prepare, run_decay
+from coupling.case import parse_case, with_overrides
+from coupling.run.build import prepare
+from coupling.run.scenario import run_decay
 from coupling.dynamics.fluids import QuasiStaticWater, Tank
 from ship.dynamics import HEAVE, ROLL, damped_roll_period
 

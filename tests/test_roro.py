@@ -17,10 +17,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from coupling.app.cases import SEA_NAME, load_case, parse_case, with_overrides
-from coupling.app.scenario import run_scenario
+from coupling.case import SEA_NAME, load_case, parse_case, with_overrides
+from coupling.run.scenario import run_scenario
 from coupling.flooding import BoxCompartment
-from coupling.flooding.geometry import box_level, box_water
+from ship.boxes import box_level, box_water
 from coupling.results.archive import read_archive
 from ship import builtin_hull
 

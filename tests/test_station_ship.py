@@ -12,9 +12,9 @@ import pytest
 
 from conftest import DEKAT_4M_CASE
 from coupling.results.archive import read_archive
-from coupling.app.cases import CaseError, parse_case
+from coupling.case import CaseError, parse_case
 from coupling.app.cli import main
-from coupling.app.scenario import prepare
+from coupling.run.build import prepare
 from ship import PrismaticHull
 from ship.dynamics import ShipModel
 from ship.strip import strip_theory_ship

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from coupling.app.cases import load_case, with_overrides
+from coupling.case import load_case, with_overrides
 from coupling.app.cli import main
 from coupling.results.archive import read_archive
 from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
@@ -122,7 +122,7 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
     workers; the same sweep interrupted after its first finished realisation (Ctrl-C from
     the progress callback) and run again completes from its partial archive to the same
     datasets, bit for bit (determinism of the realisations)."""
-    from coupling.app.cases import load_case as load
+    from coupling.case import load_case as load
     output = tmp_path / "full.h5"
     assert main(["survival", str(short_case), "--hs", "1.5,3", "--seeds", "2", "--duration",
                  "30", "--workers", "2", "-o", str(output)]) == 0

@@ -8,10 +8,12 @@ import pytest
 
 from conftest import DEKAT_4M_CASE, GRAVITY
 from coupling.results.archive import read_archive
-from coupling.app.cases import CaseError, FluidCase, load_case, parse_case, with_overrides
+from coupling.case import CaseError, FluidCase, load_case, parse_case, with_overrides
 from coupling.app.cli import main
 from coupling.dynamics.fluids import DeckWater, SweWater, Tank
-from coupling.app.scenario import amplitude_after_cycles, fluids_for, prepare, run_decay
+from coupling.run.analysis import amplitude_after_cycles
+from coupling.run.build import fluids_for, prepare
+from coupling.run.scenario import run_decay
 from sloshing import TankMotion
 
 # The de Kat compartment (conftest: floor 4.80 m below G), 4 m fill.

@@ -12,8 +12,8 @@ import h5py
 import pytest
 
 from coupling.results.archive import PERIOD_DIMENSION, Variable, read_archive
-from coupling.app.rao import LINEAR_ROLL_VARIABLES, linear_roll_point
-from coupling.app.sweep import (PERIOD_LAYOUT, SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES,
+from coupling.run.rao import LINEAR_ROLL_VARIABLES, linear_roll_point
+from coupling.run.sweep import (PERIOD_LAYOUT, SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES,
                                 SweepError, run_sweep)
 
 INERTIA, STIFFNESS, ZETA, MOMENT = 1e6, 2e6, 0.05, 2e3
@@ -108,8 +108,8 @@ def test_rao_rows_are_bit_identical_whatever_the_worker_count(tmp_path):
     """The coupled RAO point run in this process (1 worker) and in a spawned worker (2): the
     same bits (a multithreaded BLAS in the parent used to change the BEM solve's rounding:
     1.8e-14 deg/m in the roll RAO)."""
-    from coupling.app.cases import load_case
-    from coupling.app.rao import SWEEP_VARIABLES, rao_point_function
+    from coupling.case import load_case
+    from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
     case = load_case("dekat-1m")
     point = rao_point_function(case, case.waves.height_m, min_periods=10, max_periods=10)
     outputs = []

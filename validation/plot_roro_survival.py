@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from coupling.app.cases import parse_case  # noqa: E402
+from coupling.case import parse_case  # noqa: E402
 from coupling.results.archive import read_archive  # noqa: E402
 from coupling.survival.summary import CONFIDENCE, archive_rows, summarise  # noqa: E402
 

@@ -45,7 +45,7 @@ built-in case ``dekat-1m`` (swe1d, inviscid) gives 9.7-10.0 s from the first cyc
     (water centroid 5.2 + 0.5 m above the keel); the loaded ship floats at 16.00 m. The ship's
     roll inertia is sized, as the library does, for the 10 s intact period of the ship without
     the water (the water, frozen, would add about 1 % to it). The case key
-    ship.loading = "water-included" (``coupling.app.cases.own_mass_and_kg``).
+    ship.loading = "water-included" (``coupling.case.own_mass_and_kg``).
 
 For every run: the periods of cycles 1 and 2 (release to the second positive extremum, and the
 next full cycle, from the half-cycle peaks of ``ship.analyse_decay``), the mean period of cycles
@@ -72,7 +72,7 @@ import time
 
 import numpy as np
 
-from coupling.app.cases import load_case, with_overrides
+from coupling.case import load_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
 from coupling.run.build import fluids_for, prepare
 from coupling.run.analysis import amplitude_after_cycles

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from coupling.app.cases import load_case, with_overrides
+from coupling.case import load_case, with_overrides
 from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
 from coupling.run.analysis import amplitude_after_cycles
 from coupling.run.scenario import run_decay

@@ -18,7 +18,7 @@ import argparse
 import time
 from pathlib import Path
 
-from coupling.app.cases import load_case
+from coupling.case import load_case
 from coupling.run.survival import case_at_kg, run_survival
 from coupling.survival.summary import finite_mean as mean
 
