@@ -32,15 +32,22 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from . import _kernels as k
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
+from ._solver_common import (BOUNDARY_KINDS, DEFAULT_CFL, SHALLOW_FILL_RATIO_LIMIT,
+                             DiagnosticsLayout, SloshingError, WaterSolver, check_cfl,
+                             check_interval, check_sources, check_terms, fill_ratio_warning,
+                             hydrostatic_depths, set_dry)
 from .constants import DENSITY, GRAVITY
-from .periods import linear_first_mode_period, swe_first_mode_period
-from .motion import ForcingTerms, TankMotion, motion_at, motion_table
+from .motion import TankMotion, motion_at, motion_table
 from .sources import CellSources
+
+# DEFAULT_CFL, SHALLOW_FILL_RATIO_LIMIT and SloshingError are written once in
+# ``_solver_common``; the package and the coupling read them from here.
+__all__ = ["DEFAULT_CFL", "SCHEMES", "SHALLOW_FILL_RATIO_LIMIT", "STATUS_MESSAGES", "Glimm1D",
+           "SloshingError", "SloshingHistory", "check_scheme"]
 
 logger = logging.getLogger(__name__)
 
@@ -52,17 +59,6 @@ STATUS_MESSAGES = {
     k.STATUS_STEP_LIMIT: "the step limit was reached",
 }
 
-# Warn once the volume correction has handed back more than this fraction of the volume.
-VOLUME_WARNING_FRACTION = 0.01
-
-# Above this fill ratio h/b plain shallow-water sloshing is measurably too fast (no dispersion).
-SHALLOW_FILL_RATIO_LIMIT = 0.15
-
-
-# Courant number of the sampling by default: the largest at which no sample sees two problems.
-DEFAULT_CFL = 0.5
-
-_BOUNDARY_KINDS = {"wall": k.BOUNDARY_WALL, "open": k.BOUNDARY_OPEN}
 _WALLS = (k.BOUNDARY_WALL, k.BOUNDARY_WALL)
 _SIDES = ("y_min", "y_max")
 
@@ -76,21 +72,6 @@ def check_scheme(scheme):
     if scheme not in SCHEMES:
         raise ValueError(f"scheme = {scheme!r}: must be one of {', '.join(SCHEMES)}")
     return scheme
-
-
-def volume_warning(scheme, handed_back_percent, solver):
-    """The warning once the volume correction of a ``solver`` ("Glimm1D", "Glimm2D") on
-    ``scheme`` has handed back more than ``VOLUME_WARNING_FRACTION`` of the water: with the
-    random choice the sampling moved it; with the conservative scheme the correction only
-    returns what the dry-depth clipping moved (depths set dry below the dry depth, or lifted
-    from below zero), so it names the clipping."""
-    if scheme == "conservative":
-        return (f"the dry-depth clipping has moved {-handed_back_percent:+.1f} % of the water "
-                f"volume so far and the volume correction handed it back (thin water on a dry "
-                f"floor); {solver}.clipped_volume counts it")
-    return (f"the volume correction has handed back {handed_back_percent:.1f} % of the water "
-            f"volume so far (random-choice sampling of strong bores or thin layers); "
-            f"{solver}.volume_added counts it")
 
 
 def _boundary_codes(boundary, scheme="glimm"):
@@ -107,14 +88,10 @@ def _boundary_codes(boundary, scheme="glimm"):
                          "keys 'y_min' and 'y_max'")
     codes = []
     for side in _SIDES:
-        if boundary[side] not in _BOUNDARY_KINDS:
+        if boundary[side] not in BOUNDARY_KINDS:
             raise ValueError(f"boundary[{side!r}] = {boundary[side]!r}: must be 'wall' or 'open'")
-        codes.append(_BOUNDARY_KINDS[boundary[side]])
+        codes.append(BOUNDARY_KINDS[boundary[side]])
     return tuple(codes)
-
-
-class SloshingError(RuntimeError):
-    """The water model cannot continue (the message says why and when)."""
 
 
 @dataclass(frozen=True)
@@ -133,7 +110,7 @@ class SloshingHistory:
     volume: np.ndarray
 
 
-class Glimm1D:
+class Glimm1D(WaterSolver):
     """Shallow water across one tank, in the ship-fixed frame.
 
     Parameters
@@ -172,6 +149,13 @@ class Glimm1D:
         threads wait by spinning, so on a machine whose other core is busy the same run took
         2.5 s.
     """
+    _layout = DiagnosticsLayout(
+        size=kfv.N_DIAGNOSTICS_FV, steps=k.DIAG_STEPS, volume_added=k.DIAG_VOLUME_ADDED,
+        max_courant=k.DIAG_MAX_COURANT, time=k.DIAG_TIME, last_dt=k.DIAG_LAST_DT,
+        boundary_inflow=k.DIAG_BOUNDARY_INFLOW, clipped_volume=k.DIAG_CLIPPED_VOLUME,
+        opening_volume=k.DIAG_OPENING_VOLUME)
+    _status_messages = STATUS_MESSAGES
+    _logger = logger
 
     def __init__(self, n_cells, length, g=GRAVITY, cfl=DEFAULT_CFL, boundary="wall", floor_z=0.0,
                  center_y=0.0, sequence_start=1, *, density=DENSITY, terms=None,
@@ -184,10 +168,7 @@ class Glimm1D:
         self.n_cells = int(n_cells)
         self.length = positive("length", length, "m")
         self.g = positive("g", g, "m/s2")
-        cfl = float(cfl)
-        if not (0.0 < cfl <= 0.5):
-            raise ValueError(f"cfl = {cfl!r}: the Courant number must lie in (0, 0.5]")
-        self.cfl = cfl
+        self.cfl = check_cfl(cfl)
         self.boundary = boundary
         self._boundary_codes = _boundary_codes(boundary, self.scheme)
         self.floor_z = finite("floor_z", floor_z, "m")
@@ -197,9 +178,7 @@ class Glimm1D:
         self.sequence_start = int(sequence_start)
         self.sequence_index = self.sequence_start
         self.density = positive("density", density, "kg/m3")
-        self.terms = ForcingTerms() if terms is None else terms
-        if not isinstance(self.terms, ForcingTerms):
-            raise TypeError("terms must be a ForcingTerms")
+        self.terms = check_terms(terms)
         self.dry_depth = non_negative("dry_depth", dry_depth, "m")
         self.volume_correction = bool(volume_correction)
         self.manning = non_negative("manning", manning, "s/m^(1/3)")
@@ -217,60 +196,7 @@ class Glimm1D:
         self.cell_y = self.center_y + (np.arange(self.n_cells) + 0.5) * self.cell_width \
             - 0.5 * self.length
         self._weights = self.terms.weights()
-        self._diagnostics = np.zeros(kfv.N_DIAGNOSTICS_FV)
-        self._warned_fill_ratio = False
-        self._warned_volume = False
-        self._source_passed = np.zeros(0)
-
-    @property
-    def _prefix(self):
-        """Log messages start with the solver's label (which tank), when it has one."""
-        return f"{self.label}: " if self.label else ""
-
-    # ---- diagnostics -------------------------------------------------------------------------
-    @property
-    def steps(self):
-        """Time steps taken so far by this solver."""
-        return int(self._diagnostics[k.DIAG_STEPS])
-
-    @property
-    def volume_added(self):
-        """Net volume (m^3 per m) the volume correction has given back so far (negative: taken)."""
-        return float(self._diagnostics[k.DIAG_VOLUME_ADDED])
-
-    @property
-    def boundary_inflow(self):
-        """Net volume (m^3 per m) that came in through open boundaries so far (exact face
-        fluxes; negative: went out)."""
-        return float(self._diagnostics[k.DIAG_BOUNDARY_INFLOW])
-
-    @property
-    def opening_volume(self):
-        """Net volume (m^3 per m) that came in through openings so far (run's ``opening_flow``
-        and ``sources``; negative: went out)."""
-        return float(self._diagnostics[k.DIAG_OPENING_VOLUME])
-
-    @property
-    def source_passed(self):
-        """Volume (m^3 per m, + in) each source group of the last ``run`` passed (its
-        ``sources`` groups, then one per side of ``opening_flow``)."""
-        return self._source_passed.copy()
-
-    @property
-    def clipped_volume(self):
-        """Volume (m^3 per m) added by setting depths below ``dry_depth`` (or negative, at a thin
-        shoreline cell) to a dry bed; the volume correction hands it back."""
-        return float(self._diagnostics[k.DIAG_CLIPPED_VOLUME])
-
-    @property
-    def max_courant(self):
-        """Largest Courant number of the sampling used so far (never above 0.5)."""
-        return float(self._diagnostics[k.DIAG_MAX_COURANT])
-
-    @property
-    def time_step(self):
-        """The last time step taken, s."""
-        return float(self._diagnostics[k.DIAG_LAST_DT])
+        self._init_diagnostics()
 
     def volume(self, h):
         """Water volume per metre of tank length, m^3/m."""
@@ -290,68 +216,39 @@ class Glimm1D:
         if not np.all(np.isfinite(u)):
             bad = int(np.flatnonzero(~np.isfinite(u))[0])
             raise ValueError(f"u0[{bad}] = {float(u[bad])!r}: velocities must be finite (m/s)")
-        dry = h < self.dry_depth
-        dropped = float(np.sum(h[dry])) * self.cell_width
-        h[dry] = 0.0
-        u[dry] = 0.0
-        return h, u, dropped
+        dropped = set_dry(h < self.dry_depth, self.cell_width, h, u)
+        return (h, u), dropped
 
     def _warn_fill_ratio(self, h):
         if self._warned_fill_ratio or self._boundary_codes != _WALLS:
             return
         ratio = self.volume(h) / self.length ** 2
         if ratio > SHALLOW_FILL_RATIO_LIMIT:
-            mean_depth = ratio * self.length
-            swe = swe_first_mode_period(self.length, mean_depth, self.g)
-            linear = linear_first_mode_period(self.length, mean_depth, self.g)
-            logger.warning("%sfill ratio h/b = %.3f > %.2f: shallow-water sloshing has no "
-                           "dispersion; its first-mode period %.2f s is shorter than the linear "
-                           "%.2f s (use the oscillator model for deep fills)",
-                           self._prefix, ratio, SHALLOW_FILL_RATIO_LIMIT, swe, linear)
+            logger.warning("%s%s", self._prefix, fill_ratio_warning(
+                "h/b", ratio, self.length, ratio * self.length, self.g))
         self._warned_fill_ratio = True
 
     def _table(self, motion, t_start, t_end, h, u):
         wave_speed = float(np.max(np.abs(u) + np.sqrt(self.g * h)))
-        spacing = self.cfl * self.cell_width / max(wave_speed, 1e-3)
-        spacing = min(spacing, max(t_end - t_start, 1e-12))
+        spacing = self._motion_spacing(self.cell_width, wave_speed, t_start, t_end)
         return motion_table(motion, t_start, t_end, spacing)
 
     # ---- time stepping -----------------------------------------------------------------------
-    def _advance(self, h, u, t_start, t_end, table, sources=None, dropped=0.0):
-        # ``dropped``: the water of the cells below dry_depth that ``_state`` set dry (a state
-        # this solver handed back can hold some: a source's trickle onto a dry floor); it stays
-        # in the volume target, so the correction gives it back to the wet cells; the clipping
-        # counts it as taken.
-        volume = k.volume_of(h, self.cell_width) + dropped
-        self._diagnostics[k.DIAG_CLIPPED_VOLUME] -= dropped
-        if sources is None:
-            sources = CellSources.none()
-        passed = np.zeros(sources.n_groups)
+    def _run_kernel(self, state, t_start, t_end, table, volume, sources, passed):
+        h, u = state
         if self.scheme == "conservative":
-            status = kfv.advance_fv1d(
-                h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
-                self.cfl, self.g, self._weights, table, *self._boundary_codes, self.dry_depth,
-                volume, self.volume_correction, self.manning, self.laminar_viscosity, True,
+            return kfv.advance_fv1d(
+                h, u, self.cell_y, self.cell_width, self.floor_z, t_start, t_end, self.cfl,
+                self.g, self._weights, table, *self._boundary_codes, self.dry_depth, volume,
+                self.volume_correction, self.manning, self.laminar_viscosity, True,
                 self.max_steps, self._diagnostics, *sources.arrays(), passed)
-        else:
-            status, self.sequence_index = k.advance_glimm1d(
-                h, u, self.cell_y, self.cell_width, self.floor_z, float(t_start), float(t_end),
-                self.cfl, self.g, self._weights, table, *self._boundary_codes,
-                self.sequence_index, self.k1, self.k2, self.dry_depth, volume,
-                self.volume_correction, self.manning, self.laminar_viscosity, self.parallel,
-                self.max_steps, self._diagnostics, *sources.arrays(), passed)
-        self._source_passed = passed
-        if status != k.STATUS_OK:
-            raise SloshingError(f"{STATUS_MESSAGES[status]} at t = "
-                                f"{self._diagnostics[k.DIAG_TIME]:.6g} s")
-        # Against the larger of the volumes before and after: a tank that starts dry and fills
-        # through an opening has none before.
-        reference = max(volume, k.volume_of(h, self.cell_width))
-        if not self._warned_volume and reference > 0.0 \
-                and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
-            logger.warning("%s%s", self._prefix, volume_warning(
-                self.scheme, 100.0 * self.volume_added / reference, "Glimm1D"))
-            self._warned_volume = True
+        status, self.sequence_index = k.advance_glimm1d(
+            h, u, self.cell_y, self.cell_width, self.floor_z, t_start, t_end, self.cfl, self.g,
+            self._weights, table, *self._boundary_codes, self.sequence_index, self.k1, self.k2,
+            self.dry_depth, volume, self.volume_correction, self.manning,
+            self.laminar_viscosity, self.parallel, self.max_steps, self._diagnostics,
+            *sources.arrays(), passed)
+        return status
 
     def run(self, h0, u0, t_end, motion=None, t_start=0.0, opening_flow=None, sources=None):
         """Advance depths ``h0`` (m) and velocities ``u0`` (m/s) from ``t_start`` to ``t_end`` (s).
@@ -371,27 +268,12 @@ class Glimm1D:
         group passed is in ``source_passed`` afterwards (then ``opening_flow``'s sides with a discharge, y_min first).
         Returns new arrays (h, u); the sequence index carries on from call to call.
         """
-        t_start = finite("t_start", t_start, "s")
-        t_end = finite("t_end", t_end, "s")
-        if t_end < t_start:
-            raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
-        sources = self._sources(sources, opening_flow)
-        h, u, dropped = self._state(h0, u0)
-        self._warn_fill_ratio(h)
-        if t_end > t_start:
-            self._advance(h, u, t_start, t_end, self._table(motion, t_start, t_end, h, u),
-                          sources, dropped)
-        else:
-            self._source_passed = np.zeros(sources.n_groups)
-        return h, u
+        t_start, t_end = check_interval(t_start, t_end)
+        return self._run((h0, u0), t_start, t_end, motion, self._sources(sources, opening_flow))
 
     def _sources(self, sources, opening_flow):
         """The CellSources of a run: ``sources``' groups, then ``opening_flow``'s sides."""
-        if sources is None:
-            sources = CellSources.none()
-        if not isinstance(sources, CellSources):
-            raise TypeError(f"sources = {sources!r}: must be a sloshing.sources.CellSources")
-        sources.check_cells(self.n_cells)
+        sources = check_sources(sources, self.n_cells)
         groups = [(sources.cells[a:b], sources.weights[a:b], rate, velocity)
                   for a, b, rate, velocity in zip(sources.offsets[:-1], sources.offsets[1:],
                                                   sources.rates, sources.velocities)]
@@ -430,7 +312,7 @@ class Glimm1D:
         if times.ndim != 1 or times.size < 1 or not np.all(np.isfinite(times)) \
                 or np.any(np.diff(times) <= 0.0):
             raise ValueError("output_times must be a finite, strictly increasing 1-D sequence (s)")
-        h, u, dropped = self._state(h0, u0)
+        (h, u), dropped = self._state(h0, u0)
         self._warn_fill_ratio(h)
         table = self._table(motion, times[0], times[-1], h, u)
         n = times.size
@@ -440,7 +322,7 @@ class Glimm1D:
         volume = np.empty(n)
         for i, t in enumerate(times):
             if i > 0:
-                self._advance(h, u, times[i - 1], t, table, dropped=dropped)
+                self._advance((h, u), times[i - 1], t, table, CellSources.none(), dropped)
                 dropped = 0.0
             depth[i] = h
             velocity[i] = u
@@ -511,32 +393,25 @@ class Glimm1D:
         if not isinstance(m, TankMotion):
             raise TypeError("hydrostatic_state needs a steady motion: a TankMotion (held), not "
                             f"{type(motion).__name__}")
-        h = np.full(self.n_cells, volume / self.length)
         u = np.zeros(self.n_cells)
         along = np.empty(self.n_cells)
         normal = np.empty(self.n_cells)
-        for _ in range(100):
+
+        def surface(h):
             if not k.forcing_fields(h, u, self.cell_y, self.floor_z, *self._motion_args(m),
                                     self.g, self._weights, along, normal):
-                raise SloshingError("the effective gravity normal to the deck is <= 0 for this "
-                                    "motion: no hydrostatic state")
+                return None
             root_g = np.sqrt(normal)
             q = along / root_g
             potential = np.concatenate([[0.0], np.cumsum(0.5 * (q[1:] + q[:-1]))]) \
                 * self.cell_width
 
-            def excess(level):
-                return np.sum(np.maximum(level + potential, 0.0) / root_g) * self.cell_width \
-                    - volume
+            def depths(level):
+                return np.maximum(level + potential, 0.0) / root_g
 
             low = -np.max(potential)
-            high = low + volume / self.cell_width * np.max(root_g) + 1.0
-            level = brentq(excess, low, high, xtol=1e-15 * (abs(high) + 1.0), rtol=1e-15,
-                           maxiter=500)
-            h_new = np.maximum(level + potential, 0.0) / root_g
-            h_new[h_new < self.dry_depth] = 0.0
-            converged = np.max(np.abs(h_new - h)) <= 1e-15 * np.max(h_new)
-            h = h_new
-            if converged:
-                break
+            return depths, low, low + volume / self.cell_width * np.max(root_g) + 1.0
+
+        h = hydrostatic_depths(np.full(self.n_cells, volume / self.length), volume,
+                               self.cell_width, self.dry_depth, surface)
         return h, u

@@ -68,41 +68,34 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-from scipy.optimize import brentq
 
 from . import _kernels as k
 from . import _kernels2d as kd
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
+from ._solver_common import (BOUNDARY_KINDS, DEFAULT_CFL, SHALLOW_FILL_RATIO_LIMIT,
+                             DiagnosticsLayout, WaterSolver, check_cfl, check_interval,
+                             check_sources, check_terms, fill_ratio_warning,
+                             hydrostatic_depths, set_dry)
 from .constants import DENSITY, GRAVITY
-from .glimm1d import SHALLOW_FILL_RATIO_LIMIT, SloshingError, check_scheme, volume_warning
-from .periods import linear_first_mode_period, swe_first_mode_period
-from .motion import DeckMotion, ForcingTerms, TankMotion
-from .sources import CellSources
+from .glimm1d import STATUS_MESSAGES, check_scheme
+from .motion import DeckMotion, TankMotion
 
 logger = logging.getLogger(__name__)
 
 STATUS_MESSAGES_2D = {
-    k.STATUS_NONPOSITIVE_NORMAL_GRAVITY: "the effective gravity normal to the deck became <= 0 "
-                                         "(the water would leave the floor): the shallow-water "
-                                         "model does not apply to this motion",
-    k.STATUS_NONFINITE_STATE: "a depth or velocity became non-finite",
-    k.STATUS_STEP_LIMIT: "the step limit was reached",
+    **STATUS_MESSAGES,
     kd.STATUS_2D_SECOND_SWEEP_COURANT: "the second sweep of a step could not be brought within "
                                        "the Courant number",
 }
 
-VOLUME_WARNING_FRACTION = 0.01
-DEFAULT_CFL = 0.5
-
-_BOUNDARY_KINDS = {"wall": k.BOUNDARY_WALL, "open": k.BOUNDARY_OPEN}
 _SIDES = ("x_min", "x_max", "y_min", "y_max")   # SIDE2D_* order
 
 
 def _boundary_codes(boundary):
     """int64[4] kernel codes (x_min, x_max, y_min, y_max) from "wall", "open" or a dict."""
     if isinstance(boundary, str):
-        if boundary not in _BOUNDARY_KINDS:
+        if boundary not in BOUNDARY_KINDS:
             raise ValueError(f"boundary = {boundary!r}: must be 'wall', 'open' or a dict with "
                              "exactly the keys 'x_min', 'x_max', 'y_min', 'y_max'")
         boundary = dict.fromkeys(_SIDES, boundary)
@@ -111,10 +104,10 @@ def _boundary_codes(boundary):
                          "exactly the keys 'x_min', 'x_max', 'y_min', 'y_max'")
     codes = np.empty(4, dtype=np.int64)
     for index, side in enumerate(_SIDES):
-        if boundary[side] not in _BOUNDARY_KINDS:
+        if boundary[side] not in BOUNDARY_KINDS:
             raise ValueError(f"boundary[{side!r}] = {boundary[side]!r}: must be 'wall' or "
                              "'open'")
-        codes[index] = _BOUNDARY_KINDS[boundary[side]]
+        codes[index] = BOUNDARY_KINDS[boundary[side]]
     return codes
 
 
@@ -198,7 +191,7 @@ def _sequence_pair(name, k1, k2):
     return k1, k2
 
 
-class Glimm2D:
+class Glimm2D(WaterSolver):
     """Shallow water on the deck plane, in the ship-fixed frame (module docstring: scheme).
 
     Parameters
@@ -226,6 +219,13 @@ class Glimm2D:
         on the same exact face solver, volume conserved to rounding; as Glimm1D). Both split
         the step into sweeps alternating X-Y and Y-X.
     """
+    _layout = DiagnosticsLayout(
+        size=kd.N_DIAGNOSTICS_2D, steps=kd.DIAG2D_STEPS, volume_added=kd.DIAG2D_VOLUME_ADDED,
+        max_courant=kd.DIAG2D_MAX_COURANT, time=kd.DIAG2D_TIME, last_dt=kd.DIAG2D_LAST_DT,
+        boundary_inflow=kd.DIAG2D_BOUNDARY_INFLOW, clipped_volume=kd.DIAG2D_CLIPPED_VOLUME,
+        opening_volume=kd.DIAG2D_OPENING_VOLUME)
+    _status_messages = STATUS_MESSAGES_2D
+    _logger = logger
 
     def __init__(self, nx, ny, length_x, length_y, g=GRAVITY, cfl=DEFAULT_CFL, boundary="wall",
                  floor_z=0.0, center_y=0.0, sequence_start=1, *, center_x=0.0,
@@ -238,10 +238,7 @@ class Glimm2D:
         self.length_x = positive("length_x", length_x, "m")
         self.length_y = positive("length_y", length_y, "m")
         self.g = positive("g", g, "m/s2")
-        cfl = float(cfl)
-        if not (0.0 < cfl <= 0.5):
-            raise ValueError(f"cfl = {cfl!r}: the Courant number must lie in (0, 0.5]")
-        self.cfl = cfl
+        self.cfl = check_cfl(cfl)
         self.boundary = boundary
         self._boundary_codes = _boundary_codes(boundary)
         self.floor_z = finite("floor_z", floor_z, "m")
@@ -285,9 +282,7 @@ class Glimm2D:
         if math.gcd(self.k1, self.k1_y) != 1:
             raise ValueError(f"(k1, k1_y) = ({self.k1}, {self.k1_y}): the bases of the x- and "
                              "y-sweeps must be coprime")
-        self.terms = ForcingTerms() if terms is None else terms
-        if not isinstance(self.terms, ForcingTerms):
-            raise TypeError("terms must be a ForcingTerms")
+        self.terms = check_terms(terms)
         self.density = positive("density", density, "kg/m3")
         self.dry_depth = non_negative("dry_depth", dry_depth, "m")
         if parallel not in (True, False):
@@ -302,58 +297,9 @@ class Glimm2D:
         self.cell_y = self.center_y + (np.arange(self.ny) + 0.5) * self.dy - 0.5 * self.length_y
         self.floor_level = np.ascontiguousarray(self.floor_z + self.floor_elevation)
         self._weights = self.terms.weights()
-        self._diagnostics = np.zeros(kd.N_DIAGNOSTICS_2D)
-        self._warned_volume = False
-        self._warned_fill_ratio = False
-        self._source_passed = np.zeros(0)
-
-    @property
-    def _prefix(self):
-        """Log messages start with the solver's label (which tank), when it has one."""
-        return f"{self.label}: " if self.label else ""
+        self._init_diagnostics()
 
     # ---- diagnostics -------------------------------------------------------------------------
-    @property
-    def steps(self):
-        """Time steps taken so far (each an x- and a y-sweep)."""
-        return int(self._diagnostics[kd.DIAG2D_STEPS])
-
-    @property
-    def volume_added(self):
-        """Net volume (m^3) the volume correction has given back so far (negative: taken)."""
-        return float(self._diagnostics[kd.DIAG2D_VOLUME_ADDED])
-
-    @property
-    def boundary_inflow(self):
-        """Net volume (m^3) that came in through open sides so far (exact face fluxes)."""
-        return float(self._diagnostics[kd.DIAG2D_BOUNDARY_INFLOW])
-
-    @property
-    def opening_volume(self):
-        """Net volume (m^3) that came in through run's ``sources`` so far (negative: went
-        out)."""
-        return float(self._diagnostics[kd.DIAG2D_OPENING_VOLUME])
-
-    @property
-    def source_passed(self):
-        """Volume (m^3, + in) each group of the last run's ``sources`` passed."""
-        return self._source_passed.copy()
-
-    @property
-    def clipped_volume(self):
-        """Volume (m^3) added by setting depths below ``dry_depth`` (or negative) to dry."""
-        return float(self._diagnostics[kd.DIAG2D_CLIPPED_VOLUME])
-
-    @property
-    def max_courant(self):
-        """Largest Courant number of any sweep so far (never above ``cfl``)."""
-        return float(self._diagnostics[kd.DIAG2D_MAX_COURANT])
-
-    @property
-    def time_step(self):
-        """The last time step taken, s."""
-        return float(self._diagnostics[kd.DIAG2D_LAST_DT])
-
     @property
     def step_retries(self):
         """Steps redone because the second sweep's exact waves would have exceeded ``cfl``."""
@@ -398,12 +344,8 @@ class Glimm2D:
             bad = tuple(int(i) for i in np.argwhere(wet_solid)[0])
             raise ValueError(f"h0[{bad[0]}, {bad[1]}] = {float(h[bad])!r} in a solid cell: "
                              "solid cells hold no water (h0 must be 0 there)")
-        dry = (h < self.dry_depth) | self.solid
-        dropped = float(np.sum(h[dry])) * self.cell_area
-        h[dry] = 0.0
-        u[dry] = 0.0
-        v[dry] = 0.0
-        return h, u, v, dropped
+        dropped = set_dry((h < self.dry_depth) | self.solid, self.cell_area, h, u, v)
+        return (h, u, v), dropped
 
     def _warn_fill_ratio(self, h):
         """As Glimm1D: once, if the mean depth over a walled direction's length exceeds
@@ -419,56 +361,33 @@ class Glimm2D:
             ratio = mean_depth / length
             if ratio > SHALLOW_FILL_RATIO_LIMIT and all(codes[i] == k.BOUNDARY_WALL
                                                         for i in sides):
-                swe = swe_first_mode_period(length, mean_depth, self.g)
-                linear = linear_first_mode_period(length, mean_depth, self.g)
-                logger.warning("%sfill ratio h/L_%s = %.3f > %.2f: shallow-water sloshing has no "
-                               "dispersion; its first-mode period along %s %.2f s is shorter "
-                               "than the linear %.2f s (use the oscillator model for deep "
-                               "fills)", self._prefix, axis, ratio, SHALLOW_FILL_RATIO_LIMIT,
-                               axis, swe, linear)
+                logger.warning("%s%s", self._prefix, fill_ratio_warning(
+                    f"h/L_{axis}", ratio, length, mean_depth, self.g, f" along {axis}"))
 
     def _table(self, motion, t_start, t_end, h, u, v):
         speed = float(np.max(np.maximum(np.abs(u), np.abs(v)) + np.sqrt(self.g * h)))
-        spacing = self.cfl * min(self.dx, self.dy) / max(speed, 1e-3)
-        spacing = min(spacing, max(t_end - t_start, 1e-12))
+        spacing = self._motion_spacing(min(self.dx, self.dy), speed, t_start, t_end)
         return deck_motion_table(motion, t_start, t_end, spacing)
 
     # ---- time stepping -----------------------------------------------------------------------
-    def _advance(self, h, u, v, t_start, t_end, table, sources, dropped=0.0):
-        # ``dropped``: the water of cells below dry_depth that ``_state`` set dry (a state this
-        # solver handed back can hold some: a source's trickle onto a dry floor); it stays in
-        # the volume target, so the correction gives it back to the wet cells.
-        volume = self.volume(h) + dropped
-        self._diagnostics[kd.DIAG2D_CLIPPED_VOLUME] -= dropped
-        passed = np.zeros(sources.n_groups)
+    def _run_kernel(self, state, t_start, t_end, table, volume, sources, passed):
+        h, u, v = state
         if self.scheme == "conservative":
             status, self.sequence_index = kfv.advance_fv2d(
                 h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
-                self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
-                self._weights, table, self._boundary_codes, self.dry_depth, volume,
-                self.volume_correction, self.manning, self.parallel,
-                numba.get_num_threads() if self.parallel else 1, True, self.max_steps,
-                self._diagnostics, *sources.arrays(), passed, self.sequence_index)
+                self.cell_y, self.dx, self.dy, t_start, t_end, self.cfl, self.g, self._weights,
+                table, self._boundary_codes, self.dry_depth, volume, self.volume_correction,
+                self.manning, self.parallel, numba.get_num_threads() if self.parallel else 1,
+                True, self.max_steps, self._diagnostics, *sources.arrays(), passed,
+                self.sequence_index)
         else:
             status, self.sequence_index = kd.advance_glimm2d(
                 h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
-                self.cell_y, self.dx, self.dy, float(t_start), float(t_end), self.cfl, self.g,
-                self._weights, table, self._boundary_codes, self.sequence_index, self.k1,
-                self.k2, self.k1_y, self.k2_y, self.dry_depth, volume, self.volume_correction,
-                self.manning, self.parallel, self.max_steps, self._diagnostics,
-                *sources.arrays(), passed)
-        self._source_passed = passed
-        if status != k.STATUS_OK:
-            raise SloshingError(f"{STATUS_MESSAGES_2D[status]} at t = "
-                                f"{self._diagnostics[kd.DIAG2D_TIME]:.6g} s")
-        # Against the larger of the volumes before and after: a deck that starts dry and fills
-        # through an opening has none before.
-        reference = max(volume, self.volume(h))
-        if not self._warned_volume and reference > 0.0 \
-                and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
-            logger.warning("%s%s", self._prefix, volume_warning(
-                self.scheme, 100.0 * self.volume_added / reference, "Glimm2D"))
-            self._warned_volume = True
+                self.cell_y, self.dx, self.dy, t_start, t_end, self.cfl, self.g, self._weights,
+                table, self._boundary_codes, self.sequence_index, self.k1, self.k2, self.k1_y,
+                self.k2_y, self.dry_depth, volume, self.volume_correction, self.manning,
+                self.parallel, self.max_steps, self._diagnostics, *sources.arrays(), passed)
+        return status
 
     def run(self, h0, u0, v0, t_end, motion=None, t_start=0.0, sources=None):
         """Advance depths ``h0`` (m) and velocities ``u0`` (along x), ``v0`` (along y) (m/s),
@@ -483,27 +402,12 @@ class Glimm2D:
         (module docstring, volume); what each group passed is in ``source_passed`` afterwards,
         the running total in ``opening_volume``.
         Returns new arrays (h, u, v); the sequence index carries on from call to call."""
-        t_start = finite("t_start", t_start, "s")
-        t_end = finite("t_end", t_end, "s")
-        if t_end < t_start:
-            raise ValueError(f"t_end = {t_end} s: must be >= t_start = {t_start} s")
-        sources = self._sources(sources)
-        h, u, v, dropped = self._state(h0, u0, v0)
-        self._warn_fill_ratio(h)
-        if t_end > t_start:
-            self._advance(h, u, v, t_start, t_end,
-                          self._table(motion, t_start, t_end, h, u, v), sources, dropped)
-        else:
-            self._source_passed = np.zeros(sources.n_groups)
-        return h, u, v
+        t_start, t_end = check_interval(t_start, t_end)
+        return self._run((h0, u0, v0), t_start, t_end, motion, self._sources(sources))
 
     def _sources(self, sources):
         """Run's ``sources`` checked: a CellSources (None: none) feeding fluid cells only."""
-        if sources is None:
-            return CellSources.none()
-        if not isinstance(sources, CellSources):
-            raise TypeError(f"sources = {sources!r}: must be a sloshing.sources.CellSources")
-        sources.check_cells(self.nx * self.ny)
+        sources = check_sources(sources, self.nx * self.ny)
         in_solid = self.solid.reshape(-1)[sources.cells]
         if np.any(in_solid):
             i, j = divmod(int(sources.cells[np.argmax(in_solid)]), self.ny)
@@ -583,11 +487,11 @@ class Glimm2D:
         zeros = np.zeros_like(h)
         fx, fy, normal = np.empty_like(h), np.empty_like(h), np.empty_like(h)
         b = self.floor_elevation
-        for _ in range(100):
+
+        def surface(h):
             if not kd.forcing_fields2d(h, zeros, zeros, self.floor_level, self.cell_x,
                                        self.cell_y, coefficients, fx, fy, normal):
-                raise SloshingError("the effective gravity normal to the deck is <= 0 for this "
-                                    "motion: no hydrostatic state")
+                return None
             root = np.sqrt(normal)
             qx = fx / root
             qy = fy / root
@@ -600,17 +504,12 @@ class Glimm2D:
             ground[:, 1:] = ground[:, :1] + np.cumsum(jump_y, axis=1)
             inverse_root = np.where(fluid, 1.0 / root, 0.0)
 
-            def excess(level):
-                return np.sum(np.maximum(level - ground, 0.0) * inverse_root) * area - volume
+            def depths(level):
+                return np.maximum(level - ground, 0.0) * inverse_root
 
             low = float(np.min(ground[fluid]))
             high = float(np.max(ground[fluid])) + volume / area * float(np.max(root)) + 1.0
-            level = brentq(excess, low, high, xtol=1e-15 * (abs(high) + 1.0), rtol=1e-15,
-                           maxiter=500)
-            h_new = np.maximum(level - ground, 0.0) * inverse_root
-            h_new[h_new < self.dry_depth] = 0.0
-            converged = np.max(np.abs(h_new - h)) <= 1e-15 * np.max(h_new)
-            h = h_new
-            if converged:
-                break
+            return depths, low, high
+
+        h = hydrostatic_depths(h, volume, area, self.dry_depth, surface)
         return h, np.zeros_like(h), np.zeros_like(h)
