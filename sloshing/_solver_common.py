@@ -4,6 +4,7 @@ diagnostics vector, the water set dry when a state is handed in, the volume warn
 skeleton of ``run``, the fill-ratio warning's text and the fixed point of the hydrostatic
 state. What depends on the dimension (grids, boundaries, the forcing, the loads) stays with each
 solver."""
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,40 @@ def check_cfl(cfl):
     if not (0.0 < cfl <= 0.5):
         raise ValueError(f"cfl = {cfl!r}: the Courant number must lie in (0, 0.5]")
     return cfl
+
+
+def check_cell_count(name, value):
+    """A number of cells as an int; ValueError unless an integer >= 2."""
+    if isinstance(value, bool) or int(value) != value or value < 2:
+        raise ValueError(f"{name} = {value!r}: must be an integer >= 2")
+    return int(value)
+
+
+def check_sequence_start(sequence_start):
+    """``sequence_start`` as an int; ValueError unless an integer >= 0 (not a bool)."""
+    if isinstance(sequence_start, bool) or int(sequence_start) != sequence_start \
+            or sequence_start < 0:
+        raise ValueError(f"sequence_start = {sequence_start!r}: must be an integer >= 0")
+    return int(sequence_start)
+
+
+def check_sequence_pair(name, k1, k2):
+    """(k1, k2) of a van der Corput sequence as ints; ValueError unless integers (not bools)
+    with k1 >= 2 and 1 <= k2 < k1 coprime. ``name`` names the pair in the message."""
+    if isinstance(k1, bool) or isinstance(k2, bool) or int(k1) != k1 or int(k2) != k2:
+        raise ValueError(f"{name} = ({k1}, {k2}): must be integers")
+    k1 = int(k1)
+    k2 = int(k2)
+    if k1 < 2 or not 1 <= k2 < k1 or math.gcd(k1, k2) != 1:
+        raise ValueError(f"{name} = ({k1}, {k2}): need k1 >= 2 and 1 <= k2 < k1 coprime")
+    return k1, k2
+
+
+def check_parallel(parallel):
+    """``parallel`` as a bool; ValueError unless True or False."""
+    if parallel not in (True, False):
+        raise ValueError(f"parallel = {parallel!r}: must be True or False")
+    return bool(parallel)
 
 
 def check_terms(terms):

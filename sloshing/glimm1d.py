@@ -28,7 +28,6 @@ Bed friction (Manning and a laminar film law) is off by default and applied as a
 step after each sample, so a thin layer slows down but never reverses.
 """
 import logging
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,9 +36,10 @@ from . import _kernels as k
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
 from ._solver_common import (BOUNDARY_KINDS, DEFAULT_CFL, SHALLOW_FILL_RATIO_LIMIT,
-                             DiagnosticsLayout, SloshingError, WaterSolver, check_cfl,
-                             check_interval, check_sources, check_terms, fill_ratio_warning,
-                             hydrostatic_depths, set_dry)
+                             DiagnosticsLayout, SloshingError, WaterSolver, check_cell_count,
+                             check_cfl, check_interval, check_parallel, check_sequence_pair,
+                             check_sequence_start, check_sources, check_terms,
+                             fill_ratio_warning, hydrostatic_depths, set_dry)
 from .constants import DENSITY, GRAVITY
 from .motion import TankMotion, motion_at, motion_table
 from .sources import CellSources
@@ -163,9 +163,7 @@ class Glimm1D(WaterSolver):
                  k1=5, k2=3, parallel=False, max_steps=100_000_000, label="",
                  scheme="glimm"):
         self.scheme = check_scheme(scheme)
-        if int(n_cells) != n_cells or n_cells < 2:
-            raise ValueError(f"n_cells = {n_cells!r}: must be an integer >= 2")
-        self.n_cells = int(n_cells)
+        self.n_cells = check_cell_count("n_cells", n_cells)
         self.length = positive("length", length, "m")
         self.g = positive("g", g, "m/s2")
         self.cfl = check_cfl(cfl)
@@ -173,9 +171,7 @@ class Glimm1D(WaterSolver):
         self._boundary_codes = _boundary_codes(boundary, self.scheme)
         self.floor_z = finite("floor_z", floor_z, "m")
         self.center_y = finite("center_y", center_y, "m")
-        if int(sequence_start) != sequence_start or sequence_start < 0:
-            raise ValueError(f"sequence_start = {sequence_start!r}: must be an integer >= 0")
-        self.sequence_start = int(sequence_start)
+        self.sequence_start = check_sequence_start(sequence_start)
         self.sequence_index = self.sequence_start
         self.density = positive("density", density, "kg/m3")
         self.terms = check_terms(terms)
@@ -183,13 +179,8 @@ class Glimm1D(WaterSolver):
         self.volume_correction = bool(volume_correction)
         self.manning = non_negative("manning", manning, "s/m^(1/3)")
         self.laminar_viscosity = non_negative("laminar_viscosity", laminar_viscosity, "m2/s")
-        self.k1 = int(k1)
-        self.k2 = int(k2)
-        if self.k1 < 2 or not 1 <= self.k2 < self.k1 or math.gcd(self.k1, self.k2) != 1:
-            raise ValueError(f"(k1, k2) = ({k1}, {k2}): need k1 >= 2 and 1 <= k2 < k1 coprime")
-        if parallel not in (True, False):
-            raise ValueError(f"parallel = {parallel!r}: must be True or False")
-        self.parallel = parallel
+        self.k1, self.k2 = check_sequence_pair("(k1, k2)", k1, k2)
+        self.parallel = check_parallel(parallel)
         self.max_steps = int(max_steps)
         self.label = str(label)
         self.cell_width = self.length / self.n_cells

@@ -74,9 +74,10 @@ from . import _kernels2d as kd
 from . import _kernels_fv as kfv
 from ._checks import finite, non_negative, positive
 from ._solver_common import (BOUNDARY_KINDS, DEFAULT_CFL, SHALLOW_FILL_RATIO_LIMIT,
-                             DiagnosticsLayout, WaterSolver, check_cfl, check_interval,
-                             check_sources, check_terms, fill_ratio_warning,
-                             hydrostatic_depths, set_dry)
+                             DiagnosticsLayout, WaterSolver, check_cell_count, check_cfl,
+                             check_interval, check_parallel, check_sequence_pair,
+                             check_sequence_start, check_sources, check_terms,
+                             fill_ratio_warning, hydrostatic_depths, set_dry)
 from .constants import DENSITY, GRAVITY
 from .glimm1d import STATUS_MESSAGES, check_scheme
 from .motion import DeckMotion, TankMotion
@@ -175,22 +176,6 @@ class DeckLoads:
     yaw_moment: float
 
 
-def _grid_count(name, value):
-    if isinstance(value, bool) or int(value) != value or value < 2:
-        raise ValueError(f"{name} = {value!r}: must be an integer >= 2")
-    return int(value)
-
-
-def _sequence_pair(name, k1, k2):
-    if isinstance(k1, bool) or isinstance(k2, bool) or int(k1) != k1 or int(k2) != k2:
-        raise ValueError(f"{name} = ({k1}, {k2}): must be integers")
-    k1 = int(k1)
-    k2 = int(k2)
-    if k1 < 2 or not 1 <= k2 < k1 or math.gcd(k1, k2) != 1:
-        raise ValueError(f"{name} = ({k1}, {k2}): need k1 >= 2 and 1 <= k2 < k1 coprime")
-    return k1, k2
-
-
 class Glimm2D(WaterSolver):
     """Shallow water on the deck plane, in the ship-fixed frame (module docstring: scheme).
 
@@ -233,8 +218,8 @@ class Glimm2D(WaterSolver):
                  k2=3, k1_y=7, k2_y=3, terms=None, density=DENSITY, dry_depth=1e-9,
                  parallel=False, max_steps=100_000_000, label="", scheme="glimm"):
         self.scheme = check_scheme(scheme)
-        self.nx = _grid_count("nx", nx)
-        self.ny = _grid_count("ny", ny)
+        self.nx = check_cell_count("nx", nx)
+        self.ny = check_cell_count("ny", ny)
         self.length_x = positive("length_x", length_x, "m")
         self.length_y = positive("length_y", length_y, "m")
         self.g = positive("g", g, "m/s2")
@@ -244,10 +229,7 @@ class Glimm2D(WaterSolver):
         self.floor_z = finite("floor_z", floor_z, "m")
         self.center_x = finite("center_x", center_x, "m")
         self.center_y = finite("center_y", center_y, "m")
-        if isinstance(sequence_start, bool) or int(sequence_start) != sequence_start \
-                or sequence_start < 0:
-            raise ValueError(f"sequence_start = {sequence_start!r}: must be an integer >= 0")
-        self.sequence_start = int(sequence_start)
+        self.sequence_start = check_sequence_start(sequence_start)
         self.sequence_index = self.sequence_start
         shape = (self.nx, self.ny)
         if floor_elevation is None:
@@ -277,17 +259,15 @@ class Glimm2D(WaterSolver):
         self._solid_codes = np.ascontiguousarray(self.solid.astype(np.uint8))
         self.manning = non_negative("manning", manning, "s/m^(1/3)")
         self.volume_correction = bool(volume_correction)
-        self.k1, self.k2 = _sequence_pair("(k1, k2)", k1, k2)
-        self.k1_y, self.k2_y = _sequence_pair("(k1_y, k2_y)", k1_y, k2_y)
+        self.k1, self.k2 = check_sequence_pair("(k1, k2)", k1, k2)
+        self.k1_y, self.k2_y = check_sequence_pair("(k1_y, k2_y)", k1_y, k2_y)
         if math.gcd(self.k1, self.k1_y) != 1:
             raise ValueError(f"(k1, k1_y) = ({self.k1}, {self.k1_y}): the bases of the x- and "
                              "y-sweeps must be coprime")
         self.terms = check_terms(terms)
         self.density = positive("density", density, "kg/m3")
         self.dry_depth = non_negative("dry_depth", dry_depth, "m")
-        if parallel not in (True, False):
-            raise ValueError(f"parallel = {parallel!r}: must be True or False")
-        self.parallel = bool(parallel)
+        self.parallel = check_parallel(parallel)
         self.max_steps = int(max_steps)
         self.label = str(label)
         self.dx = self.length_x / self.nx
