@@ -12,9 +12,13 @@ point), the datum on which the openings' heads are taken.
 Air (``graph``): the air above the water is at atmospheric pressure while the compartment vents
 (an air pipe, or an opening above its water that leads to the atmosphere or to a compartment
 that vents); otherwise it is trapped and compressed isothermally (Boyle).
+
+A compartment is a node of a running graph, not a value: it remembers its last level solve,
+and a shallow-water one carries its solver and the water's committed state (``water``), so the
+classes are plain (not frozen) dataclasses.
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import brentq
@@ -24,15 +28,14 @@ from sloshing.glimm1d import SCHEMES
 from sloshing import DeckMotion, TankMotion
 from sloshing.sources import CellSources, footprint_weights, lower_level
 
-from coupling.dynamics.fluids import DeckWater, SweWater, Tank, ship_to_earth
-
+from coupling.dynamics.fluids import DeckWater, ShallowWater, SweWater, Tank, ship_to_earth
 
 
 class CompartmentError(ValueError):
     """Compartment data that cannot describe a compartment."""
 
 
-@dataclass(frozen=True)
+@dataclass
 class BoxCompartment:
     """A box compartment (lengths in m, ship axes relative to the reference point O).
     ``air_pipe``: vents to the atmosphere whatever its water does; ``initial_volume`` m3."""
@@ -45,8 +48,8 @@ class BoxCompartment:
     ceiling: float
     air_pipe: bool = False
     initial_volume: float = 0.0
-    _section: tuple = field(init=False, repr=False, compare=False)
-    _cache: dict = field(init=False, repr=False, compare=False)
+    _section: tuple = field(init=False, repr=False, compare=False)        # (y, z) corners
+    _last_level: tuple = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         for low, high in (("x_min", "x_max"), ("y_min", "y_max"), ("floor", "ceiling")):
@@ -60,8 +63,7 @@ class BoxCompartment:
                                    f"{self.capacity:g} m3)")
         y = np.array([self.y_min, self.y_max, self.y_max, self.y_min])
         z = np.array([self.floor, self.floor, self.ceiling, self.ceiling])
-        object.__setattr__(self, "_section", (y, z))
-        object.__setattr__(self, "_cache", {})
+        self._section = (y, z)
 
     @property
     def length(self):
@@ -103,12 +105,11 @@ class BoxCompartment:
         trimmed, the box's (``geometry.box_level``)."""
         # The same stage asks for the level, the centroid and the trim's moment: solve once.
         key = (volume, roll, trim)
-        cached = self._cache.get("level")
-        if cached is not None and cached[0] == key:
-            return cached[1]
+        if self._last_level is not None and self._last_level[0] == key:
+            return self._last_level[1]
         if trim != 0.0:
             value = box_level(volume, *self._box(), roll, trim)
-            self._cache["level"] = (key, value)
+            self._last_level = (key, value)
             return value
         heights = self.corner_heights(roll)
         low, high = float(heights.min()), float(heights.max())
@@ -121,7 +122,7 @@ class BoxCompartment:
         else:
             value = brentq(lambda lv: self._submerged(roll, lv)[0] - area, low, high,
                            xtol=1e-13 * (high - low), rtol=4 * np.finfo(float).eps, maxiter=200)
-        self._cache["level"] = (key, value)
+        self._last_level = (key, value)
         return value
 
     def centroid(self, volume, roll, trim=0.0):
@@ -158,7 +159,7 @@ class BoxCompartment:
         return volume / self.plan_area
 
 
-@dataclass(frozen=True)
+@dataclass
 class SweCompartment(BoxCompartment):
     """A box compartment whose water moves across the deck: one Glimm1D cross-section over the
     box's breadth (``cells`` cells, centred at its y centre, floor at its floor), the same along
@@ -173,7 +174,11 @@ class SweCompartment(BoxCompartment):
     ``level`` (the graph's mean level, as archived) is the quasi-static plane holding the same
     volume.
 
-    The state the graph carries is a tuple (depth, velocity across) of the solver's cells.
+    The state is a tuple (depth, velocity across) of the solver's cells. The committed one has
+    one owner, ``water`` (``coupling.dynamics.fluids.SweWater``: the solver, its loads and
+    energy): ``state`` reads it there, ``set_state`` replaces it; the states a step computes
+    before its commit (the graph's ``pending_states``) are new arrays, so a step taken again
+    starts from the same committed state.
 
     ``jet``: inflow through a side wall brings the mean ideal jet speed (|Q| / (Cd x wetted
     area), i.e. the area-mean of sqrt(2 g |dh|)) across the deck, pointing into the compartment;
@@ -186,16 +191,22 @@ class SweCompartment(BoxCompartment):
     cells: int = 64
     jet: bool = True
     scheme: str = "conservative"
+    water: ShallowWater = field(init=False, repr=False, compare=False)
+    _footprints: dict = field(init=False, default_factory=dict, repr=False, compare=False)
     model = "swe1d"
 
     def __post_init__(self):
         super().__post_init__()
-        self._check_cells("cells", self.cells)
+        self._check_grid()
         self._check_scheme()
-        object.__setattr__(self, "water", SweWater(self._tank(), n_cells=int(self.cells),
-                                                   scheme=self.scheme))
-        object.__setattr__(self, "_footprints", {})
+        self.water = self._new_water()
         self.start_water(0.0)
+
+    def _check_grid(self):
+        self._check_cells("cells", self.cells)
+
+    def _new_water(self):
+        return SweWater(self._tank(), n_cells=int(self.cells), scheme=self.scheme)
 
     def _check_cells(self, name, value):
         if int(value) != value or not 2 <= value <= 100_000:
@@ -217,10 +228,12 @@ class SweCompartment(BoxCompartment):
         return self.water.solver
 
     def state(self):
-        """The water's state as the graph carries it: (depth, *velocities) of the solver."""
-        return (self.water.depth.copy(), *(v.copy() for v in self.water.velocities))
+        """The committed state (depth, *velocities): the water's own arrays, to read (the
+        solver's ``run`` and ``withdraw`` return new ones)."""
+        return (self.water.depth, *self.water.velocities)
 
     def set_state(self, state):
+        """Commit ``state``: the water holds it from now on."""
         self.water.depth, *velocities = state
         self.water.velocities = tuple(velocities)
 
@@ -354,7 +367,7 @@ class SweCompartment(BoxCompartment):
         return self.water.loads_of(*state, motion)
 
 
-@dataclass(frozen=True)
+@dataclass
 class DeckCompartment(SweCompartment):
     """A box compartment whose water moves over its whole floor: a Glimm2D deck of ``cells_x``
     cells along the ship and ``cells`` across it (``coupling.dynamics.fluids.DeckWater``, the solver's
@@ -367,16 +380,13 @@ class DeckCompartment(SweCompartment):
     cells_x: int = 8
     model = "swe2d"
 
-    def __post_init__(self):
-        BoxCompartment.__post_init__(self)
-        self._check_cells("cells", self.cells)
+    def _check_grid(self):
+        super()._check_grid()
         self._check_cells("cells_x", self.cells_x)
-        self._check_scheme()
-        water = DeckWater(self._tank(), n_cells_x=int(self.cells_x), n_cells_y=int(self.cells),
-                          center_x=0.5 * (self.x_min + self.x_max), scheme=self.scheme)
-        object.__setattr__(self, "water", water)
-        object.__setattr__(self, "_footprints", {})
-        self.start_water(0.0)
+
+    def _new_water(self):
+        return DeckWater(self._tank(), n_cells_x=int(self.cells_x), n_cells_y=int(self.cells),
+                         center_x=0.5 * (self.x_min + self.x_max), scheme=self.scheme)
 
     _n_velocities = 2
 
@@ -420,12 +430,11 @@ class DeckCompartment(SweCompartment):
         """The ship's motion with the quasi-static trim as a steady pitch (DeckMotion)."""
         if trim == 0.0:
             return motion
-        from dataclasses import replace as with_fields
 
         def pitched(t):
             m = motion(t) if callable(motion) else motion
             deck = DeckMotion.from_tank_motion(m) if m is not None else DeckMotion()
-            return with_fields(deck, pitch=trim)
+            return replace(deck, pitch=trim)
         return pitched
 
     def entry_velocity(self, opening, speed):

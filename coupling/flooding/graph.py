@@ -43,6 +43,13 @@ every solver's own volume (its correction holds its start + what its sources pas
 the graph's to round-off. A shallow-water compartment with no openings is still advanced with
 the ship.
 
+The step protocol: ``integrate`` runs from the committed state - the volumes here, every
+shallow-water state in its compartment's ``water``, its one owner - and changes neither; the
+step's new shallow-water states wait in ``pending_states``. ``commit`` hands them to their
+compartments; a step integrated again before its commit (a redo) starts from the same
+committed state and replaces them. (The solvers' own counters - the sampling sequence, the
+volume bookkeeping - and ``shortfall`` go on with every run, a redo's too.)
+
 Stability limit of the held flows: an explicit step of the square-root law overshoots equal
 heads, and chatters about them by about (Cd a sqrt(2 g) h / A)^2 (a the opening's area, A the
 plan area of the swe1d compartment, in series with the other side's if that is a compartment).
@@ -140,10 +147,15 @@ class FloodingGraph:
                 if k in self.touching:
                     self.held[j] = True
                     self.touching[k].append(j)
-        self.swe_states = {k: self.compartments[k].state() for k in self.swe}
-        self.pending_states = None
+        self.pending_states = None       # a step's new shallow-water states, until ``commit``
         self.chatter_tolerance = SWE_CHATTER_TOLERANCE
         self.shortfall = 0.0     # m3 an opening between two shallow-water spaces could not balance
+
+    @property
+    def swe_states(self):
+        """The committed state of every shallow-water compartment (index -> state), read from
+        the compartments."""
+        return {k: self.compartments[k].state() for k in self.swe}
 
     # ---- heads ---------------------------------------------------------------------------------
     def levels(self, volume, roll, trim=0.0):
@@ -173,8 +185,9 @@ class FloodingGraph:
         feeds for a shallow-water compartment (``states``: its states, the committed ones by
         default), else the plane's ``levels[k]``."""
         if k in self.touching:
-            state = (self.swe_states if states is None else states)[k]
-            return self.compartments[k].opening_level(self.openings[j], state, roll, trim)
+            compartment = self.compartments[k]
+            state = compartment.state() if states is None else states[k]
+            return compartment.opening_level(self.openings[j], state, roll, trim)
         return levels[k]
 
     def flows(self, t, volume, pose, states=None, only=None):
@@ -333,8 +346,7 @@ class FloodingGraph:
             self.mean_flow = (passed - self.passed) / (t - self.time)
         self.volume, self.passed, self.time = volume, passed, t
         if self.pending_states is not None:
-            self.swe_states = self.pending_states
-            for k, state in self.swe_states.items():
+            for k, state in self.pending_states.items():
                 self.compartments[k].set_state(state)
             self.pending_states = None
         self.update_air(t, pose)
@@ -395,9 +407,7 @@ class FloodingGraph:
     def start(self, t, pose):
         self.time = t
         for k in self.swe:
-            c = self.compartments[k]
-            c.start_water(pose.roll)
-            self.swe_states[k] = c.state()
+            self.compartments[k].start_water(pose.roll)
         self.mean_flow = None
         self.update_air(t, pose)
 

@@ -88,7 +88,7 @@ class FloodWater:
             if volume <= 0.0:
                 continue
             if k in self.graph.touching:
-                x = compartment.centroid_x_of(self.graph.swe_states[k])
+                x = compartment.centroid_x_of(compartment.state())
             else:
                 x = compartment.centroid_x(volume, roll, self.trim)
             moment += self.rho * self.g * volume * (x - self.flotation_x)
