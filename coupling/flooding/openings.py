@@ -37,7 +37,8 @@ just outside the opening does not slow the rule down). 12 nodes a piece give ~1e
 against the closed form of the rectangle and ~1e-11 against direct quadrature (tests).
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -71,8 +72,6 @@ class Shape:
     height: float = 0.0           # rectangular, trapezoidal, triangular (base to apex)
     diameter: float = 0.0         # circular
     side_angle: float = math.radians(SOLAS_SIDE_ANGLE_DEG)    # trapezoidal
-    polygon: np.ndarray = field(init=False, repr=False, compare=False)
-    _following: np.ndarray = field(init=False, repr=False, compare=False)   # next vertices
 
     def __post_init__(self):
         if self.kind not in SHAPES:
@@ -80,24 +79,31 @@ class Shape:
         if self.kind == "circular":
             if not (math.isfinite(self.diameter) and self.diameter > 0.0):
                 raise OpeningError(f"diameter = {self.diameter!r} m: must be > 0")
-            object.__setattr__(self, "polygon", None)
-            object.__setattr__(self, "_following", None)
             return
         for name in ("width", "height"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise OpeningError(f"{name} = {value!r} m: must be > 0")
-        w, h = 0.5 * self.width, 0.5 * self.height
-        flare = self.height * math.tan(self.side_angle) if self.kind == "trapezoidal" else 0.0
         if self.kind == "trapezoidal" and not (0.0 <= self.side_angle < math.radians(80.0)):
             raise OpeningError(f"side_angle = {math.degrees(self.side_angle):g} deg: must lie "
                                "in [0, 80) (the sides flare outward going up)")
+
+    @cached_property
+    def polygon(self):
+        """The corners (n, 2) in (u, v), anticlockwise from the bottom left; None for the
+        circle."""
+        if self.kind == "circular":
+            return None
+        w, h = 0.5 * self.width, 0.5 * self.height
         if self.kind == "triangular":
-            polygon = np.array([(-w, -h), (w, -h), (0.0, h)])
-        else:
-            polygon = np.array([(-w, -h), (w, -h), (w + flare, h), (-w - flare, h)])
-        object.__setattr__(self, "polygon", polygon)
-        object.__setattr__(self, "_following", np.roll(polygon, -1, axis=0))
+            return np.array([(-w, -h), (w, -h), (0.0, h)])
+        flare = self.height * math.tan(self.side_angle) if self.kind == "trapezoidal" else 0.0
+        return np.array([(-w, -h), (w, -h), (w + flare, h), (-w - flare, h)])
+
+    @cached_property
+    def _following(self):
+        """Every corner's next one along the outline."""
+        return None if self.polygon is None else np.roll(self.polygon, -1, axis=0)
 
     @property
     def area(self):
