@@ -1,12 +1,13 @@
 """The rules a case must meet, each in one place: ``_validate(case)`` raises ``CaseError``
-naming the key, its value and what is allowed; openings and shapes are checked by the flooding
-layer's own constructors, their errors wrapped."""
+naming the key, its value and what is allowed; an opening's own parameters are checked by the
+rules of the flooding layer's Opening and Shape (``check_argument``), their refusals put in
+the case's keys and units."""
 import math
 
 from sloshing.glimm1d import SCHEMES
 
 from coupling.dynamics.fluids import FLUID_MODELS
-from coupling.flooding.openings import OpeningError, PLANES, Shape, SHAPES
+from coupling.flooding.openings import check_argument, OpeningError, Shape
 from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, JONSWAP_MIN_COMPONENTS,
                                   LOADING_CONDITIONS, MAX_DECK_CELLS, RADIATION_MODELS, SEA_NAME)
 from coupling.case.derived import breaking_period, BREAKING_STEEPNESS, own_mass_and_kg, steepness
@@ -28,10 +29,14 @@ def _number(where, value, kind=float):
 
 def _require(condition, where, value, unit, allowed):
     if not condition:
-        unit_text = f" {unit}" if unit else ""
-        # numbers as the case would write them; names (strings) quoted, as TOML has them
-        text = repr(value) if isinstance(value, str) else f"{value:g}"
-        raise CaseError(f"{where} = {text}{unit_text}: {allowed}")
+        raise _refusal(where, value, unit, allowed)
+
+
+def _refusal(where, value, unit, allowed):
+    unit_text = f" {unit}" if unit else ""
+    # numbers as the case would write them; names (strings) quoted, as TOML has them
+    text = repr(value) if isinstance(value, str) else f"{value:g}"
+    return CaseError(f"{where} = {text}{unit_text}: {allowed}")
 
 
 def _validate(case):
@@ -278,6 +283,11 @@ def _validate_flooding(case):
                           o.first == SEA_NAME, ship)
 
 
+# The case key (and its unit) of every argument of the flooding layer's Opening and Shape.
+_OPENING_KEYS = {"plane": ("plane", ""), "cd": ("discharge_coefficient", ""),
+                 "opens_at": ("opens_at_s", "s"), "kind": ("shape", ""), "width": ("width_m", "m"),
+                 "height": ("height_m", "m"), "diameter": ("diameter_m", "m"),
+                 "side_angle": ("side_angle_deg", "deg")}
 _PLANE_FACES = {   # plane: (centre key, compartment faces, hull faces, in-plane axes)
     "side": ("center_y_m", ("y_min_m", "y_max_m"), "y", ("x", "z")),
     "transverse": ("center_x_m", ("x_min_m", "x_max_m"), "x", ("y", "z")),
@@ -288,32 +298,39 @@ _COMPARTMENT_RANGE = {"x": ("x_min_m", "x_max_m"), "y": ("y_min_m", "y_max_m"),
                       "z": ("floor_above_keel_m", "ceiling_above_keel_m")}
 
 
+def _check_opening_argument(where, o, argument, value):
+    """The flooding layer's rule for its Opening or Shape ``argument`` (``value`` in its
+    units), a refusal put in the case's key and unit."""
+    try:
+        check_argument(argument, value)
+    except OpeningError as error:
+        key, unit = _OPENING_KEYS[argument]
+        case_value = getattr(o, key)
+        allowed = error.allowed
+        if unit == "m" and math.isnan(case_value):      # a size the case does not give
+            allowed = f"must be given (> 0) for a {o.shape} opening"
+        raise _refusal(f"{where}.{key}", case_value, unit, allowed) from None
+
+
 def _validate_opening(where, o, compartments, to_sea, ship):
-    if o.plane not in PLANES:
-        raise CaseError(f"{where}.plane = {o.plane!r}: must be one of {', '.join(PLANES)}")
-    if o.shape not in SHAPES:
-        raise CaseError(f"{where}.shape = {o.shape!r}: must be one of {', '.join(SHAPES)}")
-    _require(0.0 < o.discharge_coefficient <= 1.5, f"{where}.discharge_coefficient",
-             o.discharge_coefficient, "", "must lie in (0, 1.5]")
+    _check_opening_argument(where, o, "plane", o.plane)
+    _check_opening_argument(where, o, "kind", o.shape)
+    _check_opening_argument(where, o, "cd", o.discharge_coefficient)
     sizes = ("diameter_m",) if o.shape == "circular" else ("width_m", "height_m")
-    for name in ("width_m", "height_m", "diameter_m"):
+    for argument in ("width", "height", "diameter"):
+        name = _OPENING_KEYS[argument][0]
         value = getattr(o, name)
         if name in sizes:
-            _require(value > 0.0, f"{where}.{name}", value, "m",
-                     "must be > 0" if not math.isnan(value) else
-                     f"must be given (> 0) for a {o.shape} opening")
+            _check_opening_argument(where, o, argument, value)
         elif not math.isnan(value):
             raise CaseError(f"{where}.{name} = {value:g} m: not used by a {o.shape} opening "
                             f"(give {' and '.join(sizes)})")
-    _require(0.0 <= o.side_angle_deg < 80.0, f"{where}.side_angle_deg", o.side_angle_deg, "deg",
-             "must lie in [0, 80) (trapezoid sides flaring outward going up)")
-    _require(0.0 <= o.opens_at_s < math.inf, f"{where}.opens_at_s", o.opens_at_s, "s",
-             "must be >= 0 (the time the opening opens)")
-    try:
-        shape = Shape(o.shape, width=o.width_m, height=o.height_m, diameter=o.diameter_m,
-                      side_angle=math.radians(o.side_angle_deg))
-    except OpeningError as error:
-        raise CaseError(f"{where}: {error}") from None
+    side_angle = math.radians(o.side_angle_deg)
+    _check_opening_argument(where, o, "side_angle", side_angle)
+    _check_opening_argument(where, o, "opens_at", o.opens_at_s)
+    # its rules checked, the shape is built for its half sizes
+    shape = Shape(o.shape, width=o.width_m, height=o.height_m, diameter=o.diameter_m,
+                  side_angle=side_angle)
     key, faces, hull_axis, axes = _PLANE_FACES[o.plane]
     centre = {"x": o.center_x_m, "y": o.center_y_m, "z": o.center_z_above_keel_m}
     position = getattr(o, key)

@@ -61,7 +61,47 @@ _S_WEIGHT = 0.5 * _WEIGHTS * 0.5 * np.pi * np.sin(np.pi * _T)
 
 
 class OpeningError(ValueError):
-    """Opening data that cannot describe an opening (the message names the field)."""
+    """Opening data that cannot describe an opening: the constructor's ``argument`` (its name
+    there), its ``value`` (in ``unit``) and what is ``allowed``, for callers that name the
+    argument their own way (``coupling.case``)."""
+
+    def __init__(self, argument, value, allowed, unit=""):
+        super().__init__(argument, value, allowed, unit)
+        self.argument, self.value, self.allowed, self.unit = argument, value, allowed, unit
+
+    def __str__(self):
+        unit_text = f" {self.unit}" if self.unit else ""
+        return f"{self.argument} = {self.value!r}{unit_text}: {self.allowed}"
+
+
+def _positive_length(value):
+    return math.isfinite(value) and value > 0.0
+
+
+# Every rule of a Shape or Opening argument: (holds for the value, what is allowed, the unit
+# of the value shown).
+_RULES = {
+    "kind": (lambda kind: kind in SHAPES, f"must be one of {', '.join(SHAPES)}", ""),
+    "width": (_positive_length, "must be > 0", "m"),
+    "height": (_positive_length, "must be > 0", "m"),
+    "diameter": (_positive_length, "must be > 0", "m"),
+    "side_angle": (lambda angle: 0.0 <= angle < math.radians(80.0),
+                   "must lie in [0, 80) (trapezoid sides flaring outward going up)", "deg"),
+    "plane": (lambda plane: plane in PLANES, f"must be one of {', '.join(PLANES)}", ""),
+    "cd": (lambda cd: math.isfinite(cd) and 0.0 < cd <= 1.5, "must lie in (0, 1.5]", ""),
+    "opens_at": (lambda time: math.isfinite(time) and time >= 0.0,
+                 "must be >= 0 (the time the opening opens)", "s"),
+}
+
+
+def check_argument(argument, value):
+    """Raise OpeningError unless ``value`` is allowed for the ``Shape`` or ``Opening`` argument
+    of that name (lengths m, the side angle rad, shown in deg; times s): the constructors'
+    rules, for a caller that checks its data in its own order."""
+    holds, allowed, unit = _RULES[argument]
+    if not holds(value):
+        shown = math.degrees(value) if argument == "side_angle" else value
+        raise OpeningError(argument, shown, allowed, unit)
 
 
 @dataclass(frozen=True)
@@ -74,19 +114,11 @@ class Shape:
     side_angle: float = math.radians(SOLAS_SIDE_ANGLE_DEG)    # trapezoidal
 
     def __post_init__(self):
-        if self.kind not in SHAPES:
-            raise OpeningError(f"shape = {self.kind!r}: must be one of {', '.join(SHAPES)}")
-        if self.kind == "circular":
-            if not (math.isfinite(self.diameter) and self.diameter > 0.0):
-                raise OpeningError(f"diameter = {self.diameter!r} m: must be > 0")
-            return
-        for name in ("width", "height"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                raise OpeningError(f"{name} = {value!r} m: must be > 0")
-        if self.kind == "trapezoidal" and not (0.0 <= self.side_angle < math.radians(80.0)):
-            raise OpeningError(f"side_angle = {math.degrees(self.side_angle):g} deg: must lie "
-                               "in [0, 80) (the sides flare outward going up)")
+        check_argument("kind", self.kind)
+        for name in ("diameter",) if self.kind == "circular" else ("width", "height"):
+            check_argument(name, getattr(self, name))
+        # whatever the kind: an angle out of range is a mistake even where it is not used
+        check_argument("side_angle", self.side_angle)
 
     @cached_property
     def polygon(self):
@@ -253,12 +285,8 @@ class Opening:
     opens_at: float = 0.0
 
     def __post_init__(self):
-        if self.plane not in PLANES:
-            raise OpeningError(f"plane = {self.plane!r}: must be one of {', '.join(PLANES)}")
-        if not (math.isfinite(self.cd) and 0.0 < self.cd <= 1.5):
-            raise OpeningError(f"discharge_coefficient = {self.cd!r}: must lie in (0, 1.5]")
-        if not (math.isfinite(self.opens_at) and self.opens_at >= 0.0):
-            raise OpeningError(f"opens_at_s = {self.opens_at!r} s: must be >= 0")
+        for name in ("plane", "cd", "opens_at"):
+            check_argument(name, getattr(self, name))
 
     def is_open(self, t):
         return t >= self.opens_at
