@@ -37,7 +37,8 @@ just outside the opening does not slow the rule down). 12 nodes a piece give ~1e
 against the closed form of the rectangle and ~1e-11 against direct quadrature (tests).
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -60,7 +61,47 @@ _S_WEIGHT = 0.5 * _WEIGHTS * 0.5 * np.pi * np.sin(np.pi * _T)
 
 
 class OpeningError(ValueError):
-    """Opening data that cannot describe an opening (the message names the field)."""
+    """Opening data that cannot describe an opening: the constructor's ``argument`` (its name
+    there), its ``value`` (in ``unit``) and what is ``allowed``, for callers that name the
+    argument their own way (``coupling.case``)."""
+
+    def __init__(self, argument, value, allowed, unit=""):
+        super().__init__(argument, value, allowed, unit)
+        self.argument, self.value, self.allowed, self.unit = argument, value, allowed, unit
+
+    def __str__(self):
+        unit_text = f" {self.unit}" if self.unit else ""
+        return f"{self.argument} = {self.value!r}{unit_text}: {self.allowed}"
+
+
+def _positive_length(value):
+    return math.isfinite(value) and value > 0.0
+
+
+# Every rule of a Shape or Opening argument: (holds for the value, what is allowed, the unit
+# of the value shown).
+_RULES = {
+    "kind": (lambda kind: kind in SHAPES, f"must be one of {', '.join(SHAPES)}", ""),
+    "width": (_positive_length, "must be > 0", "m"),
+    "height": (_positive_length, "must be > 0", "m"),
+    "diameter": (_positive_length, "must be > 0", "m"),
+    "side_angle": (lambda angle: 0.0 <= angle < math.radians(80.0),
+                   "must lie in [0, 80) (trapezoid sides flaring outward going up)", "deg"),
+    "plane": (lambda plane: plane in PLANES, f"must be one of {', '.join(PLANES)}", ""),
+    "cd": (lambda cd: math.isfinite(cd) and 0.0 < cd <= 1.5, "must lie in (0, 1.5]", ""),
+    "opens_at": (lambda time: math.isfinite(time) and time >= 0.0,
+                 "must be >= 0 (the time the opening opens)", "s"),
+}
+
+
+def check_argument(argument, value):
+    """Raise OpeningError unless ``value`` is allowed for the ``Shape`` or ``Opening`` argument
+    of that name (lengths m, the side angle rad, shown in deg; times s): the constructors'
+    rules, for a caller that checks its data in its own order."""
+    holds, allowed, unit = _RULES[argument]
+    if not holds(value):
+        shown = math.degrees(value) if argument == "side_angle" else value
+        raise OpeningError(argument, shown, allowed, unit)
 
 
 @dataclass(frozen=True)
@@ -71,33 +112,30 @@ class Shape:
     height: float = 0.0           # rectangular, trapezoidal, triangular (base to apex)
     diameter: float = 0.0         # circular
     side_angle: float = math.radians(SOLAS_SIDE_ANGLE_DEG)    # trapezoidal
-    polygon: np.ndarray = field(init=False, repr=False, compare=False)
-    _following: np.ndarray = field(init=False, repr=False, compare=False)   # next vertices
 
     def __post_init__(self):
-        if self.kind not in SHAPES:
-            raise OpeningError(f"shape = {self.kind!r}: must be one of {', '.join(SHAPES)}")
+        check_argument("kind", self.kind)
+        for name in ("diameter",) if self.kind == "circular" else ("width", "height"):
+            check_argument(name, getattr(self, name))
+        # whatever the kind: an angle out of range is a mistake even where it is not used
+        check_argument("side_angle", self.side_angle)
+
+    @cached_property
+    def polygon(self):
+        """The corners (n, 2) in (u, v), anticlockwise from the bottom left; None for the
+        circle."""
         if self.kind == "circular":
-            if not (math.isfinite(self.diameter) and self.diameter > 0.0):
-                raise OpeningError(f"diameter = {self.diameter!r} m: must be > 0")
-            object.__setattr__(self, "polygon", None)
-            object.__setattr__(self, "_following", None)
-            return
-        for name in ("width", "height"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0.0):
-                raise OpeningError(f"{name} = {value!r} m: must be > 0")
+            return None
         w, h = 0.5 * self.width, 0.5 * self.height
-        flare = self.height * math.tan(self.side_angle) if self.kind == "trapezoidal" else 0.0
-        if self.kind == "trapezoidal" and not (0.0 <= self.side_angle < math.radians(80.0)):
-            raise OpeningError(f"side_angle = {math.degrees(self.side_angle):g} deg: must lie "
-                               "in [0, 80) (the sides flare outward going up)")
         if self.kind == "triangular":
-            polygon = np.array([(-w, -h), (w, -h), (0.0, h)])
-        else:
-            polygon = np.array([(-w, -h), (w, -h), (w + flare, h), (-w - flare, h)])
-        object.__setattr__(self, "polygon", polygon)
-        object.__setattr__(self, "_following", np.roll(polygon, -1, axis=0))
+            return np.array([(-w, -h), (w, -h), (0.0, h)])
+        flare = self.height * math.tan(self.side_angle) if self.kind == "trapezoidal" else 0.0
+        return np.array([(-w, -h), (w, -h), (w + flare, h), (-w - flare, h)])
+
+    @cached_property
+    def _following(self):
+        """Every corner's next one along the outline."""
+        return None if self.polygon is None else np.roll(self.polygon, -1, axis=0)
 
     @property
     def area(self):
@@ -247,12 +285,8 @@ class Opening:
     opens_at: float = 0.0
 
     def __post_init__(self):
-        if self.plane not in PLANES:
-            raise OpeningError(f"plane = {self.plane!r}: must be one of {', '.join(PLANES)}")
-        if not (math.isfinite(self.cd) and 0.0 < self.cd <= 1.5):
-            raise OpeningError(f"discharge_coefficient = {self.cd!r}: must lie in (0, 1.5]")
-        if not (math.isfinite(self.opens_at) and self.opens_at >= 0.0):
-            raise OpeningError(f"opens_at_s = {self.opens_at!r} s: must be >= 0")
+        for name in ("plane", "cd", "opens_at"):
+            check_argument(name, getattr(self, name))
 
     def is_open(self, t):
         return t >= self.opens_at
