@@ -7,10 +7,11 @@ import math
 from sloshing.glimm1d import SCHEMES
 
 from coupling.dynamics.fluids import FLUID_MODELS
-from coupling.flooding.openings import check_argument, OpeningError, Shape
+from coupling.flooding.openings import check_argument, OpeningError
 from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, JONSWAP_MIN_COMPONENTS,
                                   LOADING_CONDITIONS, MAX_DECK_CELLS, RADIATION_MODELS, SEA_NAME)
-from coupling.case.derived import breaking_period, BREAKING_STEEPNESS, own_mass_and_kg, steepness
+from coupling.case.derived import (breaking_period, BREAKING_STEEPNESS, opening_shape, own_mass_and_kg,
+                                   steepness)
 
 
 # ---- validation --------------------------------------------------------------------------------
@@ -329,8 +330,7 @@ def _validate_opening(where, o, compartments, to_sea, ship):
     _check_opening_argument(where, o, "side_angle", side_angle)
     _check_opening_argument(where, o, "opens_at", o.opens_at_s)
     # its rules checked, the shape is built for its half sizes
-    shape = Shape(o.shape, width=o.width_m, height=o.height_m, diameter=o.diameter_m,
-                  side_angle=side_angle)
+    shape = opening_shape(o)
     key, faces, hull_axis, axes = _PLANE_FACES[o.plane]
     centre = {"x": o.center_x_m, "y": o.center_y_m, "z": o.center_z_above_keel_m}
     position = getattr(o, key)

@@ -6,6 +6,8 @@ from dataclasses import asdict
 from ship.constants import GRAVITY
 from ship import builtin_hull, HullError, PrismaticHull, read_offsets, StationHull
 
+from coupling.flooding.openings import Shape
+
 from coupling.case.schema import CaseError
 
 
@@ -76,3 +78,11 @@ def case_hull(case):
         return hull_of(s.hull)
     return PrismaticHull.box(length=s.length_m, breadth=s.breadth_m, depth=s.depth_m,
                              bilge_radius=s.bilge_radius_m)
+
+
+def opening_shape(opening):
+    """The flooding layer's ``Shape`` of an opening of the case (``OpeningCase``): its case keys
+    in the constructor's terms (the side angle from deg to rad). Raises OpeningError for sizes
+    the shape cannot take (the case checks put it in the case's keys first)."""
+    return Shape(opening.shape, width=opening.width_m, height=opening.height_m,
+                 diameter=opening.diameter_m, side_angle=math.radians(opening.side_angle_deg))

@@ -14,10 +14,10 @@ from ship.strip import strip_theory_ship
 
 from ship.constants import GRAVITY, RHO_SEA
 
-from coupling.case import case_hull, own_mass_and_kg, SEA_NAME
+from coupling.case import case_hull, opening_shape, own_mass_and_kg, SEA_NAME
 from coupling.dynamics.fluids import Tank
 from coupling.dynamics.ladder import make_fluid
-from coupling.flooding import (BoxCompartment, DeckCompartment, FloodingGraph, Opening, SEA, Shape,
+from coupling.flooding import (BoxCompartment, DeckCompartment, FloodingGraph, Opening, SEA,
                                SweCompartment)
 
 
@@ -77,8 +77,7 @@ def flooding_of(case, reference_z, sea=None):
         else:
             compartments.append(BoxCompartment(*box))
     openings = [Opening(o.name, SEA if o.first == SEA_NAME else index[o.first], index[o.second],
-                        Shape(o.shape, width=o.width_m, height=o.height_m,
-                              diameter=o.diameter_m, side_angle=math.radians(o.side_angle_deg)),
+                        opening_shape(o),
                         o.plane, (o.center_x_m, o.center_y_m,
                                   o.center_z_above_keel_m - reference_z),
                         o.discharge_coefficient, opens_at=o.opens_at_s)
