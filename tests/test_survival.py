@@ -7,11 +7,13 @@ import pytest
 
 from coupling.case import load_case, with_overrides
 from coupling.app.cli import main
+from coupling.views.plotting import archive_figure, plt
 from coupling.results.archive import read_archive
 from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
 from coupling.survival.outcomes import capsize_time
 from coupling.run.survival import run_survival
-from coupling.survival.summary import summarise
+from coupling.survival.statistics import stored_curves, survival_attributes
+from coupling.survival.summary import archive_rows, summarise
 
 
 def test_capsize_criterion_roll_beyond_30_degrees_at_once():
@@ -152,6 +154,24 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
     assert resumed.keys() == full.keys()
     for name in full:
         np.testing.assert_array_equal(resumed[name], full[name], err_msg=name)
+    # The finished archives keep Hs_crit and the survival curves of their rows, the survivors
+    # censored at the exposure (30 s less the damage at 20 s), the same after the resume.
+    kept, again = read_archive(output)["attributes"], read_archive(interrupted)["attributes"]
+    expected = survival_attributes(archive_rows(read_archive(output)["variables"]), 10.0)
+    assert kept["exposure_s"] == 10.0
+    heights, times, surviving, error = stored_curves(kept)
+    assert heights.tolist() == [1.5, 3.0] and surviving.shape == error.shape == (2, times.size)
+    assert times[0] == 0.0 and times[-1] == 10.0 and np.all(surviving[:, 0] == 1.0)
+    for name, value in expected.items():
+        np.testing.assert_array_equal(np.asarray(kept[name]), np.asarray(value), err_msg=name)
+        np.testing.assert_array_equal(np.asarray(again[name]), np.asarray(value), err_msg=name)
+    # The plot gains the survival curves' panel, its time axis in s after the damage.
+    figure = archive_figure(output)
+    try:
+        assert len(figure.axes) == 3
+        assert figure.axes[2].get_xlabel() == "time after the damage (s)"
+    finally:
+        plt.close(figure)
 
 
 @pytest.mark.parametrize("arguments, message", [

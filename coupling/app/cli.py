@@ -16,7 +16,7 @@ from sloshing import SloshingError
 from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
 from coupling.results.archive import ArchiveError
-from coupling.case import CaseError, builtin_cases, load_case, with_overrides
+from coupling.case import CaseError, builtin_cases, damage_time, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
 from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
@@ -543,8 +543,8 @@ def _rao(args):
 
 def _survival(args):
     from coupling.run.survival import run_survival
+    from coupling.survival.statistics import critical_height
     from coupling.survival.summary import summarise, summary_table
-    from coupling.run.scenario import damage_time
     heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
     if not 1 <= args.seeds <= 10_000:
         raise InputError(f"--seeds = {args.seeds}: must lie in 1..10000")
@@ -577,6 +577,8 @@ def _survival(args):
     print("  deck water: the asymptotic mean height of water on deck (all realisations; a "
           "capsized one's up to its capsize); t capsize: mean time from the damage to the "
           "capsize of those that capsized")
+    exposure = args.duration - damage_time(case)
+    print(f"  {critical_height(rows).describe()}, within {exposure:g} s after the damage")
     print(f"  archive: {output}")
     return 0
 

@@ -86,3 +86,8 @@ def opening_shape(opening):
     the shape cannot take (the case checks put it in the case's keys first)."""
     return Shape(opening.shape, width=opening.width_m, height=opening.height_m,
                  diameter=opening.diameter_m, side_angle=math.radians(opening.side_angle_deg))
+
+
+def damage_time(case):
+    """The first opening time of a flooding case (s): when its damage happens."""
+    return min((o.opens_at_s for o in case.openings), default=0.0)

@@ -24,7 +24,7 @@ import numpy as np
 from ship import ShipState, WaveForcing
 from ship.integrate import step_count
 
-from coupling.case import CaseError, with_overrides
+from coupling.case import CaseError, damage_time, with_overrides
 from coupling.dynamics.coupled import CoupledHistory, CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
@@ -190,11 +190,6 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
             final.update(outcome_attributes(outcomes, criterion))
         writer.finish(final)
     return _Finished(history, trust, statistics, statistics_error, analysis, outcomes)
-
-
-def damage_time(case):
-    """The first opening time of a flooding case (s): when its damage happens."""
-    return min((o.opens_at_s for o in case.openings), default=0.0)
 
 
 def _run_fixed(case, duration, time_step, record_every, sea, output, attributes, progress):

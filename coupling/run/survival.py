@@ -12,7 +12,9 @@ out of the capsize fraction and counted apart. The rows go through the sweep eng
 dask.distributed, every finished realisation appended at once, resumable, the final archive
 sorted by (height, seed).
 
-The summary per height is ``coupling.survival.summary``'s.
+The summary per height is ``coupling.survival.summary``'s; the finished archive also keeps
+Hs_crit and the Kaplan-Meier curves (``coupling.survival.statistics.survival_attributes``), the
+survivors censored at their exposure, the run duration less the damage time.
 """
 import math
 from functools import partial
@@ -21,9 +23,11 @@ from ship.constants import RHO_SEA
 from ship.roll import weather_criterion_roll_period
 from sloshing import SloshingError
 
-from coupling.case import CaseError, case_hull, own_mass_and_kg, parse_case, with_overrides
+from coupling.case import (CaseError, case_hull, damage_time, own_mass_and_kg, parse_case,
+                           with_overrides)
 from coupling.results.archive import Variable
 from coupling.survival.outcomes import OUTCOME_ATTRIBUTES
+from coupling.survival.statistics import survival_attributes
 from coupling.run import scenario
 from coupling.run.sweep import SURVIVAL_LAYOUT, SURVIVAL_POINT_VARIABLES, run_sweep
 
@@ -120,6 +124,7 @@ def run_survival(case, heights, seeds, duration, output, *, workers=None, schedu
     ``duration`` s per significant height in ``heights`` (m), seeds from the case's own,
     archived to ``output`` (resumable); returns the rows sorted by (height, seed)."""
     case = with_overrides(case, run__duration_s=float(duration))
+    exposure = float(duration) - damage_time(case)
     return run_sweep(survival_point_function(case, duration),
                      survival_points(heights, seeds, case.waves.seed), output,
                      variables=survival_variables(), case=case.to_toml(),
@@ -127,7 +132,7 @@ def run_survival(case, heights, seeds, duration, output, *, workers=None, schedu
                      attributes={"scenario": "survival", "duration_s": float(duration),
                                  "seeds_per_height": int(seeds)},
                      workers=workers, scheduler=scheduler, layout=SURVIVAL_LAYOUT,
-                     progress=progress)
+                     progress=progress, summary=partial(survival_attributes, exposure=exposure))
 
 
 def survival_points(heights, seeds, first_seed=0):

@@ -280,12 +280,14 @@ def _points(points, layout, variables):
 
 def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_start=0,
               attributes=None, workers=None, scheduler=None, refine_variable=None,
-              refine_spacing=0.05, refine_rounds=4, progress=None, layout=PERIOD_LAYOUT):
+              refine_spacing=0.05, refine_rounds=4, progress=None, layout=PERIOD_LAYOUT,
+              summary=None):
     """Run ``point`` at every point, archive to ``output`` (see the module docstring); returns
     the rows sorted by the layout's key. ``layout``: :class:`SweepLayout` (default
     :data:`PERIOD_LAYOUT`: ``points`` are periods in s). ``refine_variable`` (period layout
     only): bisect around its peak until the neighbours are within ``2 refine_spacing`` (at most
-    ``refine_rounds`` rounds)."""
+    ``refine_rounds`` rounds). ``summary(rows) -> attributes``, if given: root attributes of
+    the finished archive computed from all its rows (a partial archive has none)."""
     if refine_variable is not None and layout != PERIOD_LAYOUT:
         raise SweepError(f"refine_variable = {refine_variable!r}: refinement is for period "
                          f"sweeps, not the {layout.dimension[0]} layout")
@@ -343,16 +345,17 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
     if layout.indexed:
         for index, row in enumerate(ordered):
             row[dimension] = index
+    final = {**extra, **(summary(ordered) if summary is not None else {})}
     _write_sorted(output, ordered, layout.dimension, variables, case, fluid_model,
-                  sequence_start, extra)
+                  sequence_start, final)
     return ordered
 
 
 def _write_sorted(output, rows, dimension, variables, case, fluid_model, sequence_start,
-                  extra):
+                  attributes):
     """Rewrite the finished archive with its rows in key order (atomic, like any archive)."""
     with ArchiveWriter(output, dimension=dimension, variables=variables, case=case,
                        fluid_model=fluid_model, sequence_start=sequence_start,
-                       attributes=extra, flush_interval=math.inf) as writer:
+                       attributes=attributes, flush_interval=math.inf) as writer:
         for row in rows:
             writer.append(**{name: row[name] for name in [dimension[0], *variables]})

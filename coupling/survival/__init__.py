@@ -7,7 +7,9 @@ survivability sweep over sea states.
   capsize (``flooding_outcomes``);
 * ``summary``: a survivability sweep's rows per significant wave height: capsize fraction with
   binomial confidence limits and mean asymptotic water height (the sweep itself, N seeded
-  realisations per height, is ``coupling.run.survival``; ``sloshroll survival``).
+  realisations per height, is ``coupling.run.survival``; ``sloshroll survival``);
+* ``statistics``: the sweep's critical height Hs_crit (logistic fit, profile-likelihood
+  interval) and its Kaplan-Meier survival curves per height.
 """
 from .capsize import CapsizeCriterion
 from .outcomes import OUTCOME_ATTRIBUTES, FloodRecord, flooding_outcomes

@@ -16,6 +16,8 @@ import numpy as np  # noqa: E402
 from ship.statistics import record_statistics  # noqa: E402
 
 from coupling.case import CaseError, parse_case  # noqa: E402
+from coupling.survival.statistics import (capsize_probability, critical_height,  # noqa: E402
+                                          stored_curves)
 from coupling.survival.summary import CONFIDENCE, archive_rows, summarise  # noqa: E402
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
 
@@ -443,15 +445,21 @@ SURVIVAL_NEEDS = ("significant_height_m", "seed", "capsized", "deck_water_height
 
 def _survival(variables, attributes):
     """Survival sweep: the asymptotic mean height of water on deck of every realisation (dots:
-    survived, crosses: capsized - up to its capsize) and the mean per height, against Hs; and
-    the capsize fraction per height with its exact binomial confidence band."""
+    survived, crosses: capsized - up to its capsize) and the mean per height, against Hs; the
+    capsize fraction per height with its exact binomial confidence band, the logistic fit and
+    Hs_crit with its interval; and, when the archive keeps them, the Kaplan-Meier survival
+    curves per height against the time after the damage."""
     rows = archive_rows(variables)
     summaries = summarise(rows)
     hs = np.array([r["significant_height_m"] for r in rows])
     height = np.array([r["deck_water_height_asymptotic_m"] for r in rows])
     capsized = np.array([r["capsized"] > 0.5 for r in rows])
     failed = np.array([r["status"].startswith("failed") for r in rows])
-    figure, axes = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True)
+    curves = stored_curves(attributes)
+    figure = plt.figure(figsize=(7, 9.5 if curves is not None else 6.5))
+    grid = figure.add_gridspec(3 if curves is not None else 2, 1)
+    axes = [figure.add_subplot(grid[0])]
+    axes.append(figure.add_subplot(grid[1], sharex=axes[0]))
     axes[0].plot(hs[~capsized & ~failed], height[~capsized & ~failed], "o", ms=4,
                  color="tab:blue", alpha=0.6, label="realisation, survived")
     axes[0].plot(hs[capsized & ~failed], height[capsized & ~failed], "x", ms=5,
@@ -468,6 +476,15 @@ def _survival(variables, attributes):
                  label="fraction capsized")
     counts = sorted({s.runs for s in summaries})
     runs = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
+    fit = critical_height(rows)
+    if fit.estimable:
+        fine = np.linspace(x.min(), x.max(), 200)
+        axes[1].plot(fine, capsize_probability(fine, fit), "--", color="k", lw=1.0,
+                     label=f"logistic fit, Hs_crit {fit.height:.2f} m")
+        low = fit.low if np.isfinite(fit.low) else x.min()
+        high = fit.high if np.isfinite(fit.high) else x.max()
+        axes[1].axvspan(low, high, color="0.5", alpha=0.15,
+                        label=f"Hs_crit {100 * fit.confidence:.0f} % interval (profile)")
     axes[1].set_ylim(-0.02, 1.02)
     axes[1].set_ylabel("capsize probability (-)")
     axes[1].set_xlabel("significant wave height Hs (m)")
@@ -475,6 +492,17 @@ def _survival(variables, attributes):
     axes[1].legend(loc="best", fontsize=8,
                    title=(f"{runs} realisations per Hs" + (f" of {float(duration):.0f} s"
                                                            if duration is not None else "")))
+    if curves is not None:
+        ax = figure.add_subplot(grid[2])
+        curve_heights, time, surviving, _ = curves
+        for h, s in zip(curve_heights, surviving):
+            ax.step(time, s, where="post", label=f"Hs {h:.2f} m")
+        ax.set_xlabel("time after the damage (s)")
+        ax.set_ylabel("surviving fraction S(t)\n(Kaplan-Meier, -)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.legend(loc="best", fontsize=7, ncol=2)
+        axes.append(ax)
+    figure.tight_layout()
     for ax in axes:
         ax.grid(alpha=0.3)
     return figure
