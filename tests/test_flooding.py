@@ -110,6 +110,64 @@ def test_partly_drowned_rectangle_meets_the_closed_form(high, low):
         pytest.approx(-expected, rel=1e-10)
 
 
+# Vassalos & Letizia's situational coefficients: 1.4 where only the sea's water reaches the
+# opening, 0.8 where both sides' does, the outflow onto a dry sea side 0.9 (a test value).
+BOTH, INFLOW_DRY, OUTFLOW_DRY = 0.8, 1.4, 0.9
+
+
+@pytest.mark.parametrize("high, low", [(0.3, -0.2), (2.0, 0.1), (0.45, 0.4), (1.0, -0.49),
+                                       (1.0, -3.0), (2.0, 0.7)])
+def test_situational_coefficients_meet_the_closed_form(high, low):
+    """Closed form: below the lower level the drowned part takes the both-sides coefficient,
+    between the levels the free part takes the one-side coefficient of the flow's direction:
+    rectangle_drowned's two terms with their own Cd (rtol 1e-10 as the plain closed forms)."""
+    shape = Shape("rectangular", width=0.5, height=1.0)
+    below = max(0.0, min(low, 0.5) + 0.5)
+    drowned = BOTH * 0.5 * math.sqrt(2 * G * (high - low)) * below
+    free = rectangle_free(1.0, 0.5, min(max(-0.5, low), 0.5), 0.5, high)
+    situational = (INFLOW_DRY, OUTFLOW_DRY)
+    assert hydraulic_flow(shape, 0.0, UPRIGHT_SIDE, high, 0.0, low, 0.0, BOTH,
+                          one_side_cd=situational) == \
+        pytest.approx(drowned + INFLOW_DRY * free, rel=1e-10, abs=1e-15)
+    # the other way (water only on side b above its level): the outflow coefficient
+    assert hydraulic_flow(shape, 0.0, UPRIGHT_SIDE, low, 0.0, high, 0.0, BOTH,
+                          one_side_cd=situational) == \
+        pytest.approx(-(drowned + OUTFLOW_DRY * free), rel=1e-10, abs=1e-15)
+
+
+def test_situational_coefficients_of_a_horizontal_opening():
+    """A hatch (one height): water over it from above only flows with the inflow value, with
+    water on both sides with the both-sides one (Q = Cd A sqrt(2 g dh), rtol 1e-14)."""
+    hatch = Shape("rectangular", width=1.0, height=2.0)
+    situational = (INFLOW_DRY, OUTFLOW_DRY)
+    onto_dry = hydraulic_flow(hatch, 0.0, (0.0, 0.0), 0.5, 0.0, -1.0, 0.0, BOTH,
+                              one_side_cd=situational)
+    assert onto_dry == pytest.approx(INFLOW_DRY * 2.0 * math.sqrt(2 * G * 0.5), rel=1e-14)
+    both_wet = hydraulic_flow(hatch, 0.0, (0.0, 0.0), 0.5, 0.0, 0.2, 0.0, BOTH,
+                              one_side_cd=situational)
+    assert both_wet == pytest.approx(BOTH * 2.0 * math.sqrt(2 * G * 0.3), rel=1e-14)
+
+
+def test_an_opening_without_situational_coefficients_flows_as_before():
+    """An Opening whose one-side coefficients are left out, or equal its Cd, takes the plain
+    path: the very bits of hydraulic_flow with its Cd alone."""
+    shape = Shape("trapezoidal", width=0.8, height=1.0)
+    plain = Opening("o", SEA, 0, shape, "side", (0.0, -5.0, 0.0), BOTH)
+    same = Opening("o", SEA, 0, shape, "side", (0.0, -5.0, 0.0), BOTH, cd_inflow_dry=BOTH,
+                   cd_outflow_dry=BOTH)
+    differs = Opening("o", SEA, 0, shape, "side", (0.0, -5.0, 0.0), BOTH,
+                      cd_inflow_dry=INFLOW_DRY)
+    assert not plain.situational and not same.situational and differs.situational
+    assert differs.largest_cd == INFLOW_DRY and plain.largest_cd == BOTH
+    for opening in (plain, same):
+        assert opening.flow(0.1, 0.4, 0.0, -0.2, 0.0) == hydraulic_flow(
+            shape, *opening.height(0.1), 0.4, 0.0, -0.2, 0.0, BOTH)
+    assert differs.flow_cd(True, False) == INFLOW_DRY and differs.flow_cd(False, False) == BOTH
+    assert differs.flow_cd(True, True) == BOTH
+    with pytest.raises(ValueError, match=r"cd_inflow_dry = 2\.0: must lie in \(0, 1\.5\]"):
+        Opening("o", SEA, 0, shape, "side", (0.0, -5.0, 0.0), BOTH, cd_inflow_dry=2.0)
+
+
 @pytest.mark.parametrize("shape", [Shape("rectangular", width=0.6, height=0.4),
                                    Shape("circular", diameter=0.5),
                                    Shape("trapezoidal", width=0.8, height=1.0)])

@@ -286,6 +286,8 @@ def _validate_flooding(case):
 
 # The case key (and its unit) of every argument of the flooding layer's Opening and Shape.
 _OPENING_KEYS = {"plane": ("plane", ""), "cd": ("discharge_coefficient", ""),
+                 "cd_inflow_dry": ("discharge_coefficient_inflow_dry", ""),
+                 "cd_outflow_dry": ("discharge_coefficient_outflow_dry", ""),
                  "opens_at": ("opens_at_s", "s"), "kind": ("shape", ""), "width": ("width_m", "m"),
                  "height": ("height_m", "m"), "diameter": ("diameter_m", "m"),
                  "side_angle": ("side_angle_deg", "deg")}
@@ -317,6 +319,9 @@ def _validate_opening(where, o, compartments, to_sea, ship):
     _check_opening_argument(where, o, "plane", o.plane)
     _check_opening_argument(where, o, "kind", o.shape)
     _check_opening_argument(where, o, "cd", o.discharge_coefficient)
+    for argument in ("cd_inflow_dry", "cd_outflow_dry"):
+        value = getattr(o, _OPENING_KEYS[argument][0])
+        _check_opening_argument(where, o, argument, None if math.isnan(value) else value)
     sizes = ("diameter_m",) if o.shape == "circular" else ("width_m", "height_m")
     for argument in ("width", "height", "diameter"):
         name = _OPENING_KEYS[argument][0]

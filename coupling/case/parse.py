@@ -11,7 +11,8 @@ import numpy as np
 from ship.waves import jonswap_peak_period
 
 from coupling.case.schema import (Case, CaseError, CompartmentCase, DecayCase, DISCHARGE_PRESETS,
-                                  FloodingCase, FluidCase, OpeningCase, RunCase, ShipCase,
+                                  FloodingCase, FluidCase, OpeningCase, RunCase, SEA_NAME,
+                                  ShipCase, SITUATIONAL_INFLOW_DRY, SITUATIONAL_PRESET,
                                   StationCase, TankCase, WavesCase)
 from coupling.case.ships import BUILTIN_SHIPS
 from coupling.case.derived import _inline_hull, hull_of
@@ -163,15 +164,45 @@ def _discharge_presets_resolved(raw):
             opening = dict(opening)
             preset = opening.pop("discharge_preset")
             where = f"openings[{i}]"
-            if "discharge_coefficient" in opening:
+            # (nan, as a resolved case writes a one-side coefficient left out, is not given)
+            for key in ("discharge_coefficient_inflow_dry", "discharge_coefficient_outflow_dry"):
+                if isinstance(opening.get(key), float) and math.isnan(opening[key]):
+                    del opening[key]
+            given = [k for k in ("discharge_coefficient", "discharge_coefficient_inflow_dry",
+                                 "discharge_coefficient_outflow_dry") if k in opening]
+            if given:
                 raise CaseError(f"{where}.discharge_preset = {preset!r}: give either "
-                                "discharge_preset or discharge_coefficient, not both")
-            if preset not in DISCHARGE_PRESETS:
+                                f"discharge_preset or {given[0]}, not both")
+            if preset == SITUATIONAL_PRESET:
+                opening.update(_situational_coefficients(where, opening, raw))
+            elif preset not in DISCHARGE_PRESETS:
                 raise CaseError(f"{where}.discharge_preset = {preset!r}: must be one of "
-                                f"{', '.join(DISCHARGE_PRESETS)}")
-            opening["discharge_coefficient"] = DISCHARGE_PRESETS[preset]
+                                f"{', '.join([*DISCHARGE_PRESETS, SITUATIONAL_PRESET])}")
+            else:
+                opening["discharge_coefficient"] = DISCHARGE_PRESETS[preset]
         resolved.append(opening)
     return {**raw, "openings": resolved}
+
+
+def _situational_coefficients(where, opening, raw):
+    """The three coefficients of the "vassalos-letizia" preset for a side-shell opening to the
+    sea (schema: ``SITUATIONAL_PRESET``), the both-sides one by whether it faces the waves."""
+    waves = raw.get("waves", {})
+    kind = waves.get("kind", "none") if isinstance(waves, dict) else "none"
+    if opening.get("first") != SEA_NAME or opening.get("plane") != "side" or kind == "none":
+        raise CaseError(f"{where}.discharge_preset = {SITUATIONAL_PRESET!r}: is for a side-shell "
+                        f"opening to the sea in waves (first = \"{SEA_NAME}\", plane = "
+                        f"\"side\", waves.kind regular or jonswap); this one has first = "
+                        f"{opening.get('first')!r}, plane = {opening.get('plane')!r}, "
+                        f"waves.kind = {kind!r}")
+    centre = opening.get("center_y_m")
+    if not isinstance(centre, (int, float)) or isinstance(centre, bool) or centre == 0:
+        raise CaseError(f"{where}.center_y_m = {centre!r}: the {SITUATIONAL_PRESET!r} preset "
+                        "needs the side of the shell (< 0 starboard, > 0 port)")
+    both = DISCHARGE_PRESETS["both-sides" if centre < 0 else "away-from-waves"]
+    return {"discharge_coefficient": both,
+            "discharge_coefficient_inflow_dry": SITUATIONAL_INFLOW_DRY,
+            "discharge_coefficient_outflow_dry": both}
 
 
 def _array(raw, key, cls, required):

@@ -138,6 +138,13 @@ DEFAULT_DISCHARGE_COEFFICIENT = 0.68
 # the waves; and the draining-bucket opening type 1 (3 cm x 3 cm square) of the seed, 0.694.
 DISCHARGE_PRESETS = {"inflow-only": 1.4, "both-sides": 0.8, "away-from-waves": 1.0,
                      "bucket-type-1": 0.694}
+# openings.discharge_preset = "vassalos-letizia": the three together, chosen as the flow goes -
+# 1.4 where only the sea reaches the opening (pure inflow onto a dry side), with water on both
+# sides 0.8 if the opening faces the waves (a side-shell opening on the side they come from:
+# starboard, y < 0, since the beam waves travel towards +Y), else 1.0. The seed gives no pure
+# outflow value; the both-sides one is taken (an assumption).
+SITUATIONAL_PRESET = "vassalos-letizia"
+SITUATIONAL_INFLOW_DRY = 1.4
 COMPARTMENT_MODELS = ("quasi-static", "swe1d", "swe2d")
 RADIATION_MODELS = ("single-period", "memory")
 LOADING_CONDITIONS = ("water-added", "water-included")
@@ -191,8 +198,12 @@ class OpeningCase:
     height_m: float = math.nan           # along its second axis (z; y if horizontal)
     diameter_m: float = math.nan         # circular
     side_angle_deg: float = 15.0         # trapezoidal: SOLAS damage, sides 15 deg off vertical
-    discharge_coefficient: float = DEFAULT_DISCHARGE_COEFFICIENT
+    discharge_coefficient: float = DEFAULT_DISCHARGE_COEFFICIENT   # water on both sides
     opens_at_s: float = 0.0              # closed (no flow, no air path) before this time
+    # Where only the first side's water reaches the opening (pure inflow onto a dry side) and
+    # where only the second's does (pure outflow); nan: discharge_coefficient there too.
+    discharge_coefficient_inflow_dry: float = math.nan
+    discharge_coefficient_outflow_dry: float = math.nan
 
 
 @dataclass(frozen=True)

@@ -241,16 +241,22 @@ class FloodingGraph:
         if other != SEA:                           # two finite areas in series
             area = 1.0 / (1.0 / area + 1.0 / self.compartments[other].plan_area)
         return (math.sqrt(self.chatter_tolerance) * area
-                / (opening.cd * opening.shape.area * math.sqrt(2.0 * self.g)))
+                / (opening.largest_cd * opening.shape.area * math.sqrt(2.0 * self.g)))
 
     def _jet_speed(self, j, t, volume, pose, states, flow):
         """Mean ideal jet speed |Q| / (Cd x wetted area) of the flow ``flow`` through opening j,
-        the wetted area below the upstream level."""
+        the wetted area below the upstream level; Cd the one-side coefficient when the
+        downstream water is below the opening's lowest point, else the both-sides one (a
+        downstream level inside the opening's height counts as wet)."""
         opening = self.openings[j]
         eta0, gradient = opening.height(pose.roll, pose.trim)
         wet = wetted_area(opening.shape, eta0, gradient,
                           self.upstream_level(j, t, volume, pose, states, flow))
-        return abs(flow) / (opening.cd * wet) if wet > 0.0 else 0.0
+        cd = opening.cd
+        if opening.situational:
+            downstream = self.upstream_level(j, t, volume, pose, states, -flow)
+            cd = opening.flow_cd(flow > 0.0, downstream > opening.bottom(pose.roll, pose.trim))
+        return abs(flow) / (cd * wet) if wet > 0.0 else 0.0
 
     def _run_swe(self, t, h, motion, volume, pose, states):
         """The held flows from the state at t, run through the shallow-water compartments over

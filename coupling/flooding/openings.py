@@ -89,6 +89,10 @@ _RULES = {
                    "must lie in [0, 80) (trapezoid sides flaring outward going up)", "deg"),
     "plane": (lambda plane: plane in PLANES, f"must be one of {', '.join(PLANES)}", ""),
     "cd": (lambda cd: math.isfinite(cd) and 0.0 < cd <= 1.5, "must lie in (0, 1.5]", ""),
+    "cd_inflow_dry": (lambda cd: cd is None or (math.isfinite(cd) and 0.0 < cd <= 1.5),
+                      "must lie in (0, 1.5] (or be left out: the discharge coefficient)", ""),
+    "cd_outflow_dry": (lambda cd: cd is None or (math.isfinite(cd) and 0.0 < cd <= 1.5),
+                       "must lie in (0, 1.5] (or be left out: the discharge coefficient)", ""),
     "opens_at": (lambda time: math.isfinite(time) and time >= 0.0,
                  "must be >= 0 (the time the opening opens)", "s"),
 }
@@ -203,16 +207,21 @@ def _height_breakpoints(level_a, pressure_a, level_b, pressure_b, rho, g):
 
 
 def hydraulic_flow(shape, eta0, gradient, level_a, pressure_a, level_b, pressure_b, cd,
-                   rho=RHO_SEA, g=GRAVITY):
+                   rho=RHO_SEA, g=GRAVITY, one_side_cd=None):
     """Flow (m3/s, + from side a to side b) through ``shape`` whose earth height is
     eta0 + gradient . (u, v) (m; the gradient is 2 numbers, dimensionless), between side a
     (water level ``level_a`` m, gauge air pressure ``pressure_a`` Pa) and side b.
-    Every height on the same datum (e.g. earth heights relative to G)."""
+    Every height on the same datum (e.g. earth heights relative to G). ``cd`` where both sides'
+    water reaches the opening; ``one_side_cd`` = (Cd where only side a's water reaches it,
+    Cd where only side b's does), None: ``cd`` there too (the situational coefficients of
+    Vassalos and Letizia: pure inflow to a dry side differs from flow between two wet ones)."""
     gradient = np.asarray(gradient, dtype=float)
     slope = math.hypot(gradient[0], gradient[1])
     size = max(shape.half_extent)
     if slope * size < 1e-12:
         # A horizontal opening: the whole area at one height.
+        if one_side_cd is not None:
+            cd = _situational_cd(eta0 < level_a, eta0 < level_b, cd, one_side_cd)
         return float(shape.area * flux_density(eta0, level_a, pressure_a, level_b, pressure_b,
                                                cd, rho, g))
     direction = gradient / slope
@@ -244,8 +253,17 @@ def hydraulic_flow(shape, eta0, gradient, level_a, pressure_a, level_b, pressure
     s = np.where(linear[:, None], s_linear, s_plain)
     weight = np.where(linear[:, None], w_linear, w_plain)
     eta = eta0 + slope * s
+    if one_side_cd is not None:
+        cd = _situational_cd(wet_a, wet_b, cd, one_side_cd)[:, None]
     q = flux_density(eta, level_a, pressure_a, level_b, pressure_b, cd, rho, g)
     return float(np.sum(weight * q * shape.chord(direction, s)))
+
+
+def _situational_cd(wet_a, wet_b, cd, one_side_cd):
+    """The coefficient of each piece of an opening from which sides' water reaches it."""
+    only_a, only_b = one_side_cd
+    return np.where(wet_a & ~np.asarray(wet_b), only_a,
+                    np.where(~np.asarray(wet_a) & wet_b, only_b, cd))
 
 
 def wetted_area(shape, eta0, gradient, level):
@@ -272,9 +290,11 @@ class Opening:
     ``side_b``, i.e. into the ship or towards the second compartment named.
 
     ``plane``: one of PLANES; ``center``: (x, y, z) of the bounding-box centre in ship axes
-    relative to the graph's reference point (m); ``cd``: discharge coefficient; ``opens_at``
-    (s): the opening is closed (no flow, no air path) before this time - damage that happens
-    during a run, after its start-up transient."""
+    relative to the graph's reference point (m); ``cd``: discharge coefficient where water
+    stands on both sides of the opening; ``cd_inflow_dry`` / ``cd_outflow_dry``: where only
+    side a's / only side b's water reaches it (None: ``cd``); ``opens_at`` (s): the opening is
+    closed (no flow, no air path) before this time - damage that happens during a run, after
+    its start-up transient."""
     name: str
     side_a: int
     side_b: int
@@ -283,10 +303,24 @@ class Opening:
     center: tuple
     cd: float
     opens_at: float = 0.0
+    cd_inflow_dry: float = None
+    cd_outflow_dry: float = None
 
     def __post_init__(self):
-        for name in ("plane", "cd", "opens_at"):
+        for name in ("plane", "cd", "opens_at", "cd_inflow_dry", "cd_outflow_dry"):
             check_argument(name, getattr(self, name))
+
+    @property
+    def situational(self):
+        """Whether a coefficient differs with which side is wet."""
+        return self.cd_inflow_dry not in (None, self.cd) or \
+            self.cd_outflow_dry not in (None, self.cd)
+
+    @property
+    def largest_cd(self):
+        """The largest of its coefficients (the step limits of held flows take it)."""
+        return max(c for c in (self.cd, self.cd_inflow_dry, self.cd_outflow_dry)
+                   if c is not None)
 
     def is_open(self, t):
         return t >= self.opens_at
@@ -302,6 +336,22 @@ class Opening:
         gradient = {"side": (-st, ct * c), "transverse": (ct * s, ct * c),
                     "horizontal": (-st, ct * s)}[self.plane]
         return -x * st + ct * (y * s + z * c), gradient
+
+    def flow_cd(self, forward, downstream_wet):
+        """The coefficient of a flow from side a to b (``forward``) or back, into water
+        (``downstream_wet``) or onto a dry side."""
+        if downstream_wet:
+            return self.cd
+        one_side = self.cd_inflow_dry if forward else self.cd_outflow_dry
+        return self.cd if one_side is None else one_side
+
+    def bottom(self, roll, trim=0.0):
+        """Earth height of the opening's lowest point relative to the reference point (m)."""
+        eta0, gradient = self.height(roll, trim)
+        slope = math.hypot(*gradient)
+        if slope == 0.0:
+            return eta0
+        return eta0 + slope * float(self.shape.breakpoints(np.asarray(gradient) / slope)[0])
 
     def top(self, roll, trim=0.0):
         """Earth height of the opening's highest point relative to the reference point (m)."""
@@ -319,8 +369,12 @@ class Opening:
     def flow(self, roll, level_a, pressure_a, level_b, pressure_b, rho=RHO_SEA, g=GRAVITY,
              trim=0.0):
         eta0, gradient = self.height(roll, trim)
+        one_side = None
+        if self.situational:
+            one_side = tuple(self.cd if c is None else c
+                             for c in (self.cd_inflow_dry, self.cd_outflow_dry))
         return hydraulic_flow(self.shape, eta0, gradient, level_a, pressure_a, level_b,
-                              pressure_b, self.cd, rho, g)
+                              pressure_b, self.cd, rho, g, one_side)
 
     def points(self):
         """The shape's outline (the circle as 64 points) in ship axes (n, 3): for boundary

@@ -59,6 +59,11 @@ def initial_flood_mass(case):
     return RHO_SEA * sum(c.initial_volume_m3 for c in case.compartments)
 
 
+def _given(value):
+    """A case value whose nan means "as the default": None for the flooding layer."""
+    return None if math.isnan(value) else float(value)
+
+
 def flooding_of(case, reference_z, sea=None):
     """The case's flooding graph on the reference point O, ``reference_z`` m above the keel on
     the centre line (G, or the keel itself for a fixed ship)."""
@@ -80,7 +85,9 @@ def flooding_of(case, reference_z, sea=None):
                         opening_shape(o),
                         o.plane, (o.center_x_m, o.center_y_m,
                                   o.center_z_above_keel_m - reference_z),
-                        o.discharge_coefficient, opens_at=o.opens_at_s)
+                        o.discharge_coefficient, opens_at=o.opens_at_s,
+                        cd_inflow_dry=_given(o.discharge_coefficient_inflow_dry),
+                        cd_outflow_dry=_given(o.discharge_coefficient_outflow_dry))
                 for o in case.openings]
     f = case.flooding
     return FloodingGraph(compartments, openings, sea, rho=RHO_SEA, g=GRAVITY,
