@@ -8,8 +8,9 @@ from sloshing.glimm1d import SCHEMES
 
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.flooding.openings import check_argument, OpeningError
-from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, JONSWAP_MIN_COMPONENTS,
-                                  LOADING_CONDITIONS, MAX_DECK_CELLS, RADIATION_MODELS, SEA_NAME)
+from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, COMPARTMENT_ROLES,
+                                  JONSWAP_MIN_COMPONENTS, LOADING_CONDITIONS, MAX_DECK_CELLS,
+                                  RADIATION_MODELS, SEA_NAME)
 from coupling.case.derived import (breaking_period, BREAKING_STEEPNESS, opening_shape, own_mass_and_kg,
                                    steepness)
 
@@ -252,6 +253,10 @@ def _validate_flooding(case):
         if c.model not in COMPARTMENT_MODELS:
             raise CaseError(f"{where}.model = {c.model!r}: must be one of "
                             f"{', '.join(COMPARTMENT_MODELS)}")
+        if c.role not in COMPARTMENT_ROLES:
+            raise CaseError(f"{where}.role = {c.role!r}: must be \"deck\" or \"hold\" (what "
+                            "its water counts as in the outcomes; left out: a shallow-water "
+                            "compartment is a deck)")
         for key in ("cells", "cells_x"):
             value = getattr(c, key)
             if isinstance(value, bool) or not isinstance(value, int) \

@@ -91,3 +91,11 @@ def opening_shape(opening):
 def damage_time(case):
     """The first opening time of a flooding case (s): when its damage happens."""
     return min((o.opens_at_s for o in case.openings), default=0.0)
+
+
+def is_deck(compartment):
+    """Whether a compartment's (``CompartmentCase``) water is water on deck in the outcomes: its
+    ``role``, or, left out, whether it is shallow water (swe1d, swe2d)."""
+    if compartment.role:
+        return compartment.role == "deck"
+    return compartment.model in ("swe1d", "swe2d")

@@ -146,6 +146,7 @@ DISCHARGE_PRESETS = {"inflow-only": 1.4, "both-sides": 0.8, "away-from-waves": 1
 SITUATIONAL_PRESET = "vassalos-letizia"
 SITUATIONAL_INFLOW_DRY = 1.4
 COMPARTMENT_MODELS = ("quasi-static", "swe1d", "swe2d")
+COMPARTMENT_ROLES = ("", "deck", "hold")
 RADIATION_MODELS = ("single-period", "memory")
 LOADING_CONDITIONS = ("water-added", "water-included")
 
@@ -176,6 +177,9 @@ class CompartmentCase:
     # swe1d, swe2d: flood water enters, drains and runs thin over dry floors, where Glimm's
     # sampling moves the most volume; the conservative scheme needs no correction for it.
     scheme: str = COMPARTMENT_SCHEME
+    # What its water counts as in a damaged run's outcomes: "deck" (water on deck) or "hold";
+    # "" (default): a shallow-water compartment is a deck, a quasi-static one a hold.
+    role: str = ""
 
     @property
     def initial_volume_m3(self):

@@ -24,7 +24,7 @@ import numpy as np
 from ship import ShipState, WaveForcing
 from ship.integrate import step_count
 
-from coupling.case import CaseError, damage_time, with_overrides
+from coupling.case import CaseError, damage_time, is_deck, with_overrides
 from coupling.dynamics.coupled import CoupledHistory, CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
@@ -126,7 +126,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if flood is not None:
             graph = flood.graph
             record = FloodRecord(tuple(c.name for c in graph.compartments),
-                                 tuple(k in graph.swe for k in range(len(graph.compartments))),
+                                 tuple(is_deck(c) for c in case.compartments),
                                  tuple(c.plan_area for c in graph.compartments))
             criterion = CapsizeCriterion() if watch_capsize else None
 

@@ -3,9 +3,10 @@
 A flooding run keeps a ``FloodRecord`` (every archive row: time, roll, the water volume of
 every compartment). ``flooding_outcomes`` reduces it:
 
-* water on deck: the shallow-water compartments (swe1d, swe2d: the decks whose water is
-  resolved), their total volume (m3) and mean height - volume over plan area (m);
-* water in the hold: the quasi-static compartments' total volume (m3);
+* water on deck: the compartments whose role is a deck (the case's ``role = "deck"``; left
+  out, the shallow-water ones, swe1d and swe2d), their total volume (m3) and mean height -
+  volume over plan area (m);
+* water in the hold: the other compartments' total volume (m3);
 * the analysed window ("the stationary part of the record"): the second half of the record
   between the damage (the first opening time) and the end of the run, or its capsize. Over it,
   the asymptotic mean height of water on deck (the window's mean of the mean height) and the
@@ -53,7 +54,7 @@ OUTCOME_ATTRIBUTES = {
 class FloodRecord:
     """The flooding state at every archive row of a run."""
     names: tuple                     # compartment names
-    shallow: tuple                   # True for a shallow-water (deck) compartment
+    deck: tuple                      # True for a deck (its water is water on deck)
     plan_area: tuple                 # m2
     time: list = field(default_factory=list)
     roll: list = field(default_factory=list)
@@ -66,14 +67,14 @@ class FloodRecord:
 
     def deck_volume(self):
         volume = np.array(self.volume).reshape(len(self.time), len(self.names))
-        return volume[:, np.array(self.shallow, dtype=bool)].sum(axis=1)
+        return volume[:, np.array(self.deck, dtype=bool)].sum(axis=1)
 
     def hold_volume(self):
         volume = np.array(self.volume).reshape(len(self.time), len(self.names))
-        return volume[:, ~np.array(self.shallow, dtype=bool)].sum(axis=1)
+        return volume[:, ~np.array(self.deck, dtype=bool)].sum(axis=1)
 
     def deck_area(self):
-        return float(sum(a for a, s in zip(self.plan_area, self.shallow) if s))
+        return float(sum(a for a, s in zip(self.plan_area, self.deck) if s))
 
 
 def _window_mean(time, values, start, end):
