@@ -82,6 +82,21 @@ def test_outcomes_of_a_capsized_record():
     assert out["time_to_capsize_s"] == pytest.approx(60.0)
     assert out["deck_water_height_before_capsize_m"] == pytest.approx(0.4, rel=1e-12)
     assert steady == ""
+    # the rule from the status; the side from the last roll (+: starboard down); towards the
+    # damage when that is the damage's side
+    assert out["capsize_rule"] == "roll" and out["capsize_heel_sign"] == 1
+    assert math.isnan(out["capsize_towards_damage"])          # no damage side given
+    assert flooding_outcomes(record, status, 20.0, damage_heel_sign=1)[0][
+        "capsize_towards_damage"] == 1.0
+    assert flooding_outcomes(record, status, 20.0, damage_heel_sign=-1)[0][
+        "capsize_towards_damage"] == 0.0
+    heel = "capsized at t = 80.000 s (mean heel -21.0 deg over the last 180 s beyond 20 deg)"
+    assert flooding_outcomes(record, heel, 20.0)[0]["capsize_rule"] == "mean heel"
+    vanishing = "capsized at t = 80.000 s (roll 41.0 deg beyond the vanishing angle 40.0 deg)"
+    assert flooding_outcomes(record, vanishing, 20.0)[0]["capsize_rule"] == "vanishing angle"
+    survived = flooding_outcomes(record, "done", 20.0, damage_heel_sign=1)[0]
+    assert survived["capsize_rule"] == "" and survived["capsize_heel_sign"] == 0
+    assert math.isnan(survived["capsize_towards_damage"])
 
 
 def test_summary_intervals_are_the_exact_binomial_ones():
@@ -247,8 +262,9 @@ def test_a_realisation_ending_otherwise_is_failed_not_survived(short_case, monke
                                        "deck_water_height_asymptotic_m",
                                        "deck_water_height_before_capsize_m",
                                        "deck_water_volume_max_m3", "hold_water_volume_final_m3",
-                                       "mean_heel_deg", "roll_max_deg")}
-    outcomes["capsized"] = 0
+                                       "mean_heel_deg", "roll_max_deg",
+                                       "capsize_towards_damage")}
+    outcomes["capsized"] = outcomes["capsize_heel_sign"] = 0
     status = "left the hydrostatic range at t = 80.000 s"
     monkeypatch.setattr(scenario, "run_scenario", lambda case, output=None: SimpleNamespace(
         outcomes=outcomes, statistics=None, trust=SimpleNamespace(volume_correction=0.0),

@@ -67,13 +67,15 @@ from coupling.case.schema import (MAX_DECK_CELLS, TANK_SCHEME, COMPARTMENT_SCHEM
                                   StationCase, Case)
 from coupling.case.ships import DEKAT_SHIP, BUILTIN_SHIPS
 from coupling.case.derived import (BREAKING_STEEPNESS, breaking_period, steepness, own_mass_and_kg,
-                                   hull_of, case_hull, damage_time, is_deck, opening_shape)
+                                   hull_of, case_hull, damage_heel_sign, damage_time, is_deck,
+                                   opening_shape)
 from coupling.case.parse import parse_case, builtin_cases, load_case, with_overrides
 
 __all__ = ["breaking_period", "BREAKING_STEEPNESS", "builtin_cases", "BUILTIN_SHIPS", "Case",
            "case_hull", "CaseError", "COMPARTMENT_MODELS", "COMPARTMENT_SCHEME", "CompartmentCase",
-           "damage_time", "DecayCase", "DEFAULT_DISCHARGE_COEFFICIENT", "DEKAT_SHIP",
-           "DISCHARGE_PRESETS", "FloodingCase", "FluidCase", "hull_of", "is_deck", "JONSWAP_MIN_COMPONENTS",
-           "load_case", "LOADING_CONDITIONS", "MAX_DECK_CELLS", "OpeningCase", "opening_shape",
-           "own_mass_and_kg", "parse_case", "RADIATION_MODELS", "RunCase", "SEA_NAME", "ShipCase",
-           "StationCase", "steepness", "TANK_SCHEME", "TankCase", "WavesCase", "with_overrides"]
+           "damage_heel_sign", "damage_time", "DecayCase", "DEFAULT_DISCHARGE_COEFFICIENT",
+           "DEKAT_SHIP", "DISCHARGE_PRESETS", "FloodingCase", "FluidCase", "hull_of", "is_deck",
+           "JONSWAP_MIN_COMPONENTS", "load_case", "LOADING_CONDITIONS", "MAX_DECK_CELLS",
+           "OpeningCase", "opening_shape", "own_mass_and_kg", "parse_case", "RADIATION_MODELS",
+           "RunCase", "SEA_NAME", "ShipCase", "StationCase", "steepness", "TANK_SCHEME", "TankCase",
+           "WavesCase", "with_overrides"]

@@ -8,7 +8,7 @@ from ship import builtin_hull, HullError, PrismaticHull, read_offsets, StationHu
 
 from coupling.flooding.openings import Shape
 
-from coupling.case.schema import CaseError
+from coupling.case.schema import CaseError, SEA_NAME
 
 
 # Regular waves steeper than this (height over deep-water length) break (Michell's limit,
@@ -91,6 +91,17 @@ def opening_shape(opening):
 def damage_time(case):
     """The first opening time of a flooding case (s): when its damage happens."""
     return min((o.opens_at_s for o in case.openings), default=0.0)
+
+
+def damage_heel_sign(case):
+    """The sign of a heel towards the damage - the first opening to the sea: +1 if it is on
+    the starboard side (y < 0; a positive roll puts starboard down), -1 on the port side, 0 on
+    the centre line or without one."""
+    to_sea = [o for o in case.openings if o.first == SEA_NAME]
+    if not to_sea:
+        return 0
+    first = min(to_sea, key=lambda o: o.opens_at_s)
+    return 1 if first.center_y_m < 0.0 else -1 if first.center_y_m > 0.0 else 0
 
 
 def is_deck(compartment):

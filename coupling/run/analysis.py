@@ -16,10 +16,11 @@ def outcome_attributes(outcomes, criterion):
             "capsize_criterion": criterion.describe() if criterion is not None else
             "not watched (a decay: the run ends only at the intact ship's angle of vanishing "
             "stability)",
-            "outcomes": "coupling.survival.outcomes: water on deck = the shallow-water "
-                        "compartments (mean height = volume / plan area), hold = the "
-                        "quasi-static ones; asymptotic values averaged over the second half of "
-                        "the record after the damage (to the end or the capsize)"}
+            "outcomes": "coupling.survival.outcomes: water on deck = the compartments whose "
+                        "role is deck (left out: the shallow-water ones; mean height = volume "
+                        "/ plan area), hold = the others; asymptotic values averaged over the "
+                        "second half of the record after the damage (to the end or the "
+                        "capsize)"}
 
 
 def water_dissipation(energy, start_total):

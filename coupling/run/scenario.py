@@ -24,7 +24,7 @@ import numpy as np
 from ship import ShipState, WaveForcing
 from ship.integrate import step_count
 
-from coupling.case import CaseError, damage_time, is_deck, with_overrides
+from coupling.case import CaseError, damage_heel_sign, damage_time, is_deck, with_overrides
 from coupling.dynamics.coupled import CoupledHistory, CoupledShip, simulate_coupled, tank_motion
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
@@ -164,7 +164,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         outcomes, steady = None, ""
         if record is not None:
             outcomes, steady = flooding_outcomes(record, history.status,
-                                                 damage_time(case))
+                                                 damage_time(case), damage_heel_sign(case))
         largest = None
         if record is not None and record.volume:
             largest = dict(enumerate(np.max(np.array(record.volume), axis=0)))

@@ -38,7 +38,7 @@ _ROW_OUTCOMES = {"capsized": "1", "capsize_time_s": "s", "time_to_capsize_s": "s
                  "deck_water_height_asymptotic_m": "m",
                  "deck_water_height_before_capsize_m": "m", "deck_water_volume_max_m3": "m3",
                  "hold_water_volume_final_m3": "m3", "mean_heel_deg": "deg",
-                 "roll_max_deg": "deg"}
+                 "roll_max_deg": "deg", "capsize_heel_sign": "1", "capsize_towards_damage": "1"}
 
 
 def survival_variables():
@@ -46,7 +46,8 @@ def survival_variables():
     variables = dict(SURVIVAL_POINT_VARIABLES)
     for name, units in _ROW_OUTCOMES.items():
         variables[name] = Variable(units, OUTCOME_ATTRIBUTES[name],
-                                   kind="int" if name == "capsized" else "float")
+                                   kind="int" if name in ("capsized", "capsize_heel_sign")
+                                   else "float")
     variables["measured_significant_height_m"] = Variable(
         "m", "4 sqrt(m0) of the incident wave record at G (nan: record too short)")
     variables["volume_correction"] = Variable("1", "fraction of the deck water volume handed "
@@ -93,7 +94,8 @@ def survival_point(case_toml, duration, point):
     except (CaseError, ValueError, ArithmeticError, SloshingError) as error:
         # one realisation that cannot be run is a failed row, not the end of the sweep
         row.update({name: math.nan for name in _ROW_OUTCOMES})
-        row.update(capsized=0, measured_significant_height_m=math.nan, volume_correction=math.nan,
+        row.update(capsized=0, capsize_heel_sign=0, measured_significant_height_m=math.nan,
+                   volume_correction=math.nan,
                    status=f"failed: {error}")
         return row
     outcomes = result.outcomes
@@ -109,7 +111,7 @@ def survival_point(case_toml, duration, point):
     if not result.status.startswith(("done", "capsized")):
         # Ended otherwise (non-finite state, the hull sunk out of its hydrostatic range, a
         # compartment pressed full): neither a survivor nor a capsize by the criterion.
-        row.update(capsized=0, status=f"failed: {result.status}")
+        row.update(capsized=0, capsize_heel_sign=0, status=f"failed: {result.status}")
     return row
 
 

@@ -47,7 +47,18 @@ OUTCOME_ATTRIBUTES = {
     "roll_max_deg": "largest |roll| in the record",
     "outcome_window_start_s": "start of the analysed window",
     "outcome_window_end_s": "end of the analysed window (the end of the record or the capsize)",
+    "capsize_rule": "what ended a capsized run: roll (|roll| beyond the limit at once), mean "
+                    "heel (over the criterion's window), vanishing angle (the intact ship's); "
+                    "empty: survived",
+    "capsize_heel_sign": "the side the ship capsized to: +1 starboard down, -1 port down, 0 "
+                         "survived",
+    "capsize_towards_damage": "1 if it capsized towards the side of the damage (the first "
+                              "opening to the sea), 0 away from it, nan: survived or the "
+                              "damage on the centre line",
 }
+# The capsize criterion's and the intact ship's status words, and the rule each names.
+_CAPSIZE_RULES = (("beyond the vanishing angle", "vanishing angle"), ("(mean heel", "mean heel"),
+                  ("(roll", "roll"))
 
 
 @dataclass
@@ -93,9 +104,18 @@ def capsize_time(status):
     return float(status[len("capsized at t = "):].split()[0])
 
 
-def flooding_outcomes(record, status, damage_time):
+def capsize_rule(status):
+    """Which rule a "capsized ..." status names (``_CAPSIZE_RULES``), "" for any other."""
+    if not status.startswith("capsized"):
+        return ""
+    return next((rule for words, rule in _CAPSIZE_RULES if words in status), "roll")
+
+
+def flooding_outcomes(record, status, damage_time, damage_heel_sign=0):
     """(attributes, steady-state text: "" when steady or not applicable, else why not) of a
-    flooding run's ``record`` ending with ``status``; ``damage_time`` the first opening time."""
+    flooding run's ``record`` ending with ``status``; ``damage_time`` the first opening time;
+    ``damage_heel_sign`` the sign of a heel towards the damage (+1: starboard, -1: port, 0:
+    on the centre line or unknown)."""
     time = np.array(record.time)
     roll = np.degrees(np.array(record.roll))
     deck = record.deck_volume()
@@ -114,6 +134,11 @@ def flooding_outcomes(record, status, damage_time):
     if capsized and math.isnan(out["capsize_time_s"]):
         out["capsize_time_s"] = float(end)
     out["time_to_capsize_s"] = out["capsize_time_s"] - damage_time if capsized else math.nan
+    side = int(np.sign(roll[-1])) if capsized else 0
+    out["capsize_rule"] = capsize_rule(status)
+    out["capsize_heel_sign"] = side
+    out["capsize_towards_damage"] = (float(side == damage_heel_sign)
+                                     if capsized and damage_heel_sign != 0 else math.nan)
     out["deck_water_height_asymptotic_m"] = _window_mean(time, height, start, end)
     out["mean_heel_deg"] = _window_mean(time, roll, start, end)
     out["deck_water_height_before_capsize_m"] = (
