@@ -16,7 +16,8 @@ from sloshing import SloshingError
 from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
 from coupling.results.archive import ArchiveError
-from coupling.case import CaseError, builtin_cases, damage_time, load_case, with_overrides
+from coupling.case import (CaseError, builtin_cases, damage_heel_sign, damage_time, load_case,
+                           with_overrides)
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
 from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
@@ -124,6 +125,15 @@ def _parser():
     survival.add_argument("--duration", type=_finite, default=3600.0, metavar="S",
                           help="simulated time of every realisation, s (default 3600, one hour "
                                "at full scale)")
+    survival.add_argument("--msc141", action="store_true",
+                          help="the IMO MSC.141(76) model-test protocol: Tp = 4 sqrt(Hs) at every "
+                               "height and the ship heeled 1 deg towards the damage at the start "
+                               "(runs of 30 min after the damage: give --duration)")
+    survival.add_argument("--period-rule", choices=("fixed", "msc141", "stockholm"),
+                          default=None,
+                          help="how the period follows Hs: the case's peak period at every "
+                               "height (fixed), Tp = 4 sqrt(Hs) (msc141), or Tz = 3.13 sqrt(Hs) "
+                               "(stockholm); default the case's waves.period_rule")
     _sweep_options(survival, "CASE-survival.h5")
     validate = commands.add_parser("validate", help="run every validation case, write the "
                                                     "figures, print the pass/fail table")
@@ -554,6 +564,14 @@ def _survival(args):
     if not case.floods or not case.openings or case.ship_fixed:
         raise InputError(f"case {case.name!r}: a survival sweep needs a free ship with "
                          "compartments and openings ([[compartments]], [[openings]])")
+    if args.msc141:
+        if args.period_rule not in (None, "msc141"):
+            raise InputError(f"--period-rule = {args.period_rule}: --msc141 takes Tp = 4 "
+                             "sqrt(Hs); give one or the other")
+        case = with_overrides(case, waves__period_rule="msc141",
+                              run__initial_roll_deg=float(damage_heel_sign(case)))
+    elif args.period_rule is not None:
+        case = with_overrides(case, waves__period_rule=args.period_rule)
     if case.waves.kind != "jonswap":
         raise InputError(f"case {case.name!r}: waves.kind = {case.waves.kind!r}; a survival "
                          "sweep needs a JONSWAP sea (waves.kind = \"jonswap\")")
@@ -570,8 +588,13 @@ def _survival(args):
     finally:
         bar.close()
     wall = time.perf_counter() - start
-    print(f"{case.name}: survivability in JONSWAP beam seas (Tp {case.waves.peak_period_s:.3g} s, "
-          f"gamma {case.waves.gamma:g}), {len(rows)} realisations of {args.duration:g} s "
+    periods = {"fixed": f"Tp {case.waves.peak_period_s:.3g} s",
+               "msc141": "Tp = 4 sqrt(Hs) (MSC.141(76))",
+               "stockholm": "Tz = 3.13 sqrt(Hs) (Stockholm Agreement)"}[case.waves.period_rule]
+    heel = (f", started heeled {case.run.initial_roll_deg:+g} deg"
+            if case.run.initial_roll_deg else "")
+    print(f"{case.name}: survivability in JONSWAP beam seas ({periods}, gamma "
+          f"{case.waves.gamma:g}){heel}, {len(rows)} realisations of {args.duration:g} s "
           f"({wall:.0f} s wall)")
     print("\n".join(summary_table(summarise(rows))))
     print("  deck water: the asymptotic mean height of water on deck (all realisations; a "

@@ -10,7 +10,7 @@ from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.flooding.openings import check_argument, OpeningError
 from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, COMPARTMENT_ROLES,
                                   JONSWAP_MIN_COMPONENTS, LOADING_CONDITIONS, MAX_DECK_CELLS,
-                                  RADIATION_MODELS, SEA_NAME)
+                                  PERIOD_RULES, RADIATION_MODELS, SEA_NAME)
 from coupling.case.derived import (breaking_period, BREAKING_STEEPNESS, opening_shape, own_mass_and_kg,
                                    steepness)
 
@@ -135,6 +135,8 @@ def _validate(case):
                  "must be >= 1")
     _require(0.0 < abs(case.decay.roll0_deg) <= 60.0, "decay.roll0_deg", case.decay.roll0_deg,
              "deg", "must be nonzero and at most 60")
+    _require(abs(case.run.initial_roll_deg) <= 60.0, "run.initial_roll_deg",
+             case.run.initial_roll_deg, "deg", "must lie in [-60, 60]")
     for title in ("decay", "run"):
         interval = getattr(case, title).snapshot_every_s
         _require(interval >= 0.0, f"{title}.snapshot_every_s", interval, "s", "must be >= 0")
@@ -155,6 +157,9 @@ def _validate(case):
                  f"for that height is {breaking_period(waves.height_m):.2f} s")
     _require(1.0 <= waves.gamma <= 7.0, "waves.gamma", waves.gamma, "", "must lie in [1, 7]")
     _require(waves.seed >= 0, "waves.seed", waves.seed, "", "must be >= 0")
+    _require(waves.period_rule in PERIOD_RULES, "waves.period_rule", waves.period_rule, "",
+             f"must be one of {', '.join(PERIOD_RULES)} (how a survival sweep sets the period "
+             "with Hs)")
     _require(1 <= waves.components <= 10_000, "waves.components", waves.components, "",
              "must lie in 1..10000")
     if waves.kind == "jonswap":

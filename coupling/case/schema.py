@@ -110,6 +110,9 @@ class RunCase:
     time_step_s: float = 0.05
     record_every: int = 2
     snapshot_every_s: float = 0.0        # free-surface snapshots (swe1d), 0: none
+    # The roll the run starts from, deg (+ starboard down), at rest: MSC.141(76) heels a ship
+    # that floats upright 1 deg towards the damage.
+    initial_roll_deg: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -123,9 +126,15 @@ class WavesCase:
     gamma: float = 3.3
     seed: int = 0
     components: int = 200
+    # How a survival sweep sets the period when it sets Hs (PERIOD_RULES): "fixed" keeps
+    # peak_period_s at every height; "msc141" Tp = 4 sqrt(Hs) (MSC.141(76)); "stockholm" the
+    # Stockholm Agreement's steepness, Tz = 3.13 sqrt(Hs) (Tp from Tz with gamma, as
+    # zero_crossing_period_s). Hs in m, periods in s.
+    period_rule: str = "fixed"
 
 
 SEA_NAME = "sea"
+PERIOD_RULES = ("fixed", "msc141", "stockholm")
 # The fewest components of a JONSWAP sea (waves.components, see _validate: the record's
 # frequencies repeat after 2 pi / d_omega = components x Tp / 4.8, about 10 Tp at 50).
 JONSWAP_MIN_COMPONENTS = 50

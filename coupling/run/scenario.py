@@ -273,7 +273,7 @@ def run_scenario(case, output=None, progress=None):
         case = with_overrides(case, ship__coefficient_period_s=sea.period)
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
-    finished = _run(case, ShipState(), r.duration_s, r.time_step_s, r.record_every, sea, output,
+    finished = _run(case, ShipState(roll=math.radians(r.initial_roll_deg)), r.duration_s, r.time_step_s, r.record_every, sea, output,
                     attributes, r.snapshot_every_s, progress, watch_capsize=True)
     return RunResult(finished.history, output, trust=finished.trust,
                      statistics=finished.statistics, statistics_error=finished.statistics_error,

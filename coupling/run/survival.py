@@ -21,6 +21,7 @@ from functools import partial
 
 from ship.constants import RHO_SEA
 from ship.roll import weather_criterion_roll_period
+from ship.waves import jonswap_peak_period
 from sloshing import SloshingError
 
 from coupling.case import (CaseError, case_hull, damage_time, own_mass_and_kg, parse_case,
@@ -48,6 +49,8 @@ def survival_variables():
         variables[name] = Variable(units, OUTCOME_ATTRIBUTES[name],
                                    kind="int" if name in ("capsized", "capsize_heel_sign")
                                    else "float")
+    variables["peak_period_s"] = Variable("s", "peak period of the realisation's JONSWAP sea "
+                                               "(by the case's waves.period_rule)")
     variables["measured_significant_height_m"] = Variable(
         "m", "4 sqrt(m0) of the incident wave record at G (nan: record too short)")
     variables["volume_correction"] = Variable("1", "fraction of the deck water volume handed "
@@ -76,10 +79,26 @@ def case_at_kg(case, kg):
     return with_overrides(case, ship__roll_period_s=period, ship__coefficient_period_s=period)
 
 
+def peak_period(waves, significant_height):
+    """The peak period (s) of a realisation at ``significant_height`` (m) by the case's
+    ``waves.period_rule``: its own peak period ("fixed"), Tp = 4 sqrt(Hs) ("msc141", IMO
+    MSC.141(76)), or Tz = 3.13 sqrt(Hs) ("stockholm", the Stockholm Agreement's steepness; Tp
+    from Tz with the case's gamma, DNV-RP-C205)."""
+    if waves.period_rule == "msc141":
+        return 4.0 * math.sqrt(significant_height)
+    if waves.period_rule == "stockholm":
+        return jonswap_peak_period(3.13 * math.sqrt(significant_height), waves.gamma)
+    return waves.peak_period_s
+
+
 def realisation_case(case, significant_height, seed, duration):
-    """The case of one realisation: the sea's height and seed, the run's duration set."""
-    return with_overrides(case, waves__significant_height_m=float(significant_height),
-                          waves__seed=int(seed), run__duration_s=float(duration))
+    """The case of one realisation: the sea's height, period (``peak_period``) and seed, the
+    run's duration set."""
+    overrides = dict(waves__significant_height_m=float(significant_height),
+                     waves__seed=int(seed), run__duration_s=float(duration))
+    if case.waves.period_rule != "fixed":
+        overrides["waves__peak_period_s"] = peak_period(case.waves, float(significant_height))
+    return with_overrides(case, **overrides)
 
 
 def survival_point(case_toml, duration, point):
@@ -87,7 +106,8 @@ def survival_point(case_toml, duration, point):
     significant_height, seed = point
     case = realisation_case(parse_case(case_toml, "survival case"), significant_height, seed,
                             duration)
-    row = {"significant_height_m": float(significant_height), "seed": int(seed)}
+    row = {"significant_height_m": float(significant_height), "seed": int(seed),
+           "peak_period_s": float(case.waves.peak_period_s)}
     try:
         # through the module, so that a test can stand in for the run
         result = scenario.run_scenario(case, output=None)
