@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
@@ -465,6 +465,9 @@ def _fan_edges(hl, ul, hr, ur, h_star, u_star):
 
 @HYPOTHESIS
 @given(hl=depths, ul=velocities, hr=depths, ur=velocities)
+# A fan 1e-15 m/s wide (hl 1e-32 m) next to u = 2 m/s: narrower than a few ulps of xi, so no
+# sample can fall inside it (found by hypothesis; the edge is skipped, not the bound loosened).
+@example(hl=1.0878933733880022e-32, ul=2.0, hr=0.0, ur=0.0)
 def test_continuity_across_rarefaction_edges(hl, ul, hr, ur):
     # Reference: Toro (2001) ch. 5, rarefaction fans: a fan joins its neighbours continuously,
     # with |dh/dxi| = 2a/(3g) <= 2 a_max/(3g) and |du/dxi| = 2/3 inside it, and u = 0 on the
@@ -478,6 +481,9 @@ def test_continuity_across_rarefaction_edges(hl, ul, hr, ur):
     U = velocity_scale(hl, ul, hr, ur)
     a_max = math.sqrt(G * max(hl, hr))
     for x, velocity_continuous, half_width in _fan_edges(hl, ul, hr, ur, h_star, u_star):
+        if half_width < 64.0 * EPS * max(1.0, abs(x)):
+            # xi -+ d cannot both stay inside a neighbourhood a few ulps of xi wide
+            continue
         d = min(1e-7 * max(1.0, abs(x)), half_width)
         (h0, h1), (u0, u1) = sample(hl, ul, hr, ur, np.array([x - d, x + d]), G)
         assert abs(h1 - h0) <= 2.0 * a_max / (3.0 * G) * 2.0 * d * (1.0 + 1e-9) + 1e-12 * H, x
