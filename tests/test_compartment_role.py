@@ -44,3 +44,10 @@ def test_a_shallow_water_hold_is_counted_as_hold_water(hold_model):
     outcomes = result.outcomes
     assert outcomes["hold_water_volume_final_m3"] == pytest.approx(HOLD_VOLUME, rel=1e-9)
     assert outcomes["deck_water_volume_max_m3"] < 50.0
+
+
+def test_a_shallow_water_compartment_is_empty_space():
+    text = load_case("roro-s1").to_toml().replace("permeability = 1.0", "permeability = 0.9", 1)
+    with pytest.raises(CaseError, match=r"compartments\[0\]\.permeability = 0\.9: must be 1 for "
+                                        r"a swe2d compartment"):
+        parse_case(text)

@@ -271,3 +271,21 @@ def test_opening_heights_follow_heel_and_trim(plane):
     np.testing.assert_allclose(eta0 + gradient[0] * u + gradient[1] * v, expected, rtol=0,
                                atol=1e-12)
     assert opening.top(roll, trim) == pytest.approx(expected.max(), abs=1e-12)
+
+
+@pytest.mark.parametrize("trim", [0.0, 0.02])
+def test_a_permeable_compartment_holds_its_water_where_the_empty_box_holds_less(trim):
+    """Permeability mu: V of water stands where V / mu stands in the empty box - the same level
+    and centroid to the bit (the same arithmetic on V / mu), a capacity of mu times the box and
+    an upright depth V / (mu A)."""
+    box = ("hold", -5.0, 5.0, -3.0, 3.0, -4.0, 1.0)
+    permeable = BoxCompartment(*box, permeability=0.85)
+    empty = BoxCompartment(*box)
+    assert permeable.capacity == pytest.approx(0.85 * empty.capacity, rel=1e-15)
+    for volume in (10.0, 120.0, 0.85 * empty.capacity * 0.999):
+        assert permeable.level(volume, 0.2, trim) == empty.level(volume / 0.85, 0.2, trim)
+        assert permeable.centroid(volume, 0.2, trim) == empty.centroid(volume / 0.85, 0.2, trim)
+        assert permeable.depth_upright(volume) == pytest.approx(volume / (0.85 * 60.0),
+                                                                rel=1e-15)
+    with pytest.raises(ValueError, match=r"permeability = 1\.2 must lie in \(0, 1\]"):
+        BoxCompartment(*box, permeability=1.2)

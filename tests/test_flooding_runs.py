@@ -157,7 +157,9 @@ def added_weight_heel(case, volumes, roll_guess):
                             (c.y_max_m, c.ceiling_above_keel_m),
                             (c.y_min_m, c.ceiling_above_keel_m)])
         length = c.x_max_m - c.x_min_m
-        rooms.append((PrismaticHull(length, section), volume / length, RHO * volume))
+        # a permeable room: its water stands where volume / permeability of the empty room would
+        rooms.append((PrismaticHull(length, section), volume / (length * c.permeability),
+                      RHO * volume))
 
     def moment(phi):
         # earth Y of the weights minus that of the buoyancy, keel origin
@@ -195,6 +197,32 @@ def test_box_flooding_final_heel_matches_the_added_weight_hydrostatics(box_flood
     assert level[0] == pytest.approx(0.0, abs=1e-4)
     assert pressure[0] == 0.0 and pressure[1] > 5e3
     assert pressure[1] == pytest.approx(RHO * G * (level[0] - level[1]), rel=1e-3)
+
+
+def test_a_permeable_wing_floods_to_the_sea_and_heels_the_ship_by_its_water(box_flooding,
+                                                                            tmp_path):
+    """box-flooding with the damaged wing 60 % permeable (cargo spread evenly): the wing still
+    floods to the sea level at its opening (communicating vessels: abs 1e-4 m, as the empty
+    wing), and the final heel is the added-weight heel of its water standing where volume / 0.6
+    of the empty wing would (the closed-form reference above with the permeability; rel 1 %,
+    as for the empty wing). Its water is 0.5 to 0.7 of the empty wing's (0.6 at the same
+    waterline; the lighter ship floats a little higher)."""
+    case = load_case("box-flooding")
+    text = case.to_toml()
+    assert text.index('name = "wing"') < text.index("permeability = 1.0")   # the first space
+    text = text.replace("permeability = 1.0", "permeability = 0.6", 1)
+    permeable = with_overrides(parse_case(text), run__duration_s=150.0)
+    assert permeable.compartments[0].permeability == 0.6
+    output = tmp_path / "permeable.h5"
+    assert run_scenario(permeable, output).history.status == "done"
+    v = read_archive(output)["variables"]
+    roll = v["roll"]["values"]
+    volumes = v["compartment_volume"]["values"][-1]
+    assert np.ptp(roll[-100:]) < 1e-5
+    assert v["compartment_level"]["values"][-1][0] == pytest.approx(0.0, abs=1e-4)
+    assert roll[-1] == pytest.approx(added_weight_heel(permeable, volumes, roll[-1]), rel=0.01)
+    empty_wing = box_flooding[2]["variables"]["compartment_volume"]["values"][-1][0]
+    assert 0.5 < volumes[0] / empty_wing < 0.7
 
 
 def test_box_flooding_balances_mass_in_calm_water(box_flooding):
@@ -267,6 +295,8 @@ def test_flooding_cases_round_trip(name):
     (("air_pipe = true", "air_pipe = 1"), "compartments[0].air_pipe = 1: must be true or false"),
     (("air_pipe = true", "air_pipe = true\nvent_m = 1.0"), "compartments[0].vent_m: unknown key"),
     (('shape = "trapezoidal"', 'shape = "oval"'), "openings[0].shape = 'oval'"),
+    (("permeability = 1.0", "permeability = 0.0"),
+     "compartments[0].permeability = 0: must lie in (0, 1]"),
     (("ceiling_above_keel_m = 4.5", "ceiling_above_keel_m = 6.0"),
      "compartments[0].ceiling_above_keel_m = 6 m"),
 ])

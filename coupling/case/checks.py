@@ -258,6 +258,12 @@ def _validate_flooding(case):
         if c.model not in COMPARTMENT_MODELS:
             raise CaseError(f"{where}.model = {c.model!r}: must be one of "
                             f"{', '.join(COMPARTMENT_MODELS)}")
+        _require(math.isfinite(c.permeability) and 0.0 < c.permeability <= 1.0,
+                 f"{where}.permeability", c.permeability, "",
+                 "must lie in (0, 1] (the fraction of the space water can fill)")
+        _require(c.permeability == 1.0 or c.model == "quasi-static", f"{where}.permeability",
+                 c.permeability, "", f"must be 1 for a {c.model} compartment (a permeable space "
+                 "is modelled quasi-static only)")
         if c.role not in COMPARTMENT_ROLES:
             raise CaseError(f"{where}.role = {c.role!r}: must be \"deck\" or \"hold\" (what "
                             "its water counts as in the outcomes; left out: a shallow-water "

@@ -189,11 +189,16 @@ class CompartmentCase:
     # What its water counts as in a damaged run's outcomes: "deck" (water on deck) or "hold";
     # "" (default): a shallow-water compartment is a deck, a quasi-static one a hold.
     role: str = ""
+    # The fraction of the space water can fill (0, 1]; 1 (default): an empty space. Cargo or
+    # structure spread evenly: volume and surface permeability alike (quasi-static only).
+    permeability: float = 1.0
 
     @property
     def initial_volume_m3(self):
-        """The water in the compartment at the start (at rest, upright), m3."""
-        return self.fill_depth_m * (self.x_max_m - self.x_min_m) * (self.y_max_m - self.y_min_m)
+        """The water in the compartment at the start (at rest, upright), m3: its permeable part
+        of the box below the fill depth."""
+        return (self.fill_depth_m * (self.x_max_m - self.x_min_m) * (self.y_max_m - self.y_min_m)
+                * self.permeability)
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,11 @@ class CompartmentError(ValueError):
 @dataclass
 class BoxCompartment:
     """A box compartment (lengths in m, ship axes relative to the reference point O).
-    ``air_pipe``: vents to the atmosphere whatever its water does; ``initial_volume`` m3."""
+    ``air_pipe``: vents to the atmosphere whatever its water does; ``initial_volume`` m3.
+    ``permeability`` (0, 1]: the fraction of the box that water (and air) can fill, the rest
+    impermeable matter spread evenly - so a volume V of water stands where V / permeability
+    of the empty box would, its centroid that of the box below that level, and the capacity is
+    permeability times the box (volume and surface permeability alike; quasi-static only)."""
     name: str
     x_min: float
     x_max: float
@@ -48,10 +52,14 @@ class BoxCompartment:
     ceiling: float
     air_pipe: bool = False
     initial_volume: float = 0.0
+    permeability: float = 1.0
     _section: tuple = field(init=False, repr=False, compare=False)        # (y, z) corners
     _last_level: tuple = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        if not (math.isfinite(self.permeability) and 0.0 < self.permeability <= 1.0):
+            raise CompartmentError(f"compartment {self.name!r}: permeability = "
+                                   f"{self.permeability!r} must lie in (0, 1]")
         for low, high in (("x_min", "x_max"), ("y_min", "y_max"), ("floor", "ceiling")):
             a, b = getattr(self, low), getattr(self, high)
             if not (math.isfinite(a) and math.isfinite(b) and b > a):
@@ -79,8 +87,8 @@ class BoxCompartment:
 
     @property
     def capacity(self):
-        """Volume of the box (m3)."""
-        return self.length * self.breadth * self.height
+        """Volume of water the box holds when full (m3): its permeable part."""
+        return self.permeability * (self.length * self.breadth * self.height)
 
     @property
     def plan_area(self):
@@ -107,6 +115,7 @@ class BoxCompartment:
         key = (volume, roll, trim)
         if self._last_level is not None and self._last_level[0] == key:
             return self._last_level[1]
+        volume = volume / self.permeability       # the part of the empty box the water fills
         if trim != 0.0:
             value = box_level(volume, *self._box(), roll, trim)
             self._last_level = (key, value)
@@ -114,7 +123,7 @@ class BoxCompartment:
         heights = self.corner_heights(roll)
         low, high = float(heights.min()), float(heights.max())
         area = volume / self.length
-        section = self.breadth * self.height
+        section = self.breadth * self.height       # of the empty box, as the area above
         if area <= 0.0:
             value = low
         elif area >= section:
@@ -156,7 +165,7 @@ class BoxCompartment:
 
     def depth_upright(self, volume):
         """Depth (m) of ``volume`` upright."""
-        return volume / self.plan_area
+        return volume / (self.permeability * self.plan_area)
 
 
 @dataclass
@@ -197,6 +206,11 @@ class SweCompartment(BoxCompartment):
 
     def __post_init__(self):
         super().__post_init__()
+        if self.permeability != 1.0:
+            raise CompartmentError(f"compartment {self.name!r}: permeability = "
+                                   f"{self.permeability!r}: a shallow-water compartment is "
+                                   "empty space (permeability 1); a permeable one is "
+                                   "quasi-static only")
         self._check_grid()
         self._check_scheme()
         self.water = self._new_water()

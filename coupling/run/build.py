@@ -80,7 +80,7 @@ def flooding_of(case, reference_z, sea=None):
             compartments.append(DeckCompartment(*box, cells=c.cells, cells_x=c.cells_x,
                                                 jet=c.jet_inflow, scheme=c.scheme))
         else:
-            compartments.append(BoxCompartment(*box))
+            compartments.append(BoxCompartment(*box, permeability=c.permeability))
     openings = [Opening(o.name, SEA if o.first == SEA_NAME else index[o.first], index[o.second],
                         opening_shape(o),
                         o.plane, (o.center_x_m, o.center_y_m,

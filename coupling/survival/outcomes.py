@@ -66,7 +66,7 @@ class FloodRecord:
     """The flooding state at every archive row of a run."""
     names: tuple                     # compartment names
     deck: tuple                      # True for a deck (its water is water on deck)
-    plan_area: tuple                 # m2
+    plan_area: tuple                 # m2, the water's surface: permeability x plan area
     time: list = field(default_factory=list)
     roll: list = field(default_factory=list)
     volume: list = field(default_factory=list)
