@@ -19,6 +19,7 @@ from coupling.results.archive import read_archive
 from coupling.case import load_case, parse_case, with_overrides
 from coupling.app.cli import main
 from coupling.run.scenario import run_scenario
+from coupling.views.plotting import archive_figure, plt
 from ship import PrismaticHull
 
 from test_flooding_swe import toml_of
@@ -223,6 +224,24 @@ def test_a_permeable_wing_floods_to_the_sea_and_heels_the_ship_by_its_water(box_
     assert roll[-1] == pytest.approx(added_weight_heel(permeable, volumes, roll[-1]), rel=0.01)
     empty_wing = box_flooding[2]["variables"]["compartment_volume"]["values"][-1][0]
     assert 0.5 < volumes[0] / empty_wing < 0.7
+
+
+def test_the_flooding_plot_gives_each_compartments_water_in_tonnes(tmp_path):
+    """The plot's second panel: each compartment's water in tonnes of sea water, its volume
+    times 1.025 t/m3 (exact arithmetic on the archived volumes: rtol 1e-15)."""
+    path = tmp_path / "box.h5"
+    run_scenario(with_overrides(load_case("box-flooding"), run__duration_s=10.0), path)
+    volumes = read_archive(path)["variables"]["compartment_volume"]["values"]
+    figure = archive_figure(path)
+    try:
+        lines = figure.axes[1].get_lines()
+        assert [line.get_label() for line in lines] == ["wing", "store"]
+        for k, line in enumerate(lines):
+            np.testing.assert_allclose(line.get_ydata(), volumes[:, k] * 1025.0 * 1e-3,
+                                       rtol=1e-15)
+        assert figure.axes[1].get_ylabel().startswith("water in the\ncompartment (t")
+    finally:
+        plt.close(figure)
 
 
 def test_box_flooding_balances_mass_in_calm_water(box_flooding):

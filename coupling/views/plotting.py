@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
+from ship.constants import RHO_SEA  # noqa: E402
 from ship.statistics import record_statistics  # noqa: E402
 
 from coupling.case import CaseError, parse_case  # noqa: E402
@@ -183,11 +184,12 @@ FLOODING = "compartment_volume"
 
 
 def _flooding(variables):
-    """Flooding run: compartment levels (and the sea's calm level), opening flows, air pressure
-    and heel and trim against time."""
+    """Flooding run: compartment levels (and the sea's calm level), the water in each
+    compartment in tonnes (sea water), opening flows, air pressure and heel and trim against
+    time."""
     t = _values(variables, "time")
     names = [str(n) for n in variables["compartment"]["values"]]
-    panels = 4 if "opening_flow" in variables else 3
+    panels = 5 if "opening_flow" in variables else 4
     surface = variables.get(COMPARTMENT_SURFACE, variables.get(COMPARTMENT_DEPTH))
     if surface is None or np.asarray(surface["values"]).shape[0] == 0:
         figure, axes = plt.subplots(panels, 1, figsize=(8, 2.3 * panels + 0.5), sharex=True)
@@ -208,7 +210,11 @@ def _flooding(variables):
     axes[0].axhline(0.0, color="0.5", lw=0.8, ls="--", label="calm sea")
     axes[0].set_ylabel("water level above\ncalm water (m)")
     axes[0].legend(loc="best", fontsize=8)
-    row = 1
+    for k, name in enumerate(names):
+        axes[1].plot(t, volumes[:, k] * RHO_SEA * 1e-3, lw=1.2, label=name)
+    axes[1].set_ylabel(f"water in the\ncompartment (t,\nrho {RHO_SEA:g} kg/m3)")
+    axes[1].legend(loc="best", fontsize=8)
+    row = 2
     if "opening_flow" in variables:
         flows = _values(variables, "opening_flow")
         for j, name in enumerate(str(n) for n in variables["opening"]["values"]):
