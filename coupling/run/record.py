@@ -3,6 +3,8 @@ statistics, snapshots of the water, the flooding graph per compartment and openi
 archive opened for a case."""
 import logging
 
+import numpy as np
+
 from sloshing import Glimm1D, Glimm2D
 
 from coupling.results.archive import (ArchiveWriter, Axis, Labels, Snapshots, TIME_DIMENSION,
@@ -91,6 +93,13 @@ FLOODING_VARIABLES = {
     "opening_volume": Variable("m3", "volume passed through the opening since the start, + "
                                      "into the ship or towards the second compartment named",
                                axis="opening"),
+    "opening_inside_level": Variable("m", "earth height above the calm waterline of the "
+                                          "second compartment's water at the opening (the "
+                                          "surface over the cells it feeds for shallow water, "
+                                          "else the plane; its lowest point when empty): at a "
+                                          "damage onto a deck, the elevation of the water on "
+                                          "deck above the still sea (the SEM quantity)",
+                                     axis="opening"),
     "trim": Variable("rad", "quasi-static trim of the ship from the flood water's longitudinal "
                             "moment, + bow down (0 for a ship held fixed)"),
 }
@@ -186,7 +195,8 @@ def _compartment_snapshot_layout(c):
 
 def _flooding_record(graph, t, pose):
     """The flooding variables of one archive row (earth heights above the calm waterline)."""
-    levels = graph.levels(graph.volume, pose.roll, pose.trim) + pose.height
+    planes = graph.levels(graph.volume, pose.roll, pose.trim)
+    levels = planes + pose.height
     row = dict(compartment_volume=graph.volume.copy(), compartment_level=levels,
                air_pressure=graph.air_pressure(), trim=pose.trim)
     if graph.openings:
@@ -195,5 +205,8 @@ def _flooding_record(graph, t, pose):
         # step's mean flow does not.
         flow = graph.mean_flow if graph.mean_flow is not None else graph.flows(t, graph.volume,
                                                                               pose)
-        row.update(opening_flow=flow, opening_volume=graph.passed.copy())
+        row.update(opening_flow=flow, opening_volume=graph.passed.copy(),
+                   opening_inside_level=np.array([
+                       graph.side_level(j, opening.side_b, planes, pose.roll, None, pose.trim)
+                       + pose.height for j, opening in enumerate(graph.openings)]))
     return row
