@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from coupling.app.cli import main
-from coupling.case import load_case, with_overrides
+from coupling.case import load_case, parse_case, with_overrides
 from coupling.results.archive import read_archive
 from coupling.run.scenario import run_scenario
 from coupling.run.survival import peak_period, realisation_case
@@ -51,14 +51,23 @@ def test_msc141_sweeps_with_tp_4_sqrt_hs_heeled_towards_the_damage(tmp_path, cap
     path = tmp_path / "roro-s2.toml"
     path.write_text(case.to_toml())
     output = tmp_path / "msc.h5"
-    assert main(["survival", str(path), "--hs", "2,4", "--seeds", "1", "--duration", "22",
-                 "--msc141", "--workers", "1", "-o", str(output)]) == 0
-    assert "Tp = 4 sqrt(Hs) (MSC.141(76))" in capsys.readouterr().out
+    settle = 3.0 * case.ship.roll_period_s              # 42.3 s: later than the case's 20 s
+    assert settle > 40.0
+    assert main(["survival", str(path), "--hs", "2,4", "--seeds", "1", "--duration",
+                 f"{settle + 2.0:g}", "--msc141", "--workers", "1", "-o", str(output)]) == 0
+    text = capsys.readouterr().out
+    assert "Tp = 4 sqrt(Hs) (MSC.141(76))" in text and f"the damage at {settle:g} s" in text
     data = read_archive(output)
     np.testing.assert_allclose(data["variables"]["peak_period_s"]["values"],
                                [4.0 * math.sqrt(2.0), 8.0], rtol=1e-14)
-    resolved = data["attributes"]["case"]
-    assert 'period_rule = "msc141"' in resolved and "initial_roll_deg = 1.0" in resolved
+    resolved = parse_case(data["attributes"]["case"])
+    assert resolved.waves.period_rule == "msc141" and resolved.run.initial_roll_deg == 1.0
+    # every opening moved by the same shift: the first opens three roll periods in
+    original = [o.opens_at_s for o in case.openings]
+    shifted = [o.opens_at_s for o in resolved.openings]
+    assert min(shifted) == pytest.approx(settle, rel=1e-15)
+    np.testing.assert_allclose(np.subtract(shifted, original), settle - min(original),
+                               rtol=1e-14)
 
 
 @pytest.mark.parametrize("arguments, message", [

@@ -16,8 +16,7 @@ from sloshing import SloshingError
 from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
 from coupling.results.archive import ArchiveError
-from coupling.case import (CaseError, builtin_cases, damage_heel_sign, damage_time, load_case,
-                           with_overrides)
+from coupling.case import CaseError, builtin_cases, damage_time, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
 from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
@@ -127,8 +126,9 @@ def _parser():
                                "at full scale)")
     survival.add_argument("--msc141", action="store_true",
                           help="the IMO MSC.141(76) model-test protocol: Tp = 4 sqrt(Hs) at every "
-                               "height and the ship heeled 1 deg towards the damage at the start "
-                               "(runs of 30 min after the damage: give --duration)")
+                               "height, the ship heeled 1 deg towards the damage at the start, "
+                               "and the damage no sooner than three intact roll periods in "
+                               "(runs of 30 min after it: give --duration)")
     survival.add_argument("--period-rule", choices=("fixed", "msc141", "stockholm"),
                           default=None,
                           help="how the period follows Hs: the case's peak period at every "
@@ -552,7 +552,7 @@ def _rao(args):
 
 
 def _survival(args):
-    from coupling.run.survival import run_survival
+    from coupling.run.survival import msc141_case, run_survival
     from coupling.survival.statistics import critical_height
     from coupling.survival.summary import summarise, summary_table
     heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
@@ -568,8 +568,7 @@ def _survival(args):
         if args.period_rule not in (None, "msc141"):
             raise InputError(f"--period-rule = {args.period_rule}: --msc141 takes Tp = 4 "
                              "sqrt(Hs); give one or the other")
-        case = with_overrides(case, waves__period_rule="msc141",
-                              run__initial_roll_deg=float(damage_heel_sign(case)))
+        case = msc141_case(case)
     elif args.period_rule is not None:
         case = with_overrides(case, waves__period_rule=args.period_rule)
     if case.waves.kind != "jonswap":
@@ -594,8 +593,8 @@ def _survival(args):
     heel = (f", started heeled {case.run.initial_roll_deg:+g} deg"
             if case.run.initial_roll_deg else "")
     print(f"{case.name}: survivability in JONSWAP beam seas ({periods}, gamma "
-          f"{case.waves.gamma:g}){heel}, {len(rows)} realisations of {args.duration:g} s "
-          f"({wall:.0f} s wall)")
+          f"{case.waves.gamma:g}){heel}, {len(rows)} realisations of {args.duration:g} s, the "
+          f"damage at {damage_time(case):g} s ({wall:.0f} s wall)")
     print("\n".join(summary_table(summarise(rows))))
     print("  deck water: the asymptotic mean height of water on deck (all realisations; a "
           "capsized one's up to its capsize); t capsize: mean time from the damage to the "

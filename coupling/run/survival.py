@@ -17,6 +17,7 @@ Hs_crit and the Kaplan-Meier curves (``coupling.survival.statistics.survival_att
 survivors censored at their exposure, the run duration less the damage time.
 """
 import math
+from dataclasses import replace
 from functools import partial
 
 from ship.constants import RHO_SEA
@@ -24,8 +25,8 @@ from ship.roll import weather_criterion_roll_period
 from ship.waves import jonswap_peak_period
 from sloshing import SloshingError
 
-from coupling.case import (CaseError, case_hull, damage_time, own_mass_and_kg, parse_case,
-                           with_overrides)
+from coupling.case import (CaseError, case_hull, damage_heel_sign, damage_time, own_mass_and_kg,
+                           parse_case, with_overrides)
 from coupling.results.archive import Variable
 from coupling.survival.outcomes import OUTCOME_ATTRIBUTES
 from coupling.survival.statistics import survival_attributes
@@ -77,6 +78,29 @@ def case_at_kg(case, kg):
     period = weather_criterion_roll_period(case.ship.length_m, case.ship.breadth_m,
                                            upright["draft"], upright["GM"])
     return with_overrides(case, ship__roll_period_s=period, ship__coefficient_period_s=period)
+
+
+# The intact ship settles in the sea for this many of its natural roll periods before the damage
+# opens under the MSC.141(76) protocol (the protocol asks for the transient to be over and
+# names no number: three periods, an assumption; de Kat's and the seed's decays lose most of
+# their start-up swing within them).
+MSC141_SETTLE_ROLL_PERIODS = 3.0
+
+
+def msc141_case(case):
+    """``case`` under the MSC.141(76) model-test protocol: Tp = 4 sqrt(Hs) at every height
+    (``waves.period_rule``), 1 deg of heel towards the damage at the start (the built-in ships
+    float upright before it), and every opening time moved later, all by one shift, so that
+    the first opens no sooner than ``MSC141_SETTLE_ROLL_PERIODS`` intact roll periods after the
+    start (a case without ``ship.roll_period_s`` keeps its times). Its 30 minutes after the
+    damage are the sweep's duration."""
+    settle = MSC141_SETTLE_ROLL_PERIODS * case.ship.roll_period_s
+    shift = max(settle - damage_time(case), 0.0) if math.isfinite(settle) else 0.0
+    if shift > 0.0:
+        case = replace(case, openings=tuple(replace(o, opens_at_s=o.opens_at_s + shift)
+                                            for o in case.openings))
+    return with_overrides(case, waves__period_rule="msc141",
+                          run__initial_roll_deg=float(damage_heel_sign(case)))
 
 
 def peak_period(waves, significant_height):
