@@ -7,8 +7,11 @@ References:
 * synthetic samples drawn from a known logistic (Hs_crit 3.0 m, slope 2.5 1/m, heights 1 to 5 m
   by 0.5 m, 10 runs each: a sweep's usual size): the 95 % profile-likelihood interval must hold
   the true Hs_crit in 95 % of the samples. Over 120 seeded samples the count is binomial
-  (sd 2.4 samples): 103 to 120 accepted (about -3 sd to all; a Wald-like interval too narrow
-  by a third would cover ~82 %, below the bound);
+  (114 expected, sd 2.4): 107 to 119 accepted (-3 sd to +2 sd; 110 measured; a Wald-like
+  interval too narrow by a third would cover ~82 %, an interval far too wide all 120);
+* no trend: at a constant 40 % capsize rate the fit must not beat a constant rate by the
+  likelihood-ratio test but by chance (5 %): at most 3 of 20 seeded samples (binomial: a
+  1.6 % chance of more);
 * Kaplan-Meier against the product-limit formula by hand (a small censored sample, exact),
   and against the closed form S(t) = exp(-t / 600 s) of exponential times censored at 900 s
   (400 runs: within 3.5 Greenwood standard errors at every tested time).
@@ -58,7 +61,24 @@ def test_the_interval_holds_the_true_height_95_percent_of_the_time():
         fit = critical_height(sample(1000 + seed))
         assert fit.estimable
         covered += fit.low <= TRUE_CRITICAL <= fit.high
-    assert 103 <= covered <= 120
+    assert 107 <= covered <= 119
+
+
+def test_no_trend_or_a_falling_one_gives_no_critical_height():
+    flat = 0
+    for seed in range(20):
+        rng = np.random.default_rng(500 + seed)
+        rows = [dict(significant_height_m=float(h), capsized=int(c), status="done")
+                for h, c in zip(HEIGHTS, rng.random(HEIGHTS.size) < 0.4)]
+        flat += critical_height(rows).estimable
+    assert flat <= 3
+    # capsizes fall with Hs (8, 6, 4, 2 of 10): no critical height, and why
+    falling = [dict(significant_height_m=h, capsized=int(i < n), status="done")
+               for h, n in ((1.0, 8), (2.0, 6), (3.0, 4), (4.0, 2)) for i in range(10)]
+    fit = critical_height(falling)
+    assert not fit.estimable and "does not rise with Hs" in fit.reason
+    one = [dict(significant_height_m=2.0, capsized=i % 2, status="done") for i in range(6)]
+    assert critical_height(one).reason == "one height only: no trend with Hs to fit"
 
 
 def test_separated_outcomes_give_bounds_not_a_number():
@@ -102,12 +122,24 @@ def test_kaplan_meier_of_exponential_times_is_the_closed_form():
     assert curve.at(0.0) == 1.0
 
 
-def test_a_likelihood_peaking_outside_the_sampled_heights_is_no_estimate():
-    """Capsizes at every height but one survivor in the middle: the fitted centre runs off
-    below the lowest height sampled (there, Hs < 1 m, nothing was run), so no Hs_crit."""
+def test_a_height_of_failed_runs_has_no_curve_and_an_early_capsize_counts_at_the_damage():
+    rows = [dict(significant_height_m=1.0, capsized=0, status="failed: solver",
+                 time_to_capsize_s=math.nan),
+            dict(significant_height_m=2.0, capsized=1, status="capsized at t = 15 s",
+                 time_to_capsize_s=-5.0),
+            dict(significant_height_m=2.0, capsized=0, status="done", time_to_capsize_s=math.nan)]
+    (curve,) = survival_curves(rows, 100.0)
+    assert curve.significant_height == 2.0
+    np.testing.assert_array_equal(curve.times, [0.0])
+    assert curve.at(0.0) == 0.5 and curve.at(-1.0) == 1.0
+
+
+def test_capsizes_at_every_height_with_one_survivor_give_no_estimate():
+    """Capsizes at every height but one survivor in the middle: no rise with Hs to fit (the
+    fit's best centre would run off below the lowest height sampled)."""
     outcomes = {1.0: (1, 1, 1), 2.0: (1, 1, 0), 3.0: (1, 1, 1), 4.0: (1, 1, 1)}
     rows = [dict(significant_height_m=h, capsized=c, status="done")
             for h, cs in outcomes.items() for c in cs]
     fit = critical_height(rows)
-    assert not fit.estimable and "below the sampled heights" in fit.reason
+    assert not fit.estimable and "does not rise with Hs" in fit.reason
     assert "at no height did all survive" in fit.describe()

@@ -462,9 +462,13 @@ def _run_scenario(args):
 
 def outcome_lines(o):
     """Summary lines of a flooding run's outcomes (coupling.survival.outcomes)."""
-    fate = (f"CAPSIZED at t = {o['capsize_time_s']:.1f} s, {o['time_to_capsize_s']:.1f} s after "
-            f"the damage (t = {o['damage_time_s']:g} s); water on deck over the last 60 s "
-            f"before: mean height {o['deck_water_height_before_capsize_m']:.3f} m"
+    side = {1: "to starboard", -1: "to port"}.get(o["capsize_heel_sign"], "")
+    towards = ("" if math.isnan(o["capsize_towards_damage"]) else
+               ", towards the damage" if o["capsize_towards_damage"] else ", away from the damage")
+    fate = (f"CAPSIZED {side}{towards} ({o['capsize_rule']}) at t = {o['capsize_time_s']:.1f} s, "
+            f"{o['time_to_capsize_s']:.1f} s after the damage (t = {o['damage_time_s']:g} s); "
+            f"water on deck over the last 60 s before: mean height "
+            f"{o['deck_water_height_before_capsize_m']:.3f} m"
             if o["capsized"] else f"survived (damage at t = {o['damage_time_s']:g} s)")
     return [f"  outcome: {fate}",
             f"    over {o['outcome_window_start_s']:.0f}-{o['outcome_window_end_s']:.0f} s: "

@@ -137,6 +137,9 @@ def _validate(case):
              "deg", "must be nonzero and at most 60")
     _require(abs(case.run.initial_roll_deg) <= 60.0, "run.initial_roll_deg",
              case.run.initial_roll_deg, "deg", "must lie in [-60, 60]")
+    _require(case.run.initial_roll_deg == 0.0 or case.flooding.ship_motion != "fixed",
+             "run.initial_roll_deg", case.run.initial_roll_deg, "deg",
+             "must be 0 for a ship held fixed (flooding.ship_motion = \"fixed\")")
     for title in ("decay", "run"):
         interval = getattr(case, title).snapshot_every_s
         _require(interval >= 0.0, f"{title}.snapshot_every_s", interval, "s", "must be >= 0")

@@ -94,6 +94,11 @@ class BoxCompartment:
     def plan_area(self):
         return self.length * self.breadth
 
+    @property
+    def surface_area(self):
+        """Area of the water's free surface at rest (m2): the permeable part of the plan."""
+        return self.permeability * self.plan_area
+
     def corner_heights(self, roll):
         """Earth heights (relative to O) of the section's four corners at ``roll``."""
         y, z = self._section

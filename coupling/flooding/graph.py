@@ -236,10 +236,10 @@ class FloodingGraph:
     def _held_step(self, j, k):
         """h_max of opening j at the shallow-water compartment k (``swe_substeps``)."""
         opening = self.openings[j]
-        area = self.compartments[k].plan_area
+        area = self.compartments[k].surface_area
         other = opening.side_b if opening.side_a == k else opening.side_a
         if other != SEA:                           # two finite areas in series
-            area = 1.0 / (1.0 / area + 1.0 / self.compartments[other].plan_area)
+            area = 1.0 / (1.0 / area + 1.0 / self.compartments[other].surface_area)
         return (math.sqrt(self.chatter_tolerance) * area
                 / (opening.largest_cd * opening.shape.area * math.sqrt(2.0 * self.g)))
 

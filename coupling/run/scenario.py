@@ -127,8 +127,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
             graph = flood.graph
             record = FloodRecord(tuple(c.name for c in graph.compartments),
                                  tuple(is_deck(c) for c in case.compartments),
-                                 tuple(c.permeability * c.plan_area
-                                       for c in graph.compartments))
+                                 tuple(c.surface_area for c in graph.compartments))
             criterion = CapsizeCriterion() if watch_capsize else None
 
         def on_record(t, s, loads, volume, energy):

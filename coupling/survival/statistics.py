@@ -9,7 +9,9 @@ height and the survival curves.
   when the sample is small or the curve steep, where a symmetric (Wald) interval does not.
   When the outcomes separate completely (every run below some height survives and every run
   above it capsizes) or all agree, the maximum-likelihood slope is infinite or zero and no
-  Hs_crit is estimable; the result says so and gives what the data bound: the highest height
+  Hs_crit is estimable; nor when capsize does not rise with Hs beyond chance (the fit must
+  beat a constant capsize rate by the likelihood-ratio test at the same confidence), or only
+  one height was run. The result says so and gives what the data bound: the highest height
   at which all survived and the lowest at which all capsized.
 * **Kaplan-Meier survival curves** (``survival_curve``): per height, the product-limit estimate
   S(t) of surviving beyond t after the damage, with a survivor's time censored at its exposure
@@ -115,6 +117,9 @@ def critical_height(rows, confidence=CONFIDENCE):
                   "every run survived" if k == 0 else "every run capsized")
         return CriticalHeight(False, math.nan, math.nan, math.nan, math.nan, reason=reason,
                               **common)
+    if np.unique(heights).size < 2:
+        return CriticalHeight(False, math.nan, math.nan, math.nan, math.nan,
+                              reason="one height only: no trend with Hs to fit", **common)
     if heights[~capsized].max() <= heights[capsized].min():
         # no survivor above a capsize: the likelihood grows without end with the slope
         return CriticalHeight(False, math.nan, math.nan, math.nan, math.inf,
@@ -134,6 +139,17 @@ def critical_height(rows, confidence=CONFIDENCE):
     grid = np.linspace(max(lower - span, 0.0), upper + span, 161)
     values = np.array([profile(c) for c in grid])
     best = int(np.argmax(values))
+    drop = 0.5 * float(chi2.ppf(confidence, 1))
+    # Capsize must rise with Hs for a critical height to mean anything: the fit has to beat a
+    # constant capsize rate by the likelihood-ratio test at the same confidence (the slope is
+    # held >= 0, so a flat or falling trend ends at a slope near 0 and fails it).
+    rate = k / n
+    ratio = 2.0 * (float(values[best]) - (k * math.log(rate) + (n - k) * math.log(1.0 - rate)))
+    if ratio < 2.0 * drop:
+        return CriticalHeight(False, math.nan, math.nan, math.nan, math.nan,
+                              reason=f"capsize does not rise with Hs beyond chance (likelihood "
+                                     f"ratio {ratio:.2f} against a constant rate, below "
+                                     f"{2.0 * drop:.2f})", **common)
     if best in (0, grid.size - 1):
         side = "below" if best == 0 else "above"
         return CriticalHeight(False, math.nan, math.nan, math.nan, math.nan,
@@ -145,7 +161,7 @@ def critical_height(rows, confidence=CONFIDENCE):
                              method="bounded", options={"xatol": 1e-9})
     centre, peak = float(result.x), -float(result.fun)
     slope = _best_slope(heights, capsized, centre)[1]
-    drop = 0.5 * float(chi2.ppf(confidence, 1))
+
 
     def below(c):
         return profile(c) - (peak - drop)
@@ -204,15 +220,19 @@ def kaplan_meier(event_times, event_observed):
 
 def survival_curves(rows, exposure):
     """Per significant height (increasing), the ``SurvivalCurve`` of the rows: a capsized run's
-    event at its time to capsize (s after the damage), a survivor censored at ``exposure`` (s:
-    the run duration less the damage time); failed runs left out."""
+    event at its time to capsize (s after the damage; one before the damage at 0 s), a survivor
+    censored at ``exposure`` (s: the run duration less the damage time); failed runs left out,
+    and a height whose runs all failed has no curve."""
     heights = sorted({round(float(r["significant_height_m"]), 9) for r in rows})
     curves = []
     for h in heights:
         ran = [r for r in rows if round(float(r["significant_height_m"]), 9) == h
                and not str(r["status"]).startswith("failed")]
+        if not ran:
+            continue                   # every run failed: no curve, not one of survivors
         capsized = [bool(int(r["capsized"])) for r in ran]
-        times = [float(r["time_to_capsize_s"]) if c else float(exposure)
+        # a capsize before the damage (the intact ship in that sea) counts at the damage, 0 s
+        times = [max(float(r["time_to_capsize_s"]), 0.0) if c else float(exposure)
                  for r, c in zip(ran, capsized)]
         t, s, se, at_risk, events = kaplan_meier(times, capsized)
         curves.append(SurvivalCurve(h, t, s, se, at_risk, events, len(ran), float(exposure)))

@@ -489,8 +489,12 @@ def _survival(variables, attributes):
                      label=f"logistic fit, Hs_crit {fit.height:.2f} m")
         low = fit.low if np.isfinite(fit.low) else x.min()
         high = fit.high if np.isfinite(fit.high) else x.max()
+        open_ends = [side for side, end in (("below", fit.low), ("above", fit.high))
+                     if not np.isfinite(end)]
         axes[1].axvspan(low, high, color="0.5", alpha=0.15,
-                        label=f"Hs_crit {100 * fit.confidence:.0f} % interval (profile)")
+                        label=f"Hs_crit {100 * fit.confidence:.0f} % interval (profile"
+                              + (f"; open {' and '.join(open_ends)}" if open_ends else "")
+                              + ")")
     axes[1].set_ylim(-0.02, 1.02)
     axes[1].set_ylabel("capsize probability (-)")
     axes[1].set_xlabel("significant wave height Hs (m)")
