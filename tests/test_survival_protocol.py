@@ -79,13 +79,17 @@ def test_bad_protocol_options_are_one_line_and_exit_code_2(arguments, message, c
     assert len(lines) == 1 and message in lines[0], lines
 
 
-@pytest.mark.parametrize("old, new, message", [
-    ('period_rule = "fixed"', 'period_rule = "tz"', "waves.period_rule = 'tz': must be one of"),
-    ("initial_roll_deg = 0.0", "initial_roll_deg = 90.0",
+@pytest.mark.parametrize("name, old, new, message", [
+    ("roro-s2", 'period_rule = "fixed"', 'period_rule = "tz"',
+     "waves.period_rule = 'tz': must be one of"),
+    ("roro-s2", "initial_roll_deg = 0.0", "initial_roll_deg = 90.0",
      "run.initial_roll_deg = 90 deg: must lie in [-60, 60]"),
+    ("bucket-drain", "initial_roll_deg = 0.0", "initial_roll_deg = 1.0",
+     "run.initial_roll_deg = 1 deg: must be 0 for a ship held fixed"),
 ])
-def test_bad_protocol_keys_are_one_line_and_exit_code_2(old, new, message, tmp_path, capsys):
-    text = load_case("roro-s2").to_toml()
+def test_bad_protocol_keys_are_one_line_and_exit_code_2(name, old, new, message, tmp_path,
+                                                        capsys):
+    text = load_case(name).to_toml()
     assert text.count(old) == 1
     path = tmp_path / "bad.toml"
     path.write_text(text.replace(old, new))
