@@ -310,17 +310,23 @@ class Opening:
         for name in ("plane", "cd", "opens_at", "cd_inflow_dry", "cd_outflow_dry"):
             check_argument(name, getattr(self, name))
 
+    @cached_property
+    def one_side_cd(self):
+        """(Cd where only side a's water reaches it, Cd where only side b's does), or None
+        when both are ``cd`` (the plain orifice law, without the piece-by-piece choice)."""
+        pair = tuple(self.cd if c is None else c for c in (self.cd_inflow_dry,
+                                                            self.cd_outflow_dry))
+        return None if pair == (self.cd, self.cd) else pair
+
     @property
     def situational(self):
         """Whether a coefficient differs with which side is wet."""
-        return self.cd_inflow_dry not in (None, self.cd) or \
-            self.cd_outflow_dry not in (None, self.cd)
+        return self.one_side_cd is not None
 
     @property
     def largest_cd(self):
         """The largest of its coefficients (the step limits of held flows take it)."""
-        return max(c for c in (self.cd, self.cd_inflow_dry, self.cd_outflow_dry)
-                   if c is not None)
+        return max((self.cd, *(self.one_side_cd or ())))
 
     def is_open(self, t):
         return t >= self.opens_at
@@ -340,26 +346,24 @@ class Opening:
     def flow_cd(self, forward, downstream_wet):
         """The coefficient of a flow from side a to b (``forward``) or back, into water
         (``downstream_wet``) or onto a dry side."""
-        if downstream_wet:
+        if downstream_wet or self.one_side_cd is None:
             return self.cd
-        one_side = self.cd_inflow_dry if forward else self.cd_outflow_dry
-        return self.cd if one_side is None else one_side
+        return self.one_side_cd[0 if forward else 1]
 
     def bottom(self, roll, trim=0.0):
         """Earth height of the opening's lowest point relative to the reference point (m)."""
-        eta0, gradient = self.height(roll, trim)
-        slope = math.hypot(*gradient)
-        if slope == 0.0:
-            return eta0
-        return eta0 + slope * float(self.shape.breakpoints(np.asarray(gradient) / slope)[0])
+        return self._extreme(roll, trim, 0)
 
     def top(self, roll, trim=0.0):
         """Earth height of the opening's highest point relative to the reference point (m)."""
+        return self._extreme(roll, trim, -1)
+
+    def _extreme(self, roll, trim, end):
         eta0, gradient = self.height(roll, trim)
         slope = math.hypot(*gradient)
         if slope == 0.0:
             return eta0
-        return eta0 + slope * float(self.shape.breakpoints(np.asarray(gradient) / slope)[-1])
+        return eta0 + slope * float(self.shape.breakpoints(np.asarray(gradient) / slope)[end])
 
     def earth_y(self, roll):
         """Earth Y offset of the centre from the reference point (m)."""
@@ -369,12 +373,8 @@ class Opening:
     def flow(self, roll, level_a, pressure_a, level_b, pressure_b, rho=RHO_SEA, g=GRAVITY,
              trim=0.0):
         eta0, gradient = self.height(roll, trim)
-        one_side = None
-        if self.situational:
-            one_side = tuple(self.cd if c is None else c
-                             for c in (self.cd_inflow_dry, self.cd_outflow_dry))
         return hydraulic_flow(self.shape, eta0, gradient, level_a, pressure_a, level_b,
-                              pressure_b, self.cd, rho, g, one_side)
+                              pressure_b, self.cd, rho, g, self.one_side_cd)
 
     def points(self):
         """The shape's outline (the circle as 64 points) in ship axes (n, 3): for boundary

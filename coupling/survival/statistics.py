@@ -28,7 +28,7 @@ from scipy.optimize import brentq, minimize_scalar
 from scipy.special import expit, log_expit
 from scipy.stats import chi2
 
-from coupling.survival.summary import CONFIDENCE
+from coupling.survival.summary import CONFIDENCE, per_height, ran
 
 # The slope bracket of the profile (1/m): beyond 1e3 per metre the curve is a step to within a
 # millimetre of Hs, which a sweep's spacing (0.25-0.5 m) cannot resolve.
@@ -94,9 +94,9 @@ def _best_slope(heights, capsized, centre):
 
 
 def _usable(rows):
-    ran = [r for r in rows if not str(r["status"]).startswith("failed")]
-    heights = np.array([float(r["significant_height_m"]) for r in ran])
-    capsized = np.array([bool(int(r["capsized"])) for r in ran])
+    done = ran(rows)
+    heights = np.array([float(r["significant_height_m"]) for r in done])
+    capsized = np.array([bool(int(r["capsized"])) for r in done])
     return heights, capsized
 
 
@@ -162,7 +162,6 @@ def critical_height(rows, confidence=CONFIDENCE):
     centre, peak = float(result.x), -float(result.fun)
     slope = _best_slope(heights, capsized, centre)[1]
 
-
     def below(c):
         return profile(c) - (peak - drop)
 
@@ -196,8 +195,15 @@ class SurvivalCurve:
 
     def at(self, t):
         """S(t) (the step function, right-continuous) at the times ``t`` (s)."""
+        return self._step(self.survival, 1.0, t)
+
+    def error_at(self, t):
+        """Greenwood's standard error of S(t) at the times ``t`` (s); 0 before the first event."""
+        return self._step(self.standard_error, 0.0, t)
+
+    def _step(self, values, before, t):
         index = np.searchsorted(self.times, np.asarray(t, dtype=float), side="right")
-        return np.concatenate(([1.0], self.survival))[index]
+        return np.concatenate(([before], values))[index]
 
 
 def kaplan_meier(event_times, event_observed):
@@ -223,19 +229,16 @@ def survival_curves(rows, exposure):
     event at its time to capsize (s after the damage; one before the damage at 0 s), a survivor
     censored at ``exposure`` (s: the run duration less the damage time); failed runs left out,
     and a height whose runs all failed has no curve."""
-    heights = sorted({round(float(r["significant_height_m"]), 9) for r in rows})
     curves = []
-    for h in heights:
-        ran = [r for r in rows if round(float(r["significant_height_m"]), 9) == h
-               and not str(r["status"]).startswith("failed")]
-        if not ran:
+    for h, _, done in per_height(rows):
+        if not done:
             continue                   # every run failed: no curve, not one of survivors
-        capsized = [bool(int(r["capsized"])) for r in ran]
+        capsized = [bool(int(r["capsized"])) for r in done]
         # a capsize before the damage (the intact ship in that sea) counts at the damage, 0 s
         times = [max(float(r["time_to_capsize_s"]), 0.0) if c else float(exposure)
-                 for r, c in zip(ran, capsized)]
+                 for r, c in zip(done, capsized)]
         t, s, se, at_risk, events = kaplan_meier(times, capsized)
-        curves.append(SurvivalCurve(h, t, s, se, at_risk, events, len(ran), float(exposure)))
+        curves.append(SurvivalCurve(h, t, s, se, at_risk, events, len(done), float(exposure)))
     return curves
 
 
@@ -248,10 +251,6 @@ def survival_attributes(rows, exposure, confidence=CONFIDENCE):
     fit = critical_height(rows, confidence)
     curves = survival_curves(rows, exposure)
     grid = np.unique(np.concatenate([[0.0, float(exposure)], *[c.times for c in curves]]))
-    standard_error = []
-    for c in curves:
-        index = np.searchsorted(c.times, grid, side="right")
-        standard_error.append(np.concatenate(([0.0], c.standard_error))[index])
     return {
         "hs_crit_m": fit.height, "hs_crit_low_m": fit.low, "hs_crit_high_m": fit.high,
         "hs_crit_slope_per_m": fit.slope, "hs_crit_confidence": confidence,
@@ -260,7 +259,7 @@ def survival_attributes(rows, exposure, confidence=CONFIDENCE):
         "survival_curve_heights_m": np.array([c.significant_height for c in curves]),
         "survival_curve_time_s": grid,
         "survival_curve": np.array([c.at(grid) for c in curves]).ravel(),
-        "survival_curve_standard_error": np.array(standard_error).ravel(),
+        "survival_curve_standard_error": np.array([c.error_at(grid) for c in curves]).ravel(),
     }
 
 

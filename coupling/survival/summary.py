@@ -43,15 +43,25 @@ def archive_rows(variables):
                  else float(variables[n]["values"][i])) for n in names} for i in range(count)]
 
 
+def ran(rows):
+    """The rows of realisations that ran (a failed one is left out of every statistic)."""
+    return [r for r in rows if not str(r["status"]).startswith("failed")]
+
+
+def per_height(rows):
+    """(Hs m, its rows, those that ran) per significant height, increasing."""
+    heights = sorted({round(float(r["significant_height_m"]), 9) for r in rows})
+    for h in heights:
+        group = [r for r in rows if round(float(r["significant_height_m"]), 9) == h]
+        yield h, group, ran(group)
+
+
 def summarise(rows, confidence=CONFIDENCE):
     """Per significant height (increasing), a HeightSummary of the sweep's rows."""
     from scipy.stats import binomtest
-    heights = sorted({round(float(r["significant_height_m"]), 9) for r in rows})
     out = []
-    for h in heights:
-        group = [r for r in rows if round(float(r["significant_height_m"]), 9) == h]
-        ran = [r for r in group if not str(r["status"]).startswith("failed")]
-        n, k = len(ran), sum(int(r["capsized"]) for r in ran)
+    for h, group, done in per_height(rows):
+        n, k = len(done), sum(int(r["capsized"]) for r in done)
         if n:
             interval = binomtest(k, n).proportion_ci(confidence_level=confidence,
                                                      method="exact")
@@ -62,10 +72,10 @@ def summarise(rows, confidence=CONFIDENCE):
         mean = finite_mean
         out.append(HeightSummary(
             h, n, k, len(group) - n, k / n if n else math.nan, low, high,
-            mean([float(r["deck_water_height_asymptotic_m"]) for r in ran]),
-            mean([float(r["deck_water_height_asymptotic_m"]) for r in ran
+            mean([float(r["deck_water_height_asymptotic_m"]) for r in done]),
+            mean([float(r["deck_water_height_asymptotic_m"]) for r in done
                   if not int(r["capsized"])]),
-            mean([float(r["time_to_capsize_s"]) for r in ran if int(r["capsized"])])))
+            mean([float(r["time_to_capsize_s"]) for r in done if int(r["capsized"])])))
     return out
 
 
