@@ -121,7 +121,9 @@ def main():
         for workers in (1, 2):
             start = time.perf_counter()
             rows = run_survival(case, [2.45], realisations, sweep_duration,
-                                Path(folder) / f"sweep-{workers}.h5", workers=workers)
+                                Path(folder) / f"sweep-{workers}.h5", workers=workers,
+                                # a measure of speed, not a survival verdict
+                                minimum_exposure=0.0)
             wall = time.perf_counter() - start
             simulated = sum(r["capsize_time_s"] if r["capsized"] else sweep_duration
                             for r in rows)

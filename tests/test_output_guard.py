@@ -65,7 +65,8 @@ def test_decay_refuses_a_file_that_is_no_archive_unless_forced(tmp_path, capsys)
 @pytest.mark.parametrize("argv, command", [
     (["run", "dekat-4m", "--duration", "0.1"], "run"),
     (["rao", "dekat-4m", "--periods", "10"], "rao"),
-    (["survival", "roro-s2", "--hs", "2", "--seeds", "1", "--duration", "30"], "survival"),
+    (["survival", "roro-s2", "--hs", "2", "--seeds", "1", "--duration", "30", "--min-exposure",
+      "0"], "survival"),
 ])
 def test_other_commands_refuse_a_decay_archive(decay_archive, argv, command, capsys):
     before = decay_archive.read_bytes()

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from coupling.case import load_case, with_overrides
-from coupling.app.cli import main
+from coupling.app.cli import main, outcome_lines
+from coupling.run.analysis import outcome_attributes
 from coupling.views.plotting import archive_figure, plt
 from coupling.results.archive import read_archive
 from coupling.survival import CapsizeCriterion, FloodRecord, flooding_outcomes
@@ -68,6 +69,29 @@ def test_outcomes_of_a_synthetic_record():
         filling.append(ti, 0.0, (ti, 0.0))           # still filling at 1 m3/s
     _, steady = flooding_outcomes(filling, "done", 20.0)
     assert steady.startswith("the water on deck had not settled")
+
+
+def test_a_run_that_survives_less_than_msc141s_30_minutes_is_said_to_be_no_verdict():
+    """The exposure after the damage is the record's end less the damage time (exact: 280 s
+    of a 300 s record with the damage at 20 s); a survivor of less than MSC.141(76)'s 1800 s
+    is flagged in the run's summary and archive, one of 1800 s or a capsize is not."""
+    t = np.arange(0.0, 300.01, 0.5)
+    record = FloodRecord(("deck",), (True,), (150.0,))
+    for ti in t:
+        record.append(ti, 0.0, (10.0,))
+    out, _ = flooding_outcomes(record, "done", 20.0)
+    assert out["exposure_after_damage_s"] == 280.0
+    lines = outcome_lines(out)
+    assert lines[0] == "  outcome: survived 280 s after the damage (t = 20 s)"
+    assert lines[1] == ("  SHORT EXPOSURE: 280 s of exposure after the damage, under the 1800 s "
+                        "a survival verdict needs (MSC.141(76): 30 min after the damage), so "
+                        "surviving it is no verdict; give --duration 1820 or more")
+    assert outcome_attributes(out, None)["short_exposure"].startswith("280 s of exposure")
+    long_enough = dict(out, exposure_after_damage_s=1800.0)
+    assert not any("SHORT" in line for line in outcome_lines(long_enough))
+    assert outcome_attributes(long_enough, None)["short_exposure"] == "none"
+    capsized, _ = flooding_outcomes(record, "capsized at t = 300.000 s (roll 31 deg)", 20.0)
+    assert not any("SHORT" in line for line in outcome_lines(capsized))
 
 
 def test_outcomes_of_a_capsized_record():
@@ -170,9 +194,14 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
     from coupling.case import load_case as load
     output = tmp_path / "full.h5"
     assert main(["survival", str(short_case), "--hs", "1.5,3", "--seeds", "2", "--duration",
-                 "30", "--workers", "2", "-o", str(output)]) == 0
+                 "30", "--min-exposure", "10", "--workers", "2", "-o", str(output)]) == 0
     text = capsys.readouterr().out
     assert "P(capsize)" in text and "95 % interval" in text
+    # 10 s after the damage, accepted by --min-exposure 10, is said to be no verdict
+    assert "SHORT EXPOSURE (--min-exposure 10): 10 s of exposure after the damage" in text
+    attributes = read_archive(output)["attributes"]
+    assert attributes["minimum_exposure_s"] == 10.0
+    assert attributes["short_exposure"].startswith("10 s of exposure after the damage")
     full = _datasets(output)
     assert full["significant_height_m"].tolist() == [1.5, 1.5, 3.0, 3.0]
     assert full["seed"].tolist() == [1, 2, 1, 2]
@@ -188,11 +217,11 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
 
     with pytest.raises(KeyboardInterrupt):
         run_survival(case, [1.5, 3.0], 2, 30.0, interrupted, workers=2,
-                     progress=stop_after_first)
+                     progress=stop_after_first, minimum_exposure=0.0)
     partial = interrupted.with_name(interrupted.name + ".partial")
     assert partial.exists() and not interrupted.exists()
     assert 1 <= read_archive(partial)["dimensions"]["realisation"] < 4
-    run_survival(case, [1.5, 3.0], 2, 30.0, interrupted, workers=2)
+    run_survival(case, [1.5, 3.0], 2, 30.0, interrupted, workers=2, minimum_exposure=0.0)
     resumed = _datasets(interrupted)
     assert resumed.keys() == full.keys()
     for name in full:
@@ -223,6 +252,11 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
     (["roro-s2", "--seeds", "0"], "--seeds = 0"),
     (["roro-s2", "--hs", "3:1:0.5"], "--hs = '3:1:0.5'"),
     (["roro-s2", "--duration", "10"], "must exceed the damage time, 20 s"),
+    # 5 s after the damage at 20 s: no survival verdict (MSC.141(76) asks 30 min after it)
+    (["roro-s2", "--hs", "1:3:0.5", "--seeds", "4", "--duration", "25"],
+     "--duration = 25 s: 5 s after the damage at 20 s, under the 1800 s"),
+    (["roro-s2", "--duration", "1819"], "give --duration 1820 or more"),
+    (["roro-s2", "--duration", "100", "--min-exposure", "-1"], "--min-exposure = -1 s"),
 ])
 def test_survival_bad_input_is_one_line_and_exit_code_2(arguments, message, capsys):
     assert main(["survival", *arguments]) == 2

@@ -264,7 +264,7 @@ class StandIn:
 
 def _survival(output, *options):
     return main(["survival", "roro-s2", "--hs", "2:4:1", "--seeds", "3", "--duration", "100",
-                 "--workers", "1", "-o", str(output), *options])
+                 "--min-exposure", "0", "--workers", "1", "-o", str(output), *options])
 
 
 def test_a_kg_sweep_runs_every_kg_height_and_seed_and_resumes(tmp_path, monkeypatch, capsys):

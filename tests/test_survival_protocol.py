@@ -54,7 +54,7 @@ def test_msc141_sweeps_with_tp_4_sqrt_hs_heeled_towards_the_damage(tmp_path, cap
     settle = 3.0 * case.ship.roll_period_s              # 42.3 s: later than the case's 20 s
     assert settle > 40.0
     assert main(["survival", str(path), "--hs", "2,4", "--seeds", "1", "--duration",
-                 f"{settle + 2.0:g}", "--msc141", "--workers", "1", "-o", str(output)]) == 0
+                 f"{settle + 2.0:g}", "--min-exposure", "0", "--msc141", "--workers", "1", "-o", str(output)]) == 0
     text = capsys.readouterr().out
     assert "Tp = 4 sqrt(Hs) (MSC.141(76))" in text and f"the damage at {settle:g} s" in text
     data = read_archive(output)

@@ -47,6 +47,7 @@ from ship.seed_hulls import roro_damaged_position, roro_lower_hold, roro_vehicle
 from ship.catalogue import builtin_hull
 from coupling.case import damage_time, load_case, with_overrides
 from coupling.run.survival import case_at_kg, msc141_case, run_survival
+from coupling.survival.outcomes import MSC141_EXPOSURE_S
 
 OUTPUT = Path(__file__).parent / "output"
 SCENARIOS = ("roro-s1", "roro-s2", "roro-s3")
@@ -194,7 +195,8 @@ def main():
                 start = time.perf_counter()
                 rows = run_survival(case, [SEED_HS], args.seeds, duration,
                                     OUTPUT / f"{case.name}-kg{args.kg:.2f}-{reading}.h5",
-                                    workers=args.workers)
+                                    workers=args.workers,
+                                    minimum_exposure=min(args.after_damage, MSC141_EXPOSURE_S))
                 print(f"{case.name} {reading}: {len(rows)} realisations in "
                       f"{time.perf_counter() - start:.0f} s", flush=True)
                 lines.append(table_row(f"{flare:g}, {reading}, {name}", rows))

@@ -13,7 +13,8 @@ minute of the damage, 9 heights x 10 seeds of one hour in 88 s; at KG 8.5 m a su
 its whole duration at about 25x real time: 9 heights x 4 seeds of 20 minutes in 9 minutes.
 Run:  python validation/run_roro_survival.py [--case roro-s2] [--kg 9.86] [--hs 1:5:0.5]
           [--seeds 10] [--duration 3600] [--workers 2]
-      (the figure's second sweep: --kg 8.5 --hs 1:5:0.5 --seeds 4 --duration 1200)
+      (the figure's second sweep: --kg 8.5 --hs 1:5:0.5 --seeds 4 --duration 1200
+       --min-exposure 1180, flagged short of MSC.141(76)'s 30 min in its archive)
       then python validation/plot_roro_survival.py
 """
 import argparse
@@ -22,6 +23,7 @@ from pathlib import Path
 
 from coupling.case import load_case
 from coupling.run.survival import case_at_kg, run_survival
+from coupling.survival.outcomes import MSC141_EXPOSURE_S
 from coupling.survival.summary import summarise, summary_table
 
 OUTPUT = Path(__file__).parent / "output"
@@ -45,6 +47,9 @@ def main():
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--duration", type=float, default=3600.0, help="s per realisation")
     parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--min-exposure", type=float, default=MSC141_EXPOSURE_S,
+                        help="least time after the damage, s (default MSC.141(76)'s 1800; a "
+                             "shorter sweep is flagged short in its archive)")
     args = parser.parse_args()
     case = load_case(args.case)
     if args.kg is not None and args.kg != case.ship.vcg_m:
@@ -53,7 +58,7 @@ def main():
     output = archive_name(case.name, case.ship.vcg_m)
     start = time.perf_counter()
     rows = run_survival(case, heights_of(args.hs), args.seeds, args.duration, output,
-                        workers=args.workers,
+                        workers=args.workers, minimum_exposure=args.min_exposure,
                         progress=lambda done, total: print(f"  {done}/{total} realisations "
                                                            f"({time.perf_counter() - start:.0f} "
                                                            "s)", flush=True))

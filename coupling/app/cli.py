@@ -19,6 +19,7 @@ from coupling.results.archive import ArchiveError, archive_scenario
 from coupling.case import CaseError, builtin_cases, damage_time, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
+from coupling.survival.outcomes import MSC141_EXPOSURE_S, short_exposure
 from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
 from coupling.app.damage_report import (DamageReportError, damage_lines, damage_report,
                                         plot_damage_report)
@@ -140,6 +141,11 @@ def _parser():
     survival.add_argument("--duration", type=_finite, default=3600.0, metavar="S",
                           help="simulated time of every realisation, s (default 3600, one hour "
                                "at full scale)")
+    survival.add_argument("--min-exposure", type=_finite, default=MSC141_EXPOSURE_S,
+                          metavar="S",
+                          help="the least time after the damage a realisation must run, s "
+                               "(default 1800: MSC.141(76)'s 30 min); a sweep shorter than it "
+                               "is refused, one run to a lower minimum is flagged as short")
     survival.add_argument("--msc141", action="store_true",
                           help="the IMO MSC.141(76) model-test protocol: Tp = 4 sqrt(Hs) at every "
                                "height, the ship heeled 1 deg towards the damage at the start, "
@@ -519,8 +525,12 @@ def outcome_lines(o):
             f"{o['time_to_capsize_s']:.1f} s after the damage (t = {o['damage_time_s']:g} s); "
             f"water on deck over the last 60 s before: mean height "
             f"{o['deck_water_height_before_capsize_m']:.3f} m"
-            if o["capsized"] else f"survived (damage at t = {o['damage_time_s']:g} s)")
-    return [f"  outcome: {fate}",
+            if o["capsized"] else f"survived {o['exposure_after_damage_s']:g} s after the "
+            f"damage (t = {o['damage_time_s']:g} s)")
+    short = "" if o["capsized"] else short_exposure(o["exposure_after_damage_s"])
+    warning = [f"  SHORT EXPOSURE: {short}, so surviving it is no verdict; give --duration "
+               f"{o['damage_time_s'] + MSC141_EXPOSURE_S:g} or more"] if short else []
+    return [f"  outcome: {fate}", *warning,
             f"    over {o['outcome_window_start_s']:.0f}-{o['outcome_window_end_s']:.0f} s: "
             f"water on deck, asymptotic mean height {o['deck_water_height_asymptotic_m']:.3f} m; "
             f"mean heel {o['mean_heel_deg']:+.2f} deg (+ starboard down)",
@@ -652,6 +662,15 @@ def _survival(args):
     if not args.duration > damage_time(case):
         raise InputError(f"--duration = {args.duration:g} s: must exceed the damage time, "
                          f"{damage_time(case):g} s")
+    if not args.min_exposure >= 0.0:
+        raise InputError(f"--min-exposure = {args.min_exposure:g} s: must be >= 0")
+    exposure = args.duration - damage_time(case)
+    if exposure < args.min_exposure:
+        raise InputError(f"--duration = {args.duration:g} s: {exposure:g} s after the damage at "
+                         f"{damage_time(case):g} s, under the {args.min_exposure:g} s a survival "
+                         f"verdict needs (MSC.141(76): 30 min); give --duration "
+                         f"{damage_time(case) + args.min_exposure:g} or more, or --min-exposure "
+                         "S to accept less")
     output = Path(args.output) if args.output else Path(f"{case.name}-survival.h5")
     _checked_output(args, output, "survival")
     kgs = None if kg_cases is None else list(kg_cases)
@@ -661,7 +680,8 @@ def _survival(args):
     start = time.perf_counter()
     try:
         rows = run_survival(case, heights, args.seeds, args.duration, output, kgs=kgs,
-                            workers=args.workers, scheduler=args.scheduler, progress=progress)
+                            workers=args.workers, scheduler=args.scheduler, progress=progress,
+                            minimum_exposure=args.min_exposure)
     finally:
         bar.close()
     wall = time.perf_counter() - start
@@ -674,7 +694,10 @@ def _survival(args):
     print(f"{case.name}: survivability in JONSWAP beam seas ({periods}, gamma "
           f"{case.waves.gamma:g}){heel}, {len(rows)} realisations of {args.duration:g} s"
           f"{at_kgs}, the damage at {damage_time(case):g} s ({wall:.0f} s wall)")
-    exposure = args.duration - damage_time(case)
+    short = short_exposure(exposure)
+    if short:
+        print(f"  SHORT EXPOSURE (--min-exposure {args.min_exposure:g}): {short}; the survived "
+              "fractions below are no survival verdict")
     note = ("  deck water: the asymptotic mean height of water on deck (all realisations; a "
             "capsized one's up to its capsize); t capsize: mean time from the damage to the "
             "capsize of those that capsized")

@@ -7,12 +7,14 @@ import numpy as np
 from ship import analyse_decay
 from ship.statistics import (response_statistics, SIGNIFICANT_FRACTION, TRANSIENT_FRACTION,
                              TRANSIENT_PERIODS)
+from coupling.survival.outcomes import short_exposure
 
 
 def outcome_attributes(outcomes, criterion):
     """A flooding run's outcomes as archive attributes, with the capsize criterion and the
     analysed window said in words."""
-    return {**outcomes,
+    short = "" if outcomes["capsized"] else short_exposure(outcomes["exposure_after_damage_s"])
+    return {**outcomes, "short_exposure": short or "none",
             "capsize_criterion": criterion.describe() if criterion is not None else
             "not watched (a decay: the run ends only at the intact ship's angle of vanishing "
             "stability)",

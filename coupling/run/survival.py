@@ -34,7 +34,7 @@ from sloshing import SloshingError
 from coupling.case import (CaseError, case_hull, damage_heel_sign, damage_time, own_mass_and_kg,
                            parse_case, with_overrides)
 from coupling.results.archive import Variable
-from coupling.survival.outcomes import OUTCOME_ATTRIBUTES
+from coupling.survival.outcomes import MSC141_EXPOSURE_S, OUTCOME_ATTRIBUTES, short_exposure
 from coupling.survival.statistics import kg_survival_attributes, survival_attributes
 from coupling.run import scenario
 from coupling.run.sweep import (KG_SURVIVAL_LAYOUT, KG_SURVIVAL_POINT_VARIABLES, SURVIVAL_LAYOUT,
@@ -201,14 +201,20 @@ def survival_point_function(case, duration, kg_axis=False):
 
 
 def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=None,
-                 scheduler=None, progress=None):
+                 scheduler=None, progress=None, minimum_exposure=MSC141_EXPOSURE_S):
     """The survivability sweep of ``case`` (module docstring): ``seeds`` realisations of
     ``duration`` s per significant height in ``heights`` (m), seeds from the case's own,
     archived to ``output`` (resumable); returns the rows sorted by (height, seed). ``kgs``
     (m above the keel): the same at every KG (``case_at_kg``), rows sorted by (KG, height,
-    seed); None: the case's own KG and no KG axis in the archive."""
+    seed); None: the case's own KG and no KG axis in the archive. A sweep whose exposure after
+    the damage falls short of ``minimum_exposure`` (s; default MSC.141(76)'s 30 min) is refused
+    (ValueError); one below MSC.141(76)'s, to a lower minimum, says so in the archive
+    (``short_exposure``)."""
     case = with_overrides(case, run__duration_s=float(duration))
     exposure = float(duration) - damage_time(case)
+    if not exposure >= minimum_exposure:
+        raise ValueError(f"duration = {float(duration):g} s: {exposure:g} s after the damage, "
+                         f"under the minimum exposure of {minimum_exposure:g} s")
     kg_axis = kgs is not None
     statistics = kg_survival_attributes if kg_axis else survival_attributes
     return run_sweep(survival_point_function(case, duration, kg_axis),
@@ -216,7 +222,9 @@ def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=No
                      variables=survival_variables(kg_axis), case=case.to_toml(),
                      fluid_model=case.fluid.model, sequence_start=case.fluid.sequence_start,
                      attributes={"scenario": "survival", "duration_s": float(duration),
-                                 "seeds_per_height": int(seeds)},
+                                 "seeds_per_height": int(seeds),
+                                 "minimum_exposure_s": float(minimum_exposure),
+                                 "short_exposure": short_exposure(exposure) or "none"},
                      workers=workers, scheduler=scheduler,
                      layout=KG_SURVIVAL_LAYOUT if kg_axis else SURVIVAL_LAYOUT,
                      progress=progress, summary=partial(statistics, exposure=exposure))

@@ -14,6 +14,10 @@ every compartment). ``flooding_outcomes`` reduces it:
   ``STEADY_TOLERANCE`` (20 %) of the asymptotic height, or 1 cm; a run that fails it has not
   reached a steady state and says so (``steady_state``), which flags a surviving run as
   unreliable (``coupling.dynamics.trust``);
+* exposure: the time after the damage the ship was exposed to the sea (to the end of the run, or
+  its capsize). A survival verdict needs ``MSC141_EXPOSURE_S`` (1800 s) of it: MSC.141(76)
+  asks for 30 min (full scale) after the damage; ``short_exposure`` says when a run that did
+  not capsize fell short of that, which is then no survival verdict;
 * capsize: whether the run ended capsized (its status, ``coupling.survival.capsize``), the time
   (s from the start) and the time after the damage; the mean height of water on deck over the
   last ``CAPSIZE_LOOKBACK_S`` (60 s) before it.
@@ -27,6 +31,8 @@ from scipy.integrate import trapezoid
 STEADY_TOLERANCE = 0.2
 STEADY_FLOOR_M = 0.01
 CAPSIZE_LOOKBACK_S = 60.0
+# MSC.141(76)'s exposure after the damage of a survival model test: 30 min at full scale.
+MSC141_EXPOSURE_S = 1800.0
 
 # Root attributes of a flooding run's archive (and the survival sweep's rows): name -> meaning;
 # units in the names.
@@ -45,6 +51,8 @@ OUTCOME_ATTRIBUTES = {
     "hold_water_volume_final_m3": "volume of water in the quasi-static compartments at the end",
     "mean_heel_deg": "mean roll over the analysed window (+ starboard down)",
     "roll_max_deg": "largest |roll| in the record",
+    "exposure_after_damage_s": "time the ship was exposed after the damage: to the end of the "
+                               "record, or the capsize",
     "outcome_window_start_s": "start of the analysed window",
     "outcome_window_end_s": "end of the analysed window (the end of the record or the capsize)",
     "capsize_rule": "what ended a capsized run: roll (|roll| beyond the limit at once), mean "
@@ -114,6 +122,15 @@ def capsize_rule(status):
     return next((rule for words, rule in _CAPSIZE_RULES if words in verdict), "roll")
 
 
+def short_exposure(exposure, minimum=MSC141_EXPOSURE_S):
+    """"" when ``exposure`` (s after the damage) reaches ``minimum``, else why surviving it
+    is no survival verdict."""
+    if exposure >= minimum:
+        return ""
+    return (f"{max(exposure, 0.0):g} s of exposure after the damage, under the {minimum:g} s a "
+            "survival verdict needs (MSC.141(76): 30 min after the damage)")
+
+
 def flooding_outcomes(record, status, damage_time, damage_heel_sign=0):
     """(attributes, steady-state text: "" when steady or not applicable, else why not) of a
     flooding run's ``record`` ending with ``status``; ``damage_time`` the first opening time;
@@ -129,6 +146,7 @@ def flooding_outcomes(record, status, damage_time, damage_heel_sign=0):
     start = damage_time + 0.5 * max(end - damage_time, 0.0)
     out = {"damage_time_s": float(damage_time), "capsized": int(capsized),
            "capsize_time_s": capsize_time(status) if capsized else math.nan,
+           "exposure_after_damage_s": float(max(end - damage_time, 0.0)),
            "outcome_window_start_s": float(start), "outcome_window_end_s": float(end),
            "roll_max_deg": float(np.max(np.abs(roll))),
            "deck_water_volume_max_m3": float(np.max(deck)) if area > 0.0 else math.nan,

@@ -218,9 +218,21 @@ def run_raos(folder, runs=RAO_RUNS, periods=tuple(np.arange(8.0, 12.01, 0.25)),
     return results
 
 
+# The quick suite's RAO periods: the intact resonance (10 s) and one period at each end of the
+# range, where the 4 m tank's ship-tank modes lift its RAO above the intact one, so that the
+# quick verdicts are the full suite's (the known failure included), not a kinder subset's.
+QUICK_RAO_PERIODS = (8.5, 10.0, 12.0)
+
+
 def _on_grid(rows, lower=8.0, upper=12.0):
     return [r for r in rows if lower - 1e-9 <= r["period"] <= upper + 1e-9
             and str(r["status"]).startswith("done")]
+
+
+def _span(rows):
+    """The periods ``rows`` cover, as a label: "8-12 s (17 periods)"."""
+    periods = sorted({r["period"] for r in rows})
+    return f"{periods[0]:g}-{periods[-1]:g} s ({len(periods)} period{'s' * (len(periods) > 1)})"
 
 
 def rao_checks(results):
@@ -237,26 +249,28 @@ def rao_checks(results):
             worst = max(ratio for _, ratio in pairs)
             peak_four = max(r["roll_rao_deg_per_m"] for r in _on_grid(four))
             peak_intact = max(r["roll_rao_deg_per_m"] for r in _on_grid(intact))
+            span = _span(_on_grid(four))
             checks.append(Check(f"4 m, H = {height:g} m: the water acts as a well-tuned "
                                 "anti-roll tank (the roll peak cut to less than half)",
-                                f"peak roll RAO 8-12 s {peak_four:.2f} deg/m (swe1d) vs "
+                                f"peak roll RAO {span} {peak_four:.2f} deg/m (swe1d) vs "
                                 f"{peak_intact:.2f} deg/m intact",
                                 peak_four < 0.5 * peak_intact))
             checks.append(Check(f"4 m, H = {height:g} m: ... over the whole 8-12 s range (below "
-                                "intact at every period)",
+                                f"intact at every period run: {span})",
                                 f"roll RAO / intact at most {worst:.2f}; at or above intact at "
                                 + (", ".join(f"{p:g}" for p in above) + " s" if above
                                    else "no period"),
                                 not above, known=KNOWN_4M_RAO_EDGES))
-        means = []
+        means, grid = [], []
         for name, model in (("dekat-intact", "frozen"), ("dekat-1m", "swe1d"),
                             ("dekat-4m", "swe1d"), ("dekat-16m", "oscillator")):
             rows = results.get((name, model, height))
             if rows:
                 means.append((name, float(np.mean([r["heave_rao"] for r in _on_grid(rows)]))))
+                grid += _on_grid(rows)
         if len(means) >= 2:
             checks.append(Check(f"H = {height:g} m: heave falls as the fluid mass grows",
-                                "mean heave RAO 8-12 s: " + ", ".join(
+                                f"mean heave RAO {_span(grid)}: " + ", ".join(
                                     f"{n.split('-')[1]} {m:.3f}" for n, m in means),
                                 all(a[1] > b[1] for a, b in zip(means, means[1:]))))
     return checks
@@ -312,7 +326,7 @@ def validate(folder, quick=False, workers=None):
     folder = Path(folder)
     if quick:
         decays = run_decays(folder / "decays", QUICK_DECAY_RUNS, duration=60.0)
-        raos = run_raos(folder / "raos", QUICK_RAO_RUNS, periods=(9.0, 10.0, 11.0),
+        raos = run_raos(folder / "raos", QUICK_RAO_RUNS, periods=QUICK_RAO_PERIODS,
                         heights=(2.0,), workers=workers, refine=False,
                         quick_options={"block_periods": 10, "min_periods": 20,
                                        "max_periods": 40, "tolerance": 0.05})
