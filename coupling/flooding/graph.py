@@ -62,6 +62,29 @@ with tol = 1e-3 m).
 An opening with an opening time (``Opening.opens_at``, damage during a run) passes nothing and
 is no air path before it; a Runge-Kutta stage at or after the time sees it open.
 
+Pressed-up compartments (quasi-static ones; docs/flooding.md, "Pressed-up compartments"): a
+compartment at its capacity has no free surface. Its water is incompressible and its walls
+rigid, so it is a hydraulic link: its volume stays fixed and the pressure inside is
+hydrostatic from an unknown head H (an earth height, P(eta) = rho g (H - eta) at every point of
+its openings), the one at which its openings' orifice-law flows sum to zero,
+
+    F_k(H) = sum_j S_kj Q_j(H) = 0,   H >= top (the compartment's highest point).
+
+F_k falls with H, so when F_k(top) > 0 (the heads outside would push water in with the water
+inside at atmospheric pressure at the top) the root is unique and brackets in [top, the highest
+head outside]; it is found by ``brentq``, several pressed-up compartments joined to each other by
+projected Gauss-Seidel sweeps. With one opening H is the head outside and nothing flows; with
+two, the through-flow of the two orifices in series. The flows are then balanced exactly
+(``_balance``: the rounding of the root moved onto the openings to other sides), so the
+volume does not drift. When F_k(top) <= 0 the compartment is a free-surface one again, at the
+level of its top and atmospheric pressure there, and drains by the orifice law. Which
+compartments are candidates is decided at the start of each sub-step (full in ``is_full``);
+one that fills within a sub-step overfills it, and what lies above its capacity is returned
+through the openings that brought it in, in proportion (``_return_overflow``; a shallow-water
+giver gets it back as a uniform rise of its level), so the fill ends on the step, first order
+in the time of the event, and every volume stays the sum of its openings' passed volumes.
+A shallow-water compartment cannot press up: one that fills stops the run.
+
 Entrapped air is found after every step: an opening is an air path when it is open and its
 highest point lies above the water on both its sides (an empty compartment has no water); compartments
 joined by air paths form one air space, which vents when it contains an air pipe or an air
@@ -74,6 +97,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ship.constants import GRAVITY, RHO_SEA
 from .compartments import is_shallow_water
@@ -81,6 +105,14 @@ from .openings import wetted_area
 
 SEA = -1
 ATMOSPHERIC_PRESSURE = 101325.0      # Pa
+# A compartment holding this fraction of its capacity or more is full (pressed up when the
+# heads outside push water in): the rounding of the exactly balanced flows of a pressed-up
+# compartment stays far below it over any run.
+FULL_TOLERANCE = 1e-12
+# Sweeps of the projected Gauss-Seidel over pressed-up compartments joined to each other, and
+# the change of head (m) at which they stop.
+PRESSED_SWEEPS = 50
+PRESSED_HEAD_TOLERANCE = 1e-12
 # Chatter (m) of the explicit held flows about equal heads that ``swe_substeps`` allows.
 SWE_CHATTER_TOLERANCE = 1e-5
 
@@ -100,7 +132,8 @@ class _Levels(dict):
 
 
 class FloodingStopped(Exception):
-    """The flooding cannot go on as modelled (a compartment pressed full)."""
+    """The flooding cannot go on as modelled (an air pocket compressed to nothing, a
+    shallow-water compartment filled to its ceiling)."""
 
 
 @dataclass(frozen=True)
@@ -149,7 +182,13 @@ class FloodingGraph:
                     self.touching[k].append(j)
         self.pending_states = None       # a step's new shallow-water states, until ``commit``
         self.chatter_tolerance = SWE_CHATTER_TOLERANCE
-        self.shortfall = 0.0     # m3 an opening between two shallow-water spaces could not balance
+        # m3 an opening between two shallow-water spaces could not balance, or a dry
+        # shallow-water giver could not take back from a compartment that filled
+        self.shortfall = 0.0
+        # The compartments full of water at the committed state (pressed up: no free surface),
+        # and every change of that as (time s, compartment, full).
+        self.full = np.zeros(n_c, dtype=bool)
+        self.press_events = []
 
     @property
     def swe_states(self):
@@ -190,25 +229,167 @@ class FloodingGraph:
             return compartment.opening_level(self.openings[j], state, roll, trim)
         return levels[k]
 
-    def flows(self, t, volume, pose, states=None, only=None):
+    def is_full(self, volume):
+        """Which compartments are full of water at ``volume`` (to ``FULL_TOLERANCE`` of their
+        capacity; never a shallow-water one, which cannot press up)."""
+        full = np.asarray(volume) >= self.capacity * (1.0 - FULL_TOLERANCE)
+        full[self.swe] = False
+        return full
+
+    def flows(self, t, volume, pose, states=None, only=None, given=None, full=None):
         """Flow through every opening (m3/s, + from its first side to its second); ``only`` a
-        boolean mask of the openings to evaluate (0 elsewhere)."""
+        boolean mask of the openings to evaluate (0 elsewhere). ``given``: the rates (m3/s) of
+        the held openings when they are not evaluated here (the RK4 stages of a sub-step),
+        which a pressed-up compartment's balance counts as they are; ``full``: the
+        compartments that may be pressed up (default ``is_full(volume)``)."""
         levels = _Levels(self.compartments, volume, pose.roll, pose.trim)
         pressure = self.pressures(volume)
+        heads, linked = self.pressed_heads(t, volume, pose, states, given, full, levels,
+                                           pressure)
         out = np.zeros(len(self.openings))
         for j, opening in enumerate(self.openings):
             if (only is not None and not only[j]) or not opening.is_open(t):
                 continue
-            if opening.side_a == SEA:
-                level_a, p_a = self.sea_level(opening, t, pose), 0.0
-            else:
-                level_a = self.side_level(j, opening.side_a, levels, pose.roll, states,
-                                          pose.trim)
-                p_a = pressure[opening.side_a]
-            level_b = self.side_level(j, opening.side_b, levels, pose.roll, states, pose.trim)
-            out[j] = opening.flow(pose.roll, level_a, p_a, level_b, pressure[opening.side_b],
-                                  self.rho, self.g, trim=pose.trim)
+            out[j] = linked[j] if j in linked else self._flow(j, t, pose, states, levels,
+                                                               pressure, heads)
         return out
+
+    def _side(self, j, k, t, pose, states, levels, pressure, heads):
+        """(water level m, gauge pressure Pa) of side k at opening j: a pressed-up
+        compartment's head with no air pressure, the sea's level, or the water's level and
+        its air's pressure."""
+        if k == SEA:
+            return self.sea_level(self.openings[j], t, pose), 0.0
+        if k in heads:
+            return heads[k], 0.0
+        return self.side_level(j, k, levels, pose.roll, states, pose.trim), pressure[k]
+
+    def _flow(self, j, t, pose, states, levels, pressure, heads):
+        """The orifice-law flow through opening j (m3/s, + from its first side to its second)
+        between its two sides (``_side``)."""
+        opening = self.openings[j]
+        level_a, p_a = self._side(j, opening.side_a, t, pose, states, levels, pressure, heads)
+        level_b, p_b = self._side(j, opening.side_b, t, pose, states, levels, pressure, heads)
+        return opening.flow(pose.roll, level_a, p_a, level_b, p_b, self.rho, self.g,
+                            trim=pose.trim)
+
+    def _other_side(self, j, k):
+        opening = self.openings[j]
+        return opening.side_a if opening.side_b == k else opening.side_b
+
+    def top(self, k, roll, trim=0.0):
+        """Earth height (relative to O, m) of compartment k's highest point."""
+        compartment = self.compartments[k]
+        return compartment.level(compartment.capacity, roll, trim)
+
+    def pressed_heads(self, t, volume, pose, states=None, given=None, full=None, levels=None,
+                      pressure=None):
+        """(heads, flows) of the pressed-up compartments at ``volume``: compartment -> head H
+        (earth height relative to O, m: the water's pressure is rho g (H - eta) at height
+        eta), and opening -> its flow (m3/s) for every open opening of one that is evaluated
+        (not ``given``, as in ``flows``), balanced so that each pressed-up compartment's
+        flows sum to zero. A candidate (``full``, default ``is_full(volume)``) is pressed up
+        when its openings' heads would push water into it at atmospheric pressure at its top
+        (module docstring)."""
+        if full is None:
+            full = self.is_full(volume)
+        candidates = [int(k) for k in np.flatnonzero(full) if int(k) not in self.touching]
+        if not candidates:
+            return {}, {}
+        if levels is None:
+            levels = _Levels(self.compartments, volume, pose.roll, pose.trim)
+        if pressure is None:
+            pressure = self.pressures(volume)
+        fixed, evaluated = {}, {}
+        for k in candidates:
+            fixed[k], evaluated[k] = 0.0, []
+            for j in np.flatnonzero(self.incidence[k]):
+                if not self.openings[j].is_open(t):
+                    continue
+                if given is not None and self.held[j]:
+                    fixed[k] += self.incidence[k, j] * given[j]
+                else:
+                    evaluated[k].append(int(j))
+        joined = any(self._other_side(j, k) in fixed for k in candidates for j in evaluated[k])
+        context = (t, pose, states, levels, pressure)
+        heads = {}
+        for _ in range(PRESSED_SWEEPS):
+            changed = False
+            for k in candidates:
+                old = heads.pop(k, None)
+                new = self._pressed_head(k, fixed[k], evaluated[k], heads, context)
+                if new is not None:
+                    heads[k] = new
+                changed = changed or (old is None) != (new is None) or (
+                    new is not None and abs(new - old) > PRESSED_HEAD_TOLERANCE)
+            if not (joined and changed):
+                break
+        flows = {}
+        for k in heads:
+            for j in evaluated[k]:
+                if j not in flows:
+                    flows[j] = self._flow(j, t, pose, states, levels, pressure, heads)
+        for k in heads:
+            self._balance(k, fixed[k], evaluated[k], heads, flows)
+        return heads, flows
+
+    def _pressed_head(self, k, fixed, evaluated, heads, context):
+        """The head of candidate k with the others' ``heads`` as they stand (``heads`` is left
+        as it was), or None when it is not pressed up (F_k(top) <= 0)."""
+        t, pose, states, levels, pressure = context
+        top = self.top(k, pose.roll, pose.trim)
+
+        def inflow(head):
+            heads[k] = head
+            return fixed + sum(self.incidence[k, j] * self._flow(j, t, pose, states, levels,
+                                                                 pressure, heads)
+                               for j in evaluated)
+
+        try:
+            if not inflow(top) > 0.0:
+                return None
+            # At the highest head outside no point of any opening pushes water in.
+            upper = top
+            for j in evaluated:
+                level, p = self._side(j, self._other_side(j, k), t, pose, states, levels,
+                                      pressure, heads)
+                upper = max(upper, p / (self.rho * self.g)
+                            + max(level, self.openings[j].top(pose.roll, pose.trim)))
+            if inflow(upper) > 0.0:
+                # Only a held (given) flow pushes water in, which no opening here can pass
+                # on: the sub-step's overflow goes back (``_return_overflow``).
+                return upper
+            return brentq(inflow, top, upper, xtol=1e-14, rtol=4.0 * np.finfo(float).eps,
+                          maxiter=200)
+        finally:
+            heads.pop(k, None)
+
+    def _balance(self, k, fixed, evaluated, heads, flows):
+        """Move the rounding of pressed-up compartment k's root onto its openings to sides
+        that are not pressed up: its inflows (or outflows) scaled so that its flows sum to zero
+        (a lone opening's flow is then exactly zero)."""
+        into = {j: self.incidence[k, j] * flows[j] for j in evaluated}
+        residual = fixed + sum(into.values())
+        free = [j for j in evaluated if self._other_side(j, k) not in heads]
+        for sign in (1.0, -1.0):
+            # residual > 0: take from the inflows first, then add to the outflows
+            sided = [j for j in free if sign * into[j] > 0.0]
+            total = sum(sign * into[j] for j in sided)
+            if residual * sign <= 0.0 or total <= 0.0:
+                continue
+            take = min(sign * residual, total)
+            for j in sided:
+                flows[j] *= (total - take) / total
+            residual -= sign * take
+        if residual != 0.0:
+            for sign in (1.0, -1.0):
+                sided = [j for j in free if -sign * into[j] > 0.0]
+                total = sum(-sign * into[j] for j in sided)
+                if residual * sign <= 0.0 or total <= 0.0:
+                    continue
+                for j in sided:
+                    flows[j] *= (total + sign * residual) / total
+                residual = 0.0
 
     def upstream_level(self, j, t, volume, pose, states, flow):
         """The upstream side's level at opening j for a flow of sign ``flow``."""
@@ -258,11 +439,11 @@ class FloodingGraph:
             cd = opening.flow_cd(flow > 0.0, downstream > opening.bottom(pose.roll, pose.trim))
         return abs(flow) / (cd * wet) if wet > 0.0 else 0.0
 
-    def _run_swe(self, t, h, motion, volume, pose, states):
+    def _run_swe(self, t, h, motion, volume, pose, states, full=None):
         """The held flows from the state at t, run through the shallow-water compartments over
         [t, t + h]: returns (new states, the volume passed through every held opening over h,
-        m3, + from its first side to its second)."""
-        flow = self.flows(t, volume, pose, states, only=self.held)
+        m3, + from its first side to its second). ``full``: the pressed-up candidates."""
+        flow = self.flows(t, volume, pose, states, only=self.held, full=full)
         new_states = dict(states)
         delivered = {}                     # (opening, compartment) -> m3 into the compartment
         for k in self.swe:
@@ -316,13 +497,16 @@ class FloodingGraph:
         rate = np.zeros(len(self.openings))
         for k in range(n):
             t = t0 + k * h
+            # the compartments that may be pressed up over this sub-step
+            full = self.is_full(volume)
             if self.swe:
-                states, source = self._run_swe(t, h, motion, volume, pose_at(t), states)
+                states, source = self._run_swe(t, h, motion, volume, pose_at(t), states, full)
                 rate = source / h
+            given = rate if free is not None else None
 
             def stage(tau, v):
                 # the held openings carry their sub-step's rate: only the others are evaluated
-                q = self.flows(tau, v, pose_at(tau), states, only=free)
+                q = self.flows(tau, v, pose_at(tau), states, only=free, given=given, full=full)
                 q[held] = rate[held]
                 return q
 
@@ -333,21 +517,63 @@ class FloodingGraph:
             increment = (h / 6.0) * (q1 + 2.0 * q2 + 2.0 * q3 + q4)
             if np.any(held):
                 increment[held] = source[held]
+            volume, increment, states = self._return_overflow(volume, increment, states)
             passed = passed + increment
-            volume = volume + self.incidence @ increment
         self.pending_states = dict(states)
         return volume, passed
 
+    def _return_overflow(self, start, increment, states):
+        """(volumes, increments, shallow-water states) after a sub-step that started at
+        ``start`` and passed ``increment`` (m3 per opening): the water a quasi-static
+        compartment took beyond its capacity (it filled within the sub-step) is returned
+        through the openings that brought water in over it, in proportion to what each
+        brought, to the sides it came from (a shallow-water side by a uniform rise of its
+        level; what a dry one cannot take back is counted in ``shortfall`` and stays)."""
+        increment = increment.copy()
+        states = dict(states)
+        volume = start + self.incidence @ increment
+        # a compartment given water back may overfill in turn: at most one pass each
+        for _ in range(len(self.compartments) + 1):
+            over = [k for k in range(len(self.compartments))
+                    if k not in self.touching and volume[k] > self.capacity[k]]
+            if not over:
+                break
+            for k in over:
+                into = self.incidence[k] * increment
+                inflow = np.where(into > 0.0, into, 0.0)
+                total = float(np.sum(inflow))
+                if total <= 0.0:
+                    continue
+                share = inflow * min((volume[k] - self.capacity[k]) / total, 1.0)
+                for j in np.flatnonzero(share):
+                    back = float(share[j])
+                    other = self._other_side(j, k)
+                    if other in self.touching:
+                        states[other], removed = self.compartments[other].withdraw(
+                            states[other], -back)
+                        self.shortfall += back + removed
+                        back = -removed
+                    increment[j] -= self.incidence[k, j] * back
+            volume = start + self.incidence @ increment
+        return volume, increment, states
+
     def commit(self, t, volume, passed, pose):
-        """Take the integrated state at time t and find the air pockets for the next step."""
-        full = volume >= self.capacity * (1.0 - 1e-9)
-        if np.any(full):
-            name = self.compartments[int(np.flatnonzero(full)[0])].name
-            raise FloodingStopped(f"compartment {name!r} filled to its ceiling at t = {t:.3f} s "
-                                  "(pressed-up compartments are not modelled)")
-        # Air at the new volumes, in the pockets of the step just taken.
+        """Take the integrated state at time t, note the compartments that pressed up or have
+        a free surface again (``press_events``) and find the air pockets for the next step."""
+        for k in self.swe:
+            if volume[k] >= self.capacity[k] * (1.0 - 1e-9):
+                raise FloodingStopped(
+                    f"shallow-water compartment {self.compartments[k].name!r} filled to its "
+                    f"ceiling at t = {t:.3f} s: a shallow-water compartment cannot press up "
+                    "(a space that presses up must be quasi-static)")
+        full = self.is_full(volume)
+        for k in np.flatnonzero(full != self.full):
+            self.press_events.append((float(t), int(k), bool(full[k])))
+        self.full = full
+        # Air at the new volumes, in the pockets of the step just taken (a full compartment
+        # holds none).
         pressure = self.pressures(volume)
-        self.air = (self.capacity - volume) * (1.0 + pressure / self.p_atm)
+        self.air = np.maximum(self.capacity - volume, 0.0) * (1.0 + pressure / self.p_atm)
         if t > self.time:
             self.mean_flow = (passed - self.passed) / (t - self.time)
         self.volume, self.passed, self.time = volume, passed, t
@@ -405,13 +631,22 @@ class FloodingGraph:
         for key, members in groups.items():
             members = np.array(members)
             if key == root(atmosphere):
-                self.air[members] = self.capacity[members] - self.volume[members]
-            else:
+                self.air[members] = np.maximum(self.capacity[members] - self.volume[members],
+                                               0.0)
+                continue
+            # A full compartment holds no air: it is no pocket (pressed up, its water's
+            # pressure is set by its openings' heads). One that drains with no air path and no
+            # pipe gets as air at atmospheric pressure the room its first step's outflow left,
+            # a pocket from then on (the model has no vacuum).
+            members = members[~self.full[members]]
+            if members.size:
                 self.pockets.append(members)
                 self.pocket_air.append(float(np.sum(self.air[members])))
 
     def start(self, t, pose):
         self.time = t
+        self.full = self.is_full(self.volume)
+        self.press_events = []
         for k in self.swe:
             self.compartments[k].start_water(pose.roll)
         self.mean_flow = None
@@ -426,3 +661,28 @@ class FloodingGraph:
         for members in self.pockets:
             out[members] = True
         return out
+
+    def top_pressure(self, t, pose):
+        """Gauge pressure (Pa) of the water at the highest point of every pressed-up
+        compartment now, rho g (H - top), set by its openings' heads; 0 for the others."""
+        heads, _ = self.pressed_heads(t, self.volume, pose)
+        out = np.zeros(len(self.compartments))
+        for k, head in heads.items():
+            out[k] = self.rho * self.g * (head - self.top(k, pose.roll, pose.trim))
+        return out
+
+    def press_summary(self):
+        """When each compartment pressed up and had a free surface again, one phrase per
+        compartment ("" when none did): "compartment 'db' pressed up at t = 27.600 s, full to
+        the end"."""
+        parts = []
+        for k, compartment in enumerate(self.compartments):
+            events = [(t, full) for t, index, full in self.press_events if index == k]
+            if not events:
+                continue
+            phrases = [f"pressed up at t = {t:.3f} s" if full else
+                       f"free surface again at t = {t:.3f} s" for t, full in events]
+            if self.full[k]:
+                phrases.append("full to the end")
+            parts.append(f"compartment {compartment.name!r} " + ", ".join(phrases))
+        return "; ".join(parts)

@@ -6,8 +6,8 @@ the sea's significant height set, the sea's seed set to the case's seed + k (k =
 realisation is the same whichever height grid it is part of) and the run's duration the sweep's;
 it is reduced to one row (``survival_variables``: the outcomes of ``coupling.survival.outcomes``
 and the run's status). A realisation that ends neither "done" nor "capsized" (a solver failure,
-the hull sunk out of its hydrostatic range, a compartment pressed full) is a failed row, left
-out of the capsize fraction and counted apart. The rows go through the sweep engine
+the hull sunk out of its hydrostatic range, a shallow-water compartment filled to its ceiling)
+is a failed row, left out of the capsize fraction and counted apart. The rows go through the sweep engine
 (``coupling.run.sweep.run_sweep`` with ``SURVIVAL_LAYOUT``): local process pool or
 dask.distributed, every finished realisation appended at once, resumable, the final archive
 sorted by (height, seed).
@@ -188,7 +188,8 @@ def realisation_row(case, significant_height, seed, duration):
     row["status"] = result.status
     if not result.status.startswith(("done", "capsized")):
         # Ended otherwise (non-finite state, the hull sunk out of its hydrostatic range, a
-        # compartment pressed full): neither a survivor nor a capsize by the criterion.
+        # shallow-water compartment filled to its ceiling): neither a survivor nor a capsize
+        # by the criterion.
         row.update(capsized=0, capsize_heel_sign=0, status=f"failed: {result.status}")
     return row
 
