@@ -15,10 +15,13 @@ References (hand cases, each with its closed form):
 """
 import math
 
+import h5py
 import numpy as np
 import pytest
 
+from coupling.app.cli import main
 from coupling.flooding import SEA, BoxCompartment, FloodingGraph, Opening, Pose, Shape
+from coupling.results.archive import read_archive
 
 G, RHO = 9.81, 1025.0
 CD1, CD2, CD3 = 0.68, 0.6, 0.75
@@ -215,6 +218,88 @@ def test_two_pressed_up_rooms_in_series_pass_the_flow_of_three_orifices():
     volume = np.array([4.0, 4.0, 2.0])                     # the store's level 2.5 m
     q = series_flow(1.5, CD1 * hole_area(), CD2 * 0.06, CD3 * math.pi * 0.15 ** 2)
     np.testing.assert_allclose(graph.flows(0.0, volume, pose), [q, q, q], rtol=1e-9)
+
+
+CASE = """
+name = "pressing-tank"
+description = "the box-flooding barge with a wing tank low on its starboard side, damaged at its shell"
+[ship]
+length_m = 40.0
+breadth_m = 12.0
+depth_m = 5.0
+mass_kg = 984000.0
+vcg_m = 2.5
+roll_period_s = 5.0
+coefficient_period_s = 5.0
+viscous_decrement_per_deg = 0.02
+panels = 64
+[flooding]
+ship_motion = "free"
+[[compartments]]
+name = "tank"
+x_min_m = -5.0
+x_max_m = 5.0
+y_min_m = -6.0
+y_max_m = -3.0
+floor_above_keel_m = 0.0
+ceiling_above_keel_m = 1.0
+air_pipe = true
+[[openings]]
+name = "damage"
+first = "sea"
+second = "tank"
+plane = "side"
+shape = "rectangular"
+center_x_m = 0.0
+center_y_m = -6.0
+center_z_above_keel_m = 0.5
+width_m = 0.8
+height_m = 0.8
+discharge_coefficient = 0.68
+[fluid]
+model = "quasi-static"
+[run]
+duration_s = 300.0
+time_step_s = 0.05
+record_every = 4
+[waves]
+kind = "none"
+"""
+
+
+def test_a_run_whose_tank_presses_up_goes_on_to_its_duration_and_says_so(tmp_path, capsys):
+    """(d) a 30 m3 tank 1 m high below the barge's 2 m waterline, damaged at its shell: it
+    presses up after some 15 s; the run still ends at the 30 s asked (complete archive, exit
+    0), holding the box's 30 m3 (by hand) to the end, and summary and archive say when."""
+    path = tmp_path / "pressing.toml"
+    path.write_text(CASE)
+    output = tmp_path / "pressing.h5"
+    assert main(["run", str(path), "--duration", "30", "-o", str(output)]) == 0
+    out = capsys.readouterr().out
+    archive = read_archive(output)
+    v, attributes = archive["variables"], archive["attributes"]
+    assert archive["complete"]
+    assert v["time"]["values"][-1] == pytest.approx(30.0, abs=1e-9)
+    assert attributes["status"] == "done"
+    assert attributes["pressed_up"].startswith("compartment 'tank' pressed up at t = ")
+    assert attributes["pressed_up"].endswith("full to the end")
+    t_pressed = float(attributes["pressed_up"].split("t = ")[1].split(" s")[0])
+    assert 5.0 < t_pressed < 25.0
+    assert f"pressed up: {attributes['pressed_up']}" in out
+    pressed = v["compartment_pressed_up"]["values"][:, 0]
+    time = v["time"]["values"]
+    assert v["compartment_pressed_up"]["units"] == "1"
+    np.testing.assert_array_equal(pressed, (time >= t_pressed - 1e-9).astype(float))
+    volume = v["compartment_volume"]["values"][:, 0]
+    np.testing.assert_allclose(volume[pressed == 1.0], 30.0, rtol=1e-14)     # 10 x 3 x 1 m
+    # the water's gauge pressure at the tank top: the sea's head over it at the damage, in
+    # the sinking, heeling barge, between 0 and the 1.5 m draft-to-ceiling head and more
+    top = v["compartment_top_pressure"]["values"][:, 0]
+    assert v["compartment_top_pressure"]["units"] == "Pa"
+    assert np.all(top[pressed == 0.0] == 0.0)
+    assert np.all(top[pressed == 1.0] > 0.5 * RHO * G)
+    with h5py.File(output) as f:
+        assert f.attrs["complete"] == 1
 
 
 def test_a_room_filled_from_a_shallow_water_deck_presses_up_and_the_water_is_all_there():

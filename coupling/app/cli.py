@@ -494,6 +494,8 @@ def _run_scenario(args):
         print(f"  flooding{fixed}: final heel {math.degrees(roll[-1]):.3f} deg (+ starboard "
               f"down), heave {history.state[-1, 1]:.4f} m, water on board "
               f"{history.fluid_volume[-1]:.4f} m3")
+        if result.pressed_up:
+            print(f"  pressed up: {result.pressed_up}")
         if output is not None and output.exists():
             from coupling.results.archive import read_archive
             data = read_archive(output)["variables"]
@@ -501,7 +503,13 @@ def _run_scenario(args):
                 print(f"    final trim {math.degrees(data['trim']['values'][-1]):+.3f} deg (+ bow "
                       "down, quasi-static)")
             for k, name in enumerate(data["compartment"]["values"]):
-                print(f"    {name}: {data['compartment_volume']['values'][-1, k]:.4f} m3, level "
+                volume = data['compartment_volume']['values'][-1, k]
+                if data["compartment_pressed_up"]["values"][-1, k]:
+                    top = data["compartment_top_pressure"]["values"][-1, k]
+                    print(f"    {name}: {volume:.4f} m3, pressed up (full), water at "
+                          f"{top * 1e-3:.3f} kPa gauge at its top")
+                    continue
+                print(f"    {name}: {volume:.4f} m3, level "
                       f"{data['compartment_level']['values'][-1, k]:+.4f} m above calm water, "
                       f"air {data['air_pressure']['values'][-1, k] * 1e-3:.3f} kPa gauge")
     if result.outcomes is not None:

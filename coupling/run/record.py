@@ -100,6 +100,14 @@ FLOODING_VARIABLES = {
                                           "damage onto a deck, the elevation of the water on "
                                           "deck above the still sea (the SEM quantity)",
                                      axis="opening"),
+    "compartment_pressed_up": Variable("1", "1 while the compartment is full of water (pressed "
+                                            "up: no free surface, its volume fixed, its "
+                                            "openings' heads setting its pressure), else 0",
+                                       axis="compartment"),
+    "compartment_top_pressure": Variable("Pa", "gauge pressure of the water at the highest point "
+                                               "of a pressed-up compartment, set by the heads "
+                                               "at its openings (0 while it has a free "
+                                               "surface)", axis="compartment"),
     "trim": Variable("rad", "quasi-static trim of the ship from the flood water's longitudinal "
                             "moment, + bow down (0 for a ship held fixed)"),
 }
@@ -198,7 +206,9 @@ def _flooding_record(graph, t, pose):
     planes = graph.levels(graph.volume, pose.roll, pose.trim)
     levels = planes + pose.height
     row = dict(compartment_volume=graph.volume.copy(), compartment_level=levels,
-               air_pressure=graph.air_pressure(), trim=pose.trim)
+               air_pressure=graph.air_pressure(), trim=pose.trim,
+               compartment_pressed_up=graph.full.astype(float),
+               compartment_top_pressure=graph.top_pressure(t, pose))
     if graph.openings:
         # The flow as integrated over the last step (the instantaneous one at the start): near
         # equal heads a fixed step leaves the square-root law chattering about its root, the

@@ -56,6 +56,9 @@ class RunResult:
     # A decay: the roll damping its fit implies, {"inertia" kg m2 (I + A44), "B1" N m s/rad,
     # "B2" N m s2/rad2, "Be" N m s/rad at EQUIVALENT_DAMPING_AMPLITUDE_DEG}, or None.
     roll_damping: dict = None
+    # A flooding run: when compartments pressed up (full of water) and had a free surface
+    # again (``FloodingGraph.press_summary``), "" when none did.
+    pressed_up: str = ""
 
     @property
     def status(self):
@@ -72,6 +75,7 @@ class _Finished:
     statistics_error: str = ""
     analysis: object = None        # what ``analyse`` returned, or None
     outcomes: dict = None          # a free ship's flooding outcomes, or None
+    pressed_up: str = ""           # ``FloodingGraph.press_summary`` of a flooding run
 
 
 def _archive_row(t, state, loads, volume, energy, start_energy):
@@ -189,8 +193,12 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         final.update(energy_attributes(history, case.fluid.model if case.tanks else ""))
         if outcomes is not None:
             final.update(outcome_attributes(outcomes, criterion))
+        if flood is not None:
+            final["pressed_up"] = flood.graph.press_summary() or "none"
         writer.finish(final)
-    return _Finished(history, trust, statistics, statistics_error, analysis, outcomes)
+    pressed_up = flood.graph.press_summary() if flood is not None else ""
+    return _Finished(history, trust, statistics, statistics_error, analysis, outcomes,
+                     pressed_up)
 
 
 def _run_fixed(case, duration, time_step, record_every, sea, output, attributes, progress):
@@ -242,9 +250,10 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         if writer is not None:
             writer.abandon(abandon_status(error))
         raise
+    pressed_up = flood.graph.press_summary()
     if writer is not None:
-        writer.finish(trust.attributes(status))
-    return _Finished(history, trust)
+        writer.finish({**trust.attributes(status), "pressed_up": pressed_up or "none"})
+    return _Finished(history, trust, pressed_up=pressed_up)
 
 
 def run_decay(case, output=None, progress=None):
@@ -261,7 +270,7 @@ def run_decay(case, output=None, progress=None):
                     attributes, d.snapshot_every_s, progress, analyse=_decay_analysis)
     decay, error, damping = finished.analysis
     return RunResult(finished.history, output, decay, error, finished.trust,
-                     roll_damping=damping)
+                     roll_damping=damping, pressed_up=finished.pressed_up)
 
 
 def run_scenario(case, output=None, progress=None):
@@ -278,4 +287,4 @@ def run_scenario(case, output=None, progress=None):
                     attributes, r.snapshot_every_s, progress, watch_capsize=True)
     return RunResult(finished.history, output, trust=finished.trust,
                      statistics=finished.statistics, statistics_error=finished.statistics_error,
-                     outcomes=finished.outcomes)
+                     outcomes=finished.outcomes, pressed_up=finished.pressed_up)
