@@ -71,7 +71,7 @@ its openings), the one at which its openings' orifice-law flows sum to zero,
     F_k(H) = sum_j S_kj Q_j(H) = 0,   H >= top (the compartment's highest point).
 
 F_k falls with H, so when F_k(top) > 0 (the heads outside would push water in with the water
-inside at atmospheric pressure at the top) the root is unique and brackets in [top, the highest
+inside at atmospheric pressure at the top) the root is unique and lies in [top, the highest
 head outside]; it is found by ``brentq``, several pressed-up compartments joined to each other by
 projected Gauss-Seidel sweeps. With one opening H is the head outside and nothing flows; with
 two, the through-flow of the two orifices in series. The flows are then balanced exactly
