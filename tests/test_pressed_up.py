@@ -330,3 +330,25 @@ def test_a_room_filled_from_a_shallow_water_deck_presses_up_and_the_water_is_all
     solver_volume = float(np.sum(depth)) * (2.0 / 16) * 2.0
     assert solver_volume == pytest.approx(graph.volume[0], abs=1e-10)
     assert graph.volume[0] == pytest.approx(2.0, abs=1e-10)
+
+
+def test_a_shallow_water_compartment_filled_to_its_ceiling_fails_the_run_with_exit_code_1(
+        tmp_path, capsys):
+    """The same tank as a swe1d space cannot press up: the run stops when it is full, and
+    says so as a failure (status "failed: ...", exit code 1), not as a finished run."""
+    path = tmp_path / "pressing-swe.toml"
+    path.write_text(CASE.replace('ceiling_above_keel_m = 1.0\n',
+                                 'ceiling_above_keel_m = 1.0\nmodel = "swe1d"\ncells = 16\n'))
+    output = tmp_path / "pressing-swe.h5"
+    assert main(["run", str(path), "--duration", "60", "-o", str(output)]) == 1
+    out = capsys.readouterr().out
+    status = read_archive(output)["attributes"]["status"]
+    assert status.startswith("failed: the flooding stopped at t = ")
+    assert status.endswith("shallow-water compartment 'tank' filled to its ceiling: a "
+                           "shallow-water compartment cannot press up (a space that presses "
+                           "up must be quasi-static)")
+    assert f"status: {status}" in out
+    stopped = float(status.split("t = ")[1].split(" s")[0])
+    # the record ends at the failure (the status rounds its time to 1 ms)
+    end = read_archive(output)["variables"]["time"]["values"][-1]
+    assert end == pytest.approx(stopped, abs=5e-4) and end < 60.0

@@ -29,6 +29,9 @@ EXIT_BAD_INPUT = 2
 
 # 128 + SIGINT, as a shell reports a process stopped by Ctrl-C
 EXIT_INTERRUPTED = 130
+# A decay or run that could not go on to its end as modelled (status "failed: ..."): its summary
+# and its archive, up to the failure, are still written.
+EXIT_RUN_FAILED = 1
 
 
 class InputError(ValueError):
@@ -449,7 +452,13 @@ def _decay(args):
         print("\n".join(result.trust.summary_lines()))
     print(f"  archive: {output}  (wall time {wall:.1f} s, real-time factor "
           f"{history.time[-1] / wall:.0f})")
-    return 0
+    return _run_exit_code(result.status)
+
+
+def _run_exit_code(status):
+    """0 for a run that went to its end or to a capsize, ``EXIT_RUN_FAILED`` for one that
+    failed on the way (its summary said so in its status)."""
+    return EXIT_RUN_FAILED if status.startswith("failed") else 0
 
 
 def _energy_lines(result, model):
@@ -521,7 +530,7 @@ def _run_scenario(args):
     if result.outcomes is not None:
         print("\n".join(outcome_lines(result.outcomes)))
     print(f"  archive: {output}  (wall time {wall:.1f} s)")
-    return 0
+    return _run_exit_code(result.status)
 
 
 def outcome_lines(o):

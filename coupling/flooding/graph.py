@@ -564,8 +564,8 @@ class FloodingGraph:
             if volume[k] >= self.capacity[k] * (1.0 - 1e-9):
                 raise FloodingStopped(
                     f"shallow-water compartment {self.compartments[k].name!r} filled to its "
-                    f"ceiling at t = {t:.3f} s: a shallow-water compartment cannot press up "
-                    "(a space that presses up must be quasi-static)")
+                    "ceiling: a shallow-water compartment cannot press up (a space that "
+                    "presses up must be quasi-static)")
         full = self.is_full(volume)
         for k in np.flatnonzero(full != self.full):
             self.press_events.append((float(t), int(k), bool(full[k])))

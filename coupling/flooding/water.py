@@ -181,7 +181,7 @@ class FloodWater:
             volume, passed = self.graph.integrate(t0, dt, pose_at,
                                                   motion_at if self.swe else None)
         except FloodingStopped as error:
-            self.status = str(error)
+            self.status = f"failed: the flooding stopped in the step from t = {t0:.3f} s: {error}"
             return False
         self._t0, self._dt = t0, dt
         self._start, self._end = self.graph.volume.copy(), volume
@@ -205,7 +205,7 @@ class FloodWater:
         try:
             self.graph.commit(t, volume, passed, self.pose(state))
         except FloodingStopped as error:
-            self.status = str(error)
+            self.status = f"failed: the flooding stopped at t = {t:.3f} s: {error}"
             return False
         self.trim = self.equilibrium_trim(state)
         self._start = self._end = self.graph.volume.copy()
