@@ -180,12 +180,15 @@ class Snapshots:
     across a tank. A grid of several axes is given by ``axes``, name -> :class:`Axis` in array
     order, e.g. {"x": ..., "y": ...}: variables (snapshot x x x y), e.g. the depth on a deck.
     Give one of the two. The snapshot dimension is named ``<dimension>_snapshot``
-    (``time_snapshot``)."""
+    (``time_snapshot``). Several grids in one archive (the water bodies of a run, each on its
+    own cells): ``axes`` holds the axes of all of them and ``grids`` maps each variable to the
+    names of the axes it spans, in array order; a variable not in ``grids`` spans every axis."""
     cell: Any = None
     variables: Mapping[str, Variable] = None
     cell_units: str = "m"
     cell_long_name: str = "cell-centre position y, ship axes"
     axes: Mapping[str, Axis] = None
+    grids: Mapping[str, tuple] = None
     _axes: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -207,11 +210,25 @@ class Snapshots:
         object.__setattr__(self, "_axes", tuple(resolved))
         if not self.variables:
             raise ValueError("Snapshots variables: declare at least one snapshot variable")
+        names = [name for name, _, _ in resolved]
+        for variable, spanned in dict(self.grids or {}).items():
+            if variable not in self.variables:
+                raise ValueError(f"Snapshots grids: {variable!r} is not a snapshot variable")
+            if not spanned or any(axis not in names for axis in spanned) \
+                    or len(set(spanned)) != len(spanned):
+                raise ValueError(f"Snapshots grids[{variable!r}] = {spanned!r}: must name "
+                                 f"distinct axes among {', '.join(names)}")
 
     @property
     def shape(self):
         """Cells per snapshot along each axis."""
         return tuple(values.size for _, values, _ in self._axes)
+
+    def axes_of(self, variable):
+        """Names of the axes the snapshot variable ``variable`` spans, in array order."""
+        grids = dict(self.grids or {})
+        return tuple(grids[variable]) if variable in grids else \
+            tuple(name for name, _, _ in self._axes)
 
 
 # The standard layouts (docs/archives.md; read-only; extend with {**TIME_VARIABLES, ...}).
@@ -544,14 +561,16 @@ class ArchiveWriter:
                                               label_scales=label_scales)
             self._snapshots = None
             if snapshots is not None:
-                axes = []
+                axes = {}
                 for name, values, variable in snapshots._axes:
                     axis = self._create(name, variable, shape=values.shape, data=values)
                     axis.make_scale(name)
-                    axes.append(axis)
+                    axes[name] = axis
                 self._snapshots = self._create_group(
                     snapshot_dim, Variable(dim_units, f"{dim_long_name} of the snapshot"),
-                    snapshots.variables, axes)
+                    snapshots.variables, grid_scales={
+                        name: tuple(axes[axis] for axis in snapshots.axes_of(name))
+                        for name in snapshots.variables})
             self._file.swmr_mode = True
             self._file.flush()
         except OSError as error:
@@ -578,12 +597,16 @@ class ArchiveWriter:
         dataset.attrs["long_name"] = variable.long_name
         return dataset
 
-    def _create_group(self, dim_name, dim_variable, variables, axes=(), label_scales=None):
+    def _create_group(self, dim_name, dim_variable, variables, grid_scales=None,
+                      label_scales=None):
+        """The coordinate ``dim_name`` and its variables; ``grid_scales``: snapshot variable ->
+        the dimension scales of its grid; ``label_scales``: label name -> its scale."""
         coordinate = self._create(dim_name, dim_variable, (0,), (None,), (CHUNK_ROWS,))
         coordinate.make_scale(dim_name)
         columns = []
         for name, variable in variables.items():
-            own_axes = (label_scales[variable.axis],) if variable.axis else axes
+            own_axes = (label_scales[variable.axis],) if variable.axis else \
+                (grid_scales or {}).get(name, ())
             cells = tuple(axis.shape[0] for axis in own_axes)
             # Snapshot chunks of about 64 kB (at least one snapshot), rows of a series 1024.
             rows = max(1, min(CHUNK_ROWS, 65536 // (8 * int(np.prod(cells))))) if cells \

@@ -2,6 +2,7 @@
 statistics, snapshots of the water, the flooding graph per compartment and opening), and the
 archive opened for a case."""
 import logging
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -104,7 +105,12 @@ FLOODING_VARIABLES = {
                             "moment, + bow down (0 for a ship held fixed)"),
 }
 FLOODING_LABELS = ("compartment name (from the case)", "opening name (from the case)")
-# Snapshots of a case's one shallow-water compartment (when no tank has snapshots of its own).
+# Snapshots of the flooding compartments modelled as shallow water. A compartment that is the
+# run's only snapshotted body keeps these names (with the axes ``cell`` or ``x``, ``y``); when
+# the run snapshots several bodies (a tank and a compartment, or several compartments) each
+# compartment's variable and axes carry its index in the case's compartments instead:
+# ``compartment_depth_<k>`` on ``compartment_x_<k>``, ``compartment_y_<k>`` (swe2d) and
+# ``compartment_surface_<k>`` on ``compartment_cell_<k>`` (swe1d).
 COMPARTMENT_SNAPSHOTS = {
     "swe1d": ("compartment_surface",
               Variable("m", "water depth above the floor across the swe1d compartment (cell "
@@ -115,41 +121,108 @@ COMPARTMENT_SNAPSHOTS = {
 }
 
 
-def _snapshot_layout(case):
-    """Snapshots of the depth on the solver's own cell centres (its constructor is cheap; the
-    water is built later)."""
+@dataclass(frozen=True)
+class SnapshotBody:
+    """A water body whose depth the archive snapshots: its snapshot variable, and where its
+    depth comes from - the fluid model of tank ``tank`` (an index into the run's fluids) or the
+    flooding compartment ``compartment`` (an index into the case's compartments)."""
+    variable: str
+    tank: int = None
+    compartment: int = None
+
+
+def _tank_snapshot_layout(case):
+    """Name, variable and axes of the one tank's depth on the solver's own cell centres (its
+    constructor is cheap; the water is built later)."""
     tank = tanks_of(case)[0]
     fluid = case.fluid
     name, variable = SNAPSHOT_VARIABLES[fluid.model]
     if fluid.model == "swe1d":
         cell_y = Glimm1D(fluid.cells, tank.breadth, center_y=tank.center_y,
                          scheme=fluid.scheme).cell_y
-        return Snapshots(cell=cell_y, variables={name: variable})
+        return name, variable, {"cell": Axis(cell_y, "m", "cell-centre position y, ship axes")}
     deck = Glimm2D(fluid.cells_x, fluid.cells_y, tank.length, tank.breadth,
                    center_y=tank.center_y, scheme=fluid.scheme)
-    return Snapshots(variables={name: variable}, axes={
+    return name, variable, {
         "x": Axis(deck.cell_x, "m", "cell-centre position x, ship axes (+ forward of G)"),
-        "y": Axis(deck.cell_y, "m", "cell-centre position y, ship axes (+ to port of G)")})
+        "y": Axis(deck.cell_y, "m", "cell-centre position y, ship axes (+ to port of G)")}
+
+
+def _compartment_snapshot_layout(c, suffix=""):
+    """Name, variable and axes of a shallow-water compartment's depth: one cross-section
+    (swe1d, cells across its breadth) or its deck grid (swe2d); ``suffix`` ("" or "_<k>")
+    names them (see COMPARTMENT_SNAPSHOTS)."""
+    breadth, center_y = c.y_max_m - c.y_min_m, 0.5 * (c.y_min_m + c.y_max_m)
+    name, variable = COMPARTMENT_SNAPSHOTS[c.model]
+    if suffix:
+        variable = Variable(variable.units, f"{variable.long_name}; compartment {c.name!r}")
+    prefix = "compartment_" if suffix else ""
+    if c.model == "swe1d":
+        cell_y = Glimm1D(c.cells, breadth, center_y=center_y, scheme=c.scheme).cell_y
+        return name + suffix, variable, {f"{prefix}cell{suffix}": Axis(
+            cell_y, "m", f"cell-centre position y across the swe1d compartment {c.name!r}, "
+                         "ship axes")}
+    deck = Glimm2D(c.cells_x, c.cells, c.x_max_m - c.x_min_m, breadth, center_y=center_y,
+                   center_x=0.5 * (c.x_min_m + c.x_max_m), scheme=c.scheme)
+    return name + suffix, variable, {
+        f"{prefix}x{suffix}": Axis(deck.cell_x, "m", f"cell-centre position x in the swe2d "
+                                                     f"compartment {c.name!r}, ship axes (+ "
+                                                     "forward of G)"),
+        f"{prefix}y{suffix}": Axis(deck.cell_y, "m", f"cell-centre position y in the swe2d "
+                                                     f"compartment {c.name!r}, ship axes (+ to "
+                                                     "port of G)")}
+
+
+def snapshot_plan(case, snapshot_interval):
+    """(Snapshots, bodies): the depth snapshots of a run - of its tank when the case has one
+    swe1d or swe2d tank, and of every shallow-water flooding compartment - and the
+    ``SnapshotBody`` of each; (None, ()) without any or with ``snapshot_interval`` 0."""
+    if snapshot_interval <= 0:
+        return None, ()
+    with_tank = len(case.tanks) == 1 and case.fluid.model in SNAPSHOT_VARIABLES
+    if len(case.tanks) > 1 and case.fluid.model in SNAPSHOT_VARIABLES:
+        logger.warning("depth snapshots are written for a case with one tank only; this one "
+                       "has %d, so none of theirs are kept (the loads and volumes of all are)",
+                       len(case.tanks))
+    compartments = [k for k, c in enumerate(case.compartments)
+                    if c.model in COMPARTMENT_SNAPSHOTS]
+    layouts, bodies = [], []
+    if with_tank:
+        layouts.append(_tank_snapshot_layout(case))
+        bodies.append(SnapshotBody(layouts[-1][0], tank=0))
+    indexed = len(compartments) + with_tank > 1
+    for k in compartments:
+        layouts.append(_compartment_snapshot_layout(case.compartments[k],
+                                                    f"_{k}" if indexed else ""))
+        bodies.append(SnapshotBody(layouts[-1][0], compartment=k))
+    if not layouts:
+        return None, ()
+    if len(layouts) == 1 and "cell" in layouts[0][2]:
+        name, variable, axes = layouts[0]
+        return Snapshots(cell=axes["cell"].values, cell_long_name=axes["cell"].long_name,
+                         variables={name: variable}), tuple(bodies)
+    return Snapshots(variables={name: variable for name, variable, _ in layouts},
+                     axes={axis: value for _, _, axes in layouts for axis, value in axes.items()},
+                     grids={name: tuple(axes) for name, _, axes in layouts}), tuple(bodies)
+
+
+def snapshot_row(bodies, fluids, graph):
+    """The snapshot variables of one ``append_snapshot``: each body's depth now (``graph``:
+    the flooding graph, None without one)."""
+    states = graph.swe_states if graph is not None and any(
+        body.compartment is not None for body in bodies) else {}
+    return {body.variable: fluids[body.tank].surface() if body.tank is not None
+            else np.array(states[body.compartment][0], copy=True) for body in bodies}
 
 
 def _open_archive(case, output, attributes, snapshot_interval, waves=False):
     """The archive writer (None without ``output``), opened before any computation so a bad path
-    fails at once; depth snapshots when one swe1d or swe2d tank is modelled; the flooding
-    variables when the case has compartments; the wave elevation with ``waves``."""
+    fails at once; depth snapshots of every shallow-water body (``snapshot_plan``); the flooding
+    variables when the case has compartments; the wave elevation with ``waves``. Returns
+    (writer, the snapshotted bodies)."""
     if output is None:
-        return None, False
-    snapshots = None
-    with_snapshots = (snapshot_interval > 0 and len(case.tanks) == 1
-                      and case.fluid.model in SNAPSHOT_VARIABLES)
-    if snapshot_interval > 0 and len(case.tanks) > 1 and case.fluid.model in SNAPSHOT_VARIABLES:
-        logger.warning("depth snapshots are written for a case with one tank only; this one "
-                       "has %d, so none are kept (the loads and volumes of all are)",
-                       len(case.tanks))
-    if with_snapshots:
-        snapshots = _snapshot_layout(case)
-    elif snapshot_interval > 0 and len(_swe_compartments(case)) == 1:
-        snapshots = _compartment_snapshot_layout(_swe_compartments(case)[0])
-        with_snapshots = True
+        return None, ()
+    snapshots, bodies = snapshot_plan(case, snapshot_interval)
     variables = {**TIME_VARIABLES, **EXTRA_VARIABLES}
     if waves:
         variables.update(WAVE_VARIABLES)
@@ -168,29 +241,7 @@ def _open_archive(case, output, attributes, snapshot_interval, waves=False):
                            case=case.to_toml(), fluid_model=case.fluid.model,
                            sequence_start=case.fluid.sequence_start, attributes=attributes,
                            snapshots=snapshots, labels=labels)
-    return writer, with_snapshots
-
-
-def _swe_compartments(case):
-    return [c for c in case.compartments if c.model in COMPARTMENT_SNAPSHOTS]
-
-
-def _compartment_snapshot_layout(c):
-    """Snapshots of the one shallow-water compartment's depth: one cross-section (swe1d, cells
-    across its breadth) or its deck grid (swe2d)."""
-    breadth, center_y = c.y_max_m - c.y_min_m, 0.5 * (c.y_min_m + c.y_max_m)
-    variables = dict([COMPARTMENT_SNAPSHOTS[c.model]])
-    if c.model == "swe1d":
-        cell_y = Glimm1D(c.cells, breadth, center_y=center_y, scheme=c.scheme).cell_y
-        return Snapshots(cell=cell_y, cell_long_name="cell-centre position y across the "
-                         f"swe1d compartment {c.name!r}, ship axes", variables=variables)
-    deck = Glimm2D(c.cells_x, c.cells, c.x_max_m - c.x_min_m, breadth, center_y=center_y,
-                   center_x=0.5 * (c.x_min_m + c.x_max_m), scheme=c.scheme)
-    return Snapshots(variables=variables, axes={
-        "x": Axis(deck.cell_x, "m", f"cell-centre position x in the swe2d compartment "
-                                    f"{c.name!r}, ship axes (+ forward of G)"),
-        "y": Axis(deck.cell_y, "m", f"cell-centre position y in the swe2d compartment "
-                                    f"{c.name!r}, ship axes (+ to port of G)")})
+    return writer, bodies
 
 
 def _flooding_record(graph, t, pose):

@@ -32,8 +32,7 @@ from coupling.results.archive import abandon_status
 from coupling.survival import CapsizeCriterion, flooding_outcomes, FloodRecord
 from coupling.run.build import (excitation_periods, flooding_of, fluids_for, prepare, sea_of,
                                 flood_trim, shell_of, ship_description)
-from coupling.run.record import (_flooding_record, _open_archive, COMPARTMENT_SNAPSHOTS,
-                                 SNAPSHOT_VARIABLES)
+from coupling.run.record import _flooding_record, _open_archive, snapshot_row
 from coupling.run.analysis import (_decay_analysis, energy_attributes, irregular_attributes,
                                    irregular_statistics, outcome_attributes, water_dissipation)
 
@@ -96,13 +95,13 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
     not for decays, which may start beyond its 30 deg)."""
     if case.ship_fixed:
         return _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
-                          progress)
+                          snapshot_interval, progress)
     # The ship first (a fraction of a second): bad ship data must fail before any file exists.
     prepared = prepare(case)
     attributes = {**attributes, "ship_model": ship_description(prepared),
                   "loaded_draft_m": float(prepared.strip.model.draft)}
-    writer, with_snapshots = _open_archive(case, output, attributes, snapshot_interval,
-                                           waves=sea is not None)
+    writer, snapshot_bodies = _open_archive(case, output, attributes, snapshot_interval,
+                                            waves=sea is not None)
     try:
         waves = None
         if sea is not None:
@@ -117,7 +116,6 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         coupled = CoupledShip(prepared.strip.model, fluids, time_step, state, waves,
                               flooding=flood)
         longitudinal = [f for f in fluids if hasattr(f, "longitudinal_loads")]
-        snapshot_name = SNAPSHOT_VARIABLES.get(case.fluid.model, ("",))[0]
         next_snapshot = [0.0]
         lid = LidWatch()
 
@@ -149,15 +147,9 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
             if sea is not None:
                 extra["wave_elevation"] = float(sea.elevation(0.0, t))
             writer.append(**_archive_row(t, s, loads, volume, energy, start_energy), **extra)
-            if with_snapshots and t >= next_snapshot[0] - 1e-9:
-                if snapshot_name and len(fluids) == 1:
-                    writer.append_snapshot(time_snapshot=t,
-                                           **{snapshot_name: fluids[0].surface()})
-                else:
-                    k = flood.graph.swe[0]
-                    name = COMPARTMENT_SNAPSHOTS[flood.graph.compartments[k].model][0]
-                    writer.append_snapshot(time_snapshot=t, **{
-                        name: flood.graph.swe_states[k][0].copy()})
+            if snapshot_bodies and t >= next_snapshot[0] - 1e-9:
+                writer.append_snapshot(time_snapshot=t, **snapshot_row(
+                    snapshot_bodies, fluids, flood.graph if flood is not None else None))
                 next_snapshot[0] += snapshot_interval
 
         stop = None if criterion is None else (lambda t, s: criterion.check(t, s[2]))
@@ -193,12 +185,15 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
     return _Finished(history, trust, statistics, statistics_error, analysis, outcomes)
 
 
-def _run_fixed(case, duration, time_step, record_every, sea, output, attributes, progress):
+def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
+               snapshot_interval, progress):
     """Flooding alone, the ship held upright at rest (``flooding.ship_motion = "fixed"``): the
     reference point O on the keel at the centre line, the calm sea at
-    ``sea_level_above_keel_m``; the water's loads (about O) are recorded, not applied."""
+    ``sea_level_above_keel_m``; the water's loads (about O) are recorded, not applied; the
+    shallow-water compartments' depths snapshot every ``snapshot_interval`` s (0: none)."""
     attributes = {**attributes, "ship_model": ship_description(prepare(case))}
-    writer, _ = _open_archive(case, output, attributes, 0.0, waves=sea is not None)
+    writer, snapshot_bodies = _open_archive(case, output, attributes, snapshot_interval,
+                                            waves=sea is not None)
     try:
         flood = FloodWater(flooding_of(case, 0.0, sea), 0.0, case.flooding.sea_level_above_keel_m)
         still = np.zeros(6)
@@ -209,6 +204,7 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
         # the largest volume each compartment held at a record, for the trust check (as the
         # free ship's run: a compartment that drains by the end would divide by almost nothing)
         largest = {}
+        next_snapshot = [0.0]
 
         def record(t):
             for k, held in enumerate(flood.graph.volume):
@@ -221,6 +217,10 @@ def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
                 waves = {} if sea is None else {"wave_elevation": float(sea.elevation(0.0, t))}
                 writer.append(**_archive_row(t, still, loads, volume, energy, rows[0][3][1]),
                               **_flooding_record(flood.graph, t, flood.pose(still)), **waves)
+                if snapshot_bodies and t >= next_snapshot[0] - 1e-9:
+                    writer.append_snapshot(time_snapshot=t, **snapshot_row(snapshot_bodies, [],
+                                                                           flood.graph))
+                    next_snapshot[0] += snapshot_interval
 
         record(0.0)
         for k in range(n):
