@@ -7,6 +7,8 @@ the spectra of the wave, the roll and the heave against frequency (``ship.statis
 archive's analysis window and segments when it has them); with tank free-surface snapshots
 (``surface``, swe1d decays and runs), the water surface across the tank in the ship-fixed frame
 at a few instants, each labelled with its time and roll angle."""
+import math
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -35,7 +37,24 @@ def _title(data):
         status += f", {failed} failed point{'s' if failed > 1 else ''}"
     if unreliable:
         status += f", {unreliable} unreliable"
-    return f"{name}, fluid model {attributes.get('fluid_model', '?')} ({status})"
+    waves = _rao_waves(data["variables"], attributes) if "period" in data["variables"] else ""
+    return f"{name}{waves}, fluid model {attributes.get('fluid_model', '?')} ({status})"
+
+
+def _rao_waves(variables, attributes):
+    """", regular beam waves H = 2 m" of an RAO sweep: the archive's ``wave_height_m``, else its
+    per-period ``wave_height`` (a range when they differ); "" when it holds neither."""
+    if "wave_height_m" in attributes:
+        return f", regular beam waves H = {float(attributes['wave_height_m']):g} m"
+    if "wave_height" not in variables:
+        return ""
+    heights = _values(variables, "wave_height")
+    heights = heights[np.isfinite(heights)]
+    if heights.size == 0:
+        return ""
+    low, high = float(heights.min()), float(heights.max())
+    return f", regular beam waves H = {low:g} m" if np.isclose(low, high, rtol=1e-9, atol=0) \
+        else f", regular beam waves H = {low:g} to {high:g} m"
 
 
 def plot_archive(path, output, times=None):
@@ -66,41 +85,54 @@ def archive_figure(path, times=None):
     if missing:
         raise ArchiveError(f"archive {path}: no {missing[0]} variable, which the {kind} plot "
                            "needs")
-    has_maps = kind == "time" and _has_snapshots(variables, DECK_DEPTH)
-    has_surface = kind == "time" and not has_maps and _has_snapshots(variables, TANK_SURFACE) \
+    attributes = data["attributes"]
+    flooding = kind == "time" and FLOODING in variables
+    decks = _snapshot_spaces(variables, attributes, 2) if kind == "time" else []
+    lines = _snapshot_spaces(variables, attributes, 1) if flooding else []
+    has_surface = kind == "time" and not flooding and _has_snapshots(variables, TANK_SURFACE) \
         and "cell" in variables
-    if times is not None and not (has_maps or has_surface):
-        raise ArchiveError(f"archive {path}: --times needs deck depth snapshots ({DECK_DEPTH}, "
-                           f"written by swe2d runs) or tank surface snapshots ({TANK_SURFACE}, "
-                           "written by swe1d runs)")
-    has_waves = kind == "time" and WAVE_ELEVATION in variables and FLOODING not in variables
-    if has_maps or has_waves or has_surface:
-        # Rows of subfigures under the 7 inches of the time series: the waves' 5 inches (trace
-        # and spectra), about 2.3 inches per row of maps (a deck about 2.6 times as long as it
-        # is wide, two maps abreast), the tank surface's SURFACE_HEIGHT.
-        what = "depth" if has_maps else "surface"
-        snapshots = _snapshot_indices(variables, times, path, what) \
-            if has_maps or has_surface else None
-        heights = [7.0] + ([WAVE_HEIGHT] if has_waves else []) \
-            + ([2.3 * _map_rows(len(snapshots))] if has_maps else []) \
+    if times is not None and not (decks or lines or has_surface):
+        raise ArchiveError(f"archive {path}: --times needs depth snapshots (the deck maps of "
+                           "swe2d tanks and compartments, the surface curves of swe1d ones); "
+                           "this archive has none: set decay.snapshot_every_s or "
+                           "run.snapshot_every_s > 0 in the case of a run with shallow water")
+    has_waves = kind == "time" and WAVE_ELEVATION in variables and not flooding
+    if decks or has_waves or has_surface or (flooding and lines):
+        snapshots = _snapshot_indices(variables, times, path) \
+            if decks or lines or has_surface else None
+        # Rows of subfigures: the time series' 7 inches (a flooding run's FLOOD_PANEL per
+        # panel), the waves' 5 inches (trace and spectra), per deck about 2.3 inches per row of
+        # maps (a deck about 2.6 times as long as it is wide, two maps abreast), the tank
+        # surface's SURFACE_HEIGHT.
+        top = FLOOD_PANEL * (_flooding_panels(variables, attributes) + bool(lines)) \
+            if flooding else 7.0
+        heights = [top] + ([WAVE_HEIGHT] if has_waves else []) \
+            + [MAP_ROW * _map_rows(len(snapshots)) + 0.4 for _ in decks] \
             + ([SURFACE_HEIGHT] if has_surface else [])
         figure = plt.figure(figsize=(9, sum(heights) + 0.5), layout="constrained")
-        parts = list(figure.subfigures(len(heights), 1, height_ratios=heights))
-        _time_series(variables, parts.pop(0))
+        parts = list(np.atleast_1d(figure.subfigures(len(heights), 1, height_ratios=heights)))
+        if flooding:
+            _flooding(variables, attributes, parts.pop(0), lines, snapshots)
+        else:
+            _time_series(variables, parts.pop(0))
         if has_waves:
-            _waves(variables, data["attributes"], parts.pop(0))
-        if has_maps:
-            _deck_maps(variables, snapshots, parts.pop(0))
+            _waves(variables, attributes, parts.pop(0))
+        for space, name in decks:
+            _deck_maps(variables, name, space, snapshots, parts.pop(0))
         if has_surface:
-            _tank_surface(variables, data["attributes"], snapshots, parts.pop(0))
-    elif kind == "time" and FLOODING in variables:
-        figure = _flooding(variables)
+            _tank_surface(variables, attributes, snapshots, parts.pop(0))
+        layout = "constrained"
+    elif flooding:
+        figure = _flooding(variables, attributes)
+        layout = "tight"
     elif kind == "realisation":
-        figure = _survival(variables, data["attributes"])
+        figure = _survival(variables, attributes)
+        layout = "tight"
     else:
         figure = _time_series(variables) if kind == "time" else _rao(variables)
+        layout = "tight"
     figure.suptitle(_title(data), fontsize=10)
-    if not (has_maps or has_waves or has_surface):   # the constrained layout places subfigures
+    if layout == "tight":                   # the constrained layout places subfigures
         figure.tight_layout()
     return figure
 
@@ -182,35 +214,102 @@ def _tank_surface(variables, attributes, snapshots, figure):
 
 TIME_SERIES_NEEDS = ("roll", "heave", "sway", "fluid_roll_moment")
 FLOODING = "compartment_volume"
+FLOOD_PANEL = 2.3              # inches per panel of a flooding run's time series
+DRAIN_MARKS = 4                # about this many round heads marked on a draining compartment
 
 
-def _flooding(variables):
+def _archive_case(attributes):
+    """The archive's case (``coupling.case`` Case), or None when it cannot be read."""
+    try:
+        return parse_case(attributes.get("case", ""), "archive case")
+    except CaseError:
+        return None
+
+
+def _flooding_panels(variables, attributes):
+    """Panels of a flooding run's time series: levels, tonnes, opening flows (with openings),
+    air pressure (unless every compartment vents all the time: all zero), heel and trim
+    (unless the ship is held fixed: all zero)."""
+    panels = 2 + ("opening_flow" in variables)
+    panels += bool(np.any(_values(variables, "air_pressure") != 0.0))
+    case = _archive_case(attributes)
+    panels += not (case is not None and case.ship_fixed)
+    return panels
+
+
+def _drain_times(case, name, t, level):
+    """The times a draining compartment's level passes round heads above the centre of its
+    lowest opening (``DRAIN_MARKS`` or so steps of 1, 2 or 5 x 10^n m; linear between records):
+    [(head m, time s, level m)], [] when the compartment does not drain, has no opening or the
+    case cannot be read. ``level``: earth height above the calm water (m), as archived."""
+    if case is None or level.size < 2 or not level[-1] < level[0]:
+        return []
+    heights = [o.center_z_above_keel_m for o in case.openings if name in (o.first, o.second)]
+    if not heights:
+        return []
+    if not case.ship_fixed:
+        return []      # a moving ship's opening has no fixed height above the calm water
+    sea = case.flooding.sea_level_above_keel_m
+    head = level - (min(heights) - sea)
+    start = float(head[0])
+    if not start > 0.0:
+        return []
+    raw = start / (DRAIN_MARKS + 1)
+    decade = 10.0 ** math.floor(math.log10(raw))
+    step = max(m * decade for m in (1.0, 2.0, 5.0) if m * decade <= raw * (1 + 1e-9))
+    marks = []
+    for k in range(int(start / step + 1e-9), 0, -1):
+        target = k * step
+        if not target < start - 1e-9 * step or not np.min(head) <= target:
+            continue
+        j = int(np.argmax(head <= target))
+        w = (head[j - 1] - target) / (head[j - 1] - head[j])
+        marks.append((target, float(t[j - 1] + w * (t[j] - t[j - 1])),
+                      float(level[j - 1] + w * (level[j] - level[j - 1]))))
+    return marks
+
+
+def _flooding(variables, attributes, figure=None, lines=(), snapshots=None):
     """Flooding run: compartment levels (and the sea's calm level), the water in each
     compartment in tonnes (sea water), opening flows, air pressure and heel and trim against
-    time."""
+    time, on ``figure`` (a figure or subfigure; a new one if None). A panel that would only
+    show zeros is left out: the air pressure when every compartment vents, the heel and trim
+    of a ship held fixed. A fixed rig's draining compartment gets the times its level passes
+    round heads above its opening (``_drain_times``), marked and listed. ``lines``: the
+    (name, variable) of swe1d depth snapshots, drawn across the compartment at ``snapshots``
+    under the time series."""
     t = _values(variables, "time")
     names = [str(n) for n in variables["compartment"]["values"]]
-    panels = 5 if "opening_flow" in variables else 4
-    surface = variables.get(COMPARTMENT_SURFACE, variables.get(COMPARTMENT_DEPTH))
-    if surface is None or np.asarray(surface["values"]).shape[0] == 0:
-        figure, axes = plt.subplots(panels, 1, figsize=(8, 2.3 * panels + 0.5), sharex=True)
-    else:
-        # the shallow-water compartment's depth across it at a few snapshots, under the time
-        # series
-        figure = plt.figure(figsize=(8, 2.3 * (panels + 1) + 0.5))
-        grid = figure.add_gridspec(panels + 1, 1)
-        axes = [figure.add_subplot(grid[0])]
-        axes += [figure.add_subplot(grid[i], sharex=axes[0]) for i in range(1, panels)]
-        _surfaces(variables, figure.add_subplot(grid[panels]))
+    case = _archive_case(attributes)
+    panels = _flooding_panels(variables, attributes)
+    if figure is None:
+        figure = plt.figure(figsize=(8, FLOOD_PANEL * (panels + bool(lines)) + 0.5))
+    grid = figure.add_gridspec(panels + bool(lines), 1)
+    axes = [figure.add_subplot(grid[0])]
+    axes += [figure.add_subplot(grid[i], sharex=axes[0]) for i in range(1, panels)]
+    for ax in axes[:-1]:
+        ax.tick_params(labelbottom=False)
+    if lines:
+        _surfaces(variables, lines, snapshots, figure.add_subplot(grid[panels]))
     levels = _values(variables, "compartment_level")
     volumes = _values(variables, "compartment_volume")
+    drains = []
     for k, name in enumerate(names):
-        axes[0].plot(t, levels[:, k], lw=1.2,
-                     label=f"{name} (largest {np.max(volumes[:, k]):.4g} m3, at the end "
-                           f"{volumes[-1, k]:.4g} m3)")
+        (line,) = axes[0].plot(t, levels[:, k], lw=1.2,
+                               label=f"{name} (largest {np.max(volumes[:, k]):.4g} m3, at the "
+                                     f"end {volumes[-1, k]:.4g} m3)")
+        marks = _drain_times(case, name, t, levels[:, k])
+        if marks:
+            axes[0].plot([m[1] for m in marks], [m[2] for m in marks], "o", ms=4,
+                         color=line.get_color(), label=f"{name}: drain times (listed)")
+            drains.append(f"{name}, head above its opening:\n" + "\n".join(
+                f"{head:.3g} m at {time:.2f} s" for head, time, _ in marks))
     axes[0].axhline(0.0, color="0.5", lw=0.8, ls="--", label="calm sea")
     axes[0].set_ylabel("water level above\ncalm water (m)")
     axes[0].legend(loc="best", fontsize=8)
+    for text in drains:
+        axes[0].text(0.99, 0.97, text, transform=axes[0].transAxes, ha="right", va="top",
+                     fontsize=7, bbox=dict(boxstyle="round", facecolor="white", alpha=0.85))
     for k, name in enumerate(names):
         axes[1].plot(t, volumes[:, k] * RHO_SEA * 1e-3, lw=1.2, label=name)
     axes[1].set_ylabel(f"water in the\ncompartment (t,\nrho {RHO_SEA:g} kg/m3)")
@@ -225,18 +324,22 @@ def _flooding(variables):
         axes[row].legend(loc="best", fontsize=8)
         row += 1
     pressure = _values(variables, "air_pressure") * 1e-3
-    for k, name in enumerate(names):
-        axes[row].plot(t, pressure[:, k], lw=1.2, label=name)
-    axes[row].set_ylabel("air gauge\npressure (kPa)")
-    axes[row].legend(loc="best", fontsize=8)
-    axes[row + 1].plot(t, np.degrees(_values(variables, "roll")), lw=1.0,
+    if np.any(pressure != 0.0):
+        for k, name in enumerate(names):
+            axes[row].plot(t, pressure[:, k], lw=1.2, label=name)
+        axes[row].set_ylabel("air gauge\npressure (kPa)")
+        axes[row].legend(loc="best", fontsize=8)
+        row += 1
+    if row < panels:
+        axes[row].plot(t, np.degrees(_values(variables, "roll")), lw=1.0,
                        label="heel, + starboard down")
-    if "trim" in variables:
-        axes[row + 1].plot(t, np.degrees(_values(variables, "trim")), lw=1.0,
+        if "trim" in variables:
+            axes[row].plot(t, np.degrees(_values(variables, "trim")), lw=1.0,
                            label="trim, + bow down (quasi-static)")
-        axes[row + 1].legend(loc="best", fontsize=8)
-    axes[row + 1].set_ylabel("heel, trim (deg)")
+            axes[row].legend(loc="best", fontsize=8)
+        axes[row].set_ylabel("heel, trim (deg)")
     axes[-1].set_xlabel("time (s)")
+    axes[-1].tick_params(labelbottom=True)
     for ax in axes:
         ax.grid(alpha=0.3)
     return figure
@@ -245,22 +348,52 @@ def _flooding(variables):
 RAO_NEEDS = ("roll_rao_deg_per_m", "heave_rao")
 COMPARTMENT_SURFACE = "compartment_surface"     # snapshots of a swe1d compartment's depth
 COMPARTMENT_DEPTH = "compartment_depth"         # ... of a swe2d compartment's (x, y) depth
+SNAPSHOT_DIMENSION = "time_snapshot"
 
 
-def _surfaces(variables, ax):
-    """Depth across the shallow-water compartment at DEFAULT_MAPS evenly spaced snapshots (a
-    swe2d compartment's averaged along x)."""
-    times = _values(variables, "time_snapshot")
-    if COMPARTMENT_SURFACE in variables:
-        depth, y = _values(variables, COMPARTMENT_SURFACE), _values(variables, "cell")
-        what = "swe1d compartment"
-    else:
-        depth, y = _values(variables, COMPARTMENT_DEPTH).mean(axis=1), _values(variables, "y")
-        what = "swe2d compartment (mean along x)"
-    for i in np.unique(np.round(np.linspace(0, times.size - 1,
-                                            min(DEFAULT_MAPS, times.size))).astype(int)):
-        ax.plot(y, depth[i], lw=1.2, label=f"t = {times[i]:.1f} s")
-    ax.set_xlabel(f"y across the {what}, ship axes (m, + to port)")
+def _snapshot_spaces(variables, attributes, grid_axes):
+    """[(the space's name, snapshot variable)] of the archive's depth snapshots on grids of
+    ``grid_axes`` axes (1: swe1d cross-sections, 2: swe2d decks), with at least one snapshot:
+    a tank's (``surface``, ``depth``), the one shallow-water compartment's
+    (``compartment_surface``, ``compartment_depth``) or each compartment's
+    (``compartment_surface_<k>``, ``compartment_depth_<k>``, k its index in the case)."""
+    case = _archive_case(attributes)
+    spaces = []
+    for name, variable in variables.items():
+        dims = variable["dims"]
+        if len(dims) != grid_axes + 1 or dims[0] != SNAPSHOT_DIMENSION \
+                or not _has_snapshots(variables, name) or variable["units"] != "m":
+            continue
+        spaces.append((_space_name(name, case), name))
+    return spaces
+
+
+def _space_name(variable, case):
+    """The water body a snapshot variable belongs to: "tank", a compartment's name from the
+    case, or the variable's own name when the case does not say."""
+    if variable in (TANK_SURFACE, DECK_DEPTH):
+        return "tank"
+    base, _, index = variable.rpartition("_")
+    if case is None:
+        return variable
+    if base in (COMPARTMENT_SURFACE, COMPARTMENT_DEPTH) and index.isdigit() \
+            and int(index) < len(case.compartments):
+        return case.compartments[int(index)].name
+    model = {COMPARTMENT_SURFACE: "swe1d", COMPARTMENT_DEPTH: "swe2d"}.get(variable)
+    named = [c.name for c in case.compartments if c.model == model]
+    return named[0] if len(named) == 1 else variable
+
+
+def _surfaces(variables, lines, snapshots, ax):
+    """Depth across each swe1d compartment (``lines``: (name, variable)) at the snapshots
+    ``snapshots``."""
+    times = _values(variables, SNAPSHOT_DIMENSION)
+    for space, name in lines:
+        depth = _values(variables, name)
+        y = _values(variables, variables[name]["dims"][1])
+        for i in snapshots:
+            ax.plot(y, depth[i], lw=1.2, label=f"{space}, t = {times[i]:.1f} s")
+    ax.set_xlabel("y across the compartment, ship axes (m, + to port)")
     ax.set_ylabel("depth above\nits floor (m)")
     ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
@@ -350,9 +483,10 @@ def _uniform(t):
     return int(np.sum(on_grid))
 
 
-DECK_DEPTH = "depth"           # snapshot variable (time_snapshot, x, y) of swe2d archives
+DECK_DEPTH = "depth"           # snapshot variable (time_snapshot, x, y) of swe2d tank archives
 DEFAULT_MAPS = 4
 MAX_MAPS = 8
+MAP_ROW = 2.3                  # inches per row of deck maps
 
 
 def _snapshot_indices(variables, times, path, what="depth"):
@@ -385,13 +519,15 @@ def _cell_edges(centres):
     return np.concatenate([centres - half, [centres[-1] + half]])
 
 
-def _deck_maps(variables, snapshots, figure):
-    """Top view of the deck water: depth maps at the chosen snapshots, x (forward) along,
-    y (to port) up, equal aspect, one colour scale for all panels."""
-    x = _values(variables, "x")
-    y = _values(variables, "y")
-    depth = np.asarray(variables[DECK_DEPTH]["values"], dtype=float)[snapshots]
-    snapshot_times = _values(variables, "time_snapshot")[snapshots]
+def _deck_maps(variables, name, space, snapshots, figure):
+    """Top view of the water of one swe2d tank or compartment (snapshot variable ``name``, the
+    space called ``space``): depth maps at the chosen snapshots, x (forward) along, y (to
+    port) up, ship axes, equal aspect, one colour scale for all its panels, each panel titled
+    with the space and the time."""
+    dims = variables[name]["dims"]
+    x, y = _values(variables, dims[1]), _values(variables, dims[2])
+    depth = _values(variables, name)[snapshots]
+    snapshot_times = _values(variables, SNAPSHOT_DIMENSION)[snapshots]
     columns = 1 if len(snapshots) == 1 else 2
     # Shared y (one tick column on the left); every map keeps its own x labels, since a
     # missing last map would otherwise leave its column without them.
@@ -406,15 +542,15 @@ def _deck_maps(variables, snapshots, figure):
         mesh = ax.pcolormesh(x_edges, y_edges, field.T, vmin=low, vmax=high, cmap="viridis",
                              shading="flat")
         ax.set_aspect("equal")
-        ax.set_title(f"t = {t:.1f} s", fontsize=9)
-        ax.set_xlabel("x, forward (m)")
+        ax.set_title(f"{space}, t = {t:.1f} s", fontsize=9)
+        ax.set_xlabel("x, forward of G (m)")
         if index % columns == 0:
-            ax.set_ylabel("y, to port (m)")
+            ax.set_ylabel("y, to port of G (m)")
     for ax in axes[len(snapshots):]:
         ax.set_visible(False)
     bar = figure.colorbar(mesh, ax=list(axes[:len(snapshots)]), shrink=0.9)
-    bar.set_label("depth above floor (m)")
-    figure.suptitle("deck water seen from above", fontsize=9)
+    bar.set_label("water depth above the floor (m)")
+    figure.suptitle(f"{space}: water seen from above (ship axes)", fontsize=9)
 
 
 def _rao(variables):
