@@ -90,5 +90,7 @@ def test_archive_without_snapshots_says_which_can_be_animated(tmp_path):
     with pytest.raises(AnimationError) as error:
         animate_archive(path, output)
     message = str(error.value)
-    assert "swe1d" in message and "snapshot" in message and "decay.snapshot_every_s" in message
+    # the water's model is the reason, not the snapshot interval (0.5 s by default)
+    assert "quasi-static" in message and "swe1d" in message and "snapshots" in message
+    assert "snapshot_every_s" not in message
     assert not output.exists()

@@ -197,9 +197,12 @@ def _parser():
                              "deck, m (default: the case's waves.significant_height_m)")
     damage.add_argument("-o", "--output", metavar="FILE.png",
                         help="also draw the GZ curves and the SEM elevation curve")
-    animate = commands.add_parser("animate", help="animate a swe1d decay or run archive: the "
-                                                  "ship's section rolling with the water in its "
-                                                  "tank, a time cursor on the roll trace")
+    animate = commands.add_parser("animate", help="animate an archive with depth snapshots "
+                                                  "(swe1d or swe2d decays and runs, flooding "
+                                                  "runs with shallow-water compartments): the "
+                                                  "ship's section rolling with its water, each "
+                                                  "swe2d deck's depth map beside it, a time "
+                                                  "cursor on the roll trace")
     animate.add_argument("archive", metavar="FILE.h5")
     animate.add_argument("-o", "--output", metavar="FILE.gif",
                          help="FILE.gif (Pillow) or FILE.mp4 (needs ffmpeg); default FILE.gif")
@@ -212,14 +215,15 @@ def _parser():
     export.add_argument("--csv", required=True, metavar="DIR",
                         help="folder for the CSV files (created if missing)")
     plot = commands.add_parser("plot", help="plot an archive (time series or RAOs; for swe1d "
-                                            "also the tank water surface, for swe2d deck depth "
-                                            "maps; for flooding runs levels, flows, air "
-                                            "pressure and heel) to PNG")
+                                            "also the tank water surface, for swe2d tanks and "
+                                            "compartments deck depth maps; for flooding runs "
+                                            "levels, flows, air pressure and heel) to PNG")
     plot.add_argument("archive", metavar="FILE.h5")
     plot.add_argument("-o", "--output", metavar="FILE.png", help="default: FILE.png")
     plot.add_argument("--times", metavar="T1,T2,...",
-                      help="archives with snapshots: times (s) of the tank surface curves "
-                           "(swe1d) or of the deck depth maps (swe2d), each at the nearest "
+                      help="archives with snapshots: times (s) of the surface curves "
+                           "(swe1d) or of the deck depth maps (swe2d, one per tank or "
+                           "compartment), each at the nearest "
                            "snapshot (default: 4 evenly spaced snapshots)")
     return parser
 
