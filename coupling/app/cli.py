@@ -312,10 +312,18 @@ class _LineProgress:
         self.total, self.unit, self.desc = total, unit, desc
         self.n = 0
         self._reported = 0
+        self._counted = total          # the total the tenths are counted against
 
     def refresh(self):
         if not self.total:
             return
+        if self.total != self._counted:
+            # a sweep that refines its grid adds points: say so, and count the tenths of the
+            # new total from where the work stands
+            print(f"sloshroll: {self.desc}: {self.total - self._counted:+g} {self.unit} "
+                  f"(refined), {self.total:g} in all", file=sys.stderr, flush=True)
+            self._counted = self.total
+            self._reported = int(10 * self.n / self.total)
         tenth = int(10 * self.n / self.total)
         if tenth > self._reported:
             self._reported = tenth

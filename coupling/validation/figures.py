@@ -23,6 +23,7 @@ RAO_OBSERVED = ("de Kat (1996): 4 m acts as a well-tuned anti-roll tank over the
 STYLE = {"frozen": ("0.55", ":"), "quasi-static": ("tab:blue", "--"),
          "oscillator": ("tab:green", "-."), "multimodal": ("tab:olive", (0, (5, 1, 1, 1))),
          "swe1d": ("tab:red", "-")}
+DECAY_WINDOW_S = 120.0      # the decays' roll panels show at most this much of the record
 FILL_COLOURS = {"dekat-intact": "black", "dekat-1m": "tab:orange", "dekat-4m": "tab:red",
                 "dekat-16m": "tab:purple"}
 
@@ -52,8 +53,10 @@ def decay_figure(folder, output, dpi=70):
                                 gridspec_kw={"width_ratios": [3, 1]}, squeeze=False)
     for row, name in enumerate(cases):
         ax_roll, ax_period = axes[row]
+        longest = 0.0
         for entry in (e for e in summary if e["case"] == name):
             data = read_archive(folder / entry["archive"])["variables"]
+            longest = max(longest, float(np.max(data["time"]["values"])))
             colour, dash = STYLE[entry["model"]]
             label = entry["model"] if name != "dekat-intact" else "no water"
             ax_roll.plot(data["time"]["values"], np.degrees(data["roll"]["values"]),
@@ -62,7 +65,8 @@ def decay_figure(folder, output, dpi=70):
                 periods = entry["periods_s"]
                 ax_period.plot(np.arange(1, len(periods) + 1), periods, color=colour, ls=dash,
                                marker="o", ms=4, label=label)
-        ax_roll.set_xlim(0, 120)
+        # the first DECAY_WINDOW_S of the record, or all of a shorter (quick) one
+        ax_roll.set_xlim(0, min(DECAY_WINDOW_S, longest) if longest > 0 else DECAY_WINDOW_S)
         ax_roll.set_ylabel("roll (deg)")
         ax_roll.set_title(f"{name} - observed: {DECAY_OBSERVED[name]}", fontsize=8.5,
                           loc="left")

@@ -15,6 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
+from ship import DecayError, analyse_decay  # noqa: E402
 from ship.constants import RHO_SEA  # noqa: E402
 from ship.statistics import record_statistics  # noqa: E402
 
@@ -97,7 +98,8 @@ def archive_figure(path, times=None):
                            "this archive has none: set decay.snapshot_every_s or "
                            "run.snapshot_every_s > 0 in the case of a run with shallow water")
     has_waves = kind == "time" and WAVE_ELEVATION in variables and not flooding
-    if decks or has_waves or has_surface or (flooding and lines):
+    has_extinction = kind == "time" and not flooding and attributes.get("scenario") == "decay"
+    if decks or has_waves or has_surface or has_extinction or (flooding and lines):
         snapshots = _snapshot_indices(variables, times, path) \
             if decks or lines or has_surface else None
         # Rows of subfigures: the time series' 7 inches (a flooding run's FLOOD_PANEL per
@@ -106,7 +108,8 @@ def archive_figure(path, times=None):
         # surface's SURFACE_HEIGHT.
         top = FLOOD_PANEL * (_flooding_panels(variables, attributes) + bool(lines)) \
             if flooding else 7.0
-        heights = [top] + ([WAVE_HEIGHT] if has_waves else []) \
+        heights = [top] + ([EXTINCTION_HEIGHT] if has_extinction else []) \
+            + ([WAVE_HEIGHT] if has_waves else []) \
             + [MAP_ROW * _map_rows(len(snapshots)) + 0.4 for _ in decks] \
             + ([SURFACE_HEIGHT] if has_surface else [])
         figure = plt.figure(figsize=(9, sum(heights) + 0.5), layout="constrained")
@@ -115,6 +118,8 @@ def archive_figure(path, times=None):
             _flooding(variables, attributes, parts.pop(0), lines, snapshots)
         else:
             _time_series(variables, parts.pop(0))
+        if has_extinction:
+            _extinction(variables, parts.pop(0))
         if has_waves:
             _waves(variables, attributes, parts.pop(0))
         for space, name in decks:
@@ -426,6 +431,35 @@ def _time_series(variables, figure=None):
 
 WAVE_ELEVATION = "wave_elevation"
 WAVE_HEIGHT = 5.0              # inches of the waves' rows
+EXTINCTION_HEIGHT = 3.6        # inches of a decay's roll extinction panel
+EXTINCTION_TITLE = "roll extinction (half cycles)"
+
+
+def _extinction(variables, figure):
+    """A decay's roll extinction curve: the half-cycle decrement dphi = |phi_k| - |phi_k+1|
+    against the mean amplitude phi_m of the two peaks (deg), from ``ship.analyse_decay`` of
+    the roll record (about its final mean heel), and its fit dphi = a phi_m + b phi_m^2 with
+    the damping ratio a / pi; a record too short for the analysis says so in the panel."""
+    ax = figure.subplots(1, 1)
+    ax.set_xlabel("mean roll amplitude phi_m of a half cycle (deg)")
+    ax.set_ylabel("decrement dphi per\nhalf cycle (deg)")
+    ax.set_title(EXTINCTION_TITLE, fontsize=9)
+    ax.grid(alpha=0.3)
+    try:
+        decay = analyse_decay(_values(variables, "time"), _values(variables, "roll"))
+    except DecayError as error:
+        ax.text(0.5, 0.5, f"no extinction curve: {error}", ha="center", va="center",
+                fontsize=8, transform=ax.transAxes)
+        return
+    peaks = np.degrees(decay.peaks)
+    mean_amplitude = 0.5 * (peaks[:-1] + peaks[1:])
+    ax.plot(mean_amplitude, peaks[:-1] - peaks[1:], "o", ms=4, label="the record's half cycles")
+    fine = np.linspace(0.0, float(mean_amplitude.max()) * 1.05, 100)
+    ax.plot(fine, decay.a * fine + decay.b * np.radians(1.0) * fine ** 2, "-", color="k", lw=1.0,
+            label=f"fit a phi_m + b phi_m^2: a = {decay.a:.4g}, b = {decay.b:.4g} 1/rad "
+                  f"(damping ratio a/pi = {decay.damping_ratio:.4g})")
+    ax.set_xlim(left=0.0)
+    ax.legend(loc="best", fontsize=8)
 
 
 def _waves(variables, attributes, figure):
