@@ -396,3 +396,44 @@ def test_writer_arguments_are_checked(tmp_path):
 def test_creator_names_version_and_revision():
     assert archive_module.creator().startswith("sloshroll ")
     assert " (git " in archive_module.creator() and archive_module.creator().endswith(")")
+
+
+def _git(directory, *command):
+    return subprocess.run(["git", *command], cwd=directory, capture_output=True, text=True,
+                          check=True).stdout.strip()
+
+
+def test_version_names_the_git_commit_of_the_checkout_it_runs_from():
+    """``sloshroll --version`` run from this checkout names its commit (``git rev-parse
+    --short HEAD``), "-dirty" after it when tracked files differ from that commit."""
+    commit = _git(REPO, "rev-parse", "--short", "HEAD")
+    dirty = bool(_git(REPO, "status", "--porcelain", "--untracked-files=no"))
+    result = subprocess.run([sys.executable, "-m", "coupling.app.cli", "--version"], cwd=REPO,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert f"(git {commit}{'-dirty' if dirty else ''})" in result.stdout, result.stdout
+
+
+def test_git_revision_of_a_repository_a_plain_folder_and_without_git(tmp_path, monkeypatch):
+    """The revision of a folder that is the top of a git repository: its commit, "-dirty" once
+    a tracked file is changed; "unknown" for a folder that is not one, or when git cannot be
+    run."""
+    repository = tmp_path / "repo"
+    repository.mkdir()
+    _git(repository, "init", "-q")
+    (repository / "file.txt").write_text("one\n")
+    _git(repository, "add", "file.txt")
+    _git(repository, "-c", "user.name=t", "-c", "user.email=t@example.org", "commit", "-q",
+         "-m", "first")
+    commit = _git(repository, "rev-parse", "--short", "HEAD")
+    assert archive_module.git_revision(repository) == commit
+    (repository / "file.txt").write_text("two\n")
+    assert archive_module.git_revision(repository) == f"{commit}-dirty"
+    inner = repository / "inner"               # inside the repository, but not its top
+    inner.mkdir()
+    assert archive_module.git_revision(inner) == "unknown"
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    assert archive_module.git_revision(plain) == "unknown"
+    monkeypatch.setenv("PATH", str(tmp_path / "no-such-bin"))
+    assert archive_module.git_revision(repository) == "unknown"
