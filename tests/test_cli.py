@@ -248,8 +248,12 @@ def test_version_and_bare_command(capsys):
         main(["--version"])
     assert exit_info.value.code == 0
     assert capsys.readouterr().out.startswith("sloshroll ")
-    assert main([]) == 0
-    assert "COMMAND" in capsys.readouterr().out
+    # no command: the usage in one line on stderr, exit code 2 like any input that cannot run
+    assert main([]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("sloshroll: error: a command is needed")
+    assert "usage: sloshroll" in lines[0] and "COMMAND" in lines[0] and captured.out == ""
 
 
 def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_path, capsys):
@@ -277,10 +281,14 @@ def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_pa
         assert len(lines) == 1 and field in lines[0] and "Traceback" not in err, err
 
 
-def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
-    """SIGINT (Ctrl-C) mid-decay: exit code 130, no traceback, one line saying what was kept;
-    the partial archive has status "interrupted", complete = 0, and opens with plain h5py (no
-    SWMR mode needed)."""
+@pytest.mark.parametrize("stop, code, said", [(signal.SIGINT, 130, "(Ctrl-C, SIGINT)"),
+                                               (signal.SIGTERM, 143, "(SIGTERM)")])
+def test_a_stopped_decay_keeps_the_partial_archive_and_says_so_in_one_line(stop, code, said,
+                                                                           tmp_path):
+    """SIGINT (Ctrl-C) or SIGTERM (kill, a batch scheduler) mid-decay: exit code 128 + the
+    signal's number, no traceback, one line naming the signal, the partial archive and that a
+    decay starts afresh (no other line about it); the partial archive has status
+    "interrupted", complete = 0, and opens with plain h5py (no SWMR mode needed)."""
     output = tmp_path / "i.h5"
     partial = tmp_path / "i.h5.partial"
     # SIGINT restored to its default in the child: a suite started in the background by a
@@ -294,10 +302,15 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
     while time.time() < deadline and _rows_written(partial) == 0:
         time.sleep(0.5)
     time.sleep(1.0)
-    process.send_signal(signal.SIGINT)
+    process.send_signal(stop)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130
-    assert "Traceback" not in err and "sloshroll: interrupted:" in err
+    assert process.returncode == code, err
+    assert "Traceback" not in err
+    about = [line for line in err.splitlines()
+             if "interrupt" in line or "incomplete" in line or "partial" in line]
+    assert len(about) == 1, err
+    assert about[0].startswith(f"sloshroll: interrupted {said}: the first ")
+    assert str(partial) in about[0] and "start afresh" in about[0]
     assert not output.exists()
     with h5py.File(partial, "r") as archive:
         assert archive.attrs["status"] == "interrupted" and archive.attrs["complete"] == 0

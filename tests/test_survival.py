@@ -1,6 +1,12 @@
 """The survival layer: the capsize criterion, a damaged run's outcomes, the binomial summary
 and the ``sloshroll survival`` sweep (short, on two workers, resumed after an interruption)."""
 import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -299,3 +305,70 @@ def test_a_realisation_ending_otherwise_is_failed_not_survived(short_case, monke
         status=status))
     row = survival_point(short_case.read_text(), 100.0, (2.0, 1))
     assert row["status"] == f"failed: {status}" and row["capsized"] == 0
+
+
+def _children(pid):
+    """The process ids of the children of process ``pid`` (Linux /proc)."""
+    try:
+        return [int(c) for c in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except OSError:
+        return []
+
+
+def _alive(pid):
+    """Whether process ``pid`` exists and is not a zombie."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split(") ", 1)[1][0] != "Z"
+    except (OSError, IndexError):
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="reads children from /proc")
+@pytest.mark.parametrize("stop, to_group, code", [(signal.SIGTERM, False, 143),
+                                                  (signal.SIGINT, True, 130)])
+def test_a_stopped_survival_sweep_stops_its_workers_at_once(short_case, tmp_path, stop,
+                                                            to_group, code):
+    """A survival sweep on two workers, each inside a 600 s realisation, stopped by SIGTERM to
+    its own process (kill, a batch scheduler) or by SIGINT to its whole process group (Ctrl-C
+    at a terminal): it exits with 128 + the signal's number and one line saying what was kept,
+    and its workers are gone by then: no traceback from them, no leaked semaphores reported,
+    stderr closed with the sweep's exit (the workers hold it too, so a worker still running
+    would hold up the read below)."""
+    output = tmp_path / "stopped.h5"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "coupling.app.cli", "survival", str(short_case), "--hs", "1.5,3",
+         "--seeds", "2", "--duration", "600", "--workers", "2", "-o", str(output)],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    workers = []
+    try:
+        # the two workers and multiprocessing's resource tracker, once the sweep has started
+        deadline = time.time() + 300
+        while time.time() < deadline and not (output.with_name("stopped.h5.partial").exists()
+                                               and len(_children(process.pid)) >= 3):
+            time.sleep(0.2)
+        time.sleep(3.0)                     # the workers are inside their first realisations
+        workers = _children(process.pid)
+        assert len(workers) >= 3
+        if to_group:
+            os.killpg(process.pid, stop)
+        else:
+            process.send_signal(stop)
+        _, err = process.communicate(timeout=120)
+    finally:
+        # the resource tracker ends on its own once the sweep's process is gone
+        grace = time.time() + 10.0
+        while time.time() < grace and any(_alive(pid) for pid in workers):
+            time.sleep(0.1)
+        left = [pid for pid in workers if _alive(pid)]
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+        for pid in left:                    # a failed run of this test leaves no orphans
+            os.kill(pid, signal.SIGKILL)
+    assert not left
+    assert process.returncode == code, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("sloshroll: interrupted ("), err
+    assert "run the same command again (the same -o)" in lines[0]
+    assert "Traceback" not in err and "leaked" not in err

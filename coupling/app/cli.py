@@ -6,8 +6,11 @@ import argparse
 import logging
 import math
 import os
+import signal
 import sys
+import threading
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from ship.constants import GRAVITY
@@ -15,7 +18,7 @@ from ship import HullError, WaveError
 from sloshing import SloshingError
 from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
-from coupling.results.archive import ArchiveError, archive_scenario
+from coupling.results.archive import PARTIAL_SUFFIX, ArchiveError, archive_scenario, read_archive
 from coupling.case import CaseError, builtin_cases, damage_time, load_case, with_overrides
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
@@ -26,12 +29,104 @@ from coupling.app.damage_report import (DamageReportError, damage_lines, damage_
 EXIT_BAD_INPUT = 2
 
 
-# 128 + SIGINT, as a shell reports a process stopped by Ctrl-C
+# 128 + the signal's number, as a shell reports a process stopped by it: SIGINT (Ctrl-C) and
+# SIGTERM (kill, batch schedulers at the end of a job's time)
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
 
 
 class InputError(ValueError):
     """Bad input from the user: reported on one line, exit code 2."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where Ctrl-C raises KeyboardInterrupt, so that a run stops the same way
+    whichever of the two arrives (its archive closed with status "interrupted")."""
+
+
+class Interrupted(Exception):
+    """A run stopped by SIGINT or SIGTERM: the one line saying what was kept, and the exit
+    code."""
+
+    def __init__(self, stop, kept):
+        self.code = EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
+        super().__init__(f"{_stopped_by(stop)}: {kept}")
+
+
+def _stopped_by(stop):
+    return ("interrupted (SIGTERM)" if isinstance(stop, Terminated)
+            else "interrupted (Ctrl-C, SIGINT)")
+
+
+@contextmanager
+def _stopping_on_signals():
+    """SIGTERM handled like Ctrl-C (``Terminated`` raised in the main thread), and any further
+    SIGINT or SIGTERM ignored once one has arrived, so that the archive is closed undisturbed;
+    the previous handlers are restored after. A signal the process was started with ignored
+    (``nohup``, a background job's SIGINT) stays ignored."""
+    if threading.current_thread() is not threading.main_thread():
+        yield                               # only the main thread may set handlers
+        return
+    received = []
+
+    def stop(signum, frame):
+        if received:
+            return
+        received.append(signum)
+        raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+    expected = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: signal.SIG_DFL}
+    previous = {}
+    for signum, default in expected.items():
+        if signal.getsignal(signum) is default:
+            previous[signum] = signal.signal(signum, stop)
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+# What a rerun of each archive-writing command does with the partial archive of a stopped one.
+_RESUMES = {"decay": False, "run": False, "rao": True, "survival": True}
+
+
+def _kept_line(command, output):
+    """What a stopped ``command`` kept of its archive ``output`` and how to go on, in words."""
+    partial = output.with_name(output.name + PARTIAL_SUFFIX)
+    data = None
+    if partial.is_file():
+        try:
+            data = read_archive(partial)
+        except ArchiveError:
+            pass
+    again = ("run the same command again (the same -o) to start it" if _RESUMES[command]
+             else "run it again to start afresh")
+    if data is None:
+        return f"the {command} stopped before anything was archived, nothing kept; {again}"
+    where = f"in {partial} (complete = 0, status \"interrupted\")"
+    variables = data["variables"]
+    if not _RESUMES[command]:
+        simulated = variables["time"]["values"]
+        return (f"the first {simulated[-1] if simulated.size else 0.0:g} s of the {command} are "
+                f"kept {where}; plot or export it as it is; a {command} does not resume: run "
+                "it again to start afresh")
+    unit = "periods" if command == "rao" else "realisations"
+    finished = ("done",) if command == "rao" else ("done", "capsized")
+    count = sum(str(status).startswith(finished)
+                for status in variables.get("status", {}).get("values", ()))
+    return (f"{count} finished {unit} kept {where}; run the same command again (the same -o) "
+            "to resume from them")
+
+
+@contextmanager
+def _reporting_stop(command, output):
+    """A KeyboardInterrupt (Ctrl-C or SIGTERM) inside turned into ``Interrupted``, its line
+    saying what of ``output`` was kept."""
+    try:
+        yield
+    except KeyboardInterrupt as stop:
+        raise Interrupted(stop, _kept_line(command, output)) from None
 
 
 class _Parser(argparse.ArgumentParser):
@@ -394,7 +489,8 @@ def _timed(args, section, runner):
     bar, update = _progress_bar(duration, f"{case.name} {section} ({case.fluid.model})")
     start = time.perf_counter()
     try:
-        result = runner(case, output, update)
+        with _reporting_stop(section, output):
+            result = runner(case, output, update)
     finally:
         bar.close()
     return case, output, result, time.perf_counter() - start
@@ -582,15 +678,16 @@ def _rao(args):
 
     start = time.perf_counter()
     try:
-        rows = run_sweep(rao_point_function(case, case.waves.height_m), periods, output,
-                         variables=SWEEP_VARIABLES, case=case.to_toml(),
-                         fluid_model=case.fluid.model,
-                         sequence_start=case.fluid.sequence_start,
-                         attributes={"scenario": "rao",
-                                     "wave_height_m": float(case.waves.height_m)},
-                         workers=args.workers, scheduler=args.scheduler,
-                         refine_variable=None if args.no_refine else "roll_rao_deg_per_m",
-                         progress=progress)
+        with _reporting_stop("rao", output):
+            rows = run_sweep(rao_point_function(case, case.waves.height_m), periods, output,
+                             variables=SWEEP_VARIABLES, case=case.to_toml(),
+                             fluid_model=case.fluid.model,
+                             sequence_start=case.fluid.sequence_start,
+                             attributes={"scenario": "rao",
+                                         "wave_height_m": float(case.waves.height_m)},
+                             workers=args.workers, scheduler=args.scheduler,
+                             refine_variable=None if args.no_refine else "roll_rao_deg_per_m",
+                             progress=progress)
     finally:
         bar.close()
     wall = time.perf_counter() - start
@@ -660,8 +757,9 @@ def _survival(args):
 
     start = time.perf_counter()
     try:
-        rows = run_survival(case, heights, args.seeds, args.duration, output, kgs=kgs,
-                            workers=args.workers, scheduler=args.scheduler, progress=progress)
+        with _reporting_stop("survival", output):
+            rows = run_survival(case, heights, args.seeds, args.duration, output, kgs=kgs,
+                                workers=args.workers, scheduler=args.scheduler, progress=progress)
     finally:
         bar.close()
     wall = time.perf_counter() - start
@@ -712,7 +810,12 @@ def _validate(args):
         raise InputError(f"-o {args.output}: cannot create the folder ({error.strerror})") \
             from None
     start = time.perf_counter()
-    checks = validate(folder, quick=args.quick, workers=args.workers)
+    try:
+        checks = validate(folder, quick=args.quick, workers=args.workers)
+    except KeyboardInterrupt as stop:
+        raise Interrupted(stop, f"the archives and figures finished so far are in {folder}/; "
+                                "run validate again with the same -o: its RAO sweeps resume "
+                                "from their archives") from None
     wall = time.perf_counter() - start
     width = max(len(c.observation) for c in checks)
     print(f"validation ({'quick' if args.quick else 'full'}), {wall:.0f} s; figures and "
@@ -918,15 +1021,18 @@ def main(argv=None):
     logging.basicConfig(level=logging.WARNING, format="sloshroll: %(levelname)s: %(message)s")
     # The one long silent step before a run starts: the hull's BEM table (once per draft).
     logging.getLogger("ship.strip").setLevel(logging.INFO)
+    command = None
     try:
-        args = _parser().parse_args(argv)
-        if args.command is None:
-            _parser().print_help()
-            return 0
-        return {"slosh": _slosh, "cases": _cases, "decay": _decay, "run": _run_scenario,
-                "rao": _rao, "survival": _survival, "validate": _validate, "plot": _plot,
-                "hull": _hull, "damage": _damage, "export": _export,
-                "animate": _animate}[args.command](args)
+        with _stopping_on_signals():
+            args = _parser().parse_args(argv)
+            command = args.command
+            if command is None:
+                raise InputError(f"a command is needed: {_parser().format_usage().strip()} "
+                                 "(sloshroll --help lists them)")
+            return {"slosh": _slosh, "cases": _cases, "decay": _decay, "run": _run_scenario,
+                    "rao": _rao, "survival": _survival, "validate": _validate, "plot": _plot,
+                    "hull": _hull, "damage": _damage, "export": _export,
+                    "animate": _animate}[command](args)
     except (InputError, CaseError, ArchiveError, HullError, WaveError, SweepError) as error:
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -935,11 +1041,15 @@ def main(argv=None):
         # leave the floor): a consequence of the input, so reported like bad input.
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("sloshroll: interrupted: what was computed is kept in the .partial archive named "
-              "above (complete = 0, status \"interrupted\"); an RAO sweep resumes from it when "
-              "run again with the same -o, a decay or run starts again", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except Interrupted as stop:
+        print(f"sloshroll: {stop}", file=sys.stderr)
+        return stop.code
+    except KeyboardInterrupt as stop:
+        # Outside a run's archive (setting up, or a command that writes none)
+        what = f"the {command}" if command else "sloshroll"
+        print(f"sloshroll: {_stopped_by(stop)}: {what} stopped before it finished; nothing "
+              "of it was kept", file=sys.stderr)
+        return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
     except BrokenPipeError:
         # Output piped into a reader that stopped early (`sloshroll cases | head`): not an error
         # of the run; stdout is pointed at devnull so the interpreter's final flush stays quiet.

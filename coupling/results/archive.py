@@ -720,8 +720,10 @@ class ArchiveWriter:
         except OSError as error:
             logger.error("could not mark %s as %s (%s)", self.partial_path, status, error)
         self._unlock()
-        logger.warning("run %s: incomplete archive left at %s (complete = 0)", status,
-                       self.partial_path)
+        # An interruption is the caller's to report (the command line says in one line what
+        # was kept); a failure is worth a warning of its own.
+        report = logger.info if status == "interrupted" else logger.warning
+        report("run %s: incomplete archive left at %s (complete = 0)", status, self.partial_path)
 
     def _close_quietly(self):
         if self._file is not None:

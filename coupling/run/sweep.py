@@ -43,6 +43,7 @@ import logging
 import math
 import numbers
 import os
+import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from multiprocessing import get_context
@@ -229,6 +230,25 @@ def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
     return []
 
 
+def _ignore_ctrl_c():
+    """Worker initializer: Ctrl-C at a terminal reaches every process of its group; the
+    sweep's own process stops the workers, which would otherwise each print a traceback."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _terminate_workers(pool):
+    """SIGTERM to every worker process of ``pool`` (a ProcessPoolExecutor), waiting for each to
+    end; its manager thread then finds them gone and fails their futures."""
+    if hasattr(pool, "terminate_workers"):          # Python 3.14 and later
+        pool.terminate_workers()
+        return
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=10.0)
+
+
 class _Executor:
     """Runs point(p) for many points and yields (p, row) as they finish."""
 
@@ -263,8 +283,14 @@ class _Executor:
             try:
                 # Spawned workers read the thread limits at import; fork would inherit a numpy
                 # already initialised with all cores.
-                self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
+                self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"),
+                                                 initializer=_ignore_ctrl_c)
                 self._pool.submit(int, 0).result()       # start them under the limits
+            except BaseException as error:
+                # stopped while the workers start (Ctrl-C, SIGTERM): no ``with`` body to leave
+                if self._pool is not None:
+                    self.__exit__(type(error), error, error.__traceback__)
+                raise
             finally:
                 for name, value in saved.items():
                     if value is None:
@@ -273,8 +299,13 @@ class _Executor:
                         os.environ[name] = value
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, exc_type, exc, traceback):
         if self._pool is not None:
+            if exc_type is not None:
+                # Interrupted or failed: stop the workers now rather than wait for the points
+                # they are running (minutes each), so that nothing runs or prints after the
+                # stop and the pool's queues and semaphores are released before the exit.
+                _terminate_workers(self._pool)
             self._pool.shutdown(cancel_futures=True)
         if self._own_client:
             self._client.close()
