@@ -426,3 +426,86 @@ def test_decay_archive_holds_the_fit_and_the_roll_damping(tmp_path, capsys):
     assert a["roll_damping_equivalent_N_m_s"] == pytest.approx(
         b1 + 8 / (3 * math.pi) * omega * math.radians(5.0) * b2, rel=1e-12)
     assert a["decay_q_per_deg"] == pytest.approx(a["decay_b_per_rad"] * math.pi / 180, rel=1e-12)
+
+
+def _survival_archive(path):
+    """A finished survival archive of 2 heights x 2 seeds, the realisations made up: at
+    Hs 1.5 m both survive, at 3 m the first capsizes 400 s after the damage."""
+    from coupling.results.archive import ArchiveWriter
+    from coupling.run.survival import survival_variables
+    from coupling.run.sweep import REALISATION_DIMENSION
+    variables = survival_variables()
+    rows = []
+    for index, (height, seed, capsized) in enumerate([(1.5, 1, 0), (1.5, 2, 0), (3.0, 1, 1),
+                                                      (3.0, 2, 0)]):
+        row = {name: 0.0 for name, v in variables.items() if v.kind == "float"}
+        row.update(realisation=index, significant_height_m=height, seed=seed,
+                   capsized=capsized, capsize_heel_sign=capsized,
+                   deck_water_height_asymptotic_m=0.1 * (index + 1),
+                   time_to_capsize_s=400.0 if capsized else math.nan,
+                   status="capsized at 420 s" if capsized else "done")
+        rows.append(row)
+    with ArchiveWriter(path, dimension=REALISATION_DIMENSION, variables=variables,
+                       case='name = "made-up"\n', fluid_model="swe2d", sequence_start=1,
+                       attributes={"scenario": "survival"}) as writer:
+        for row in rows:
+            writer.append(**row)
+    return rows
+
+
+def _csv_rows(path):
+    import csv
+    with open(path, encoding="utf-8") as stream:
+        return [row for row in csv.reader(stream) if row and not row[0].startswith("#")]
+
+
+def test_export_writes_a_survival_sweep_per_realisation_and_per_height(tmp_path, capsys):
+    """A survival archive exports as two CSV files, names and units in the two header rows:
+    one row per realisation (the archive's values) and one per significant height with the
+    counts, the capsize fraction k/n and its exact 95 % (Clopper-Pearson) interval. Reference
+    for n = 2, k = 1: P(X >= 1 | p_low) = 0.025 and P(X <= 1 | p_high) = 0.025 give
+    p_low = 1 - sqrt(0.975), p_high = sqrt(0.975); rtol 1e-9 (scipy's root finding of the
+    beta quantile, far tighter in practice), atol 0."""
+    archive = tmp_path / "surv.h5"
+    made = _survival_archive(archive)
+    folder = tmp_path / "out"
+    assert main(["export", str(archive), "--csv", str(folder)]) == 0
+    assert sorted(p.name for p in folder.iterdir()) == ["surv-realisation.csv",
+                                                        "surv-summary.csv"]
+    names, units, *values = _csv_rows(folder / "surv-realisation.csv")
+    assert len(values) == 4
+    column = {name: k for k, name in enumerate(names)}
+    assert units[column["significant_height_m"]] == "m" and units[column["seed"]] == "1"
+    assert units[column["time_to_capsize_s"]] == "s"
+    assert [row[column["status"]] for row in values] == [r["status"] for r in made]
+    assert [float(row[column["deck_water_height_asymptotic_m"]]) for row in values] == \
+        [r["deck_water_height_asymptotic_m"] for r in made]
+    names, units, *values = _csv_rows(folder / "surv-summary.csv")
+    column = {name: k for k, name in enumerate(names)}
+    assert units[column["significant_height_m"]] == "m"
+    assert units[column["capsize_probability"]] == "1"
+    assert units[column["mean_time_to_capsize_s"]] == "s"
+    assert [float(row[column["significant_height_m"]]) for row in values] == [1.5, 3.0]
+    assert [int(row[column["runs"]]) for row in values] == [2, 2]
+    assert [int(row[column["capsized"]]) for row in values] == [0, 1]
+    assert float(values[1][column["capsize_probability"]]) == 0.5
+    low, high = (float(values[1][column[name]]) for name in ("capsize_probability_low_95",
+                                                               "capsize_probability_high_95"))
+    assert low == pytest.approx(1.0 - math.sqrt(0.975), rel=1e-9, abs=0.0)
+    assert high == pytest.approx(math.sqrt(0.975), rel=1e-9, abs=0.0)
+    assert float(values[1][column["mean_time_to_capsize_s"]]) == 400.0
+
+
+def test_a_failed_export_leaves_no_folder(tmp_path, capsys):
+    """Whatever stops an export (not an archive, a damaged one, one without records) leaves
+    no folder behind that it created."""
+    picture = tmp_path / "figure.png"
+    picture.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(200))
+    damaged = tmp_path / "damaged.h5"
+    _survival_archive(damaged)
+    damaged.write_bytes(damaged.read_bytes()[:800])
+    for source in (picture, damaged):
+        folder = tmp_path / f"csv-{source.stem}"
+        assert main(["export", str(source), "--csv", str(folder)]) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1
+        assert not folder.exists(), source

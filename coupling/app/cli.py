@@ -962,7 +962,6 @@ def _export(args):
     if folder.exists() and not folder.is_dir():
         raise InputError(f"--csv {args.csv}: exists and is not a folder")
     try:
-        folder.mkdir(parents=True, exist_ok=True)
         written = export_csv(source, folder)
     except OSError as error:
         raise InputError(f"--csv {args.csv}: cannot write ({error.strerror or error})") \
