@@ -112,19 +112,21 @@ def set_dry(dry, cell_size, depth, *velocities):
     return dropped
 
 
-def volume_warning(scheme, handed_back_percent, solver):
-    """The warning once the volume correction of a ``solver`` ("Glimm1D", "Glimm2D") on
-    ``scheme`` has handed back more than ``VOLUME_WARNING_FRACTION`` of the water: with the
-    random choice the sampling moved it; with the conservative scheme the correction only
-    returns what the dry-depth clipping moved (depths set dry below the dry depth, or lifted
-    from below zero), so it names the clipping."""
+def volume_warning(scheme, handed_back_percent, time):
+    """The warning once the volume correction of a solver on ``scheme`` has handed back more
+    than ``VOLUME_WARNING_FRACTION`` of the water (``handed_back_percent``: net, + given back,
+    - taken, in % of the water, the figure a run's summary gives per body of water) at
+    ``time`` (s): with the random choice the sampling moved it; with the conservative scheme
+    the correction only returns what the dry-depth clipping moved (depths set dry below the dry
+    depth, or lifted from below zero), so it names the clipping. Words a user reads, no names
+    from the code."""
     if scheme == "conservative":
-        return (f"the dry-depth clipping has moved {-handed_back_percent:+.1f} % of the water "
-                f"volume so far and the volume correction handed it back (thin water on a dry "
-                f"floor); {solver}.clipped_volume counts it")
-    return (f"the volume correction has handed back {handed_back_percent:.1f} % of the water "
-            f"volume so far (random-choice sampling of strong bores or thin layers); "
-            f"{solver}.volume_added counts it")
+        return (f"dry-depth clipping {-handed_back_percent:+.2f} % of the water by t = "
+                f"{time:.1f} s (thin water on a dry floor; the volume correction handed it "
+                "back); the run's summary gives the figure at its end")
+    return (f"volume correction {handed_back_percent:+.2f} % of the water by t = {time:.1f} s "
+            "(random-choice sampling of strong bores or thin layers; + given back, - taken); "
+            "the run's summary gives the figure at its end")
 
 
 def fill_ratio_warning(ratio_name, ratio, length, mean_depth, g, direction=""):
@@ -278,7 +280,8 @@ class WaterSolver:
         if not self._warned_volume and reference > 0.0 \
                 and abs(self.volume_added) > VOLUME_WARNING_FRACTION * reference:
             self._logger.warning("%s%s", self._prefix, volume_warning(
-                self.scheme, 100.0 * self.volume_added / reference, type(self).__name__))
+                self.scheme, 100.0 * self.volume_added / reference,
+                float(self._diagnostics[self._layout.time])))
             self._warned_volume = True
 
     def _run(self, initial, t_start, t_end, motion, sources):

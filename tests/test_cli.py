@@ -509,3 +509,25 @@ def test_a_failed_export_leaves_no_folder(tmp_path, capsys):
         assert main(["export", str(source), "--csv", str(folder)]) == 2
         assert len(capsys.readouterr().err.strip().splitlines()) == 1
         assert not folder.exists(), source
+
+
+def test_the_volume_correction_warning_speaks_the_summary_s_measure(tmp_path):
+    """The volume-correction warning of the quick start's decay: prefixed like every message,
+    no Python attribute named, its figure in the form and on the base of the summary's
+    per-body line ("volume correction +0.26 % of its water": signed, of the body's water),
+    and the instant it passed the 1 % mark."""
+    import re
+    result = subprocess.run([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-4m",
+                             "--duration", "30", "-o", str(tmp_path / "d.h5")],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    warnings = [line for line in result.stderr.splitlines() if "volume correction" in line]
+    assert len(warnings) == 1, result.stderr
+    warning = warnings[0]
+    assert warning.startswith("sloshroll: WARNING: ")
+    assert not re.search(r"[A-Za-z]\w*\.[a-z_]+\b", warning.split(" (")[0]), warning
+    assert "volume_added" not in warning and "Glimm1D" not in warning
+    share = re.search(r"volume correction ([+-]\d+\.\d\d) % of the water by t = \d+\.\d s",
+                      warning)
+    assert share and abs(float(share.group(1))) > 1.0, warning
+    assert re.search(r"volume correction [+-]\d+\.\d\d % of its water", result.stdout)

@@ -2,6 +2,7 @@
 process pool and a dask cluster giving the same archive, refinement around the peak. Index
 layouts (survival sweeps over (Hs, seed)): one or two workers, resume after Ctrl-C, the period
 layout's archive unchanged."""
+import logging
 import math
 import os
 import tempfile
@@ -238,3 +239,26 @@ def test_period_layout_is_the_default_and_its_archive_layout_is_unchanged(tmp_pa
     assert (period["units"], period["long_name"]) == PERIOD_DIMENSION[1:]
     assert period["values"].dtype == "float64" and list(period["values"]) == [3.0, 4.0, 5.0]
     assert list(data["variables"]["roll_amplitude"]["values"]) == [1 / 3.0, 1 / 4.0, 1 / 5.0]
+
+
+def warning_point(point):
+    """A survival point that logs a warning as the water solver does, then succeeds."""
+    height, seed = point
+    logging.getLogger("sloshing.glimm1d").warning("the water did something at Hs %g", height)
+    return {"value": float(height * seed), "status": "done"}
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_point_s_warnings_reach_the_sweep_s_log_naming_the_point(workers, tmp_path, caplog):
+    """A warning logged inside a sweep's point (in a worker process or not) is logged once by
+    the sweep's own process, naming the realisation (Hs and seed), where a command line's
+    handler and its progress output see it."""
+    caplog.set_level(logging.WARNING)
+    run_sweep(warning_point, [(1.5, 0), (3.0, 1)], tmp_path / "w.h5",
+              variables={**SURVIVAL_POINT_VARIABLES, "value": Variable("1", "a value"),
+                         "status": Variable("", "status", kind="str")},
+              case="c", fluid_model="none", layout=SURVIVAL_LAYOUT, workers=workers)
+    messages = sorted(r.getMessage() for r in caplog.records
+                      if "the water did something" in r.getMessage())
+    assert messages == ["Hs 1.5 m, seed 0: the water did something at Hs 1.5",
+                        "Hs 3 m, seed 1: the water did something at Hs 3"]

@@ -87,6 +87,18 @@ def _stopping_on_signals():
             signal.signal(signum, handler)
 
 
+@contextmanager
+def _logging_above_bars():
+    """On a terminal, log records written through tqdm (above a progress bar, which is drawn
+    again below them) rather than across it."""
+    if not sys.stderr.isatty():
+        yield
+        return
+    from tqdm.contrib.logging import logging_redirect_tqdm
+    with logging_redirect_tqdm():
+        yield
+
+
 # What a rerun of each archive-writing command does with the partial archive of a stopped one.
 _RESUMES = {"decay": False, "run": False, "rao": True, "survival": True}
 
@@ -1022,7 +1034,7 @@ def main(argv=None):
     logging.getLogger("ship.strip").setLevel(logging.INFO)
     command = None
     try:
-        with _stopping_on_signals():
+        with _stopping_on_signals(), _logging_above_bars():
             args = _parser().parse_args(argv)
             command = args.command
             if command is None:

@@ -46,6 +46,7 @@ import os
 import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
+from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
 from types import MappingProxyType
@@ -85,6 +86,8 @@ class SweepLayout:
         in key order.
     finished: the row statuses (prefixes) of a point that is done and is kept when resuming;
         any other row (failed, interrupted) is computed again.
+    describe: point -> how messages name it ("Hs 2.5 m, seed 3"), e.g. before a warning
+        logged while it ran.
     """
     dimension: tuple
     fields: Callable[[Any], dict]
@@ -92,6 +95,7 @@ class SweepLayout:
     indexed: bool = False
     prepare: Optional[Callable[[Iterable], list]] = None
     finished: tuple = ("done",)
+    describe: Callable[[Any], str] = str
 
 
 def _key(period):
@@ -113,8 +117,12 @@ def _period_key(row):
     return _key(row[PERIOD_DIMENSION[0]])
 
 
+def _describe_period(period):
+    return f"period {float(period):g} s"
+
+
 PERIOD_LAYOUT = SweepLayout(PERIOD_DIMENSION, fields=_period_fields, key=_period_key,
-                            prepare=_period_points)
+                            prepare=_period_points, describe=_describe_period)
 
 REALISATION_DIMENSION = ("realisation", "1",
                          "realisation number, in the order of (significant height, seed)")
@@ -164,10 +172,15 @@ def _survival_key(row):
     return _key(row["significant_height_m"]), int(row["seed"])
 
 
+def _describe_survival(point):
+    height, seed = point
+    return f"Hs {float(height):g} m, seed {int(seed)}"
+
+
 # A realisation that capsized is as finished as one that survived.
 SURVIVAL_LAYOUT = SweepLayout(REALISATION_DIMENSION, fields=_survival_fields, key=_survival_key,
                               indexed=True, prepare=_survival_points,
-                              finished=("done", "capsized"))
+                              finished=("done", "capsized"), describe=_describe_survival)
 
 KG_REALISATION_DIMENSION = ("realisation", "1", "realisation number, in the order of (KG, "
                                                 "significant height, seed)")
@@ -191,9 +204,15 @@ def _kg_survival_key(row):
     return (_key(row["kg_m"]), *_survival_key(row))
 
 
+def _describe_kg_survival(point):
+    kg, *realisation = point
+    return f"KG {float(kg):g} m, {_describe_survival(realisation)}"
+
+
 KG_SURVIVAL_LAYOUT = SweepLayout(KG_REALISATION_DIMENSION, fields=_kg_survival_fields,
                                  key=_kg_survival_key, indexed=True,
-                                 prepare=_kg_survival_points, finished=("done", "capsized"))
+                                 prepare=_kg_survival_points, finished=("done", "capsized"),
+                                 describe=_describe_kg_survival)
 
 
 def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
@@ -228,6 +247,46 @@ def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
                          for name, v in variables.items() if v["dims"] == (dimension_name,)})
         return rows
     return []
+
+
+# The packages whose warnings a point collects (``_point_with_warnings``).
+_PACKAGES = ("sloshing", "ship", "coupling")
+
+
+class _WarningCollector(logging.Handler):
+    """Keeps the messages of WARNING and above; hands anything lower on to the root logger's
+    handlers, as the record would have gone without it."""
+
+    def __init__(self):
+        super().__init__()
+        self.messages = []
+
+    def emit(self, record):
+        if record.levelno >= logging.WARNING:
+            self.messages.append(record.getMessage())
+        else:
+            logging.getLogger().handle(record)
+
+
+def _point_with_warnings(point, p):
+    """(``point(p)``, the messages of the warnings logged while it ran). A worker process has
+    no log handler of its own (its warnings would reach stderr bare, across the progress bar,
+    naming no point); the sweep's process logs them instead, each after the point's name. Done
+    alike in this process, so that a warning is reported once, the same way, whatever runs the
+    points."""
+    collector = _WarningCollector()
+    loggers = [logging.getLogger(name) for name in _PACKAGES]
+    propagates = [each.propagate for each in loggers]
+    for each in loggers:
+        each.addHandler(collector)
+        each.propagate = False
+    try:
+        row = point(p)
+    finally:
+        for each, propagate in zip(loggers, propagates):
+            each.removeHandler(collector)
+            each.propagate = propagate
+    return row, collector.messages
 
 
 def _ignore_ctrl_c():
@@ -408,7 +467,10 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
         with _Executor(workers, scheduler) as executor:
             rounds = 0
             while todo:
-                for p, row in executor.run(point, todo):
+                for p, (row, warnings) in executor.run(partial(_point_with_warnings, point),
+                                                       todo):
+                    for message in warnings:
+                        logger.warning("%s: %s", layout.describe(p), message)
                     row = dict(row, **layout.fields(p))
                     rows[layout.key(row)] = row
                     append(row)
