@@ -531,3 +531,54 @@ def test_the_volume_correction_warning_speaks_the_summary_s_measure(tmp_path):
                       warning)
     assert share and abs(float(share.group(1))) > 1.0, warning
     assert re.search(r"volume correction [+-]\d+\.\d\d % of its water", result.stdout)
+
+
+def _made_rao_archive(path, wave_height):
+    """A finished RAO archive of one period at ``wave_height`` (m), as ``sloshroll rao``
+    writes its attributes."""
+    from coupling.results.archive import ArchiveWriter, RAO_VARIABLES
+    with ArchiveWriter(path, dimension=("period", "s", "regular wave period"),
+                       variables=RAO_VARIABLES, case='name = "dekat-intact"\n',
+                       fluid_model="frozen", sequence_start=1,
+                       attributes={"scenario": "rao", "wave_height_m": wave_height}) as writer:
+        writer.append(period=9.0, roll_rao_deg_per_m=1.0, roll_rao_per_slope=1.0,
+                      heave_rao=1.0, wave_height=wave_height, steepness=0.01, status="done")
+
+
+def test_messages_name_what_is_wrong(tmp_path, capsys):
+    """Each message names the field or the file at fault and what is allowed, in one line with
+    exit code 2: the tank's offset (not its breadth) that pushes it out of the hull; an empty
+    case file; a picture given as an archive; an RAO archive of another wave height; an
+    unfinished run's archive (only its .partial there); a KG above the deck; more workers than
+    cores."""
+    shifted = tmp_path / "shifted.toml"
+    shifted.write_text(DEKAT_4M_CASE.replace("fill_depth_m = 4.0",
+                                             "fill_depth_m = 4.0\ncenter_y_m = 8.0"))
+    empty = tmp_path / "empty.toml"
+    empty.write_text("")
+    picture = tmp_path / "figure.png"
+    picture.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(200))
+    rao = tmp_path / "rao.h5"
+    _made_rao_archive(rao, 2.0)
+    (tmp_path / "unfinished.h5.partial").write_bytes(b"")
+    too_many = len(os.sched_getaffinity(0)) + 1
+    for argv, expected in (
+            (["decay", str(shifted), "-o", str(tmp_path / "o.h5")],
+             ["tanks[0].center_y_m = 8 m", "between -7.72 and 7.72 m", "breadth 47.2 m"]),
+            (["decay", str(empty), "-o", str(tmp_path / "o.h5")],
+             [f"{empty}: the case file is empty", "[ship]"]),
+            (["plot", str(picture)], ["figure.png", "not an HDF5 file"]),
+            (["rao", "dekat-intact", "--periods", "9", "--wave-height", "3", "-o", str(rao)],
+             ["--wave-height = 3 m", "wave height 2 m", "--wave-height 2"]),
+            (["plot", str(tmp_path / "unfinished.h5")],
+             ["unfinished.h5.partial", "unfinished", "stopped"]),
+            (["hull", "box-barge", "--kg", "12", "--displacement-t", "1000"],
+             ["--kg = 12 m", "below the deck", "D = "]),
+            (["survival", "roro-s1", "--workers", str(too_many), "-o", str(tmp_path / "s.h5")],
+             [f"--workers = {too_many}: at most {too_many - 1}"])):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("sloshroll: error: "), err
+        assert all(text in lines[0] for text in expected), lines[0]
+        assert "Traceback" not in err

@@ -659,6 +659,27 @@ def _grid(text, option, what, unit, low, high):
     return values
 
 
+def _cores():
+    """The processor cores this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1
+
+
+def _check_workers(workers):
+    """--workers: None (all cores) or 1 up to the cores of this machine; InputError else. A
+    sweep's points are computation only: workers beyond the cores would share them, each
+    point slower, no sweep sooner."""
+    if workers is None:
+        return
+    if workers < 1:
+        raise InputError(f"--workers = {workers}: must be >= 1")
+    if workers > _cores():
+        raise InputError(f"--workers = {workers}: at most {_cores()}, the processor cores "
+                         "this process may use (more workers would only share them); leave "
+                         "it out for all of them, or give --scheduler for a cluster")
+
+
 def _periods(text):
     return _grid(text, "--periods", "periods", "s", 0.5, 60.0)
 
@@ -682,10 +703,10 @@ def _rao(args):
         else None
     case = with_overrides(case, fluid__model=args.fluid, waves__height_m=args.wave_height,
                           waves__period_s=period)
-    if args.workers is not None and args.workers < 1:
-        raise InputError(f"--workers = {args.workers}: must be >= 1")
+    _check_workers(args.workers)
     output = _output_path(args, case, "rao")
     _checked_output(args, output, "rao")
+    _check_rao_height(output, case.waves.height_m)
     bar, progress = _sweep_bar(len(periods), "periods", f"{case.name} RAO ({case.fluid.model})")
 
     start = time.perf_counter()
@@ -715,6 +736,23 @@ def _rao(args):
     return 0
 
 
+def _check_rao_height(output, height):
+    """InputError when the RAO archive at ``output`` (finished or partial) was swept at another
+    wave height than ``height`` (m): a rerun resumes its archive, and only at its height."""
+    for path in (output.with_name(output.name + PARTIAL_SUFFIX), output):
+        if not path.is_file() or archive_scenario(path) != "rao":
+            continue
+        try:
+            archived = read_archive(path)["attributes"].get("wave_height_m")
+        except ArchiveError:
+            continue
+        if archived is not None and round(float(archived), 9) != round(float(height), 9):
+            raise InputError(f"--wave-height = {height:g} m: {path} holds an RAO sweep at wave "
+                             f"height {float(archived):g} m; a rerun resumes its archive at its "
+                             f"own height: give --wave-height {float(archived):g} to resume it, "
+                             "or another -o for the new height")
+
+
 def _kg_cases(text, case):
     """The --kg grid as {KG m: the case at that KG} (``coupling.run.survival.case_at_kg``);
     InputError unless every KG lies above the keel, below the deck and leaves the intact ship
@@ -739,8 +777,7 @@ def _survival(args):
     heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
     if not 1 <= args.seeds <= 10_000:
         raise InputError(f"--seeds = {args.seeds}: must lie in 1..10000")
-    if args.workers is not None and args.workers < 1:
-        raise InputError(f"--workers = {args.workers}: must be >= 1")
+    _check_workers(args.workers)
     case = load_case(args.case)
     if not case.floods or not case.openings or case.ship_fixed:
         raise InputError(f"case {case.name!r}: a survival sweep needs a free ship with "
@@ -814,8 +851,7 @@ def _validate(args):
     folder = Path(args.output)
     if folder.exists() and not folder.is_dir():
         raise InputError(f"-o {args.output}: exists and is not a folder")
-    if args.workers is not None and args.workers < 1:
-        raise InputError(f"--workers = {args.workers}: must be >= 1")
+    _check_workers(args.workers)
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -845,7 +881,7 @@ def _validate(args):
 def _hull(args):
     """``hull NAME``: a built-in hull (its name wins), else a case (built-in or TOML file)."""
     import numpy as np
-    from ship import builtin_hulls
+    from ship import builtin_hull, builtin_hulls
     from coupling.app.hull_report import (CaseReportError, case_lines, case_report,
                                           hull_report, plot_case_report, plot_report,
                                           report_lines)
@@ -866,6 +902,12 @@ def _hull(args):
         if args.kg is not None and not (args.kg > 0 and args.displacement_t > 0):
             raise InputError(f"--kg = {args.kg:g} m, --displacement-t = "
                              f"{args.displacement_t:g} t: both must be > 0")
+        if args.kg is not None:
+            depth = builtin_hull(args.name).depth
+            if not args.kg < depth:
+                raise InputError(f"--kg = {args.kg:g} m: the centre of gravity must lie below "
+                                 f"the deck, KG < D = {depth:g} m (the {args.name} hull's "
+                                 "depth)")
         try:
             report = hull_report(args.name, drafts, args.kg, None if args.displacement_t is None
                                  else 1e3 * args.displacement_t)
@@ -939,6 +981,11 @@ def _archive_argument(text):
     source = Path(text)
     if source.is_dir():
         raise InputError(f"archive {str(source)!r}: is a folder, not a file")
+    partial = source.with_name(source.name + PARTIAL_SUFFIX)
+    if not source.is_file() and partial.is_file():
+        raise InputError(f"archive {str(source)!r}: not there, but {str(partial)!r} is: the "
+                         "run is unfinished (still running, or stopped or failed before its "
+                         "end); give that name to read what it holds so far")
     if not source.is_file():
         raise InputError(f"archive {str(source)!r}: no such file")
     return source

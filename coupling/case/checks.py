@@ -83,9 +83,15 @@ def _validate(case):
                  f"{where}.height_m", tank.height_m, "m",
                  f"the tank top must not rise above the deck ({ship.depth_m:g} m above the "
                  f"keel; floor at {tank.floor_above_keel_m:g} m)")
-        _require(abs(tank.center_y_m) + 0.5 * tank.breadth_m <= 0.5 * ship.breadth_m + 1e-9,
-                 f"{where}.breadth_m", tank.breadth_m, "m",
-                 f"the tank must fit inside the ship's breadth {ship.breadth_m:g} m")
+        # Blame the field that put the tank outside: its breadth when the tank is wider than
+        # the ship even centred, else its offset, with the offsets that keep it inside.
+        _require(tank.breadth_m <= ship.breadth_m + 1e-9, f"{where}.breadth_m", tank.breadth_m,
+                 "m", f"the tank must fit inside the ship's breadth {ship.breadth_m:g} m")
+        room = 0.5 * (ship.breadth_m - tank.breadth_m)
+        _require(abs(tank.center_y_m) <= room + 1e-9, f"{where}.center_y_m", tank.center_y_m,
+                 "m", f"puts the side of the {tank.breadth_m:g} m wide tank outside the ship's "
+                      f"breadth {ship.breadth_m:g} m; it must lie between {-room:g} and "
+                      f"{room:g} m")
         _require(tank.length_m <= ship.length_m, f"{where}.length_m", tank.length_m, "m",
                  f"must not exceed the ship length {ship.length_m:g} m")
         # The lid is not modelled: the surface heeled statically to the decay's start angle

@@ -78,7 +78,13 @@ def parse_case(text, source="case"):
     unknown = sorted(set(raw) - set(allowed))
     if unknown:
         raise CaseError(f"{unknown[0]}: unknown key (allowed: {', '.join(allowed)})")
-    ship_raw = dict(raw.get("ship", {})) if isinstance(raw.get("ship", {}), dict) else None
+    if not raw:
+        raise CaseError(f"{source}: the case file is empty (a case needs at least a [ship] "
+                        "table: its hull, ship.builtin or the hull's dimensions)")
+    if "ship" not in raw:
+        raise CaseError(f"{source}: no [ship] table (a case needs one: ship.builtin, or "
+                        "ship.length_m, ship.breadth_m, ... of its hull)")
+    ship_raw = dict(raw["ship"]) if isinstance(raw["ship"], dict) else None
     if ship_raw is None:
         raise CaseError("ship: must be a table")
     builtin = ship_raw.get("builtin", "")

@@ -758,6 +758,11 @@ class ArchiveWriter:
 
 def _open_for_reading(path):
     """(the open file, whether it had to be opened in SWMR mode)."""
+    if not h5py.is_hdf5(path):
+        # A damaged archive keeps its signature; a file without one never was an archive.
+        raise ArchiveError(f"cannot read archive {path}: not an HDF5 file, so not a sloshroll "
+                           "archive (those are HDF5 files, written by decay, run, rao, "
+                           "survival)")
     try:
         return h5py.File(path, "r"), False
     except OSError as error:

@@ -44,6 +44,7 @@ import math
 import numbers
 import os
 import signal
+import tomllib
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from functools import partial
@@ -215,6 +216,37 @@ KG_SURVIVAL_LAYOUT = SweepLayout(KG_REALISATION_DIMENSION, fields=_kg_survival_f
                                  describe=_describe_kg_survival)
 
 
+def _flat(table, prefix=""):
+    """{dotted key: value} of a parsed TOML table (arrays of tables by index)."""
+    flat = {}
+    for key, value in table.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            flat.update(_flat(value, f"{name}."))
+        elif isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            for index, item in enumerate(value):
+                flat.update(_flat(item, f"{name}[{index}]."))
+        else:
+            flat[name] = value
+    return flat
+
+
+def _case_difference(archived, wanted):
+    """" (KEY = A there, B here; ...)": the fields in which two cases' TOML texts differ, at
+    most three; "" when either cannot be read as TOML."""
+    try:
+        there, here = _flat(tomllib.loads(str(archived))), _flat(tomllib.loads(str(wanted)))
+    except tomllib.TOMLDecodeError:
+        return ""
+    keys = [k for k in sorted(set(there) | set(here)) if there.get(k) != here.get(k)]
+    if not keys:
+        return ""
+    shown = "; ".join(f"{k} = {there.get(k, '(none)')!r} there, {here.get(k, '(none)')!r} here"
+                      for k in keys[:3])
+    more = f"; and {len(keys) - 3} more" if len(keys) > 3 else ""
+    return f" ({shown}{more})"
+
+
 def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
     """Rows already computed for this case and layout (``dimension``: the layout's (name,
     units, long_name)): from the finished archive or the partial one."""
@@ -228,8 +260,9 @@ def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
             logger.warning("cannot read %s (%s): starting afresh", path, error)
             continue
         if data["attributes"].get("case") != case:
-            raise SweepError(f"{path} holds a sweep of another case: remove it or choose "
-                             "another output")
+            raise SweepError(f"{path} holds a sweep of another case"
+                             f"{_case_difference(data['attributes'].get('case'), case)}: "
+                             "remove it or choose another output")
         variables = data["variables"]
         dimension_name, _, long_name = dimension
         archived = variables.get(dimension_name, {}).get("long_name", long_name)
