@@ -248,8 +248,12 @@ def test_version_and_bare_command(capsys):
         main(["--version"])
     assert exit_info.value.code == 0
     assert capsys.readouterr().out.startswith("sloshroll ")
-    assert main([]) == 0
-    assert "COMMAND" in capsys.readouterr().out
+    # no command: the usage in one line on stderr, exit code 2 like any input that cannot run
+    assert main([]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("sloshroll: error: a command is needed")
+    assert "usage: sloshroll" in lines[0] and "COMMAND" in lines[0] and captured.out == ""
 
 
 def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_path, capsys):
@@ -277,10 +281,14 @@ def test_unwritable_figure_damaged_archive_and_bad_scheduler_are_one_line(tmp_pa
         assert len(lines) == 1 and field in lines[0] and "Traceback" not in err, err
 
 
-def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
-    """SIGINT (Ctrl-C) mid-decay: exit code 130, no traceback, one line saying what was kept;
-    the partial archive has status "interrupted", complete = 0, and opens with plain h5py (no
-    SWMR mode needed)."""
+@pytest.mark.parametrize("stop, code, said", [(signal.SIGINT, 130, "(Ctrl-C, SIGINT)"),
+                                               (signal.SIGTERM, 143, "(SIGTERM)")])
+def test_a_stopped_decay_keeps_the_partial_archive_and_says_so_in_one_line(stop, code, said,
+                                                                           tmp_path):
+    """SIGINT (Ctrl-C) or SIGTERM (kill, a batch scheduler) mid-decay: exit code 128 + the
+    signal's number, no traceback, one line naming the signal, the partial archive and that a
+    decay starts afresh (no other line about it); the partial archive has status
+    "interrupted", complete = 0, and opens with plain h5py (no SWMR mode needed)."""
     output = tmp_path / "i.h5"
     partial = tmp_path / "i.h5.partial"
     # SIGINT restored to its default in the child: a suite started in the background by a
@@ -294,10 +302,15 @@ def test_ctrl_c_keeps_the_partial_archive_readable_and_exits_130(tmp_path):
     while time.time() < deadline and _rows_written(partial) == 0:
         time.sleep(0.5)
     time.sleep(1.0)
-    process.send_signal(signal.SIGINT)
+    process.send_signal(stop)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130
-    assert "Traceback" not in err and "sloshroll: interrupted:" in err
+    assert process.returncode == code, err
+    assert "Traceback" not in err
+    about = [line for line in err.splitlines()
+             if "interrupt" in line or "incomplete" in line or "partial" in line]
+    assert len(about) == 1, err
+    assert about[0].startswith(f"sloshroll: interrupted {said}: the first ")
+    assert str(partial) in about[0] and "start afresh" in about[0]
     assert not output.exists()
     with h5py.File(partial, "r") as archive:
         assert archive.attrs["status"] == "interrupted" and archive.attrs["complete"] == 0
@@ -413,3 +426,159 @@ def test_decay_archive_holds_the_fit_and_the_roll_damping(tmp_path, capsys):
     assert a["roll_damping_equivalent_N_m_s"] == pytest.approx(
         b1 + 8 / (3 * math.pi) * omega * math.radians(5.0) * b2, rel=1e-12)
     assert a["decay_q_per_deg"] == pytest.approx(a["decay_b_per_rad"] * math.pi / 180, rel=1e-12)
+
+
+def _survival_archive(path):
+    """A finished survival archive of 2 heights x 2 seeds, the realisations made up: at
+    Hs 1.5 m both survive, at 3 m the first capsizes 400 s after the damage."""
+    from coupling.results.archive import ArchiveWriter
+    from coupling.run.survival import survival_variables
+    from coupling.run.sweep import REALISATION_DIMENSION
+    variables = survival_variables()
+    rows = []
+    for index, (height, seed, capsized) in enumerate([(1.5, 1, 0), (1.5, 2, 0), (3.0, 1, 1),
+                                                      (3.0, 2, 0)]):
+        row = {name: 0.0 for name, v in variables.items() if v.kind == "float"}
+        row.update(realisation=index, significant_height_m=height, seed=seed,
+                   capsized=capsized, capsize_heel_sign=capsized,
+                   deck_water_height_asymptotic_m=0.1 * (index + 1),
+                   time_to_capsize_s=400.0 if capsized else math.nan,
+                   status="capsized at 420 s" if capsized else "done")
+        rows.append(row)
+    with ArchiveWriter(path, dimension=REALISATION_DIMENSION, variables=variables,
+                       case='name = "made-up"\n', fluid_model="swe2d", sequence_start=1,
+                       attributes={"scenario": "survival"}) as writer:
+        for row in rows:
+            writer.append(**row)
+    return rows
+
+
+def _csv_rows(path):
+    import csv
+    with open(path, encoding="utf-8") as stream:
+        return [row for row in csv.reader(stream) if row and not row[0].startswith("#")]
+
+
+def test_export_writes_a_survival_sweep_per_realisation_and_per_height(tmp_path, capsys):
+    """A survival archive exports as two CSV files, names and units in the two header rows:
+    one row per realisation (the archive's values) and one per significant height with the
+    counts, the capsize fraction k/n and its exact 95 % (Clopper-Pearson) interval. Reference
+    for n = 2, k = 1: P(X >= 1 | p_low) = 0.025 and P(X <= 1 | p_high) = 0.025 give
+    p_low = 1 - sqrt(0.975), p_high = sqrt(0.975); rtol 1e-9 (scipy's root finding of the
+    beta quantile, far tighter in practice), atol 0."""
+    archive = tmp_path / "surv.h5"
+    made = _survival_archive(archive)
+    folder = tmp_path / "out"
+    assert main(["export", str(archive), "--csv", str(folder)]) == 0
+    assert sorted(p.name for p in folder.iterdir()) == ["surv-realisation.csv",
+                                                        "surv-summary.csv"]
+    names, units, *values = _csv_rows(folder / "surv-realisation.csv")
+    assert len(values) == 4
+    column = {name: k for k, name in enumerate(names)}
+    assert units[column["significant_height_m"]] == "m" and units[column["seed"]] == "1"
+    assert units[column["time_to_capsize_s"]] == "s"
+    assert [row[column["status"]] for row in values] == [r["status"] for r in made]
+    assert [float(row[column["deck_water_height_asymptotic_m"]]) for row in values] == \
+        [r["deck_water_height_asymptotic_m"] for r in made]
+    names, units, *values = _csv_rows(folder / "surv-summary.csv")
+    column = {name: k for k, name in enumerate(names)}
+    assert units[column["significant_height_m"]] == "m"
+    assert units[column["capsize_probability"]] == "1"
+    assert units[column["mean_time_to_capsize_s"]] == "s"
+    assert [float(row[column["significant_height_m"]]) for row in values] == [1.5, 3.0]
+    assert [int(row[column["runs"]]) for row in values] == [2, 2]
+    assert [int(row[column["capsized"]]) for row in values] == [0, 1]
+    assert float(values[1][column["capsize_probability"]]) == 0.5
+    low, high = (float(values[1][column[name]]) for name in ("capsize_probability_low_95",
+                                                               "capsize_probability_high_95"))
+    assert low == pytest.approx(1.0 - math.sqrt(0.975), rel=1e-9, abs=0.0)
+    assert high == pytest.approx(math.sqrt(0.975), rel=1e-9, abs=0.0)
+    assert float(values[1][column["mean_time_to_capsize_s"]]) == 400.0
+
+
+def test_a_failed_export_leaves_no_folder(tmp_path, capsys):
+    """Whatever stops an export (not an archive, a damaged one, one without records) leaves
+    no folder behind that it created."""
+    picture = tmp_path / "figure.png"
+    picture.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(200))
+    damaged = tmp_path / "damaged.h5"
+    _survival_archive(damaged)
+    damaged.write_bytes(damaged.read_bytes()[:800])
+    for source in (picture, damaged):
+        folder = tmp_path / f"csv-{source.stem}"
+        assert main(["export", str(source), "--csv", str(folder)]) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1
+        assert not folder.exists(), source
+
+
+def test_the_volume_correction_warning_speaks_the_summary_s_measure(tmp_path):
+    """The volume-correction warning of the quick start's decay: prefixed like every message,
+    no Python attribute named, its figure in the form and on the base of the summary's
+    per-body line ("volume correction +0.26 % of its water": signed, of the body's water),
+    and the instant it passed the 1 % mark."""
+    import re
+    result = subprocess.run([sys.executable, "-m", "coupling.app.cli", "decay", "dekat-4m",
+                             "--duration", "30", "-o", str(tmp_path / "d.h5")],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    warnings = [line for line in result.stderr.splitlines() if "volume correction" in line]
+    assert len(warnings) == 1, result.stderr
+    warning = warnings[0]
+    assert warning.startswith("sloshroll: WARNING: ")
+    assert not re.search(r"[A-Za-z]\w*\.[a-z_]+\b", warning.split(" (")[0]), warning
+    assert "volume_added" not in warning and "Glimm1D" not in warning
+    share = re.search(r"volume correction ([+-]\d+\.\d\d) % of the water by t = \d+\.\d s",
+                      warning)
+    assert share and abs(float(share.group(1))) > 1.0, warning
+    assert re.search(r"volume correction [+-]\d+\.\d\d % of its water", result.stdout)
+
+
+def _made_rao_archive(path, wave_height):
+    """A finished RAO archive of one period at ``wave_height`` (m), as ``sloshroll rao``
+    writes its attributes."""
+    from coupling.results.archive import ArchiveWriter, RAO_VARIABLES
+    with ArchiveWriter(path, dimension=("period", "s", "regular wave period"),
+                       variables=RAO_VARIABLES, case='name = "dekat-intact"\n',
+                       fluid_model="frozen", sequence_start=1,
+                       attributes={"scenario": "rao", "wave_height_m": wave_height}) as writer:
+        writer.append(period=9.0, roll_rao_deg_per_m=1.0, roll_rao_per_slope=1.0,
+                      heave_rao=1.0, wave_height=wave_height, steepness=0.01, status="done")
+
+
+def test_messages_name_what_is_wrong(tmp_path, capsys):
+    """Each message names the field or the file at fault and what is allowed, in one line with
+    exit code 2: the tank's offset (not its breadth) that pushes it out of the hull; an empty
+    case file; a picture given as an archive; an RAO archive of another wave height; an
+    unfinished run's archive (only its .partial there); a KG above the deck; more workers than
+    cores."""
+    shifted = tmp_path / "shifted.toml"
+    shifted.write_text(DEKAT_4M_CASE.replace("fill_depth_m = 4.0",
+                                             "fill_depth_m = 4.0\ncenter_y_m = 8.0"))
+    empty = tmp_path / "empty.toml"
+    empty.write_text("")
+    picture = tmp_path / "figure.png"
+    picture.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(200))
+    rao = tmp_path / "rao.h5"
+    _made_rao_archive(rao, 2.0)
+    (tmp_path / "unfinished.h5.partial").write_bytes(b"")
+    too_many = len(os.sched_getaffinity(0)) + 1
+    for argv, expected in (
+            (["decay", str(shifted), "-o", str(tmp_path / "o.h5")],
+             ["tanks[0].center_y_m = 8 m", "between -7.72 and 7.72 m", "breadth 47.2 m"]),
+            (["decay", str(empty), "-o", str(tmp_path / "o.h5")],
+             [f"{empty}: the case file is empty", "[ship]"]),
+            (["plot", str(picture)], ["figure.png", "not an HDF5 file"]),
+            (["rao", "dekat-intact", "--periods", "9", "--wave-height", "3", "-o", str(rao)],
+             ["--wave-height = 3 m", "wave height 2 m", "--wave-height 2"]),
+            (["plot", str(tmp_path / "unfinished.h5")],
+             ["unfinished.h5.partial", "unfinished", "stopped"]),
+            (["hull", "box-barge", "--kg", "12", "--displacement-t", "1000"],
+             ["--kg = 12 m", "below the deck", "D = "]),
+            (["survival", "roro-s1", "--workers", str(too_many), "-o", str(tmp_path / "s.h5")],
+             [f"--workers = {too_many}: at most {too_many - 1}"])):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("sloshroll: error: "), err
+        assert all(text in lines[0] for text in expected), lines[0]
+        assert "Traceback" not in err

@@ -43,8 +43,11 @@ import logging
 import math
 import numbers
 import os
+import signal
+import tomllib
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
+from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
 from types import MappingProxyType
@@ -84,6 +87,8 @@ class SweepLayout:
         in key order.
     finished: the row statuses (prefixes) of a point that is done and is kept when resuming;
         any other row (failed, interrupted) is computed again.
+    describe: point -> how messages name it ("Hs 2.5 m, seed 3"), e.g. before a warning
+        logged while it ran.
     """
     dimension: tuple
     fields: Callable[[Any], dict]
@@ -91,6 +96,7 @@ class SweepLayout:
     indexed: bool = False
     prepare: Optional[Callable[[Iterable], list]] = None
     finished: tuple = ("done",)
+    describe: Callable[[Any], str] = str
 
 
 def _key(period):
@@ -112,8 +118,12 @@ def _period_key(row):
     return _key(row[PERIOD_DIMENSION[0]])
 
 
+def _describe_period(period):
+    return f"period {float(period):g} s"
+
+
 PERIOD_LAYOUT = SweepLayout(PERIOD_DIMENSION, fields=_period_fields, key=_period_key,
-                            prepare=_period_points)
+                            prepare=_period_points, describe=_describe_period)
 
 REALISATION_DIMENSION = ("realisation", "1",
                          "realisation number, in the order of (significant height, seed)")
@@ -163,10 +173,15 @@ def _survival_key(row):
     return _key(row["significant_height_m"]), int(row["seed"])
 
 
+def _describe_survival(point):
+    height, seed = point
+    return f"Hs {float(height):g} m, seed {int(seed)}"
+
+
 # A realisation that capsized is as finished as one that survived.
 SURVIVAL_LAYOUT = SweepLayout(REALISATION_DIMENSION, fields=_survival_fields, key=_survival_key,
                               indexed=True, prepare=_survival_points,
-                              finished=("done", "capsized"))
+                              finished=("done", "capsized"), describe=_describe_survival)
 
 KG_REALISATION_DIMENSION = ("realisation", "1", "realisation number, in the order of (KG, "
                                                 "significant height, seed)")
@@ -190,9 +205,46 @@ def _kg_survival_key(row):
     return (_key(row["kg_m"]), *_survival_key(row))
 
 
+def _describe_kg_survival(point):
+    kg, *realisation = point
+    return f"KG {float(kg):g} m, {_describe_survival(realisation)}"
+
+
 KG_SURVIVAL_LAYOUT = SweepLayout(KG_REALISATION_DIMENSION, fields=_kg_survival_fields,
                                  key=_kg_survival_key, indexed=True,
-                                 prepare=_kg_survival_points, finished=("done", "capsized"))
+                                 prepare=_kg_survival_points, finished=("done", "capsized"),
+                                 describe=_describe_kg_survival)
+
+
+def _flat(table, prefix=""):
+    """{dotted key: value} of a parsed TOML table (arrays of tables by index)."""
+    flat = {}
+    for key, value in table.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            flat.update(_flat(value, f"{name}."))
+        elif isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            for index, item in enumerate(value):
+                flat.update(_flat(item, f"{name}[{index}]."))
+        else:
+            flat[name] = value
+    return flat
+
+
+def _case_difference(archived, wanted):
+    """" (KEY = A there, B here; ...)": the fields in which two cases' TOML texts differ, at
+    most three; "" when either cannot be read as TOML."""
+    try:
+        there, here = _flat(tomllib.loads(str(archived))), _flat(tomllib.loads(str(wanted)))
+    except tomllib.TOMLDecodeError:
+        return ""
+    keys = [k for k in sorted(set(there) | set(here)) if there.get(k) != here.get(k)]
+    if not keys:
+        return ""
+    shown = "; ".join(f"{k} = {there.get(k, '(none)')!r} there, {here.get(k, '(none)')!r} here"
+                      for k in keys[:3])
+    more = f"; and {len(keys) - 3} more" if len(keys) > 3 else ""
+    return f" ({shown}{more})"
 
 
 def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
@@ -208,8 +260,9 @@ def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
             logger.warning("cannot read %s (%s): starting afresh", path, error)
             continue
         if data["attributes"].get("case") != case:
-            raise SweepError(f"{path} holds a sweep of another case: remove it or choose "
-                             "another output")
+            raise SweepError(f"{path} holds a sweep of another case"
+                             f"{_case_difference(data['attributes'].get('case'), case)}: "
+                             "remove it or choose another output")
         variables = data["variables"]
         dimension_name, _, long_name = dimension
         archived = variables.get(dimension_name, {}).get("long_name", long_name)
@@ -227,6 +280,65 @@ def _previous_rows(output, case, dimension=PERIOD_DIMENSION):
                          for name, v in variables.items() if v["dims"] == (dimension_name,)})
         return rows
     return []
+
+
+# The packages whose warnings a point collects (``_point_with_warnings``).
+_PACKAGES = ("sloshing", "ship", "coupling")
+
+
+class _WarningCollector(logging.Handler):
+    """Keeps the messages of WARNING and above; hands anything lower on to the root logger's
+    handlers, as the record would have gone without it."""
+
+    def __init__(self):
+        super().__init__()
+        self.messages = []
+
+    def emit(self, record):
+        if record.levelno >= logging.WARNING:
+            self.messages.append(record.getMessage())
+        else:
+            logging.getLogger().handle(record)
+
+
+def _point_with_warnings(point, p):
+    """(``point(p)``, the messages of the warnings logged while it ran). A worker process has
+    no log handler of its own (its warnings would reach stderr bare, across the progress bar,
+    naming no point); the sweep's process logs them instead, each after the point's name. Done
+    alike in this process, so that a warning is reported once, the same way, whatever runs the
+    points."""
+    collector = _WarningCollector()
+    loggers = [logging.getLogger(name) for name in _PACKAGES]
+    propagates = [each.propagate for each in loggers]
+    for each in loggers:
+        each.addHandler(collector)
+        each.propagate = False
+    try:
+        row = point(p)
+    finally:
+        for each, propagate in zip(loggers, propagates):
+            each.removeHandler(collector)
+            each.propagate = propagate
+    return row, collector.messages
+
+
+def _ignore_ctrl_c():
+    """Worker initializer: Ctrl-C at a terminal reaches every process of its group; the
+    sweep's own process stops the workers, which would otherwise each print a traceback."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _terminate_workers(pool):
+    """SIGTERM to every worker process of ``pool`` (a ProcessPoolExecutor), waiting for each to
+    end; its manager thread then finds them gone and fails their futures."""
+    if hasattr(pool, "terminate_workers"):          # Python 3.14 and later
+        pool.terminate_workers()
+        return
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=10.0)
 
 
 class _Executor:
@@ -263,8 +375,14 @@ class _Executor:
             try:
                 # Spawned workers read the thread limits at import; fork would inherit a numpy
                 # already initialised with all cores.
-                self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"))
+                self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"),
+                                                 initializer=_ignore_ctrl_c)
                 self._pool.submit(int, 0).result()       # start them under the limits
+            except BaseException as error:
+                # stopped while the workers start (Ctrl-C, SIGTERM): no ``with`` body to leave
+                if self._pool is not None:
+                    self.__exit__(type(error), error, error.__traceback__)
+                raise
             finally:
                 for name, value in saved.items():
                     if value is None:
@@ -273,8 +391,13 @@ class _Executor:
                         os.environ[name] = value
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, exc_type, exc, traceback):
         if self._pool is not None:
+            if exc_type is not None:
+                # Interrupted or failed: stop the workers now rather than wait for the points
+                # they are running (minutes each), so that nothing runs or prints after the
+                # stop and the pool's queues and semaphores are released before the exit.
+                _terminate_workers(self._pool)
             self._pool.shutdown(cancel_futures=True)
         if self._own_client:
             self._client.close()
@@ -377,7 +500,10 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
         with _Executor(workers, scheduler) as executor:
             rounds = 0
             while todo:
-                for p, row in executor.run(point, todo):
+                for p, (row, warnings) in executor.run(partial(_point_with_warnings, point),
+                                                       todo):
+                    for message in warnings:
+                        logger.warning("%s: %s", layout.describe(p), message)
                     row = dict(row, **layout.fields(p))
                     rows[layout.key(row)] = row
                     append(row)
