@@ -10,22 +10,34 @@ import numpy as np
 
 from ship.waves import jonswap_peak_period
 
-from coupling.case.schema import (Case, CaseError, CompartmentCase, DecayCase, DISCHARGE_PRESETS,
-                                  FloodingCase, FluidCase, OpeningCase, RunCase, SEA_NAME,
-                                  ShipCase, SITUATIONAL_INFLOW_DRY, SITUATIONAL_PRESET,
-                                  StationCase, TankCase, WavesCase)
+from coupling.case.schema import (accepted_keys, Case, CASE_KEYS, CASE_TABLES, CaseError,
+                                  DISCHARGE_PRESETS, SEA_NAME, SITUATIONAL_INFLOW_DRY,
+                                  SITUATIONAL_PRESET, StationCase, WavesCase)
 from coupling.case.ships import BUILTIN_SHIPS
 from coupling.case.derived import _inline_hull, hull_of
 from coupling.case.checks import _number, _require, _validate
 
 
-def _table(where, raw, cls, required=()):
+def unknown_key_error(where, raw, allowed):
+    """CaseError for the first key of ``raw`` not in ``allowed`` (listing them all), or None."""
+    unknown = sorted(set(raw) - set(allowed))
+    if not unknown:
+        return None
+    name = f"{where}.{unknown[0]}" if where else unknown[0]
+    return CaseError(f"{name}: unknown key (allowed: {', '.join(allowed)})")
+
+
+def _table(where, raw, table, required=()):
+    """The dataclass of case table ``table`` (``CASE_TABLES``) from its TOML table ``raw``
+    (named ``where`` in messages), its input-only keys already resolved."""
     if not isinstance(raw, dict):
         raise CaseError(f"{where}: must be a table")
+    cls = CASE_TABLES[table]
     names = {f.name: f for f in fields(cls)}
-    unknown = sorted(set(raw) - set(names))
-    if unknown:
-        raise CaseError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(names)})")
+    # the input-only keys are resolved before: listed as allowed, never left over here
+    error = unknown_key_error(where, raw, accepted_keys(table))
+    if error is not None:
+        raise error
     missing = [name for name in required if name not in raw]
     if missing:
         raise CaseError(f"{where}.{missing[0]}: missing (required: {', '.join(required)})")
@@ -73,11 +85,9 @@ def parse_case(text, source="case"):
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise CaseError(f"{source}: not valid TOML ({error})") from None
-    allowed = ("name", "description", "ship", "tanks", "fluid", "decay", "run", "waves",
-               "flooding", "compartments", "openings")
-    unknown = sorted(set(raw) - set(allowed))
-    if unknown:
-        raise CaseError(f"{unknown[0]}: unknown key (allowed: {', '.join(allowed)})")
+    error = unknown_key_error("", raw, CASE_KEYS)
+    if error is not None:
+        raise error
     ship_raw = dict(raw.get("ship", {})) if isinstance(raw.get("ship", {}), dict) else None
     if ship_raw is None:
         raise CaseError("ship: must be a table")
@@ -114,18 +124,18 @@ def parse_case(text, source="case"):
     case = Case(
         name=raw.get("name", Path(source).stem),
         description=raw.get("description", ""),
-        ship=_table("ship", ship_raw, ShipCase),
-        tanks=tuple(_table(f"tanks[{i}]", t, TankCase, tank_required)
+        ship=_table("ship", ship_raw, "ship"),
+        tanks=tuple(_table(f"tanks[{i}]", t, "tanks", tank_required)
                     for i, t in enumerate(tanks_raw)),
-        fluid=_table("fluid", raw.get("fluid", {}), FluidCase),
-        decay=_table("decay", raw.get("decay", {}), DecayCase),
-        run=_table("run", raw.get("run", {}), RunCase),
-        waves=_table("waves", _zero_crossing_resolved(raw.get("waves", {})), WavesCase),
-        flooding=_table("flooding", raw.get("flooding", {}), FloodingCase),
-        compartments=_array(raw, "compartments", CompartmentCase,
+        fluid=_table("fluid", raw.get("fluid", {}), "fluid"),
+        decay=_table("decay", raw.get("decay", {}), "decay"),
+        run=_table("run", raw.get("run", {}), "run"),
+        waves=_table("waves", _zero_crossing_resolved(raw.get("waves", {})), "waves"),
+        flooding=_table("flooding", raw.get("flooding", {}), "flooding"),
+        compartments=_array(raw, "compartments",
                             ("name", "x_min_m", "x_max_m", "y_min_m", "y_max_m",
                              "floor_above_keel_m", "ceiling_above_keel_m")),
-        openings=_array(_discharge_presets_resolved(raw), "openings", OpeningCase,
+        openings=_array(_discharge_presets_resolved(raw), "openings",
                         ("name", "first", "second", "plane", "center_y_m",
                          "center_z_above_keel_m")),
         hull_stations=hull_stations,
@@ -205,11 +215,11 @@ def _situational_coefficients(where, opening, raw):
             "discharge_coefficient_outflow_dry": both}
 
 
-def _array(raw, key, cls, required):
+def _array(raw, key, required):
     items = raw.get(key, [])
     if not isinstance(items, list):
         raise CaseError(f"{key}: must be an array of tables ([[{key}]])")
-    return tuple(_table(f"{key}[{i}]", item, cls, required) for i, item in enumerate(items))
+    return tuple(_table(f"{key}[{i}]", item, key, required) for i, item in enumerate(items))
 
 
 def builtin_cases():

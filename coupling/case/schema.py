@@ -2,7 +2,7 @@
 constants and allowed values, and ``Case.to_toml()``, the fully resolved case every archive
 stores. The layout and its keys: ``coupling.case``."""
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 from ship.constants import RHO_SEA
 from sloshing.glimm1d import DEFAULT_CFL
@@ -292,6 +292,26 @@ class Case:
                     lines += [f"{key} = {_toml_value(value)}"
                               for key, value in asdict(item).items()]
         return "\n".join(lines) + "\n"
+
+
+# The tables of a case file and the dataclass each is read into (``[[tanks]]``,
+# ``[[compartments]]`` and ``[[openings]]`` are arrays of them).
+CASE_TABLES = {"ship": ShipCase, "tanks": TankCase, "fluid": FluidCase, "decay": DecayCase,
+               "run": RunCase, "waves": WavesCase, "flooding": FloodingCase,
+               "compartments": CompartmentCase, "openings": OpeningCase}
+CASE_KEYS = ("name", "description", *CASE_TABLES)
+# Keys a case file may give that its resolved case does not hold: each is turned into the
+# table's own fields as the case is read (``[[ship.stations]]`` into the inline hull,
+# zero_crossing_period_s into peak_period_s, discharge_preset into the discharge coefficients).
+INPUT_ONLY_KEYS = {"ship": ("stations",), "waves": ("zero_crossing_period_s",),
+                   "openings": ("discharge_preset",)}
+
+
+def accepted_keys(table):
+    """Every key a case file's ``table`` (a key of ``CASE_TABLES``) accepts, in the schema's
+    order: the dataclass's fields, then the input-only keys."""
+    return (tuple(f.name for f in fields(CASE_TABLES[table]))
+            + INPUT_ONLY_KEYS.get(table, ()))
 
 
 def _toml_value(value):
