@@ -49,6 +49,9 @@ from .hydrostatics import HullError
 log = logging.getLogger(__name__)
 
 MIN_PANELS = 8
+# The fewest panels per wavelength of the shortest wave solved for that the BEM is held to
+# resolve (its own bound, ship.memory's grid is sized to it).
+PANELS_PER_WAVELENGTH = 8
 MAX_PANELS = 2000
 # A vertex where the contour turns by more than this is a corner: panel ends are put on it and
 # panels are clustered toward it, since the potential varies fastest there.
@@ -367,8 +370,20 @@ def first_irregular_frequency(beam, draft, g=GRAVITY):
     return math.sqrt(g * math.pi / beam / math.tanh(math.pi * draft / beam))
 
 
+def longest_panel(section, draft, panels):
+    """Length (m) of the longest of the ``panels`` panels on the wetted contour of ``section``
+    upright at ``draft`` (as ``section_hydrodynamics`` lays them)."""
+    return float(_body_panels(_wetted_contour(_validated_section(section), float(draft)),
+                              int(panels)).length.max())
+
+
+def shortest_wave(omega, g=GRAVITY):
+    """The deep-water wavelength (m) at the frequency ``omega`` (rad/s): 2 pi g / omega^2."""
+    return 2.0 * math.pi * g / float(omega) ** 2
+
+
 def section_hydrodynamics(section, draft, omega, reference_z, rho=RHO_SEA, g=GRAVITY, panels=64,
-                          remove_irregular_frequencies=True):
+                          remove_irregular_frequencies=True, warn_resolution=True):
     """Added mass, radiation damping and beam-wave exciting forces of an upright section.
 
     section: (n, 2) polygon as PrismaticHull.section: (y, z) vertices in m, z up from the keel,
@@ -385,6 +400,9 @@ def section_hydrodynamics(section, draft, omega, reference_z, rho=RHO_SEA, g=GRA
         LID_DAMPING). If False, the plain Frank method, and a warning is logged for
         frequencies at or above the first irregular frequency (rectangle estimate from the
         waterline beam and the draft).
+    warn_resolution: log a warning when the longest panel exceeds 1/PANELS_PER_WAVELENGTH of
+        the shortest wave solved for; False for a caller that checks the resolution once for a
+        whole hull and run (``ship.strip.StripShip.panel_resolution``).
 
     Returns SectionHydrodynamics (per metre of hull; see its docstring for the units, the sign
     conventions and the time factor exp(+i omega t)). Raises HullError naming the bad argument.
@@ -420,10 +438,11 @@ def section_hydrodynamics(section, draft, omega, reference_z, rho=RHO_SEA, g=GRA
                     "of the section (beam %.4g m, draft %.4g m): the source method without the "
                     "waterplane lid is unreliable there", frequencies[above].min(), irregular,
                     beam, depth)
-    shortest_wave = 2.0 * math.pi * g / frequencies.max() ** 2
-    if body.length.max() > shortest_wave / 8.0:
-        log.warning("panels up to %.3g m long resolve the shortest wave (%.3g m) with fewer than "
-                    "8 panels per wavelength: increase panels", body.length.max(), shortest_wave)
+    shortest = shortest_wave(frequencies.max(), g)
+    if warn_resolution and body.length.max() > shortest / PANELS_PER_WAVELENGTH:
+        log.warning("panels = %d: panels up to %.3g m long resolve the shortest wave (%.3g m at "
+                    "%.4g rad/s) with fewer than %d per wavelength: increase panels", panels,
+                    body.length.max(), shortest, frequencies.max(), PANELS_PER_WAVELENGTH)
 
     if remove_irregular_frequencies:
         perimeter = float(body.length.sum())

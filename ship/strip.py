@@ -23,8 +23,9 @@ decrement, build the ``ShipModel`` and the wave excitation table:
 
 * "single-period" (default): constant A and B at ``coefficient_period``, as above;
 * "memory": the Cummins equation (``ship.memory``): the BEM is solved once on the frequency
-  table ``ship.memory.memory_frequencies`` (77 frequencies for the de Kat box, 0.024 to 1.93
-  rad/s) at the model's draft, cleaned as the single-period coefficients (heave decoupled, damping
+  table ``ship.memory.memory_frequencies`` (for the de Kat tanker 0.024 to 1.93 rad/s: 77
+  frequencies at 16 m, 76 at the 4 m fill's 16.81 m, where one more irregular-frequency
+  estimate falls within a quarter spacing of a grid point) at the model's draft, cleaned as the single-period coefficients (heave decoupled, damping
   positive semi-definite), and turned into a ``RadiationMemory``: the model's mass matrix has
   A_inf and its radiation damping is the memory force; ``damping`` stays zero (no linear
   damping beyond radiation) and the quadratic viscous term is kept. The table is kept in memory
@@ -62,7 +63,9 @@ from .dynamics import HEAVE, ROLL, SWAY, ShipModel, damped_roll_period
 from .hydrostatics import HullError
 from .memory import RadiationMemory
 from .memory import memory_frequencies as default_memory_frequencies
-from .strip_stations import hull_hydrodynamics, hull_key, hull_waterline_beam
+from .radiation import PANELS_PER_WAVELENGTH, shortest_wave
+from .strip_stations import (hull_hydrodynamics, hull_key, hull_longest_panel,
+                             hull_waterline_beam)
 from .waves import ExcitationTable
 
 @dataclass(frozen=True)
@@ -175,8 +178,10 @@ def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels, cache_dir=
         path = Path(cache_dir) / f"bem-table-{digest.hexdigest()[:40]}.npz"
         table = _read_table(path)
     if table is None:
-        log.info("solving the BEM on %d frequencies at draft %.3f m (once per draft%s)",
-                 len(frequencies), draft, f"; kept in {cache_dir}" if path is not None else "")
+        count = len(frequencies)
+        log.info("solving the BEM on %d %s at draft %.3f m (once per draft%s)", count,
+                 "frequency" if count == 1 else "frequencies", draft,
+                 f"; kept in {cache_dir}" if path is not None else "")
         added, damping, excitation = hull_hydrodynamics(hull, draft, frequencies, vcg, rho, g,
                                                         panels=panels)
         pairs = [_cleaned(a, b) for a, b in zip(added, damping)]
@@ -205,6 +210,34 @@ def ship_memory(hull, draft, vcg, rho=RHO_SEA, g=GRAVITY, panels=64, frequencies
         source=f"2-D BEM (ship.radiation, {panels} panels) over L = {hull.length:g} m on "
                f"{frequencies.size} frequencies {frequencies[0]:.4g}..{frequencies[-1]:.4g} "
                "rad/s")
+
+
+def solved_frequencies(hull, draft, roll_period, coefficient_period, radiation,
+                       memory_frequencies=None, g=GRAVITY):
+    """The frequencies (rad/s) ``strip_theory_ship`` solves the BEM at for a ship loaded to
+    ``draft`` (m): the roll and coefficient periods' (s), and with ``radiation = "memory"`` its
+    table (``memory_frequencies``, default ``ship.memory.memory_frequencies``). A run's
+    excitation periods come on top (``StripShip.excitation``)."""
+    omegas = [2.0 * math.pi / roll_period, 2.0 * math.pi / coefficient_period]
+    if radiation == "memory":
+        table = (default_memory_frequencies(hull_waterline_beam(hull, draft), draft, g)
+                 if memory_frequencies is None else memory_frequencies)
+        omegas += list(np.asarray(table, dtype=float))
+    return np.array(omegas)
+
+
+def panel_resolution(hull, draft, panels, omega, g=GRAVITY):
+    """(longest panel m, shortest wave m, panels needed) of the BEM on ``hull`` at ``draft``
+    (m) with ``panels`` per section at the frequencies ``omega`` (rad/s): the shortest wave is
+    that of the highest frequency; it is resolved when the longest panel is at most
+    1/PANELS_PER_WAVELENGTH of it, and then ``panels needed`` is 0, else the next multiple of
+    8 that would resolve it (the longest panel shrinks about as 1/panels). Geometry only: no
+    BEM is solved."""
+    longest = hull_longest_panel(hull, draft, panels)
+    wave = shortest_wave(float(np.max(omega)), g)
+    if longest <= wave / PANELS_PER_WAVELENGTH:
+        return longest, wave, 0
+    return longest, wave, int(math.ceil(panels * longest * PANELS_PER_WAVELENGTH / wave / 8.0)) * 8
 
 
 # Ships already built in this process (a sweep's points share one): StripShip and its

@@ -21,7 +21,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from .constants import GRAVITY, RHO_SEA
-from .radiation import section_hydrodynamics
+from .radiation import longest_panel, section_hydrodynamics
 
 MIN_BREADTH_FRACTION = 0.01
 
@@ -72,8 +72,9 @@ def strip_coefficients(stations, sections, draft, omega, reference_z, rho=RHO_SE
         polygon = np.asarray(sections[k], dtype=float)
         key = polygon.tobytes() + np.int64(polygon.shape[0]).tobytes()
         if key not in solved:
+            # the resolution is checked once for the whole hull (hull_longest_panel)
             result = section_hydrodynamics(polygon, draft, omega, reference_z, rho, g,
-                                           panels=panels)
+                                           panels=panels, warn_resolution=False)
             solved[key] = (result.added_mass, result.damping, result.excitation)
         added[k], damping[k], excitation[k] = solved[key]
     return StripCoefficients(omega, np.trapezoid(added, x, axis=0),
@@ -98,9 +99,20 @@ def _hull_hydrodynamics(hull, draft, omega, reference_z, rho, g, panels):
                                     rho, g, panels)
         return strips.added_mass, strips.damping, strips.excitation
     result = section_hydrodynamics(hull.section, draft, omega, reference_z, rho, g,
-                                   panels=panels)
+                                   panels=panels, warn_resolution=False)
     return (hull.length * result.added_mass, hull.length * result.damping,
             hull.length * result.excitation)
+
+
+def hull_longest_panel(hull, draft, panels):
+    """The longest panel (m) the BEM lays on any section of ``hull`` it solves at ``draft``: a
+    prism's one section, or every station that ``strip_coefficients`` keeps."""
+    if not hasattr(hull, "stations"):
+        return longest_panel(hull.section, draft, panels)
+    sections = [np.asarray(s, dtype=float) for s in hull.sections]
+    breadths = np.array([waterline_breadth(s, draft) for s in sections])
+    active = np.flatnonzero(breadths >= MIN_BREADTH_FRACTION * breadths.max())
+    return max(longest_panel(sections[k], draft, panels) for k in active)
 
 
 def hull_key(hull):

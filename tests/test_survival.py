@@ -237,7 +237,7 @@ def test_a_realisation_that_cannot_run_is_a_failed_row(short_case, monkeypatch):
     from sloshing import SloshingError
     from coupling.run.survival import survival_point
 
-    def broken(case, output=None):
+    def broken(case, output=None, check_panels=True):
         raise SloshingError("non-finite state at t = 31.000 s")
 
     monkeypatch.setattr(scenario, "run_scenario", broken)
@@ -294,7 +294,7 @@ def test_a_realisation_ending_otherwise_is_failed_not_survived(short_case, monke
                                        "capsize_towards_damage")}
     outcomes["capsized"] = outcomes["capsize_heel_sign"] = 0
     status = "left the hydrostatic range at t = 80.000 s"
-    monkeypatch.setattr(scenario, "run_scenario", lambda case, output=None: SimpleNamespace(
+    monkeypatch.setattr(scenario, "run_scenario", lambda case, output=None, check_panels=True: SimpleNamespace(
         outcomes=outcomes, statistics=None, trust=SimpleNamespace(volume_correction=0.0),
         status=status))
     row = survival_point(short_case.read_text(), 100.0, (2.0, 1))

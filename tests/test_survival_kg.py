@@ -240,7 +240,7 @@ class StandIn:
     def __init__(self):
         self.cases = []
 
-    def __call__(self, case, output=None):
+    def __call__(self, case, output=None, check_panels=True):
         self.cases.append(case)
         hs, seed, kg = case.waves.significant_height_m, case.waves.seed, case.ship.vcg_m
         capsized = hs + 0.5 * (seed % 3 - 1) >= 3.0 - 2.0 * (kg - 9.0)

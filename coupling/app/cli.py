@@ -578,6 +578,8 @@ def _rao(args):
         raise InputError(f"--workers = {args.workers}: must be >= 1")
     output = _output_path(args, case, "rao")
     _checked_output(args, output, "rao")
+    from coupling.run.build import warn_panel_resolution
+    warn_panel_resolution(case, periods)            # once for the sweep, its points do not
     bar, progress = _sweep_bar(len(periods), "periods", f"{case.name} RAO ({case.fluid.model})")
 
     start = time.perf_counter()

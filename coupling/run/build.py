@@ -1,6 +1,7 @@
 """Where a case becomes a model: the ship (hull, strip theory, radiation memory, its BEM tables kept
 between runs), its tanks and their fluid models, the flooding graph and the sea. Every change of
 frame, unit and name between the case file and the models happens here, once."""
+import logging
 import math
 import os
 from dataclasses import dataclass
@@ -11,8 +12,9 @@ import numpy as np
 from ship import Sea
 from ship.dekat import assumption_lines
 from ship.free_trim import free_trim_hull
+from ship.radiation import PANELS_PER_WAVELENGTH
 from ship.spaces import box_in_hull, inside_fraction
-from ship.strip import strip_theory_ship
+from ship.strip import panel_resolution, solved_frequencies, strip_theory_ship
 
 from ship.constants import GRAVITY, RHO_SEA
 
@@ -22,6 +24,8 @@ from coupling.dynamics.ladder import make_fluid
 from coupling.flooding import (BoxCompartment, DeckCompartment, FloodingGraph, Opening, SEA,
                                SweCompartment)
 
+
+logger = logging.getLogger(__name__)
 
 
 @dataclass
@@ -196,6 +200,17 @@ def bem_cache_dir(environ=None):
     return Path(base) / "sloshroll"
 
 
+def carried_mass(case, hull):
+    """Mass (kg) of the tank and flood water on board at the start (``hull``: the case's)."""
+    return sum(t.mass for t in tanks_of(case)) + initial_flood_mass(case, hull)
+
+
+def loaded_draft(case, hull):
+    """The draft (m) the ship floats at with its water on board (``hull``: the case's), as
+    ``prepare`` builds it."""
+    return hull.draft(own_mass_and_kg(case)[0] + carried_mass(case, hull), RHO_SEA)
+
+
 def prepare(case):
     """The ship (its own mass, the tank and flood water carried at the loaded draft) and its
     tanks; for a fixed ship (flooding rig) no ship model (``strip`` None)."""
@@ -204,13 +219,45 @@ def prepare(case):
     tanks = tanks_of(case)
     if case.ship_fixed:
         return Prepared(case, None, tanks)
-    carried = sum(t.mass for t in tanks) + initial_flood_mass(case, hull)
+    carried = carried_mass(case, hull)
     mass, vcg = own_mass_and_kg(case)
     strip = strip_theory_ship(hull, mass, vcg, s.roll_period_s, s.coefficient_period_s,
                               s.viscous_decrement_per_deg, carried_mass=carried, panels=s.panels,
                               rho=RHO_SEA, g=GRAVITY, radiation=s.radiation,
                               cache_dir=bem_cache_dir())
     return Prepared(case, strip, tanks)
+
+
+def panel_warning(case, periods=()):
+    """One line naming the case key ``ship.panels`` when the BEM of the case's ship (the
+    frequencies its model is built on, ``ship.strip.solved_frequencies``, and the excitation
+    ``periods``, s, of its runs) lays panels longer than 1/PANELS_PER_WAVELENGTH of the shortest
+    wave solved for; "" when it resolves them, or the ship is held fixed. Geometry only."""
+    if case.ship_fixed:
+        return ""
+    s = case.ship
+    hull = case_hull(case)
+    draft = loaded_draft(case, hull)
+    omega = np.concatenate([
+        solved_frequencies(hull, draft, s.roll_period_s, s.coefficient_period_s, s.radiation,
+                           g=GRAVITY),
+        2.0 * math.pi / np.atleast_1d(np.asarray(periods, dtype=float))])
+    longest, wave, needed = panel_resolution(hull, draft, s.panels, omega, GRAVITY)
+    if not needed:
+        return ""
+    return (f"ship.panels = {s.panels}: panels up to {longest:.3g} m long on the hull at "
+            f"draft {draft:.3f} m resolve the shortest wave solved for ({wave:.3g} m, at "
+            f"{np.max(omega):.3g} rad/s) with fewer than {PANELS_PER_WAVELENGTH} per "
+            f"wavelength; give ship.panels = {needed} or more")
+
+
+def warn_panel_resolution(case, periods=()):
+    """Log ``panel_warning`` once for ``case`` and the excitation ``periods`` (s) of all its
+    runs (a sweep checks once, its points not at all); returns it."""
+    warning = panel_warning(case, periods)
+    if warning:
+        logger.warning(warning)
+    return warning
 
 
 def fluids_for(prepared):

@@ -16,6 +16,7 @@ JONSWAP sea the run also gives the statistics of roll (deg) and heave (m) agains
 (``ship.statistics``: significant amplitude 2 sqrt(m0), maximum, RAO estimate), stored as root
 attributes of the archive (``STATISTICS_ATTRIBUTES``) and in ``RunResult.statistics``.
 """
+import logging
 import math
 from dataclasses import dataclass
 
@@ -30,12 +31,14 @@ from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
 from coupling.results.archive import abandon_status
 from coupling.survival import CapsizeCriterion, flooding_outcomes, FloodRecord
-from coupling.run.build import (excitation_periods, flooding_of, fluids_for, prepare, sea_of,
-                                flood_trim, shell_of, ship_description)
+from coupling.run.build import (excitation_periods, flooding_of, fluids_for, panel_warning,
+                                prepare, sea_of, flood_trim, shell_of, ship_description)
 from coupling.run.record import (_flooding_record, _open_archive, COMPARTMENT_SNAPSHOTS,
                                  SNAPSHOT_VARIABLES)
 from coupling.run.analysis import (_decay_analysis, energy_attributes, irregular_attributes,
                                    irregular_statistics, outcome_attributes, water_dissipation)
+
+logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -88,12 +91,14 @@ def _archive_row(t, state, loads, volume, energy, start_energy):
 
 
 def _run(case, state, duration, time_step, record_every, sea, output, attributes,
-         snapshot_interval, progress, analyse=None, watch_capsize=False):
+         snapshot_interval, progress, analyse=None, watch_capsize=False, check_panels=True):
     """The coupled run; ``analyse(history, prepared) -> (result, attributes)``, if given, runs
     before the archive is finished (its attributes join the archive's): returns ``_Finished``
     (its ``analysis`` is that result).
     ``watch_capsize``: a flooding run stops at the capsize criterion (``coupling.survival``;
-    not for decays, which may start beyond its 30 deg)."""
+    not for decays, which may start beyond its 30 deg).
+    ``check_panels``: log ``panel_warning`` once for the run (False: a sweep's point, the
+    sweep checks once)."""
     if case.ship_fixed:
         return _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
                           progress)
@@ -105,8 +110,11 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                                            waves=sea is not None)
     try:
         waves = None
+        periods = () if sea is None else excitation_periods(sea)
+        if check_panels and panel_warning(case, periods):
+            logger.warning(panel_warning(case, periods))
         if sea is not None:
-            waves = WaveForcing(sea, prepared.strip.excitation(excitation_periods(sea)))
+            waves = WaveForcing(sea, prepared.strip.excitation(periods))
         fluids = fluids_for(prepared)
         flood = None
         if case.floods:
@@ -264,10 +272,12 @@ def run_decay(case, output=None, progress=None):
                      roll_damping=damping)
 
 
-def run_scenario(case, output=None, progress=None):
+def run_scenario(case, output=None, progress=None, check_panels=True):
     """The case's own scenario: its waves (or calm water) from rest for run.duration_s. In a
     regular wave the added mass and damping are taken at the wave period. In a JONSWAP sea the
-    result holds the statistics of roll and heave against the wave record (``statistics``)."""
+    result holds the statistics of roll and heave against the wave record (``statistics``).
+    ``check_panels`` False: no panel-resolution warning (a sweep's realisation; the sweep
+    checks once)."""
     r = case.run
     sea = sea_of(case)
     if sea is not None and sea.is_regular:
@@ -275,7 +285,8 @@ def run_scenario(case, output=None, progress=None):
     attributes = {"scenario": "run", "time_step_s": float(r.time_step_s),
                   "sea": sea.description if sea is not None else "calm"}
     finished = _run(case, ShipState(roll=math.radians(r.initial_roll_deg)), r.duration_s, r.time_step_s, r.record_every, sea, output,
-                    attributes, r.snapshot_every_s, progress, watch_capsize=True)
+                    attributes, r.snapshot_every_s, progress, watch_capsize=True,
+                    check_panels=check_panels)
     return RunResult(finished.history, output, trust=finished.trust,
                      statistics=finished.statistics, statistics_error=finished.statistics_error,
                      outcomes=finished.outcomes)

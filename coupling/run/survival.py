@@ -26,6 +26,8 @@ import math
 from dataclasses import replace
 from functools import partial
 
+import numpy as np
+
 from ship.constants import RHO_SEA
 from ship.roll import weather_criterion_roll_period
 from ship.waves import jonswap_peak_period
@@ -37,6 +39,7 @@ from coupling.results.archive import Variable
 from coupling.survival.outcomes import OUTCOME_ATTRIBUTES
 from coupling.survival.statistics import kg_survival_attributes, survival_attributes
 from coupling.run import scenario
+from coupling.run.build import excitation_periods, sea_of, warn_panel_resolution
 from coupling.run.sweep import (KG_SURVIVAL_LAYOUT, KG_SURVIVAL_POINT_VARIABLES, SURVIVAL_LAYOUT,
                                 SURVIVAL_POINT_VARIABLES, run_sweep)
 
@@ -168,7 +171,7 @@ def realisation_row(case, significant_height, seed, duration):
            "peak_period_s": float(case.waves.peak_period_s)}
     try:
         # through the module, so that a test can stand in for the run
-        result = scenario.run_scenario(case, output=None)
+        result = scenario.run_scenario(case, output=None, check_panels=False)
     except (CaseError, ValueError, ArithmeticError, SloshingError) as error:
         # one realisation that cannot be run is a failed row, not the end of the sweep
         row.update({name: math.nan for name in _ROW_OUTCOMES})
@@ -208,6 +211,10 @@ def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=No
     (m above the keel): the same at every KG (``case_at_kg``), rows sorted by (KG, height,
     seed); None: the case's own KG and no KG axis in the archive."""
     case = with_overrides(case, run__duration_s=float(duration))
+    # once for the sweep, over the seas of all its heights (the realisations do not warn)
+    warn_panel_resolution(case, np.concatenate([
+        excitation_periods(sea_of(realisation_case(case, h, case.waves.seed, duration)))
+        for h in heights]))
     exposure = float(duration) - damage_time(case)
     kg_axis = kgs is not None
     statistics = kg_survival_attributes if kg_axis else survival_attributes
