@@ -312,7 +312,7 @@ def test_progress_without_a_terminal_is_plain_lines(tmp_path):
                             capture_output=True, text=True, timeout=300)
     assert result.returncode == 0
     assert "\r" not in result.stderr
-    assert "dekat-intact decay (swe1d): 100 % (60 of 60 sim s)" in result.stderr
+    assert "dekat-intact decay (no-water): 100 % (60 of 60 sim s)" in result.stderr
 
 
 def test_hull_prints_the_hydrostatics_and_gz_of_a_builtin_hull(tmp_path, capsys):

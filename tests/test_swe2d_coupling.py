@@ -175,7 +175,7 @@ def test_cli_decay_and_plot_of_a_swe2d_archive(tmp_path, capsys):
     output = tmp_path / "deck.h5"
     assert main(["decay", "dekat-4m", "--fluid", "swe2d", "--duration", "12", "-o",
                  str(output)]) == 0
-    assert "fluid model swe2d" in capsys.readouterr().out
+    assert "water: tank swe2d" in capsys.readouterr().out
     data = read_archive(output)
     assert data["complete"] and data["variables"]["depth"]["values"].shape == (25, 8, 128)
     assert main(["plot", str(output)]) == 0

@@ -16,7 +16,9 @@ from sloshing import SloshingError
 from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 
 from coupling.results.archive import ArchiveError, archive_scenario
-from coupling.case import CaseError, builtin_cases, damage_time, load_case, with_overrides
+from coupling.case import (CaseError, builtin_cases, damage_time, fluid_option_error, is_deck,
+                           load_case, models_tag, tank_fluid_model, water_models,
+                           with_overrides)
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.run.sweep import SweepError
 from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
@@ -24,6 +26,9 @@ from coupling.app.damage_report import (DamageReportError, damage_lines, damage_
                                         plot_damage_report)
 
 EXIT_BAD_INPUT = 2
+FLUID_HELP = (f"fluid model of the case's tanks ({', '.join(FLUID_MODELS)}; default: the "
+              "case's); refused for a case without tanks (its flooding spaces take theirs "
+              "from the case)")
 
 
 # 128 + SIGINT, as a shell reports a process stopped by Ctrl-C
@@ -90,7 +95,7 @@ def _parser():
                                               "its tank water; writes an HDF5 archive")
     decay.add_argument("case", metavar="CASE", help="built-in case name or TOML case file")
     decay.add_argument("--fluid", choices=FLUID_MODELS, metavar="MODEL",
-                       help=f"fluid model ({', '.join(FLUID_MODELS)}; default: the case's)")
+                       help=FLUID_HELP)
     decay.add_argument("--roll0-deg", type=_finite, metavar="DEG",
                        help="initial heel, degrees (default: the case's, 10)")
     decay.add_argument("--duration", type=_finite, metavar="S",
@@ -101,7 +106,7 @@ def _parser():
     run = commands.add_parser("run", help="the case's own scenario (waves or calm) from rest")
     run.add_argument("case", metavar="CASE", help="built-in case name or TOML case file")
     run.add_argument("--fluid", choices=FLUID_MODELS, metavar="MODEL",
-                     help=f"fluid model ({', '.join(FLUID_MODELS)}; default: the case's)")
+                     help=FLUID_HELP)
     run.add_argument("--duration", type=_finite, metavar="S", help="simulated time, s")
     run.add_argument("-o", "--output", metavar="FILE.h5",
                      help="archive (default: CASE-MODEL-run.h5)")
@@ -110,7 +115,7 @@ def _parser():
                                           "sway), steady state detected, resumable")
     rao.add_argument("case", metavar="CASE", help="built-in case name or TOML case file")
     rao.add_argument("--fluid", choices=FLUID_MODELS, metavar="MODEL",
-                     help=f"fluid model ({', '.join(FLUID_MODELS)}; default: the case's)")
+                     help=FLUID_HELP)
     rao.add_argument("--periods", default="8:12:0.25", metavar="A:B:STEP",
                      help="wave periods, s: A:B:STEP (inclusive) or a comma list "
                           "(default 8:12:0.25)")
@@ -277,15 +282,24 @@ def _slosh(args):
           f"correction {result.volume_added:+.3e} m3/m "
           f"({100.0 * result.volume_added / result.volume:+.3f} % of the volume)")
     from coupling.dynamics.trust import Trust
-    for reason in Trust(abs(result.volume_added) / result.volume).reasons():
-        print(f"UNRELIABLE: {reason}")
+    # the fraction every summary gives (docs/archives.md), held to its limit
+    print("\n".join(line.strip() for line in
+                    Trust(abs(result.volume_added) / result.volume).summary_lines()))
     print(f"wall time {result.wall_time:.2f} s for {result.simulated_time:.0f} s simulated "
           f"(real-time factor {result.simulated_time / result.wall_time:.0f})")
     return 0
 
 
+def _checked_fluid(args, case):
+    """Refuse (InputError) --fluid for a case without tanks: their model is the only one it
+    sets (a flooding space takes its own from the case)."""
+    if args.fluid is not None and fluid_option_error(case):
+        raise InputError(fluid_option_error(case))
+
+
 def _case_for(args, section):
     case = load_case(args.case)
+    _checked_fluid(args, case)
     changes = {"fluid__model": args.fluid, f"{section}__duration_s": args.duration}
     if section == "decay":
         changes["decay__roll0_deg"] = args.roll0_deg
@@ -363,7 +377,7 @@ def _progress_bar(total_seconds, label):
 def _output_path(args, case, suffix):
     if args.output:
         return Path(args.output)
-    return Path(f"{case.name}-{case.fluid.model}-{suffix}.h5")
+    return Path(f"{case.name}-{models_tag(case)}-{suffix}.h5")
 
 
 def _checked_output(args, output, command):
@@ -391,7 +405,7 @@ def _timed(args, section, runner):
     output = _output_path(args, case, section)
     _checked_output(args, output, section)
     duration = getattr(case, section).duration_s
-    bar, update = _progress_bar(duration, f"{case.name} {section} ({case.fluid.model})")
+    bar, update = _progress_bar(duration, f"{case.name} {section} ({models_tag(case)})")
     start = time.perf_counter()
     try:
         result = runner(case, output, update)
@@ -405,8 +419,8 @@ def _decay(args):
     from coupling.run.scenario import run_decay
     case, output, result, wall = _timed(args, "decay", run_decay)
     history = result.history
-    print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, fluid model "
-          f"{case.fluid.model}, {history.time[-1]:.6g} s simulated, status: {result.status}")
+    print(f"{case.name}: roll decay from {case.decay.roll0_deg:g} deg, water: "
+          f"{water_models(case)}, {history.time[-1]:.6g} s simulated, status: {result.status}")
     for tank in case.tanks:
         print(f"  tank {tank.breadth_m:g} m x {tank.length_m:g} m, fill {tank.fill_depth_m:g} m "
               f"(h/b = {tank.fill_depth_m / tank.breadth_m:.3f}, "
@@ -437,7 +451,8 @@ def _decay(args):
                   "care")
         print(f"  amplitude after two cycles: {math.degrees(amplitude_after_cycles(decay)):.2f} "
               "deg")
-    print("\n".join(_energy_lines(result, case.fluid.model if case.tanks else "")))
+    for line in _energy_lines(result, case, calm=True):
+        print(line)
     if result.trust.bodies:
         # every tank and compartment with its model and scheme, and the figure it is held to
         print("\n".join(result.trust.summary_lines()))
@@ -446,13 +461,20 @@ def _decay(args):
     return 0
 
 
-def _energy_lines(result, model):
-    """The energy budget of a run: where the energy of the start (and the waves' work) went."""
-    from coupling.run.analysis import WATER_ENERGY, energy_budget
-    budget = energy_budget(result.history)
+def _energy_lines(result, case, calm):
+    """The energy budget of a run: where the energy of the start (and the waves' work, and the
+    flood water's fall from a calm sea) went; one line saying why when it is not given."""
+    from coupling.run.analysis import (FLOOD_WATER_SHARE, WATER_ENERGY, energy_booking,
+                                       energy_budget)
+    if case.ship_fixed:
+        return []                   # a rig: no ship dynamics to budget
+    booking = energy_booking(case, calm)
+    if booking not in ("water", "dry", "inflow"):
+        return [f"  energy budget: {booking}"]
+    budget = energy_budget(result.history, booking)
     if budget is None:
         return []
-    supplied = budget["initial"] + budget["wave_work"]
+    supplied = budget["initial"] + budget["wave_work"] + budget.get("inflow", 0.0)
     if not supplied > 0.0:
         return []
 
@@ -460,6 +482,19 @@ def _energy_lines(result, model):
         return f"{value:.4g} J ({100.0 * value / supplied:.1f} %)"
 
     waves = f" plus the waves' work {budget['wave_work']:.4g} J" if budget["wave_work"] else ""
+    model = case.fluid.model if case.tanks else ""
+    if booking == "dry":
+        return [f"  energy budget: start {budget['initial']:.4g} J{waves}; taken out by the "
+                f"ship's damping {share(budget['ship_damping'])}; left "
+                f"{share(budget['final'])}; no water on board (the integration's own "
+                f"residual {budget['water']:.3g} J)"]
+    if booking == "inflow":
+        return [f"  energy budget: start {budget['initial']:.4g} J{waves} plus "
+                f"{budget['inflow']:.4g} J released by the flood water falling in from the "
+                f"calm sea's surface; taken out by the ship's damping "
+                f"{share(budget['ship_damping'])}, by the flood water ({FLOOD_WATER_SHARE}) "
+                f"{share(budget['water'])}; left in the ship's motion and heel "
+                f"{share(budget['final'])}"]
     why = f" ({WATER_ENERGY[model][0]})" if model in WATER_ENERGY else ""
     lines = [f"  energy budget: start {budget['initial']:.4g} J{waves}; taken out by the ship's "
              f"damping {share(budget['ship_damping'])}, by the water{why} "
@@ -474,8 +509,10 @@ def _run_scenario(args):
     case, output, result, wall = _timed(args, "run", run_scenario)
     history = result.history
     roll = history.state[:, 2]
-    print(f"{case.name}: {case.waves.kind} waves, fluid model {case.fluid.model}, "
-          f"{history.time[-1]:.6g} s simulated, status: {result.status}")
+    sea = {"none": "calm water", "regular": "regular waves",
+           "jonswap": "JONSWAP waves"}[case.waves.kind]
+    print(f"{case.name}: {sea}, water: {water_models(case)}, {history.time[-1]:.6g} s "
+          f"simulated, status: {result.status}")
     print(f"  largest roll {math.degrees(abs(roll).max()):.2f} deg, largest heave "
           f"{abs(history.state[:, 1]).max():.3f} m")
     if result.statistics is not None:
@@ -505,28 +542,47 @@ def _run_scenario(args):
                       f"{data['compartment_level']['values'][-1, k]:+.4f} m above calm water, "
                       f"air {data['air_pressure']['values'][-1, k] * 1e-3:.3f} kPa gauge")
     if result.outcomes is not None:
-        print("\n".join(outcome_lines(result.outcomes)))
+        print("\n".join(outcome_lines(result.outcomes, case)))
+    for line in _energy_lines(result, case, calm=case.waves.kind == "none"):
+        print(line)
     print(f"  archive: {output}  (wall time {wall:.1f} s)")
     return 0
 
 
-def outcome_lines(o):
-    """Summary lines of a flooding run's outcomes (coupling.survival.outcomes)."""
+def _listed(names):
+    """Names in words: "a", "a and b", "a, b and c"."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+
+
+def outcome_lines(o, case):
+    """Summary lines of a flooding run's outcomes (coupling.survival.outcomes), the water on
+    deck and in the other spaces under the names of the compartments that hold it (``case``'s,
+    by role: ``coupling.case.is_deck``); what a case has no space for is left out."""
+    decks = [c.name for c in case.compartments if is_deck(c)]
+    others = [c.name for c in case.compartments if not is_deck(c)]
+    on_deck = f"water on deck ({_listed(decks)})" if decks else ""
     side = {1: "to starboard", -1: "to port"}.get(o["capsize_heel_sign"], "")
     towards = ("" if math.isnan(o["capsize_towards_damage"]) else
                ", towards the damage" if o["capsize_towards_damage"] else ", away from the damage")
+    before = (f"; {on_deck} over the last 60 s before: mean height "
+              f"{o['deck_water_height_before_capsize_m']:.3f} m" if decks else "")
     fate = (f"CAPSIZED {side}{towards} ({o['capsize_rule']}) at t = {o['capsize_time_s']:.1f} s, "
-            f"{o['time_to_capsize_s']:.1f} s after the damage (t = {o['damage_time_s']:g} s); "
-            f"water on deck over the last 60 s before: mean height "
-            f"{o['deck_water_height_before_capsize_m']:.3f} m"
+            f"{o['time_to_capsize_s']:.1f} s after the damage (t = {o['damage_time_s']:g} s)"
+            f"{before}"
             if o["capsized"] else f"survived (damage at t = {o['damage_time_s']:g} s)")
+    window = [f"{on_deck}, asymptotic mean height {o['deck_water_height_asymptotic_m']:.3f} m"
+              ] if decks else []
+    window.append(f"mean heel {o['mean_heel_deg']:+.2f} deg (+ starboard down)")
+    water = [f"{on_deck}: largest {o['deck_water_volume_max_m3']:.1f} m3, at the end "
+             f"{o['deck_water_volume_final_m3']:.1f} m3"] if decks else []
+    if others:
+        water.append(f"water in {_listed(others)} at the end "
+                     f"{o['hold_water_volume_final_m3']:.1f} m3")
+    water.append(f"largest roll {o['roll_max_deg']:.2f} deg")
     return [f"  outcome: {fate}",
             f"    over {o['outcome_window_start_s']:.0f}-{o['outcome_window_end_s']:.0f} s: "
-            f"water on deck, asymptotic mean height {o['deck_water_height_asymptotic_m']:.3f} m; "
-            f"mean heel {o['mean_heel_deg']:+.2f} deg (+ starboard down)",
-            f"    water on deck: largest {o['deck_water_volume_max_m3']:.1f} m3, at the end "
-            f"{o['deck_water_volume_final_m3']:.1f} m3; in the hold at the end "
-            f"{o['hold_water_volume_final_m3']:.1f} m3; largest roll {o['roll_max_deg']:.2f} deg"]
+            + "; ".join(window),
+            "    " + "; ".join(water)]
 
 
 def _grid(text, option, what, unit, low, high):
@@ -562,6 +618,7 @@ def _rao(args):
     if args.wave_height is not None and not args.wave_height > 0:
         raise InputError(f"--wave-height = {args.wave_height:g} m: must be > 0")
     case = load_case(args.case)
+    _checked_fluid(args, case)
     from coupling.case import BREAKING_STEEPNESS, breaking_period, steepness
     height = case.waves.height_m if args.wave_height is None else args.wave_height
     if steepness(height, min(periods)) > BREAKING_STEEPNESS:
@@ -580,32 +637,43 @@ def _rao(args):
     _checked_output(args, output, "rao")
     from coupling.run.build import warn_panel_resolution
     warn_panel_resolution(case, periods)            # once for the sweep, its points do not
-    bar, progress = _sweep_bar(len(periods), "periods", f"{case.name} RAO ({case.fluid.model})")
+    bar, progress = _sweep_bar(len(periods), "periods", f"{case.name} RAO ({models_tag(case)})")
 
     start = time.perf_counter()
     try:
         rows = run_sweep(rao_point_function(case, case.waves.height_m), periods, output,
                          variables=SWEEP_VARIABLES, case=case.to_toml(),
-                         fluid_model=case.fluid.model,
+                         fluid_model=tank_fluid_model(case),
                          sequence_start=case.fluid.sequence_start,
                          attributes={"scenario": "rao",
-                                     "wave_height_m": float(case.waves.height_m)},
+                                     "wave_height_m": float(case.waves.height_m),
+                                     "water_models": water_models(case)},
                          workers=args.workers, scheduler=args.scheduler,
                          refine_variable=None if args.no_refine else "roll_rao_deg_per_m",
                          progress=progress)
     finally:
         bar.close()
     wall = time.perf_counter() - start
-    print(f"{case.name}: RAOs in regular beam waves H = {case.waves.height_m:g} m, fluid model "
-          f"{case.fluid.model}, {len(rows)} periods ({wall:.0f} s wall)")
+    print(f"{case.name}: RAOs in regular beam waves H = {case.waves.height_m:g} m, water: "
+          f"{water_models(case)}, {len(rows)} periods ({wall:.0f} s wall)")
     print(f"  {'period s':>8s} {'roll deg/m':>10s} {'roll/slope':>10s} {'heave m/m':>9s} "
           f"{'H/lambda':>8s} {'vol. corr. %':>12s}  status")
+    # only Glimm water has a volume correction: for any other it is not applicable
+    glimm = bool(case.tanks) and case.fluid.model in ("swe1d", "swe2d") \
+        and case.fluid.scheme == "glimm"
     for row in rows:
-        print(f"  {row['period']:8.3f} {row['roll_rao_deg_per_m']:10.3f} "
-              f"{row['roll_rao_per_slope']:10.3f} {row['heave_rao']:9.3f} "
-              f"{row['steepness']:8.4f} {100 * row['volume_correction']:12.2f}  {row['status']}")
+        print(rao_row_line(row, glimm))
     print(f"  archive: {output}")
     return 0
+
+
+def rao_row_line(row, glimm):
+    """One row of the RAO table; its volume correction "n/a" unless the water is Glimm's
+    (``glimm``), the only scheme with one."""
+    correction = f"{100 * row['volume_correction']:12.2f}" if glimm else f"{'n/a':>12s}"
+    return (f"  {row['period']:8.3f} {row['roll_rao_deg_per_m']:10.3f} "
+            f"{row['roll_rao_per_slope']:10.3f} {row['heave_rao']:9.3f} "
+            f"{row['steepness']:8.4f} {correction}  {row['status']}")
 
 
 def _kg_cases(text, case):

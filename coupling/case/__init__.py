@@ -68,10 +68,12 @@ from coupling.case.schema import (MAX_DECK_CELLS, TANK_SCHEME, COMPARTMENT_SCHEM
 from coupling.case.ships import DEKAT_SHIP, BUILTIN_SHIPS
 from coupling.case.derived import (BREAKING_STEEPNESS, breaking_period, steepness, own_mass_and_kg,
                                    hull_of, case_hull, damage_heel_sign, damage_time, is_deck,
-                                   opening_shape)
+                                   opening_shape, water_models, models_tag, tank_fluid_model,
+                                   fluid_option_error)
 from coupling.case.parse import parse_case, builtin_cases, load_case, with_overrides
 
-__all__ = ["breaking_period", "BREAKING_STEEPNESS", "builtin_cases", "BUILTIN_SHIPS", "Case",
+__all__ = ["fluid_option_error", "models_tag", "tank_fluid_model", "water_models",
+           "breaking_period", "BREAKING_STEEPNESS", "builtin_cases", "BUILTIN_SHIPS", "Case",
            "case_hull", "CaseError", "COMPARTMENT_MODELS", "COMPARTMENT_SCHEME", "CompartmentCase",
            "damage_heel_sign", "damage_time", "DecayCase", "DEFAULT_DISCHARGE_COEFFICIENT",
            "DEKAT_SHIP", "DISCHARGE_PRESETS", "FloodingCase", "FluidCase", "hull_of", "is_deck",

@@ -120,3 +120,44 @@ def is_deck(compartment):
     if compartment.role:
         return compartment.role == "deck"
     return compartment.model in ("swe1d", "swe2d")
+
+
+def water_models(case):
+    """The fluid model of every water body of ``case``, in words for summaries, archives and
+    plot titles: the tanks' one model (``fluid.model``) and each compartment's own by name
+    (``compartments[].model``), e.g. "tank swe1d" or "vehicle deck swe2d, lower hold
+    quasi-static"; "no water on board" for a ship with neither."""
+    parts = []
+    if case.tanks:
+        tanks = "tank" if len(case.tanks) == 1 else f"{len(case.tanks)} tanks"
+        parts.append(f"{tanks} {case.fluid.model}")
+    parts += [f"{c.name} {c.model}" for c in case.compartments]
+    return ", ".join(parts) if parts else "no water on board"
+
+
+def models_tag(case):
+    """The fluid models ``case`` runs with, for file names: the distinct models of its tanks
+    and compartments in the case's order joined by "+" ("swe1d", "swe2d+quasi-static"), or
+    "no-water"."""
+    models = ([case.fluid.model] if case.tanks else []) + [c.model for c in case.compartments]
+    return "+".join(dict.fromkeys(models)) or "no-water"
+
+
+def tank_fluid_model(case):
+    """The model of the case's tanks (``fluid.model``), or "none" when it has no tanks: what
+    an archive's ``fluid_model`` attribute holds (its ``water_models`` names every body)."""
+    return case.fluid.model if case.tanks else "none"
+
+
+def fluid_option_error(case, option="--fluid"):
+    """Why ``option`` (the tanks' fluid model) has no meaning for ``case`` - it has no tanks -
+    as one line; "" when it has tanks."""
+    if case.tanks:
+        return ""
+    if case.compartments:
+        spaces = ", ".join(f"{c.name} {c.model}" for c in case.compartments)
+        return (f"{option}: case {case.name!r} has no tanks, so no fluid model to set; its "
+                f"flooding spaces take theirs from the case, each its compartments[].model "
+                f"({spaces})")
+    return (f"{option}: case {case.name!r} has no tanks and no compartments (no water on "
+            "board), so no fluid model to set")

@@ -8,6 +8,8 @@ from ship import analyse_decay
 from ship.statistics import (response_statistics, SIGNIFICANT_FRACTION, TRANSIENT_FRACTION,
                              TRANSIENT_PERIODS)
 
+from coupling.case import SEA_NAME
+
 
 def outcome_attributes(outcomes, criterion):
     """A flooding run's outcomes as archive attributes, with the capsize criterion and the
@@ -29,17 +31,57 @@ def water_dissipation(energy, start_total):
     return energy[4] - energy[3] - (energy[1] - start_total)
 
 
-def energy_budget(history):
+def energy_budget(history, booking="water"):
     """The run's energy budget (J) from its record: the total energy of ship and water at the
     start and the end, the work of the waves, and what the ship's damping and the water took
-    out; a dict, or None without a record."""
+    out; a dict, or None without a record. With ``booking`` "inflow" (``energy_booking``: flood
+    water from a calm sea) also ``inflow``, the energy the flood water released falling in from
+    the sea surface, and ``initial`` and ``final`` are then the ship's own energy at the start
+    and the end, so that initial + wave_work + inflow = ship_damping + water + final."""
     energies = np.asarray(history.energies, dtype=float)
     if energies.ndim != 2 or energies.shape[0] < 1 or energies.shape[1] < 5:
         return None
     first, last = energies[0], energies[-1]
-    return {"initial": float(first[1]), "final": float(last[1]),
-            "wave_work": float(last[4]), "ship_damping": float(last[3]),
-            "water": float(water_dissipation(last, first[1]))}
+    budget = {"initial": float(first[1]), "final": float(last[1]),
+              "wave_work": float(last[4]), "ship_damping": float(last[3]),
+              "water": float(water_dissipation(last, first[1]))}
+    if booking == "inflow":
+        # The flood water came in from a calm sea at zero head (p / rho + g Z = 0 on the sea's
+        # side of every opening, Z from the calm surface): all the energy it holds at the end
+        # (its potential energy below the sea surface, < 0) is energy it released on the way
+        # in, not energy of the start. The system's energy less the ship's is the flood water's
+        # (a case without tanks, energy_booking); the start and the end are the ship's own.
+        budget["inflow"] = float((first[1] - first[0]) - (last[1] - last[0]))
+        budget["initial"], budget["final"] = float(first[0]), float(last[0])
+    return budget
+
+
+# Why a run's energy budget is not given (energy_booking): flood water from the sea in waves.
+BUDGET_NOT_CLOSED_IN_WAVES = (
+    "not given: flood water enters from the sea, and in waves the head it brings through an "
+    "opening (the wave's pressure and elevation there) is not booked, so the shares would not "
+    "close")
+BUDGET_NOT_CLOSED_WITH_TANKS = (
+    "not given: flood water enters from the sea into a ship that also carries tank water; the "
+    "energy the flood water releases falling in is booked only for a ship without tanks")
+
+
+def energy_booking(case, calm):
+    """How the energy budget of a run of ``case`` is booked (``calm``: no waves - every decay,
+    and a run whose waves.kind is "none"): "water" (tank water, or compartments no sea opening
+    feeds), "dry" (no water on board: the water's share is the integration's own residual),
+    "inflow" (flood water from a calm sea: the energy it releases falling in is booked,
+    ``energy_budget``), or the reason the budget is not given (it would not close)."""
+    from_sea = any(o.first == SEA_NAME for o in case.openings)
+    if from_sea and not calm:
+        return BUDGET_NOT_CLOSED_IN_WAVES
+    if from_sea and case.tanks:
+        return BUDGET_NOT_CLOSED_WITH_TANKS
+    if from_sea:
+        return "inflow"
+    if not case.tanks and not case.compartments:
+        return "dry"
+    return "water"
 
 
 # Per fluid model: what the water's share of the energy budget is, and what the model leaves
@@ -63,16 +105,33 @@ WATER_ENERGY = {
     "swe2d": ("bores, volume correction, the scheme's own",
               "vertical accelerations (no dispersion), viscosity unless bed friction is set"),
 }
+# The water's share of a flooding run: its flow through the openings and in the spaces.
+FLOOD_WATER_SHARE = ("head lost through the openings, bores and the scheme's own on a "
+                     "shallow-water space, work stored in trapped air")
 
 
-def energy_attributes(history, fluid_model=""):
+def energy_attributes(history, fluid_model="", booking="water"):
     """``energy_budget`` as archive attributes (J), and ``energy_budget`` a sentence saying
-    what the water's share is and what the fluid model leaves out."""
-    budget = energy_budget(history)
+    how it is booked, what the water's share is and what the fluid model leaves out; for a
+    budget that is not given (``energy_booking``) only that sentence."""
+    if booking not in ("water", "dry", "inflow"):
+        return {"energy_budget": booking}
+    budget = energy_budget(history, booking)
     if budget is None:
         return {}
     attributes = {f"energy_{name}_J": value for name, value in budget.items()}
-    if fluid_model in WATER_ENERGY:
+    if booking == "dry":
+        attributes["energy_budget"] = (
+            "energy_initial_J + energy_wave_work_J = energy_ship_damping_J + energy_water_J + "
+            "energy_final_J; no water on board: energy_water_J is the integration's own "
+            "residual")
+    elif booking == "inflow":
+        attributes["energy_budget"] = (
+            "energy_initial_J + energy_wave_work_J + energy_inflow_J = energy_ship_damping_J + "
+            "energy_water_J + energy_final_J; energy_inflow_J: what the flood water released "
+            "falling in from the calm sea's surface (zero head there), energy_final_J the "
+            f"ship's own energy at the end; the water's share: {FLOOD_WATER_SHARE}")
+    elif fluid_model in WATER_ENERGY:
         share, missing = WATER_ENERGY[fluid_model]
         attributes["energy_budget"] = (
             "energy_initial_J + energy_wave_work_J = energy_ship_damping_J + energy_water_J + "

@@ -9,6 +9,7 @@ from sloshing import Glimm1D, Glimm2D
 
 from coupling.results.archive import (ArchiveWriter, Axis, Labels, Snapshots, TIME_DIMENSION,
                                       TIME_VARIABLES, Variable)
+from coupling.case import tank_fluid_model, water_models
 from coupling.run.build import tanks_of
 
 logger = logging.getLogger(__name__)
@@ -165,8 +166,9 @@ def _open_archive(case, output, attributes, snapshot_interval, waves=False):
         else:
             variables = {k: v for k, v in variables.items() if v.axis != "opening"}
     writer = ArchiveWriter(output, dimension=TIME_DIMENSION, variables=variables,
-                           case=case.to_toml(), fluid_model=case.fluid.model,
-                           sequence_start=case.fluid.sequence_start, attributes=attributes,
+                           case=case.to_toml(), fluid_model=tank_fluid_model(case),
+                           sequence_start=case.fluid.sequence_start,
+                           attributes={**attributes, "water_models": water_models(case)},
                            snapshots=snapshots, labels=labels)
     return writer, with_snapshots
 

@@ -35,7 +35,8 @@ from coupling.run.build import (excitation_periods, flooding_of, fluids_for, pan
                                 prepare, sea_of, flood_trim, shell_of, ship_description)
 from coupling.run.record import (_flooding_record, _open_archive, COMPARTMENT_SNAPSHOTS,
                                  SNAPSHOT_VARIABLES)
-from coupling.run.analysis import (_decay_analysis, energy_attributes, irregular_attributes,
+from coupling.run.analysis import (_decay_analysis, energy_attributes, energy_booking,
+                                   irregular_attributes,
                                    irregular_statistics, outcome_attributes, water_dissipation)
 
 logger = logging.getLogger(__name__)
@@ -194,7 +195,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if sea is not None and not sea.is_regular:
             final.update(irregular_attributes(statistics, statistics_error))
         final.update(analysis_attributes)
-        final.update(energy_attributes(history, case.fluid.model if case.tanks else ""))
+        final.update(energy_attributes(history, case.fluid.model if case.tanks else "",
+                                       energy_booking(case, calm=sea is None)))
         if outcomes is not None:
             final.update(outcome_attributes(outcomes, criterion))
         writer.finish(final)

@@ -34,6 +34,7 @@ from ship.waves import jonswap_peak_period
 from sloshing import SloshingError
 
 from coupling.case import (CaseError, case_hull, damage_heel_sign, damage_time, own_mass_and_kg,
+                           tank_fluid_model, water_models,
                            parse_case, with_overrides)
 from coupling.results.archive import Variable
 from coupling.survival.outcomes import OUTCOME_ATTRIBUTES
@@ -221,9 +222,11 @@ def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=No
     return run_sweep(survival_point_function(case, duration, kg_axis),
                      survival_points(heights, seeds, case.waves.seed, kgs), output,
                      variables=survival_variables(kg_axis), case=case.to_toml(),
-                     fluid_model=case.fluid.model, sequence_start=case.fluid.sequence_start,
+                     fluid_model=tank_fluid_model(case),
+                     sequence_start=case.fluid.sequence_start,
                      attributes={"scenario": "survival", "duration_s": float(duration),
-                                 "seeds_per_height": int(seeds)},
+                                 "seeds_per_height": int(seeds),
+                                 "water_models": water_models(case)},
                      workers=workers, scheduler=scheduler,
                      layout=KG_SURVIVAL_LAYOUT if kg_axis else SURVIVAL_LAYOUT,
                      progress=progress, summary=partial(statistics, exposure=exposure))

@@ -23,6 +23,7 @@ from ship.constants import RHO_SEA  # noqa: E402
 
 from coupling.results.archive import read_archive  # noqa: E402
 from coupling.case import parse_case  # noqa: E402
+from coupling.views.labels import archive_models  # noqa: E402
 
 SUFFIXES = (".gif", ".mp4")
 DPI = 80                      # 640 x 640 pixel frames
@@ -203,7 +204,7 @@ def animate_archive(path, output, fps=10, every=1, max_frames=None):
         (dot,) = trace.plot([snapshot_time[indices[0]]], [np.degrees(frame_roll[0])], "o",
                             color="#c0392b", markersize=5)
         title = figure.suptitle("")
-        fluid = attributes.get("fluid_model", "?")
+        fluid = archive_models(attributes)
         scenario = attributes.get("scenario", "")
 
         def update(frame):

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from coupling.results.archive import ArchiveError, read_archive
+from coupling.views.labels import archive_models
 
 RECORD_DIMENSIONS = ("time", "period")
 
@@ -71,7 +72,7 @@ def export_csv(path, folder):
         target = folder / f"{stem}-{dimension}.csv"
         with open(target, "w", newline="", encoding="utf-8") as handle:
             handle.write(f"# sloshroll export of {Path(path).name}: case {_case_name(attributes)}, "
-                         f"fluid model {attributes.get('fluid_model', '?')}, status "
+                         f"{archive_models(attributes)}, status "
                          f"{attributes.get('status', 'complete' if data['complete'] else 'incomplete')}\n")
             writer = csv.writer(handle)
             writer.writerow(names)

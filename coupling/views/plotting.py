@@ -22,6 +22,7 @@ from coupling.survival.statistics import (capsize_probability, critical_height, 
 from coupling.survival.summary import (CONFIDENCE, archive_rows, has_kg_axis,  # noqa: E402
                                        per_kg, summarise)
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
+from coupling.views.labels import archive_models  # noqa: E402
 
 
 def _title(data):
@@ -35,7 +36,7 @@ def _title(data):
         status += f", {failed} failed point{'s' if failed > 1 else ''}"
     if unreliable:
         status += f", {unreliable} unreliable"
-    return f"{name}, fluid model {attributes.get('fluid_model', '?')} ({status})"
+    return f"{name}, {archive_models(attributes)} ({status})"
 
 
 def plot_archive(path, output, times=None):
