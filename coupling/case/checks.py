@@ -5,6 +5,8 @@ the case's keys and units."""
 import math
 
 from sloshing.glimm1d import SCHEMES
+from sloshing.periods import linear_first_mode_period, swe_first_mode_period
+from ship.constants import GRAVITY
 
 from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.flooding.openings import check_argument, OpeningError
@@ -133,6 +135,7 @@ def _validate(case):
                  f"{section.time_step_s:g} s)")
         _require(section.record_every >= 1, f"{title}.record_every", section.record_every, "",
                  "must be >= 1")
+    _validate_time_steps(case)
     _require(0.0 < abs(case.decay.roll0_deg) <= 60.0, "decay.roll0_deg", case.decay.roll0_deg,
              "deg", "must be nonzero and at most 60")
     _require(abs(case.run.initial_roll_deg) <= 60.0, "run.initial_roll_deg",
@@ -200,6 +203,63 @@ def _spaces(case):
                     ((c.x_min_m, c.x_max_m), (c.y_min_m, c.y_max_m),
                      (c.floor_above_keel_m, c.ceiling_above_keel_m))))
     return out
+
+
+# The fewest coupling steps, and records, per shortest natural period (``shortest_natural_period``)
+# a decay or run may take. The ship's RK4 and the exchange of loads with the water happen once
+# a step (the water's solvers substep to their own stability limits inside it: Glimm at its
+# Courant number, the oscillators at a fiftieth of their period), so the step must resolve
+# the periods of the coupled motion. Measured on dekat-4m's decay from 10 deg (swe1d, 300 s,
+# records every 1 s), the roll amplitude after two cycles: 1.79 deg at dt = 1 s (10 steps a
+# roll period), 1.75 at 0.5, 1.70 at 0.25 (40 steps), 1.69 at 0.125, 1.70 at 0.1, 1.62 at 0.05
+# and 1.66 at 0.025 s: within 5 % of the finest steps from 40 steps a period down, where the
+# random choice's own scatter (about 3 % between step sizes) takes over; the ship alone
+# (dekat-intact) is within 0.06 % even at 10 steps. The records feed the decay analysis: at
+# 2 s between records (5 an intact roll period) it missed the first half-cycle peak and gave
+# 1.00 deg "after two cycles" at dt = 1 s and at dt = 0.05 s alike; at 1 s (10 a period) it
+# found them.
+MIN_STEPS_PER_PERIOD = 40
+MIN_RECORDS_PER_PERIOD = 10
+
+
+def shortest_natural_period(case):
+    """(period s, what it is) of the shortest natural period a case's coupling step must
+    resolve, or None: the free ship's intact roll period (``ship.roll_period_s``) and the first
+    sloshing period of its tank water under a model that moves (swe1d, swe2d: shallow water;
+    oscillator, multimodal: linear theory)."""
+    periods = []
+    if not case.ship_fixed and math.isfinite(case.ship.roll_period_s):
+        periods.append((case.ship.roll_period_s, "the intact roll period (ship.roll_period_s)"))
+    model = case.fluid.model
+    for i, tank in enumerate(case.tanks):
+        if model in ("swe1d", "swe2d"):
+            period = swe_first_mode_period(tank.breadth_m, tank.fill_depth_m, GRAVITY)
+        elif model in ("oscillator", "multimodal"):
+            period = linear_first_mode_period(tank.breadth_m, tank.fill_depth_m, GRAVITY)
+        else:
+            continue
+        periods.append((period, f"the first sloshing period of tanks[{i}] ({model})"))
+    return min(periods) if periods else None
+
+
+def _validate_time_steps(case):
+    shortest = shortest_natural_period(case)
+    if shortest is None:
+        return
+    period, what = shortest
+    limit = period / MIN_STEPS_PER_PERIOD
+    for title, section in (("decay", case.decay), ("run", case.run)):
+        _require(section.time_step_s <= limit, f"{title}.time_step_s", section.time_step_s, "s",
+                 f"gives {period / section.time_step_s:.3g} steps per {what}, {period:.3g} s; "
+                 f"must be at most {limit:.3g} s (at least {MIN_STEPS_PER_PERIOD} steps per "
+                 "shortest natural period)")
+        interval = section.record_every * section.time_step_s
+        _require(interval <= period / MIN_RECORDS_PER_PERIOD, f"{title}.record_every",
+                 section.record_every, "",
+                 f"records every {interval:.3g} s ({title}.time_step_s = "
+                 f"{section.time_step_s:g} s), {period / interval:.3g} per {what}, "
+                 f"{period:.3g} s; must record at least {MIN_RECORDS_PER_PERIOD} times a period "
+                 f"(record_every at most {int(period / MIN_RECORDS_PER_PERIOD / section.time_step_s + 1e-9)})")
 
 
 def _validate_no_overlap(case):
