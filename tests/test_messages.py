@@ -1,16 +1,21 @@
 """What the command line and the library say about a run: one line each, numbers with units,
 nothing claimed that the run did not do (the fluid models used, values that apply)."""
 import logging
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from ship import PrismaticHull
+from ship.memory import memory_frequencies
+from ship.seed_hulls import roro_vehicle_deck
 from ship.strip import _coefficient_table
+from ship.strip_stations import hull_waterline_beam
 from coupling.app.cli import _output_path, main, rao_row_line
 from coupling.run.analysis import BUDGET_NOT_CLOSED_IN_WAVES
-from coupling.case import load_case, water_models
+from coupling.case import case_hull, load_case, water_models
+from coupling.run.build import loaded_draft
 from coupling.results.archive import read_archive
 from coupling.views.labels import archive_models
 from coupling.views.plotting import _title as plot_title
@@ -150,3 +155,32 @@ def test_the_slosh_summary_gives_the_volume_correction_line(capsys):
     out = capsys.readouterr().out
     assert any(line.startswith("volume correction: ") and line.endswith(
         "% of the water volume handed back (limit 5 %)") for line in out.splitlines())
+
+
+# --- C: the docs say what the code does --------------------------------------------------------
+
+DOCS = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.parametrize("name", ["roro-s1", "roro-s2", "roro-s3"])
+def test_the_ro_ro_vehicle_deck_is_the_one_the_docs_give(name):
+    """The vehicle deck of the Ro-Ro cases is ship.seed_hulls.roro_vehicle_deck at their flare
+    (the cases give it to the mm: atol 5e-4 m), and docs/ship-model.md quotes that height."""
+    case = load_case(name)
+    deck = roro_vehicle_deck(case_hull(case))
+    floor = next(c.floor_above_keel_m for c in case.compartments if c.name == "vehicle deck")
+    assert floor == pytest.approx(deck, abs=5e-4)
+    assert f"{deck:.3f} m above the\n  keel with the Ro-Ro cases' flare {case.ship.hull_flare:g}" \
+        in (DOCS / "docs" / "ship-model.md").read_text()
+
+
+def test_the_readme_gives_the_memory_tables_count_for_dekat_4m():
+    """The README's first command (sloshroll decay dekat-4m) logs the count of its memory
+    table: ship.memory.memory_frequencies at the loaded draft, 76 (77 at the design draft)."""
+    case = load_case("dekat-4m")
+    hull = case_hull(case)
+    draft = loaded_draft(case, hull)
+    count = memory_frequencies(hull_waterline_beam(hull, draft), draft).size
+    assert count == 76
+    assert f"{count}\nfrequencies at the 4 m fill's {draft:.2f} m draft" in \
+        (DOCS / "README.md").read_text()
