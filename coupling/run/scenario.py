@@ -36,8 +36,8 @@ from coupling.run.build import (excitation_periods, flooding_of, fluids_for, pan
 from coupling.run.record import (_flooding_record, _open_archive, COMPARTMENT_SNAPSHOTS,
                                  SNAPSHOT_VARIABLES)
 from coupling.run.analysis import (_decay_analysis, energy_attributes, energy_booking,
-                                   irregular_attributes,
-                                   irregular_statistics, outcome_attributes, water_dissipation)
+                                   irregular_attributes, irregular_statistics,
+                                   outcome_attributes, water_dissipation)
 
 logger = logging.getLogger(__name__)
 
@@ -112,8 +112,9 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
     try:
         waves = None
         periods = () if sea is None else excitation_periods(sea)
-        if check_panels and panel_warning(case, periods):
-            logger.warning(panel_warning(case, periods))
+        warning = panel_warning(case, periods) if check_panels else ""
+        if warning:
+            logger.warning(warning)
         if sea is not None:
             waves = WaveForcing(sea, prepared.strip.excitation(periods))
         fluids = fluids_for(prepared)
