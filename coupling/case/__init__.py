@@ -26,7 +26,9 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # laminar_viscosity_m2_s, scheme = "glimm" (default) |
                            # "conservative" (swe1d and swe2d tanks)
     [decay]                # roll0_deg, duration_s, time_step_s, record_every, snapshot_every_s
-    [run]                  # duration_s, time_step_s, record_every, snapshot_every_s
+    [run]                  # duration_s, time_step_s, record_every, snapshot_every_s (each
+                           # section: at least 40 steps and 10 records per the shortest
+                           # natural period, checks.shortest_natural_period)
     [waves]                # kind = "none" | "regular" | "jonswap", and their parameters (a
                            # JONSWAP sea: zero_crossing_period_s instead of peak_period_s)
     [flooding]             # ship_motion = "free" | "fixed", sea_level_above_keel_m (fixed
@@ -38,7 +40,8 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # "glimm" (swe1d and swe2d))
     [[openings]]           # zero or more (name, first, second, plane, center_y_m,
                            # center_z_above_keel_m required; shape and its sizes, center_x_m,
-                           # side_angle_deg, discharge_coefficient, opens_at_s)
+                           # side_angle_deg, discharge_coefficient or discharge_preset,
+                           # opens_at_s)
 
 Flooding (``coupling.flooding``, docs/flooding.md): compartments are boxes in ship axes (x from
 G, + forward; y from the centre line, + to port; heights above the keel), openings lie on their
