@@ -77,6 +77,9 @@ def test_outcomes_of_a_synthetic_record():
     assert steady.startswith("the water on deck had not settled")
 
 
+ROLL_ON_ROLL_OFF = load_case("roro-s2")
+
+
 def test_a_run_that_survives_less_than_msc141s_30_minutes_is_said_to_be_no_verdict():
     """The exposure after the damage is the record's end less the damage time (exact: 280 s
     of a 300 s record with the damage at 20 s); a survivor of less than MSC.141(76)'s 1800 s
@@ -87,17 +90,17 @@ def test_a_run_that_survives_less_than_msc141s_30_minutes_is_said_to_be_no_verdi
         record.append(ti, 0.0, (10.0,))
     out, _ = flooding_outcomes(record, "done", 20.0)
     assert out["exposure_after_damage_s"] == 280.0
-    lines = outcome_lines(out)
+    lines = outcome_lines(out, ROLL_ON_ROLL_OFF)
     assert lines[0] == "  outcome: survived 280 s after the damage (t = 20 s)"
     assert lines[1] == ("  SHORT EXPOSURE: 280 s of exposure after the damage, under the 1800 s "
                         "a survival verdict needs (MSC.141(76): 30 min after the damage), so "
                         "surviving it is no verdict; give --duration 1820 or more")
     assert outcome_attributes(out, None)["short_exposure"].startswith("280 s of exposure")
     long_enough = dict(out, exposure_after_damage_s=1800.0)
-    assert not any("SHORT" in line for line in outcome_lines(long_enough))
+    assert not any("SHORT" in line for line in outcome_lines(long_enough, ROLL_ON_ROLL_OFF))
     assert outcome_attributes(long_enough, None)["short_exposure"] == "none"
     capsized, _ = flooding_outcomes(record, "capsized at t = 300.000 s (roll 31 deg)", 20.0)
-    assert not any("SHORT" in line for line in outcome_lines(capsized))
+    assert not any("SHORT" in line for line in outcome_lines(capsized, ROLL_ON_ROLL_OFF))
 
 
 def test_outcomes_of_a_capsized_record():
@@ -277,7 +280,7 @@ def test_a_realisation_that_cannot_run_is_a_failed_row(short_case, monkeypatch):
     from sloshing import SloshingError
     from coupling.run.survival import survival_point
 
-    def broken(case, output=None):
+    def broken(case, output=None, check_panels=True):
         raise SloshingError("non-finite state at t = 31.000 s")
 
     monkeypatch.setattr(scenario, "run_scenario", broken)
@@ -334,7 +337,7 @@ def test_a_realisation_ending_otherwise_is_failed_not_survived(short_case, monke
                                        "capsize_towards_damage")}
     outcomes["capsized"] = outcomes["capsize_heel_sign"] = 0
     status = "left the hydrostatic range at t = 80.000 s"
-    monkeypatch.setattr(scenario, "run_scenario", lambda case, output=None: SimpleNamespace(
+    monkeypatch.setattr(scenario, "run_scenario", lambda case, output=None, check_panels=True: SimpleNamespace(
         outcomes=outcomes, statistics=None, trust=SimpleNamespace(volume_correction=0.0),
         status=status))
     row = survival_point(short_case.read_text(), 100.0, (2.0, 1))

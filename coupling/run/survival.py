@@ -26,17 +26,21 @@ import math
 from dataclasses import replace
 from functools import partial
 
+import numpy as np
+
 from ship.constants import RHO_SEA
 from ship.roll import weather_criterion_roll_period
 from ship.waves import jonswap_peak_period
 from sloshing import SloshingError
 
 from coupling.case import (CaseError, case_hull, damage_heel_sign, damage_time, own_mass_and_kg,
+                           tank_fluid_model, water_models,
                            parse_case, with_overrides)
 from coupling.results.archive import Variable
 from coupling.survival.outcomes import MSC141_EXPOSURE_S, OUTCOME_ATTRIBUTES, short_exposure
 from coupling.survival.statistics import kg_survival_attributes, survival_attributes
 from coupling.run import scenario
+from coupling.run.build import excitation_periods, sea_of, warn_panel_resolution
 from coupling.run.sweep import (KG_SURVIVAL_LAYOUT, KG_SURVIVAL_POINT_VARIABLES, SURVIVAL_LAYOUT,
                                 SURVIVAL_POINT_VARIABLES, run_sweep)
 
@@ -168,7 +172,7 @@ def realisation_row(case, significant_height, seed, duration):
            "peak_period_s": float(case.waves.peak_period_s)}
     try:
         # through the module, so that a test can stand in for the run
-        result = scenario.run_scenario(case, output=None)
+        result = scenario.run_scenario(case, output=None, check_panels=False)
     except (CaseError, ValueError, ArithmeticError, SloshingError) as error:
         # one realisation that cannot be run is a failed row, not the end of the sweep
         row.update({name: math.nan for name in _ROW_OUTCOMES})
@@ -212,6 +216,10 @@ def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=No
     (ValueError); one below MSC.141(76)'s, to a lower minimum, says so in the archive
     (``short_exposure``)."""
     case = with_overrides(case, run__duration_s=float(duration))
+    # once for the sweep, over the seas of all its heights (the realisations do not warn)
+    warn_panel_resolution(case, np.concatenate([
+        excitation_periods(sea_of(realisation_case(case, h, case.waves.seed, duration)))
+        for h in heights]))
     exposure = float(duration) - damage_time(case)
     if not exposure >= minimum_exposure:
         raise ValueError(f"duration = {float(duration):g} s: {exposure:g} s after the damage, "
@@ -221,11 +229,13 @@ def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=No
     return run_sweep(survival_point_function(case, duration, kg_axis),
                      survival_points(heights, seeds, case.waves.seed, kgs), output,
                      variables=survival_variables(kg_axis), case=case.to_toml(),
-                     fluid_model=case.fluid.model, sequence_start=case.fluid.sequence_start,
+                     fluid_model=tank_fluid_model(case),
+                     sequence_start=case.fluid.sequence_start,
                      attributes={"scenario": "survival", "duration_s": float(duration),
                                  "seeds_per_height": int(seeds),
                                  "minimum_exposure_s": float(minimum_exposure),
-                                 "short_exposure": short_exposure(exposure) or "none"},
+                                 "short_exposure": short_exposure(exposure) or "none",
+                                 "water_models": water_models(case)},
                      workers=workers, scheduler=scheduler,
                      layout=KG_SURVIVAL_LAYOUT if kg_axis else SURVIVAL_LAYOUT,
                      progress=progress, summary=partial(statistics, exposure=exposure))

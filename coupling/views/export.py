@@ -30,6 +30,7 @@ import numpy as np
 from coupling.results.archive import ArchiveError, read_archive
 from coupling.survival.summary import (CONFIDENCE, archive_rows, has_kg_axis, per_kg,
                                        summarise)
+from coupling.views.labels import archive_models
 
 RECORD_DIMENSIONS = ("time", "period", "realisation")
 
@@ -137,7 +138,7 @@ def export_csv(path, folder):
                            "export")
     status = attributes.get("status", "complete" if data["complete"] else "incomplete")
     first_line = (f"# sloshroll export of {Path(path).name}: case {_case_name(attributes)}, "
-                  f"fluid model {attributes.get('fluid_model', '?')}, status {status}\n")
+                  f"{archive_models(attributes)}, status {status}\n")
     folder = Path(folder)
     created = [f for f in (folder, *folder.parents) if not f.exists()]      # deepest first
     written = []

@@ -25,6 +25,7 @@ from coupling.survival.statistics import (capsize_probability, critical_height, 
 from coupling.survival.summary import (CONFIDENCE, archive_rows, has_kg_axis,  # noqa: E402
                                        per_kg, summarise)
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
+from coupling.views.labels import archive_models  # noqa: E402
 
 
 def _title(data):
@@ -39,7 +40,7 @@ def _title(data):
     if unreliable:
         status += f", {unreliable} unreliable"
     waves = _rao_waves(data["variables"], attributes) if "period" in data["variables"] else ""
-    return f"{name}{waves}, fluid model {attributes.get('fluid_model', '?')} ({status})"
+    return f"{name}{waves}, {archive_models(attributes)} ({status})"
 
 
 def _rao_waves(variables, attributes):
