@@ -374,7 +374,8 @@ def test_a_stopped_survival_sweep_stops_its_workers_at_once(short_case, tmp_path
     output = tmp_path / "stopped.h5"
     process = subprocess.Popen(
         [sys.executable, "-m", "coupling.app.cli", "survival", str(short_case), "--hs", "1.5,3",
-         "--seeds", "2", "--duration", "600", "--workers", "2", "-o", str(output)],
+         "--seeds", "2", "--duration", "600", "--min-exposure", "0", "--workers", "2", "-o",
+         str(output)],
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     workers = []
