@@ -18,7 +18,8 @@ Knows nothing about water inside the ship: the coupling hands it a force and mom
   part inside a hull; ``ship.constants``: RHO_SEA, GRAVITY.
 """
 from .decay import DecayAnalysis, DecayError, analyse_decay
-from .dynamics import ShipHistory, ShipIntegrator, ShipModel, ShipState, simulate_ship
+from .dynamics import (ShipHistory, ShipIntegrator, ShipModel, ShipState, SwayMooring,
+                       simulate_ship)
 from .hull import HullError, Hydrostatics, PrismaticHull
 from .catalogue import builtin_hull, builtin_hulls, hull_parameters
 from .offsets import StationHull, read_offsets
@@ -30,6 +31,6 @@ from .waves import (ExcitationTable, FroudeKrylovExcitation, Sea, WaveError, Wav
 __all__ = ["DecayAnalysis", "DecayError", "ExcitationTable", "FroudeKrylovExcitation",
            "GZCurve", "HarmonicFit", "HullError", "Hydrostatics", "PrismaticHull", "RAOPoint",
            "RollHistory", "RollModel", "Sea", "ShipHistory", "ShipIntegrator", "ShipModel",
-           "ShipState", "StationHull", "WaveError", "WaveForcing", "analyse_decay",
+           "ShipState", "SwayMooring", "StationHull", "WaveError", "WaveForcing", "analyse_decay",
            "builtin_hull", "builtin_hulls", "froude_krylov_section", "hull_parameters", "harmonic_response", "jonswap_spectrum",
            "rao_point", "read_offsets", "simulate_roll", "simulate_ship", "wavenumber"]

@@ -29,6 +29,12 @@ Hydrostatics (``restoring``):
 * a ``GZCurve`` from a stability booklet: roll restoring -Delta g GZ(phi), heave restoring
   linear, rho g A_wp Z, no coupling.
 
+Mooring (``mooring``, a ``SwayMooring``, optional): a horizontal linear spring and damper on
+sway at G, -k Y - c Y_d on the sway force and nothing on heave or roll (a soft-spring mooring as
+model basins hold a ship at zero speed: its line attached at G's height, so it adds no roll
+moment). Its spring energy k Y^2 / 2 is part of ``potential_energy`` and its damper part of the
+damping in ``ShipIntegrator.powers``. Without it sway has no restoring force at all.
+
 Gravity acts on the ship's own mass at G. Water inside the ship is not known here: its weight
 and dynamic loads arrive through ``external`` (earth axes). ``draft`` is the upright draft of the
 calm-water equilibrium (the hull floating the ship plus whatever static load ``external``
@@ -62,6 +68,38 @@ def _matrix(name, value, unit):
 
 
 @dataclass(frozen=True)
+class SwayMooring:
+    """A soft sway mooring at G: spring ``stiffness`` (N/m) and damper ``damping`` (N s/m)."""
+    stiffness: float
+    damping: float = 0.0
+
+    def __post_init__(self):
+        _finite_positive("mooring stiffness", self.stiffness, "N/m")
+        if not (math.isfinite(self.damping) and self.damping >= 0.0):
+            raise HullError(f"mooring damping = {self.damping!r} N s/m: must be finite and >= 0")
+
+    @classmethod
+    def from_period(cls, sway_mass, period, damping_ratio):
+        """The mooring that gives ``sway_mass`` (kg: the ship with what it carries and its sway
+        added mass) the undamped sway natural period ``period`` (s) and the damping ratio
+        ``damping_ratio`` (fraction of critical): k = m (2 pi / T)^2, c = 2 zeta m (2 pi / T)."""
+        _finite_positive("sway_mass", sway_mass, "kg")
+        _finite_positive("mooring period", period, "s")
+        if not (math.isfinite(damping_ratio) and damping_ratio >= 0.0):
+            raise HullError(f"mooring damping ratio = {damping_ratio!r}: must be finite and >= 0")
+        omega = 2.0 * math.pi / period
+        return cls(sway_mass * omega ** 2, 2.0 * damping_ratio * sway_mass * omega)
+
+    def force(self, sway, sway_velocity):
+        """Sway force (N) on the ship at sway ``sway`` (m) and velocity (m/s)."""
+        return -self.stiffness * sway - self.damping * sway_velocity
+
+    def energy(self, sway):
+        """Spring energy (J) at sway ``sway`` (m)."""
+        return 0.5 * self.stiffness * sway ** 2
+
+
+@dataclass(frozen=True)
 class ShipState:
     """Sway Y (m), heave Z (m) of G in earth axes from calm equilibrium, roll (rad), and their
     rates (m/s, m/s, rad/s)."""
@@ -91,6 +129,7 @@ class ShipModel:
     rho: float = RHO_SEA               # kg/m^3
     g: float = GRAVITY                   # m/s^2
     memory: object = None             # ship.memory.RadiationMemory or None
+    mooring: object = None            # SwayMooring or None (sway free)
     _mass_matrix_inverse: np.ndarray = field(init=False, repr=False, compare=False)
     _total_mass: np.ndarray = field(init=False, repr=False, compare=False)
     _section: tuple = field(init=False, repr=False, compare=False)
@@ -143,6 +182,8 @@ class ShipModel:
         if not (math.isfinite(self.roll_quadratic_damping) and self.roll_quadratic_damping >= 0):
             raise HullError(f"roll_quadratic_damping = {self.roll_quadratic_damping!r} "
                             "N m s2/rad2: must be finite and >= 0")
+        if self.mooring is not None and not isinstance(self.mooring, SwayMooring):
+            raise HullError(f"mooring = {self.mooring!r}: must be a SwayMooring or None")
         object.__setattr__(self, "added_mass", added)
         object.__setattr__(self, "damping", damping)
         object.__setattr__(self, "_mass_matrix_inverse", np.linalg.inv(total))
@@ -278,17 +319,25 @@ class ShipModel:
         return np.array([0.0, self.displacement * self.g - weight - heave_stiffness * heave,
                          -self.displacement * self.g * self._gz(roll)])
 
-    def potential_energy(self, heave, roll):
-        """Hydrostatic potential V (J) with F = -grad V, for energy checks. Hull restoring:
-        V = m g Z - rho g L A z_B (z_B the earth height of the centre of buoyancy); booklet GZ:
-        V = -(Delta - m) g Z + C33 Z^2 / 2 + Delta g integral_0^phi GZ."""
+    def potential_energy(self, heave, roll, sway=0.0):
+        """Hydrostatic potential V (J) with F = -grad V, for energy checks, plus the mooring's
+        spring energy at ``sway`` (m). Hull restoring: V = m g Z - rho g L A z_B (z_B the earth
+        height of the centre of buoyancy); booklet GZ: V = -(Delta - m) g Z + C33 Z^2 / 2 +
+        Delta g integral_0^phi GZ."""
+        spring = 0.0 if self.mooring is None else self.mooring.energy(sway)
         if not isinstance(self.restoring, str):
             heave_stiffness = self.rho * self.g * self._hydrostatics[1]["waterplane_area"]
             return (-(self.displacement - self.mass) * self.g * heave
                     + 0.5 * heave_stiffness * heave ** 2
-                    + self.displacement * self.g * self._gz.integral(roll))
+                    + self.displacement * self.g * self._gz.integral(roll)) + spring
         volume, _, centroid_z = self._submerged(heave, roll)
-        return self.mass * self.g * heave - self.rho * self.g * volume * centroid_z
+        return self.mass * self.g * heave - self.rho * self.g * volume * centroid_z + spring
+
+    def mooring_loads(self, state):
+        """The mooring's loads (N, N, N m, earth axes) at the state vector: zero without one."""
+        if self.mooring is None:
+            return np.zeros(3)
+        return np.array([self.mooring.force(state[SWAY], state[3 + SWAY]), 0.0, 0.0])
 
 
     def _submerged(self, heave, roll):
@@ -373,11 +422,14 @@ class ShipIntegrator:
                                                                      self.state[3:])
 
     def loads(self, t, state):
-        """Every load but damping and inertia at (t, state): hydrostatics + waves + external."""
+        """Every load but damping and inertia at (t, state): hydrostatics + waves + external,
+        and the mooring (spring and damper) if the model has one."""
         hydrostatic = self.model.hydrostatic_loads(state[HEAVE], state[ROLL])
         if hydrostatic is None:
             raise ShipLeftHydrostaticRange
         total = hydrostatic
+        if self.model.mooring is not None:
+            total = total + self.model.mooring_loads(state)
         if self.waves is not None:
             total = total + self.waves.loads(t)
         if self.external is not None:
@@ -393,10 +445,12 @@ class ShipIntegrator:
 
     def powers(self, t, state):
         """(P_damping, P_waves) in W at (t, state) of the current step: the rate of work on the
-        ship of its damping forces (linear and quadratic damping and the radiation memory force:
-        negative while they take energy out) and of the wave excitation."""
+        ship of its damping forces (linear and quadratic damping, the radiation memory force and
+        the mooring's damper: negative while they take energy out) and of the wave excitation."""
         velocity = state[3:]
         damping = self.memory_force(t, state) - self.model.damping @ velocity
+        if self.model.mooring is not None:
+            damping[SWAY] -= self.model.mooring.damping * velocity[SWAY]
         damping[ROLL] -= (self.model.roll_quadratic_damping * velocity[ROLL]
                           * abs(velocity[ROLL]))
         wave = self.waves.loads(t) if self.waves is not None else np.zeros(3)

@@ -20,9 +20,16 @@ roll moment about G N m/m) for the whole ship. Three sources share one small con
 
 ``WaveForcing`` turns a ``Sea`` (one regular component or a seeded JONSWAP superposition) and an
 excitation into the time signal of the three loads.
+
+A sea may start from calm (``Sea.ramp_duration``, s, 0 by default: at full height from t = 0):
+its elevation everywhere, and so the excitation, is multiplied by the half-cosine ramp
+r(t) = (1 - cos(pi t / T_r)) / 2 for 0 <= t < T_r (1 after, 0 before t = 0; a sea without a ramp is at
+full height at every t), which starts with
+zero slope and meets 1 with zero slope, so the ship is not kicked by a wave switched on at full
+amplitude (the start-up transient that sets a free ship drifting).
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import brentq
@@ -98,6 +105,7 @@ class Sea:
     g: float = GRAVITY
     description: str = ""
     band: tuple = None
+    ramp_duration: float = 0.0
     wavenumbers: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -112,6 +120,8 @@ class Sea:
             raise WaveError("sea: amplitudes must be >= 0 m and omegas > 0 rad/s")
         if not (math.isinf(self.depth) or (math.isfinite(self.depth) and self.depth > 0)):
             raise WaveError(f"depth = {self.depth!r} m: must be > 0 (inf for deep water)")
+        if not (math.isfinite(self.ramp_duration) and self.ramp_duration >= 0.0):
+            raise WaveError(f"ramp_duration = {self.ramp_duration!r} s: must be finite and >= 0")
         for name, values in zip(("amplitudes", "omegas", "phases"), arrays):
             object.__setattr__(self, name, values)
         object.__setattr__(self, "wavenumbers", np.array(
@@ -163,11 +173,30 @@ class Sea:
                    f"gamma = {gamma:g}, {components} components, seed {seed}",
                    band=(float(low), float(high)))
 
+    def ramped(self, duration):
+        """The same sea started from calm over ``duration`` s (the module's half-cosine ramp;
+        0: at full height from t = 0); its description says so."""
+        duration = float(duration)
+        description = self.description
+        if duration > 0.0:
+            description += f", ramped up from calm over {duration:.4g} s (half-cosine)"
+        return replace(self, ramp_duration=duration, description=description)
+
+    def ramp(self, t):
+        """The ramp factor r(t) (-) at time t (s); t may be an array."""
+        t = np.asarray(t, dtype=float)
+        if self.ramp_duration <= 0.0:
+            return np.ones_like(t) if t.ndim else 1.0
+        inside = 0.5 * (1.0 - np.cos(math.pi * np.clip(t, 0.0, self.ramp_duration)
+                                     / self.ramp_duration))
+        return inside if t.ndim else float(inside)
+
     def elevation(self, y, t):
-        """Free-surface elevation (m) at Y = y (m) and time t (s); t may be an array."""
+        """Free-surface elevation (m) at Y = y (m) and time t (s), the ramp included; t may be
+        an array."""
         t = np.asarray(t, dtype=float)
         phase = np.multiply.outer(t, self.omegas) - self.wavenumbers * y + self.phases
-        return np.cos(phase) @ self.amplitudes
+        return (np.cos(phase) @ self.amplitudes) * self.ramp(t)
 
     @property
     def is_regular(self):
@@ -337,9 +366,9 @@ class ExcitationTable:
 
 
 class WaveForcing:
-    """The wave loads on the ship in time: F(t) = Re[sum_i X(omega_i) a_i e^{i(omega_i t +
+    """The wave loads on the ship in time: F(t) = r(t) Re[sum_i X(omega_i) a_i e^{i(omega_i t +
     epsilon_i)}] for each of sway force (N), heave force (N) and roll moment about G (N m),
-    earth axes."""
+    earth axes, r(t) the sea's ramp (``Sea.ramp``; 1 from t = 0 for a sea without one)."""
 
     def __init__(self, sea, excitation):
         self.sea = sea
@@ -349,4 +378,4 @@ class WaveForcing:
 
     def loads(self, t):
         rotation = np.exp(1j * self.sea.omegas * t)
-        return (rotation @ self._complex).real
+        return (rotation @ self._complex).real * self.sea.ramp(t)

@@ -411,6 +411,7 @@ def _decay(args):
         print(f"  tank {tank.breadth_m:g} m x {tank.length_m:g} m, fill {tank.fill_depth_m:g} m "
               f"(h/b = {tank.fill_depth_m / tank.breadth_m:.3f}, "
               f"{tank.volume_m3:,.0f} m3)")
+    print(f"  mooring: {result.mooring}")
     decay = result.decay
     if decay is None:
         print(f"  decay analysis: not possible ({result.decay_error})")
@@ -476,6 +477,11 @@ def _run_scenario(args):
     roll = history.state[:, 2]
     print(f"{case.name}: {case.waves.kind} waves, fluid model {case.fluid.model}, "
           f"{history.time[-1]:.6g} s simulated, status: {result.status}")
+    if case.waves.kind != "none" and not case.ship_fixed:
+        from coupling.run.build import sea_of
+        print(f"  sea: {sea_of(case).description}")
+    if result.mooring:
+        print(f"  mooring: {result.mooring}")
     print(f"  largest roll {math.degrees(abs(roll).max()):.2f} deg, largest heave "
           f"{abs(history.state[:, 1]).max():.3f} m")
     if result.statistics is not None:

@@ -28,7 +28,10 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
     [decay]                # roll0_deg, duration_s, time_step_s, record_every, snapshot_every_s
     [run]                  # duration_s, time_step_s, record_every, snapshot_every_s
     [waves]                # kind = "none" | "regular" | "jonswap", and their parameters (a
-                           # JONSWAP sea: zero_crossing_period_s instead of peak_period_s)
+                           # JONSWAP sea: zero_crossing_period_s instead of peak_period_s);
+                           # ramp_periods (the sea rises from calm over that many periods)
+    [mooring]              # use = "waves" (default) | "always" | "never", sway_period_s,
+                           # damping_ratio: the soft sway spring and damper at G
     [flooding]             # ship_motion = "free" | "fixed", sea_level_above_keel_m (fixed
                            # only), atmospheric_pressure_pa, substeps
     [[compartments]]       # zero or more boxes (name, x_min_m, x_max_m, y_min_m, y_max_m,
@@ -61,6 +64,7 @@ ship keys), ``derived`` (own mass and KG, the hull, wave steepness, an opening's
 """
 from coupling.case.schema import (MAX_DECK_CELLS, TANK_SCHEME, COMPARTMENT_SCHEME, CaseError,
                                   ShipCase, TankCase, FluidCase, DecayCase, RunCase, WavesCase,
+                                  MooringCase, MOORING_USES,
                                   SEA_NAME, JONSWAP_MIN_COMPONENTS, DEFAULT_DISCHARGE_COEFFICIENT,
                                   DISCHARGE_PRESETS, COMPARTMENT_MODELS, RADIATION_MODELS,
                                   LOADING_CONDITIONS, FloodingCase, CompartmentCase, OpeningCase,
@@ -76,6 +80,7 @@ __all__ = ["breaking_period", "BREAKING_STEEPNESS", "builtin_cases", "BUILTIN_SH
            "damage_heel_sign", "damage_time", "DecayCase", "DEFAULT_DISCHARGE_COEFFICIENT",
            "DEKAT_SHIP", "DISCHARGE_PRESETS", "FloodingCase", "FluidCase", "hull_of", "is_deck",
            "JONSWAP_MIN_COMPONENTS", "load_case", "LOADING_CONDITIONS", "MAX_DECK_CELLS",
+           "MooringCase", "MOORING_USES",
            "OpeningCase", "opening_shape", "own_mass_and_kg", "parse_case", "RADIATION_MODELS",
            "RunCase", "SEA_NAME", "ShipCase", "StationCase", "steepness", "TANK_SCHEME", "TankCase",
            "WavesCase", "with_overrides"]

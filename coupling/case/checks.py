@@ -10,7 +10,7 @@ from coupling.dynamics.fluids import FLUID_MODELS
 from coupling.flooding.openings import check_argument, OpeningError
 from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, COMPARTMENT_ROLES,
                                   JONSWAP_MIN_COMPONENTS, LOADING_CONDITIONS, MAX_DECK_CELLS,
-                                  PERIOD_RULES, RADIATION_MODELS, SEA_NAME)
+                                  MOORING_USES, PERIOD_RULES, RADIATION_MODELS, SEA_NAME)
 from coupling.case.derived import (breaking_period, BREAKING_STEEPNESS, opening_shape, own_mass_and_kg,
                                    steepness)
 
@@ -159,6 +159,16 @@ def _validate(case):
                  f"{steepness(waves.height_m, waves.period_s):.3f} > 1/7); the shortest period "
                  f"for that height is {breaking_period(waves.height_m):.2f} s")
     _require(1.0 <= waves.gamma <= 7.0, "waves.gamma", waves.gamma, "", "must lie in [1, 7]")
+    _require(0.0 <= waves.ramp_periods <= 100.0, "waves.ramp_periods", waves.ramp_periods,
+             "wave periods", "must lie in [0, 100] (0: no ramp)")
+    mooring = case.mooring
+    _require(mooring.use in MOORING_USES, "mooring.use", mooring.use, "",
+             f"must be one of {', '.join(MOORING_USES)}")
+    _require(10.0 <= mooring.sway_period_s <= 3600.0, "mooring.sway_period_s",
+             mooring.sway_period_s, "s", "must lie in [10, 3600] (a soft mooring: well above the "
+             "roll and wave periods)")
+    _require(0.0 <= mooring.damping_ratio <= 2.0, "mooring.damping_ratio", mooring.damping_ratio,
+             "", "must lie in [0, 2] (fraction of critical damping)")
     _require(waves.seed >= 0, "waves.seed", waves.seed, "", "must be >= 0")
     _require(waves.period_rule in PERIOD_RULES, "waves.period_rule", waves.period_rule, "",
              f"must be one of {', '.join(PERIOD_RULES)} (how a survival sweep sets the period "

@@ -11,7 +11,8 @@ import numpy as np
 from ship.waves import jonswap_peak_period
 
 from coupling.case.schema import (Case, CaseError, CompartmentCase, DecayCase, DISCHARGE_PRESETS,
-                                  FloodingCase, FluidCase, OpeningCase, RunCase, SEA_NAME,
+                                  FloodingCase, FluidCase, MooringCase, OpeningCase, RunCase,
+                                  SEA_NAME,
                                   ShipCase, SITUATIONAL_INFLOW_DRY, SITUATIONAL_PRESET,
                                   StationCase, TankCase, WavesCase)
 from coupling.case.ships import BUILTIN_SHIPS
@@ -74,7 +75,7 @@ def parse_case(text, source="case"):
     except tomllib.TOMLDecodeError as error:
         raise CaseError(f"{source}: not valid TOML ({error})") from None
     allowed = ("name", "description", "ship", "tanks", "fluid", "decay", "run", "waves",
-               "flooding", "compartments", "openings")
+               "mooring", "flooding", "compartments", "openings")
     unknown = sorted(set(raw) - set(allowed))
     if unknown:
         raise CaseError(f"{unknown[0]}: unknown key (allowed: {', '.join(allowed)})")
@@ -122,6 +123,7 @@ def parse_case(text, source="case"):
         run=_table("run", raw.get("run", {}), RunCase),
         waves=_table("waves", _zero_crossing_resolved(raw.get("waves", {})), WavesCase),
         flooding=_table("flooding", raw.get("flooding", {}), FloodingCase),
+        mooring=_table("mooring", raw.get("mooring", {}), MooringCase),
         compartments=_array(raw, "compartments", CompartmentCase,
                             ("name", "x_min_m", "x_max_m", "y_min_m", "y_max_m",
                              "floor_above_keel_m", "ceiling_above_keel_m")),

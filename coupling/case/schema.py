@@ -135,6 +135,32 @@ class WavesCase:
     # Stockholm Agreement's steepness, Tz = 3.13 sqrt(Hs) (Tp from Tz with gamma, as
     # zero_crossing_period_s). Hs in m, periods in s.
     period_rule: str = "fixed"
+    # The sea starts from calm: its elevation (the wave loads on the ship and the sea level at
+    # every opening) rises over this many wave periods (regular: period_s; JONSWAP:
+    # peak_period_s) by a half-cosine, (1 - cos(pi t / T_r)) / 2; 0: at full height from t = 0.
+    ramp_periods: float = 3.0
+
+
+# A wave run's soft sway mooring (MooringCase.use): "waves" - moored in any run with waves
+# (regular or JONSWAP runs, RAO sweeps, survival sweeps), free in calm water (decays, calm runs);
+# "always" - moored in every run, decays included; "never" - sway free in every run.
+MOORING_USES = ("waves", "always", "never")
+
+
+@dataclass(frozen=True)
+class MooringCase:
+    """A soft-spring sway mooring at G, as a model basin holds a ship at zero speed (de Kat's
+    tanker was so held): a linear spring and damper on sway sized from the ship's sway inertia
+    (its displacement, tank and flood water included, plus its sway added mass) to give the
+    undamped sway natural period ``sway_period_s`` and the damping ratio ``damping_ratio``.
+    The default period is twelve times the de Kat tanker's 10 s roll period, so the spring's
+    force at the wave periods is below 1 % of the sway inertia's; the damping ratio stands in for
+    the low-frequency sway damping the model lacks (its radiation damping vanishes at long
+    periods and it has no viscous sway drag), so a mooring transient decays to about a quarter
+    within one sway period (docs/ship-model.md)."""
+    use: str = "waves"
+    sway_period_s: float = 120.0
+    damping_ratio: float = 0.2
 
 
 SEA_NAME = "sea"
@@ -252,6 +278,7 @@ class Case:
     run: RunCase
     waves: WavesCase
     flooding: FloodingCase = FloodingCase()
+    mooring: MooringCase = MooringCase()
     compartments: tuple = ()
     openings: tuple = ()
     # [[ship.stations]]: the hull given inline, each a StationCase (x_m, y_m, z_m)
@@ -265,12 +292,17 @@ class Case:
     def ship_fixed(self):
         return self.floods and self.flooding.ship_motion == "fixed"
 
+    def moored(self, in_waves):
+        """Whether a run of this case holds the ship with its sway mooring: ``in_waves``, a run
+        with waves (``mooring.use``)."""
+        return self.mooring.use == "always" or (self.mooring.use == "waves" and in_waves)
+
     def to_toml(self):
         lines = [f"name = {_toml_value(self.name)}",
                  f"description = {_toml_value(self.description)}"]
         for title, section in (("ship", self.ship), ("fluid", self.fluid),
                                ("decay", self.decay), ("run", self.run),
-                               ("waves", self.waves)):
+                               ("waves", self.waves), ("mooring", self.mooring)):
             lines += ["", f"[{title}]"]
             lines += [f"{key} = {_toml_value(value)}" for key, value in asdict(section).items()]
             if title == "ship":

@@ -256,7 +256,7 @@ class CoupledShip:
 
     def energies(self):
         """Diagnostics (J): the ship's mechanical energy, 1/2 v (M + A) v plus the hydrostatic
-        potential (zero at calm equilibrium); the total with the water's kinetic and potential
+        potential and the mooring's spring energy (zero at calm equilibrium); the total with the water's kinetic and potential
         energy (earth frame, zero with the water at rest upright), which only damping, wave work
         and bores can change; the kinetic energy of the water relative to its tanks; the energy
         the ship's damping (linear, quadratic, radiation memory) has taken out since the start;
@@ -265,7 +265,8 @@ class CoupledShip:
         wave work - damping dissipation - (total - total at the start)."""
         state = self.integrator.state
         model = self.model
-        ship = (model.kinetic_energy(state) + model.potential_energy(state[1], state[2])
+        ship = (model.kinetic_energy(state)
+                + model.potential_energy(state[1], state[2], state[0])
                 - model.potential_energy(0.0, 0.0))
         water = sum(fluid.energy(state) for fluid in self.fluids) - self._water_energy_at_rest
         if self.flooding is not None:

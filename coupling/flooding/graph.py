@@ -7,8 +7,9 @@ compartment as its volume at atmospheric pressure (m3, "normal" volume; Boyle p 
 Heads are taken in the ship's moving frame on one datum, earth heights relative to the graph's
 reference point O (G in a coupled run): a compartment's water level from its volume and the
 heel (``BoxCompartment.level``), the sea's at an opening the calm water plus the incident wave
-elevation at the opening's instantaneous earth position Y (from sway and roll) minus the
-earth height of O (from heave): ``Pose``. The incident wave is the undisturbed one (no
+elevation at the opening's earth offset Y from O's calm position (from the roll; the sway
+left out, as the ship's wave excitation leaves it out) minus the earth height of O (from
+heave): ``Pose``. The incident wave is the undisturbed one (no
 diffraction, radiation or ship-generated waves; hydrostatic pressure below the local wave
 surface).
 
@@ -162,11 +163,14 @@ class FloodingGraph:
         return np.array([c.level(v, roll, trim) for c, v in zip(self.compartments, volume)])
 
     def sea_level(self, opening, t, pose):
-        """Sea level at the opening: earth height relative to O (m)."""
+        """Sea level at the opening: earth height relative to O (m). The incident wave is taken
+        at the opening's offset from O about O's calm position (the pose's roll, not its sway):
+        the same earth position as the ship's wave excitation, which linear theory refers to the
+        ship's mean position (docs/flooding.md). Taking the sway here as well would shift the
+        wave phase at the openings by k Y while the loads keep Y = 0."""
         elevation = 0.0
         if self.sea is not None:
-            y = pose.sway + opening.earth_y(pose.roll)
-            elevation = float(self.sea.elevation(y, t))
+            elevation = float(self.sea.elevation(opening.earth_y(pose.roll), t))
         return elevation - pose.height
 
     def pressures(self, volume):

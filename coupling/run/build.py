@@ -3,12 +3,12 @@ between runs), its tanks and their fluid models, the flooding graph and the sea.
 frame, unit and name between the case file and the models happens here, once."""
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from ship import Sea
+from ship import Sea, SwayMooring
 from ship.dekat import assumption_lines
 from ship.free_trim import free_trim_hull
 from ship.spaces import box_in_hull, inside_fraction
@@ -229,13 +229,45 @@ def fluids_for(prepared):
 
 
 def sea_of(case):
+    """The case's sea (None in calm water), ramped up from calm over ``waves.ramp_periods``
+    of its period (a JONSWAP sea's peak period)."""
     w = case.waves
     if w.kind == "regular":
-        return Sea.regular(w.height_m, w.period_s, math.radians(w.phase_deg))
+        sea = Sea.regular(w.height_m, w.period_s, math.radians(w.phase_deg))
+        return sea.ramped(w.ramp_periods * w.period_s)
     if w.kind == "jonswap":
-        return Sea.jonswap(w.significant_height_m, peak_period=w.peak_period_s, gamma=w.gamma,
-                           seed=w.seed, components=w.components)
+        sea = Sea.jonswap(w.significant_height_m, peak_period=w.peak_period_s, gamma=w.gamma,
+                          seed=w.seed, components=w.components)
+        return sea.ramped(w.ramp_periods * w.peak_period_s)
     return None
+
+
+def sway_inertia(model):
+    """The sway inertia (kg) a mooring is sized on: the displacement at the loaded draft (the
+    ship with its tank and flood water) plus the sway added mass the ship's equations carry
+    (the infinite-frequency one with radiation memory)."""
+    return float(model.displacement + model.added_mass[0, 0])
+
+
+def moored(case, model, in_waves):
+    """``model`` (a ship.ShipModel) with the case's sway mooring (``mooring``) if a run of the
+    case in waves (``in_waves``) or in calm water is moored (``Case.moored``), else as it is."""
+    if not case.moored(in_waves):
+        return model
+    m = case.mooring
+    return replace(model, mooring=SwayMooring.from_period(sway_inertia(model), m.sway_period_s,
+                                                          m.damping_ratio))
+
+
+def mooring_description(case, model):
+    """The mooring of a run as a line of text (archive attribute, run summary): its period,
+    damping ratio, stiffness and damping, or that sway is free."""
+    if model.mooring is None:
+        return "none: sway free (no horizontal restoring force)"
+    m = case.mooring
+    return (f"soft sway spring and damper at G: natural period {m.sway_period_s:g} s, damping "
+            f"ratio {m.damping_ratio:g} on a sway inertia of {sway_inertia(model):.4g} kg "
+            f"(k = {model.mooring.stiffness:.4g} N/m, c = {model.mooring.damping:.4g} N s/m)")
 
 
 def excitation_periods(sea, points=40):

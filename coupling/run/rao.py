@@ -1,11 +1,13 @@
 """Regular beam-wave RAOs of a case: one coupled run per wave period, run until steady.
 
 Each period is an independent run (``rao_point``): the ship starts at rest, its added mass and
-damping taken at the wave period, the wave switched on at t = 0; the run goes on in blocks of
+damping taken at the wave period, held in sway by the case's soft mooring (``mooring``), the
+wave ramped up from calm over ``waves.ramp_periods`` periods from t = 0; the run goes on in blocks of
 ``block_periods`` until the least-squares harmonic fits of roll and of heave over the last two
 windows of five periods agree within ``tolerance`` (steady state detected, not assumed), or
-fails with that reason after ``max_periods``. Sway has no restoring force: its fit includes a
-mean but not a drift, so its amplitude is a by-product, not a checked result. Amplitudes and phases of roll, heave and sway follow from the fit
+fails with that reason after ``max_periods``. Sway's fit includes a mean but not a drift (with
+``mooring.use = "never"`` sway has no restoring force), so its amplitude is a by-product, not a
+checked result. Amplitudes and phases of roll, heave and sway follow from the fit
 over the last window; the RAOs are normalised both ways (phi_a / zeta_a, phi_a / (k zeta_a)).
 """
 import logging
@@ -22,7 +24,7 @@ from ship import (GZCurve, RollModel, Sea, ShipState, WaveForcing, harmonic_resp
 from coupling.results.archive import RAO_VARIABLES, Variable
 from coupling.case import parse_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
-from coupling.run.build import fluids_for, prepare
+from coupling.run.build import fluids_for, moored, prepare
 from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 
 RAO_EXTRA_VARIABLES = {
@@ -76,11 +78,12 @@ def rao_point(case_toml, period, wave_height, block_periods=10, min_periods=20,
 
 def _rao_point(case, period, wave_height, block_periods, min_periods, max_periods, tolerance):
     prepared = prepare(case)
-    sea = Sea.regular(wave_height, period)
+    sea = Sea.regular(wave_height, period).ramped(case.waves.ramp_periods * period)
     waves = WaveForcing(sea, prepared.strip.excitation([period]))
     time_step = case.run.time_step_s
     fluids = fluids_for(prepared)
-    coupled = CoupledShip(prepared.strip.model, fluids, time_step, ShipState(), waves)
+    coupled = CoupledShip(moored(case, prepared.strip.model, in_waves=True), fluids, time_step,
+                          ShipState(), waves)
     pieces, status, fit = [], "", None
     run = 0
     lid = LidWatch()

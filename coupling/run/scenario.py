@@ -11,7 +11,10 @@ and coupled with the ship (``FloodWater``), or, with ``flooding.ship_motion = "f
 alone with the ship held upright at rest and the sea at ``sea_level_above_keel_m``
 (``_run_fixed``; the reference point is then on the keel at the centre line).
 
-A run in waves records the incident elevation at G's calm position (``wave_elevation``); in a
+A run in waves starts from calm, the sea ramped up over ``waves.ramp_periods`` wave periods
+(``sea_of``), and holds the ship with its soft sway mooring (``mooring.use``, ``moored``; a
+decay or a calm run is free in sway unless ``mooring.use = "always"``). It records the incident
+elevation at G's calm position (``wave_elevation``, the ramp included); in a
 JONSWAP sea the run also gives the statistics of roll (deg) and heave (m) against that record
 (``ship.statistics``: significant amplitude 2 sqrt(m0), maximum, RAO estimate), stored as root
 attributes of the archive (``STATISTICS_ATTRIBUTES``) and in ``RunResult.statistics``.
@@ -30,8 +33,9 @@ from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
 from coupling.results.archive import abandon_status
 from coupling.survival import CapsizeCriterion, flooding_outcomes, FloodRecord
-from coupling.run.build import (excitation_periods, flooding_of, fluids_for, prepare, sea_of,
-                                flood_trim, shell_of, ship_description)
+from coupling.run.build import (excitation_periods, flooding_of, fluids_for, moored,
+                                mooring_description, prepare, sea_of, flood_trim, shell_of,
+                                ship_description)
 from coupling.run.record import (_flooding_record, _open_archive, COMPARTMENT_SNAPSHOTS,
                                  SNAPSHOT_VARIABLES)
 from coupling.run.analysis import (_decay_analysis, energy_attributes, irregular_attributes,
@@ -56,6 +60,8 @@ class RunResult:
     # A decay: the roll damping its fit implies, {"inertia" kg m2 (I + A44), "B1" N m s/rad,
     # "B2" N m s2/rad2, "Be" N m s/rad at EQUIVALENT_DAMPING_AMPLITUDE_DEG}, or None.
     roll_damping: dict = None
+    # The sway mooring of the run, as text (``coupling.run.build.mooring_description``).
+    mooring: str = ""
 
     @property
     def status(self):
@@ -72,6 +78,7 @@ class _Finished:
     statistics_error: str = ""
     analysis: object = None        # what ``analyse`` returned, or None
     outcomes: dict = None          # a free ship's flooding outcomes, or None
+    mooring: str = ""              # the run's sway mooring, as text
 
 
 def _archive_row(t, state, loads, volume, energy, start_energy):
@@ -99,8 +106,10 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                           progress)
     # The ship first (a fraction of a second): bad ship data must fail before any file exists.
     prepared = prepare(case)
+    model = moored(case, prepared.strip.model, in_waves=sea is not None)
+    mooring = mooring_description(case, model)
     attributes = {**attributes, "ship_model": ship_description(prepared),
-                  "loaded_draft_m": float(prepared.strip.model.draft)}
+                  "loaded_draft_m": float(model.draft), "mooring": mooring}
     writer, with_snapshots = _open_archive(case, output, attributes, snapshot_interval,
                                            waves=sea is not None)
     try:
@@ -110,12 +119,10 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         fluids = fluids_for(prepared)
         flood = None
         if case.floods:
-            model = prepared.strip.model
             graph = flooding_of(case, model.vcg, sea, hull=shell_of(case, model.hull))
             flood = FloodWater(graph, model.vcg, model.draft,
                                trim_stiffness=flood_trim(model))
-        coupled = CoupledShip(prepared.strip.model, fluids, time_step, state, waves,
-                              flooding=flood)
+        coupled = CoupledShip(model, fluids, time_step, state, waves, flooding=flood)
         longitudinal = [f for f in fluids if hasattr(f, "longitudinal_loads")]
         snapshot_name = SNAPSHOT_VARIABLES.get(case.fluid.model, ("",))[0]
         next_snapshot = [0.0]
@@ -190,7 +197,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if outcomes is not None:
             final.update(outcome_attributes(outcomes, criterion))
         writer.finish(final)
-    return _Finished(history, trust, statistics, statistics_error, analysis, outcomes)
+    return _Finished(history, trust, statistics, statistics_error, analysis, outcomes, mooring)
 
 
 def _run_fixed(case, duration, time_step, record_every, sea, output, attributes, progress):
@@ -261,7 +268,7 @@ def run_decay(case, output=None, progress=None):
                     attributes, d.snapshot_every_s, progress, analyse=_decay_analysis)
     decay, error, damping = finished.analysis
     return RunResult(finished.history, output, decay, error, finished.trust,
-                     roll_damping=damping)
+                     roll_damping=damping, mooring=finished.mooring)
 
 
 def run_scenario(case, output=None, progress=None):
@@ -278,4 +285,4 @@ def run_scenario(case, output=None, progress=None):
                     attributes, r.snapshot_every_s, progress, watch_capsize=True)
     return RunResult(finished.history, output, trust=finished.trust,
                      statistics=finished.statistics, statistics_error=finished.statistics_error,
-                     outcomes=finished.outcomes)
+                     outcomes=finished.outcomes, mooring=finished.mooring)
