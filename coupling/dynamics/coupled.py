@@ -17,6 +17,27 @@ The water's rigid-body inertia is on the ship's side of the equation, solved imp
 RK stage and need no predictor. Accelerations passed to the water are those of the ship's
 equations at the same instant.
 
+Ship and water keep their centre of mass. The only horizontal force on the water in a tank is
+the ship's, so the dynamic water's sway reaction beyond its rigid block's should be exactly
+-D_dd, D the water's first moment beyond the block's (``FluidModel.departure_moment``, kg m).
+The exchanged sway load (its wall pressures) is not quite that: the depth-averaged pressure
+has no share of the water's vertical acceleration and no Coriolis force, and Glimm's random
+sampling moves water, and its momentum, that no pressure pushed (the dekat-4m decay's ship had
+crept 1.25 m by 300 s, still moving at 2.4 mm/s). The loop keeps the account: the defect
+E = D - D_0 + X, X the double time integral of the departure sway load the ship has been given
+(the exchanged sway load less the rigid block's centripetal part), is zero when every impulse
+the ship got is one the water's centre of mass lost. A correction force on the ship, constant
+over each step, -(omega_c^2 E_f + 2 omega_c dE_f/dt), with E_f the defect low-passed over
+``CENTRE_FILTER_TIME`` (Glimm's coherent sampling moves the water's centre by up to a cell in
+one step: differenced, that would be a force far larger than the sloshing's), drives the
+defect back to zero, critically damped with the period ``CENTRE_SERVO_PERIOD`` (60 s, six times
+the de Kat tanker's roll period; the low-pass of 5 s passes a third of the defect at the 10 s
+roll period), so it acts below the roll and wave frequencies and leaves the exchanged load's
+phase there alone. A steady mismatch b then leaves the centre of mass at b / (omega_c^2 M) off
+its start instead of drifting; at the roll frequency the mismatch of the depth-averaged model
+stays, a bounded oscillation of the centre of mass (about +-1 to 2 cm in the de Kat 4 m tank
+rolled from 10 deg, ~0.01 % of the breadth; docs/model-ladder.md).
+
 Flood water (``coupling.flooding.FloodWater``, optional): before the step its graph is
 integrated along the pose predicted from the state and accelerations at t_n; during the step its
 compartments act as quasi-static water at every RK stage with their volumes interpolated
@@ -26,6 +47,7 @@ along the same predicted pose, their loads exchanged once a step (interpolated b
 the predicted t_n+1) with their rigid mass implicit, like the dynamic tanks.
 """
 import logging
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +60,11 @@ from sloshing import TankMotion
 from coupling.dynamics.fluids import FluidModel
 
 logger = logging.getLogger(__name__)
+
+# The centre-of-mass servo of the dynamic water (module docstring): its period (s; critically
+# damped) and the time constant (s) of the low-pass on the defect it acts on.
+CENTRE_SERVO_PERIOD = 60.0
+CENTRE_FILTER_TIME = 5.0
 
 
 class MotionPath:
@@ -98,6 +125,7 @@ class CoupledShip:
         self._load_previous = None            # the same at t_n-1, for the predictor
         self._load_end = np.zeros(3)
         self._t_start = 0.0
+        self.centre_correction = 0.0          # N, on the ship's sway over the coming step
         state0 = self.integrator.state
         # Every model's water at rest upright has the resting block's centroid.
         self._water_energy_at_rest = sum(FluidModel.energy(fluid, np.zeros(6))
@@ -110,6 +138,14 @@ class CoupledShip:
             self._water_energy_at_rest += flooding.energy(np.zeros(6))
         self.acceleration = self._settle_acceleration(state0)
         self._dynamic_at_start(state0, self.acceleration)
+        # The centre-of-mass account of the dynamic water (module docstring): D at the start,
+        # the departure impulse given so far (N s) and its time integral X (N s2), the defect's
+        # low-pass and the correction force (N) over the coming step.
+        self._departure_start = self._departure(state0)
+        self._departure_force = self._departure_load(state0, self._load_start)
+        self._departure_impulse = 0.0
+        self._departure_integral = 0.0
+        self._defect_filtered = 0.0
         # Work of the ship's damping and of the waves since the start (J), by the trapezoid
         # over the accepted steps (second order in the step, as the coupling).
         self.damping_work = 0.0
@@ -122,10 +158,37 @@ class CoupledShip:
         w = min(max((t - self._t_start) / span, 0.0), 1.0)
         return (1.0 - w) * start + w * end
 
+    def _departure(self, state):
+        """The dynamic water's first moment beyond its rigid blocks' (kg m) at ``state``."""
+        return sum(fluid.departure_moment(state[ROLL]) for fluid in self.dynamic)
+
+    def _departure_load(self, state, load):
+        """The sway part (N) of the exchanged dynamic ``load`` beyond the rigid blocks'
+        centripetal force at ``state``."""
+        return load[SWAY] - sum(fluid.rigid_centripetal_sway(state[ROLL], state[3 + ROLL])
+                                for fluid in self.dynamic)
+
+    def _account_centre(self, state):
+        """Close the step's centre-of-mass account at the accepted ``state`` and set the next
+        step's correction force (module docstring)."""
+        dt = self.integrator.time_step
+        force = self._departure_load(state, self._load_start)
+        impulse = 0.5 * dt * (self._departure_force + force) + dt * self.centre_correction
+        self._departure_integral += dt * (self._departure_impulse + 0.5 * impulse)
+        self._departure_impulse += impulse
+        self._departure_force = force
+        defect = self._departure(state) - self._departure_start + self._departure_integral
+        previous = self._defect_filtered
+        self._defect_filtered += dt / CENTRE_FILTER_TIME * (defect - previous)
+        omega = 2.0 * math.pi / CENTRE_SERVO_PERIOD
+        self.centre_correction = -(omega ** 2 * self._defect_filtered
+                                   + 2.0 * omega * (self._defect_filtered - previous) / dt)
+
     def _external(self, t, state):
         total = np.zeros(3)
         if self.dynamic:
             total += self._interpolated(t, self._load_start, self._load_end)
+            total[SWAY] += self.centre_correction
         if self.instant:
             motion = tank_motion(state, np.zeros(3))
             for fluid in self.instant:
@@ -215,6 +278,7 @@ class CoupledShip:
                 self._load_start = self._dynamic_load(integrator.state, self.acceleration)
                 self._load_end = self._load_start
                 self._t_start = integrator.time
+                self._account_centre(integrator.state)
                 self.acceleration = self._accelerations(integrator.time, integrator.state)
             if flooding is not None:
                 # (the loads at t_n+1 already had the committed volumes)

@@ -134,6 +134,23 @@ class FluidModel:
         offset = ship_to_earth(roll, *self.rest_centroid)
         return rigid_mass_matrix(self.tank.mass, *offset, self.centroidal_inertia)
 
+    def first_moment(self, roll):
+        """Mass times earth Y offset from G of the water's centre of mass (kg m) at ``roll``
+        (rad) in its present state: the block at its resting centroid by default."""
+        return self.tank.mass * ship_to_earth(roll, *self.rest_centroid)[0]
+
+    def departure_moment(self, roll):
+        """``first_moment`` less that of the rigid block at the resting centroid (kg m): how
+        far, times its mass, the water's centre of mass has moved across the ship from where
+        the rigid-body part of the coupling (``rigid_mass``) carries it."""
+        return (self.first_moment(roll)
+                - self.tank.mass * ship_to_earth(roll, *self.rest_centroid)[0])
+
+    def rigid_centripetal_sway(self, roll, roll_rate):
+        """The sway force (N, earth axes) of the rigid block's centripetal acceleration, the
+        acceleration-free part of its sway reaction (``rigid_static_loads``)."""
+        return self.tank.mass * roll_rate ** 2 * ship_to_earth(roll, *self.rest_centroid)[0]
+
     def start(self, motion):
         """Set the water's initial state for the ship's initial motion."""
 
@@ -229,6 +246,9 @@ class QuasiStaticWater(FluidModel):
         force = -mass * curvature * motion.roll_rate ** 2 - np.array([0.0, mass * self.g])
         return np.array([force[0], force[1], float(jacobian @ force)])
 
+    def first_moment(self, roll):
+        return self.tank.mass * float(self.kinematics(roll)[0][0])
+
     def energy(self, state):
         offset, jacobian, _ = self.kinematics(state[2])
         velocity = state[3:5] + jacobian * state[5]
@@ -311,6 +331,12 @@ class ShallowWater(FluidModel):
 
     def _column_mass(self):
         return self.tank.density * self.column_area * self.depth
+
+    def first_moment(self, roll):
+        # Each column's mass at its own centroid, mid-depth above the floor.
+        c, s = math.cos(roll), math.sin(roll)
+        z = self.tank.floor_z + 0.5 * self.depth
+        return float(np.sum(self._column_mass() * (self.column_y * c - z * s)))
 
     def relative_kinetic_energy(self):
         speed_squared = sum(velocity ** 2 for velocity in self.velocities)
@@ -450,6 +476,13 @@ class SlidingMassWater(FluidModel):
 
     def relative_kinetic_energy(self):
         return 0.5 * float(np.sum(self.slosh_mass * self.velocity ** 2))
+
+    def first_moment(self, roll):
+        c, s = math.cos(roll), math.sin(roll)
+        y = self.tank.center_y
+        fixed = self.fixed_mass * (y * c - self.fixed_z * s)
+        sliders = np.sum(self.slosh_mass * ((y + self.displacement) * c - self.slosh_z * s))
+        return float(fixed + sliders)
 
     def energy(self, state):
         fixed = point_energy(self.fixed_mass, self.tank.center_y, self.fixed_z, 0.0, state,
