@@ -158,9 +158,10 @@ def test_jonswap_run_writes_the_wave_elevation_and_the_statistics(jonswap_archiv
     wave = variables["wave_elevation"]
     assert wave["units"] == "m" and "G's calm position" in wave["long_name"]
     # Reference: the Sea's own elevation at Y = 0 (ship.waves.Sea.elevation) at the record
-    # times; the archive holds it to rounding.
+    # times, ramped up from calm over the case's waves.ramp_periods (3) peak periods as the
+    # run's sea is; the archive holds it to rounding.
     time = variables["time"]["values"]
-    sea = Sea.jonswap(2.0, peak_period=10.0, seed=3, components=100)
+    sea = Sea.jonswap(2.0, peak_period=10.0, seed=3, components=100).ramped(3 * 10.0)
     assert np.allclose(wave["values"], sea.elevation(0.0, time), rtol=0, atol=1e-12)
     for name in STATISTICS_ATTRIBUTES:
         assert math.isfinite(attributes[name]), name

@@ -154,13 +154,13 @@ class MooringCase:
     (its displacement, tank and flood water included, plus its sway added mass) to give the
     undamped sway natural period ``sway_period_s`` and the damping ratio ``damping_ratio``.
     The default period is twelve times the de Kat tanker's 10 s roll period, so the spring's
-    force at the wave periods is below 1 % of the sway inertia's; the damping ratio stands in for
-    the low-frequency sway damping the model lacks (its radiation damping vanishes at long
-    periods and it has no viscous sway drag), so a mooring transient decays to about a quarter
-    within one sway period (docs/ship-model.md)."""
+    force at the wave periods is below 1 % of the sway inertia's; the small damping ratio, as a
+    basin's spring mooring has, gives the model some low-frequency sway damping (its radiation
+    damping vanishes at long periods and it has no viscous sway drag) while its force at the
+    wave periods stays below 1 % of the sway inertia's (docs/ship-model.md)."""
     use: str = "waves"
     sway_period_s: float = 120.0
-    damping_ratio: float = 0.2
+    damping_ratio: float = 0.05
 
 
 SEA_NAME = "sea"

@@ -35,8 +35,8 @@ the de Kat tanker's roll period; the low-pass of 5 s passes a third of the defec
 roll period), so it acts below the roll and wave frequencies and leaves the exchanged load's
 phase there alone. A steady mismatch b then leaves the centre of mass at b / (omega_c^2 M) off
 its start instead of drifting; at the roll frequency the mismatch of the depth-averaged model
-stays, a bounded oscillation of the centre of mass (about +-1 to 2 cm in the de Kat 4 m tank
-rolled from 10 deg, ~0.01 % of the breadth; docs/model-ladder.md).
+stays, a bounded oscillation of the centre of mass (about +-1 to 3 cm in the de Kat 4 m tank
+rolled from 10 deg; docs/model-ladder.md).
 
 Flood water (``coupling.flooding.FloodWater``, optional): before the step its graph is
 integrated along the pose predicted from the state and accelerations at t_n; during the step its
