@@ -40,13 +40,12 @@ def incidence_of(case, names):
 
 def test_roro_s3_balances_mass_over_a_damaged_run_in_waves(tmp_path):
     """roro-s3 (deck damage, hold damage, deck-to-hold notch) in its JONSWAP sea (Hs 2.45 m)
-    with waves.seed = 3, 70 s (damage at 20 s), single-period radiation (the balance does not
-    depend on the radiation model; the memory table costs a minute). In this realisation the
-    ship heels to starboard, onto the damage, so the sea reaches the vehicle deck (about 700 m3
-    by the end) and the hold water rises through the notch onto the deck (about -200 m3);
-    the run ends when the ship capsizes (the 30 deg roll criterion, about 51 s; the other seeds
-    tried, 1, 2, 4, 5, heel to port, away from the damage, and the deck stays dry). Asserted:
-    every opening has carried more than 1 m3.
+    with waves.seed = 5, 70 s (damage at 20 s), single-period radiation (the balance does not
+    depend on the radiation model; the memory table costs a minute). In this realisation of the
+    moored ship in its ramped sea the vehicle deck takes in the most of the seeds tried (about
+    1,000 m3 by the end, about 260 m3 through the notch); seeds 0-4 and 7-10 bring under
+    180 m3 onto the deck in the 70 s, seed 6 capsizes at 60 s. Asserted: every opening has
+    carried more than 1 m3.
 
     Reference: exact conservation of the graph's integration (docs/flooding.md). From the
     archive: every compartment's volume change equals the signed sum of its openings' passed
@@ -58,7 +57,7 @@ def test_roro_s3_balances_mass_over_a_damaged_run_in_waves(tmp_path):
     swe2d solver's own volume - its depth snapshots summed over the cells - equals the deck's
     graph volume to the same atol (measured 6e-12 m3). Nothing passes before the damage
     opens."""
-    case = with_overrides(load_case("roro-s3"), run__duration_s=70.0, waves__seed=3,
+    case = with_overrides(load_case("roro-s3"), run__duration_s=70.0, waves__seed=5,
                           ship__radiation="single-period")
     assert [o.opens_at_s for o in case.openings] == [DAMAGE_TIME] * 3
     output = tmp_path / "s3.h5"

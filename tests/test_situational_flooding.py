@@ -76,8 +76,10 @@ def test_the_first_inflow_onto_the_dry_deck_takes_the_inflow_coefficient(tmp_pat
     flows = {}
     for preset in ("both-sides", "vassalos-letizia"):
         text = _roro_text(preset, **{'model = "swe2d"': 'model = "quasi-static"'})
+        # (the sea, ramped up from calm over three peak periods and taken at the moored ship's
+        # calm position, first flows in over the record after the opening opens at 20 s)
         case = with_overrides(parse_case(text), ship__radiation="single-period",
-                              run__duration_s=20.5)
+                              run__duration_s=21.0)
         run_scenario(case, output=tmp_path / f"{preset}.h5")
         variables = read_archive(tmp_path / f"{preset}.h5")["variables"]
         time = np.asarray(variables["time"]["values"])
@@ -89,6 +91,10 @@ def test_the_first_inflow_onto_the_dry_deck_takes_the_inflow_coefficient(tmp_pat
     closed = time < 20.0 - 1e-9
     np.testing.assert_array_equal(situational[closed], plain[closed])
     assert np.all(plain[closed] == 0.0)
-    for first in np.flatnonzero(~closed)[:3]:
+    inflow = np.flatnonzero(~closed & (plain > 0.0))
+    assert inflow.size >= 2
+    # the two runs are the same until the first inflow: the deck is dry over its first two
+    # records in both (later the water each has let in makes the ships differ)
+    for first in inflow[:2]:
         assert plain[first] > 0.0
         assert situational[first] / plain[first] == pytest.approx(1.4 / 0.8, rel=2e-3)
