@@ -14,6 +14,7 @@ from coupling.dynamics.coupled import CoupledShip
 from coupling.dynamics.fluids import Tank
 from coupling.dynamics.ladder import make_fluid
 from coupling.flooding.graph import Pose
+from coupling.results.archive import read_archive
 from coupling.run.build import flooding_of, moored, prepare, sea_of
 from coupling.run.scenario import run_scenario
 
@@ -133,6 +134,25 @@ def test_openings_see_the_sea_at_the_ships_calm_position_like_its_wave_loads():
             # the incident wave at the opening's own earth offset from the calm G
             expected = float(sea.elevation(opening.earth_y(0.05), t)) - 0.2
             assert calm == pytest.approx(expected, rel=0, abs=1e-12)
+
+
+def test_deck_flooding_inflow_has_no_drift_beat(tmp_path):
+    # deck-flooding: a side opening onto the deck in a regular beam wave. With the ship free
+    # and the openings' sea taken at the drifted position, the largest inflow per 6 s window
+    # swung 4.9 -> -0.4 -> 4.7 m3/s over 120 s (a beat at 2 pi / (k V) of the drift); now the
+    # loads and the openings see the same wave and the window maxima settle.
+    output = tmp_path / "deck.h5"
+    case = with_overrides(load_case("deck-flooding"), run__duration_s=120.0)
+    run_scenario(case, output=output)
+    variables = read_archive(output)["variables"]
+    time = np.asarray(variables["time"]["values"])
+    flow = np.asarray(variables["opening_flow"]["values"])[:, 0]
+    windows = [flow[(time >= start) & (time < start + 6.0)].max()
+               for start in np.arange(60.0, 120.0 - 1e-9, 6.0)]
+    # after the ramp and the first filling (60 s on): every window within 15 % of their mean
+    # (measured 0.50-0.54 m3/s, within 4 %)
+    assert min(windows) > 0.0
+    assert (max(windows) - min(windows)) / np.mean(windows) < 0.15
 
 
 # ---- centre of mass of ship plus water in calm water ---------------------------------------
