@@ -30,7 +30,10 @@ Layout (every key optional unless marked; defaults in ``SCHEMA``)::
                            # section: at least 40 steps and 10 records per the shortest
                            # natural period, checks.shortest_natural_period)
     [waves]                # kind = "none" | "regular" | "jonswap", and their parameters (a
-                           # JONSWAP sea: zero_crossing_period_s instead of peak_period_s)
+                           # JONSWAP sea: zero_crossing_period_s instead of peak_period_s);
+                           # ramp_periods (the sea rises from calm over that many periods)
+    [mooring]              # use = "waves" (default) | "always" | "never", sway_period_s,
+                           # damping_ratio: the soft sway spring and damper at G
     [flooding]             # ship_motion = "free" | "fixed", sea_level_above_keel_m (fixed
                            # only), atmospheric_pressure_pa, substeps
     [[compartments]]       # zero or more boxes (name, x_min_m, x_max_m, y_min_m, y_max_m,
@@ -64,6 +67,7 @@ ship keys), ``derived`` (own mass and KG, the hull, wave steepness, an opening's
 """
 from coupling.case.schema import (MAX_DECK_CELLS, TANK_SCHEME, COMPARTMENT_SCHEME, CaseError,
                                   ShipCase, TankCase, FluidCase, DecayCase, RunCase, WavesCase,
+                                  MooringCase, MOORING_USES,
                                   SEA_NAME, JONSWAP_MIN_COMPONENTS, DEFAULT_DISCHARGE_COEFFICIENT,
                                   DISCHARGE_PRESETS, COMPARTMENT_MODELS, RADIATION_MODELS,
                                   LOADING_CONDITIONS, FloodingCase, CompartmentCase, OpeningCase,
@@ -81,6 +85,7 @@ __all__ = ["fluid_option_error", "models_tag", "tank_fluid_model", "water_models
            "damage_heel_sign", "damage_time", "DecayCase", "DEFAULT_DISCHARGE_COEFFICIENT",
            "DEKAT_SHIP", "DISCHARGE_PRESETS", "FloodingCase", "FluidCase", "hull_of", "is_deck",
            "JONSWAP_MIN_COMPONENTS", "load_case", "LOADING_CONDITIONS", "MAX_DECK_CELLS",
+           "MooringCase", "MOORING_USES",
            "OpeningCase", "opening_shape", "own_mass_and_kg", "parse_case", "RADIATION_MODELS",
            "RunCase", "SEA_NAME", "ShipCase", "StationCase", "steepness", "TANK_SCHEME", "TankCase",
            "WavesCase", "with_overrides"]

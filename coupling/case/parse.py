@@ -138,6 +138,7 @@ def parse_case(text, source="case"):
         run=_table("run", raw.get("run", {}), "run"),
         waves=_table("waves", _zero_crossing_resolved(raw.get("waves", {})), "waves"),
         flooding=_table("flooding", raw.get("flooding", {}), "flooding"),
+        mooring=_table("mooring", raw.get("mooring", {}), "mooring"),
         compartments=_array(raw, "compartments",
                             ("name", "x_min_m", "x_max_m", "y_min_m", "y_max_m",
                              "floor_above_keel_m", "ceiling_above_keel_m")),

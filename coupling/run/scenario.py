@@ -11,7 +11,10 @@ and coupled with the ship (``FloodWater``), or, with ``flooding.ship_motion = "f
 alone with the ship held upright at rest and the sea at ``sea_level_above_keel_m``
 (``_run_fixed``; the reference point is then on the keel at the centre line).
 
-A run in waves records the incident elevation at G's calm position (``wave_elevation``); in a
+A run in waves starts from calm, the sea ramped up over ``waves.ramp_periods`` wave periods
+(``sea_of``), and holds the ship with its soft sway mooring (``mooring.use``, ``moored``; a
+decay or a calm run is free in sway unless ``mooring.use = "always"``). It records the incident
+elevation at G's calm position (``wave_elevation``, the ramp included); in a
 JONSWAP sea the run also gives the statistics of roll (deg) and heave (m) against that record
 (``ship.statistics``: significant amplitude 2 sqrt(m0), maximum, RAO estimate), stored as root
 attributes of the archive (``STATISTICS_ATTRIBUTES``) and in ``RunResult.statistics``.
@@ -31,8 +34,9 @@ from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
 from coupling.results.archive import abandon_status
 from coupling.survival import CapsizeCriterion, flooding_outcomes, FloodRecord
-from coupling.run.build import (excitation_periods, flooding_of, fluids_for, panel_warning,
-                                prepare, sea_of, flood_trim, shell_of, ship_description)
+from coupling.run.build import (excitation_periods, flooding_of, fluids_for, moored,
+                                mooring_description, panel_warning, prepare, sea_of, flood_trim,
+                                shell_of, ship_description)
 from coupling.run.record import _flooding_record, _open_archive, snapshot_row
 from coupling.run.analysis import (_decay_analysis, energy_attributes, energy_booking,
                                    irregular_attributes, irregular_statistics,
@@ -62,6 +66,8 @@ class RunResult:
     # A flooding run: when compartments pressed up (full of water) and had a free surface
     # again (``FloodingGraph.press_summary``), "" when none did.
     pressed_up: str = ""
+    # The sway mooring of the run, as text (``coupling.run.build.mooring_description``).
+    mooring: str = ""
 
     @property
     def status(self):
@@ -79,6 +85,7 @@ class _Finished:
     analysis: object = None        # what ``analyse`` returned, or None
     outcomes: dict = None          # a free ship's flooding outcomes, or None
     pressed_up: str = ""           # ``FloodingGraph.press_summary`` of a flooding run
+    mooring: str = ""              # the run's sway mooring, as text
 
 
 def _archive_row(t, state, loads, volume, energy, start_energy):
@@ -108,8 +115,10 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
                           snapshot_interval, progress)
     # The ship first (a fraction of a second): bad ship data must fail before any file exists.
     prepared = prepare(case)
+    model = moored(case, prepared.strip.model, in_waves=sea is not None)
+    mooring = mooring_description(case, model)
     attributes = {**attributes, "ship_model": ship_description(prepared),
-                  "loaded_draft_m": float(prepared.strip.model.draft)}
+                  "loaded_draft_m": float(model.draft), "mooring": mooring}
     writer, snapshot_bodies = _open_archive(case, output, attributes, snapshot_interval,
                                             waves=sea is not None)
     try:
@@ -123,12 +132,10 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         fluids = fluids_for(prepared)
         flood = None
         if case.floods:
-            model = prepared.strip.model
             graph = flooding_of(case, model.vcg, sea, hull=shell_of(case, model.hull))
             flood = FloodWater(graph, model.vcg, model.draft,
                                trim_stiffness=flood_trim(model))
-        coupled = CoupledShip(prepared.strip.model, fluids, time_step, state, waves,
-                              flooding=flood)
+        coupled = CoupledShip(model, fluids, time_step, state, waves, flooding=flood)
         longitudinal = [f for f in fluids if hasattr(f, "longitudinal_loads")]
         next_snapshot = [0.0]
         lid = LidWatch()
@@ -201,7 +208,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         writer.finish(final)
     pressed_up = flood.graph.press_summary() if flood is not None else ""
     return _Finished(history, trust, statistics, statistics_error, analysis, outcomes,
-                     pressed_up)
+                     pressed_up, mooring)
 
 
 def _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
@@ -281,7 +288,8 @@ def run_decay(case, output=None, progress=None):
                     attributes, d.snapshot_every_s, progress, analyse=_decay_analysis)
     decay, error, damping = finished.analysis
     return RunResult(finished.history, output, decay, error, finished.trust,
-                     roll_damping=damping, pressed_up=finished.pressed_up)
+                     roll_damping=damping, pressed_up=finished.pressed_up,
+                     mooring=finished.mooring)
 
 
 def run_scenario(case, output=None, progress=None, check_panels=True):
@@ -301,4 +309,5 @@ def run_scenario(case, output=None, progress=None, check_panels=True):
                     check_panels=check_panels)
     return RunResult(finished.history, output, trust=finished.trust,
                      statistics=finished.statistics, statistics_error=finished.statistics_error,
-                     outcomes=finished.outcomes, pressed_up=finished.pressed_up)
+                     outcomes=finished.outcomes, pressed_up=finished.pressed_up,
+                     mooring=finished.mooring)
