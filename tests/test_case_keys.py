@@ -2,10 +2,12 @@
 the schema itself (its dataclasses and the input-only keys resolved on reading), so it cannot
 drift from what the parser reads."""
 import re
+import tomllib
+from importlib import resources
 
 import pytest
 
-from coupling.case import CaseError, load_case, parse_case
+from coupling.case import CaseError, builtin_cases, load_case, parse_case
 from coupling.case.schema import CASE_KEYS, CASE_TABLES, INPUT_ONLY_KEYS, accepted_keys
 
 # roro-s1 has every table: ship (a built-in hull), compartments, openings (with a
@@ -57,10 +59,7 @@ def test_every_input_only_key_is_listed_and_read(table, key, text):
     """A key the case file may give beyond the resolved case's fields is in the allowed list
     and the parser reads it (no "unknown key")."""
     assert key in accepted_keys(table) and key in INPUT_ONLY_KEYS[table]
-    try:
-        parse_case(text.replace("\nunused = ", "\n# "))
-    except CaseError as error:
-        assert "unknown key" not in str(error), error
+    parse_case(text.replace("\nunused = ", "\n# "))
 
 
 @pytest.mark.parametrize("table, key", [("waves", "zero_crossing_period_s"),
@@ -70,3 +69,16 @@ def test_unknown_key_error_names_the_input_only_keys(table, key):
     with pytest.raises(CaseError) as error:
         parse_case(_with_unknown_key(table))
     assert key in _listed(str(error.value))
+
+
+@pytest.mark.parametrize("name", builtin_cases())
+def test_every_key_a_built_in_case_file_writes_is_allowed(name):
+    """The built-in case files, written by hand, are a reference independent of the schema:
+    every key of every table they give is in that table's allowed list."""
+    text = (resources.files("coupling.case") / "builtin" / f"{name}.toml").read_text()
+    raw = tomllib.loads(text)
+    assert set(raw) <= set(CASE_KEYS)
+    for table, value in raw.items():
+        for item in (value if isinstance(value, list) else [value]):
+            if isinstance(item, dict):
+                assert set(item) <= set(accepted_keys(table)), (name, table)

@@ -88,7 +88,7 @@ def test_a_run_that_survives_less_than_msc141s_30_minutes_is_said_to_be_no_verdi
     record = FloodRecord(("deck",), (True,), (150.0,))
     for ti in t:
         record.append(ti, 0.0, (10.0,))
-    out, _ = flooding_outcomes(record, "done", 20.0)
+    out, _ = flooding_outcomes(record, "done", 20.0, minimum_exposure=1800.0)
     assert out["exposure_after_damage_s"] == 280.0
     lines = outcome_lines(out, ROLL_ON_ROLL_OFF)
     assert lines[0] == "  outcome: survived 280 s after the damage (t = 20 s)"
@@ -96,10 +96,15 @@ def test_a_run_that_survives_less_than_msc141s_30_minutes_is_said_to_be_no_verdi
                         "a survival verdict needs (MSC.141(76): 30 min after the damage), so "
                         "surviving it is no verdict; give --duration 1820 or more")
     assert outcome_attributes(out, None)["short_exposure"].startswith("280 s of exposure")
-    long_enough = dict(out, exposure_after_damage_s=1800.0)
+    long_enough, _ = flooding_outcomes(record, "done", -1500.0, minimum_exposure=1800.0)
+    assert long_enough["exposure_after_damage_s"] == 1800.0
     assert not any("SHORT" in line for line in outcome_lines(long_enough, ROLL_ON_ROLL_OFF))
     assert outcome_attributes(long_enough, None)["short_exposure"] == "none"
-    capsized, _ = flooding_outcomes(record, "capsized at t = 300.000 s (roll 31 deg)", 20.0)
+    # a damaged ship in calm water: its survival is not judged
+    calm, _ = flooding_outcomes(record, "done", 20.0)
+    assert calm["short_exposure"] == "none"
+    capsized, _ = flooding_outcomes(record, "capsized at t = 300.000 s (roll 31 deg)", 20.0,
+                                    minimum_exposure=1800.0)
     assert not any("SHORT" in line for line in outcome_lines(capsized, ROLL_ON_ROLL_OFF))
 
 

@@ -5,7 +5,7 @@ one line, exit code 2."""
 import pytest
 
 from coupling.app.cli import main
-from coupling.case import CaseError, builtin_cases, load_case, with_overrides
+from coupling.case import CaseError, builtin_cases, load_case, parse_case, with_overrides
 from coupling.case.checks import shortest_natural_period
 
 
@@ -50,3 +50,12 @@ def test_the_step_limit_follows_the_shortest_period():
     assert shortest_natural_period(load_case("bucket-drain")) is None     # a rig: no motion
     for name in builtin_cases():
         load_case(name)                                   # every built-in within the limits
+
+
+def test_a_case_read_back_from_an_archive_to_be_drawn_skips_the_run_limits(tmp_path):
+    """An archive of a run at a time step coarser than today's limit is still drawn: its case
+    is read without the limits (they are checked when a case runs, not when one is shown)."""
+    text = _dekat_4m_with(tmp_path, "time_step_s", "1.0").read_text()
+    with pytest.raises(CaseError, match="decay.time_step_s = 1 s"):
+        parse_case(text)
+    assert parse_case(text, run_limits=False).decay.time_step_s == 1.0

@@ -16,7 +16,8 @@ def test_rao_checks_name_the_periods_they_judged():
                          ("dekat-4m", "swe1d", 2.0): tank})
     measured = [c.measured for c in checks]
     assert measured[0].startswith("peak roll RAO 9-11 s (3 periods) 2.50 deg/m")
-    assert checks[1].observation.endswith("(below intact at every period run: 9-11 s (3 periods))")
+    assert checks[1].observation.endswith("below intact at every period (periods run: 9-11 s "
+                                          "(3 periods))")
     assert checks[1].passed and measured[2].startswith("mean heave RAO 9-11 s (3 periods): ")
 
 
@@ -32,8 +33,8 @@ def test_validate_quick_passes_and_prints_the_table(tmp_path, capsys):
     # The quick grid keeps the full suite's verdict on the 4 m tank over the whole range: its
     # ship-tank modes lift the RAO above the intact ship's at both ends (validation/README.md,
     # de Kat RAOs), and the table says which periods it ran.
-    whole_range = next(line for line in out.splitlines() if "over the whole 8-12 s range" in line)
-    assert "every period run: 8.5-12 s (3 periods)" in whole_range
+    whole_range = next(line for line in out.splitlines() if "over the whole range" in line)
+    assert "(periods run: 8.5-12 s (3 periods))" in whole_range
     assert "at or above intact at 8.5, 12 s" in whole_range
     assert "FAIL (known" in whole_range
     for figure in ("dekat_decays.png", "dekat_raos.png", "sloshing_period.png"):

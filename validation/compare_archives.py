@@ -13,7 +13,8 @@ fixed set of short commands, each writing one archive into OUTDIR:
   so that the Ro-Ro damage (open at 20 s) floods and the de Kat and box-barge decays have the
   four roll peaks of a decay analysis (the Ro-Ro decays, with a longer roll period, have 1-2);
 * ``rao dekat-4m --periods 9,10 --no-refine --workers 1``;
-* ``survival roro-s1 --hs 2.45 --seeds 2 --duration 60 --workers 1``;
+* ``survival roro-s1 --hs 2.45 --seeds 2 --duration 60 --min-exposure 0 --workers 1`` (a
+  check of the archive's bits, not a survival verdict);
 * ``export --csv OUTDIR/csv`` of the ``run roro-s1`` archive (labelled per-compartment and
   per-opening columns).
 
@@ -114,7 +115,7 @@ def commands(outdir, duration=DURATION_S):
         "-o", str(outdir / f"rao-{RAO_CASE}.h5"))))
     listed.append(Command(f"survival-{SURVIVAL_CASE}", (
         "survival", SURVIVAL_CASE, "--hs", SURVIVAL_HS, "--seeds", str(SURVIVAL_SEEDS),
-        "--duration", f"{SURVIVAL_DURATION_S:g}", "--workers", "1",
+        "--duration", f"{SURVIVAL_DURATION_S:g}", "--min-exposure", "0", "--workers", "1",
         "-o", str(outdir / f"survival-{SURVIVAL_CASE}.h5"))))
     listed.append(Command(f"export-{EXPORTED}", (
         "export", "--csv", str(outdir / "csv"), str(outdir / f"{EXPORTED}.h5"))))

@@ -399,8 +399,7 @@ def _slosh(args):
           f"{result.quasi_static_first_harmonic * mn:.3f} MN m per metre (dynamic / quasi-static "
           f"= {result.moment_first_harmonic / result.quasi_static_first_harmonic:.2f})")
     print(f"steps {result.steps}, largest Courant number {result.max_courant:.3f}, volume "
-          f"correction {result.volume_added:+.3e} m3/m "
-          f"({100.0 * result.volume_added / result.volume:+.3f} % of the volume)")
+          f"correction {result.volume_added:+.3e} m3/m (+ given back, - taken)")
     from coupling.dynamics.trust import Trust
     # the fraction every summary gives (docs/archives.md), held to its limit
     print("\n".join(line.strip() for line in
@@ -592,9 +591,10 @@ def _decay(args):
 
 
 def _run_exit_code(status):
-    """0 for a run that went to its end or to a capsize, ``EXIT_RUN_FAILED`` for one that
-    failed on the way (its summary said so in its status)."""
-    return EXIT_RUN_FAILED if status.startswith("failed") else 0
+    """0 for a run that went to its end or to a capsize (flagged or not), ``EXIT_RUN_FAILED``
+    for one that could not go on (its status says why: the flooding stopped, the hull left its
+    hydrostatic range, a non-finite state)."""
+    return 0 if status.startswith(("done", "capsized")) else EXIT_RUN_FAILED
 
 
 def _energy_lines(result, case, calm):
@@ -720,9 +720,9 @@ def outcome_lines(o, case):
             f"{before}"
             if o["capsized"] else f"survived {o['exposure_after_damage_s']:g} s after the "
             f"damage (t = {o['damage_time_s']:g} s)")
-    short = "" if o["capsized"] else short_exposure(o["exposure_after_damage_s"])
+    short = o.get("short_exposure", "none")
     warning = [f"  SHORT EXPOSURE: {short}, so surviving it is no verdict; give --duration "
-               f"{o['damage_time_s'] + MSC141_EXPOSURE_S:g} or more"] if short else []
+               f"{o['damage_time_s'] + MSC141_EXPOSURE_S:g} or more"] if short != "none" else []
     window = [f"{on_deck}, asymptotic mean height {o['deck_water_height_asymptotic_m']:.3f} m"
               ] if decks else []
     window.append(f"mean heel {o['mean_heel_deg']:+.2f} deg (+ starboard down)")
@@ -917,9 +917,11 @@ def _survival(args):
         raise InputError(f"--min-exposure = {args.min_exposure:g} s: must be >= 0")
     exposure = args.duration - damage_time(case)
     if exposure < args.min_exposure:
+        source = (" a survival verdict needs (MSC.141(76): 30 min)"
+                  if args.min_exposure == MSC141_EXPOSURE_S else " of --min-exposure")
         raise InputError(f"--duration = {args.duration:g} s: {exposure:g} s after the damage at "
-                         f"{damage_time(case):g} s, under the {args.min_exposure:g} s a survival "
-                         f"verdict needs (MSC.141(76): 30 min); give --duration "
+                         f"{damage_time(case):g} s, under the {args.min_exposure:g} s{source}; "
+                         "give --duration "
                          f"{damage_time(case) + args.min_exposure:g} or more, or --min-exposure "
                          "S to accept less")
     output = Path(args.output) if args.output else Path(f"{case.name}-survival.h5")

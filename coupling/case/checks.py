@@ -43,7 +43,9 @@ def _refusal(where, value, unit, allowed):
     return CaseError(f"{where} = {text}{unit_text}: {allowed}")
 
 
-def _validate(case):
+def _validate(case, run_limits=True):
+    """``case``, or CaseError for its first bad field. ``run_limits``: False for a case read back
+    from an archive to be drawn (its time step checked when it ran, by the rules of then)."""
     ship = case.ship
     # A ship held fixed (a flooding test rig) needs its geometry only.
     dynamic = ("mass_kg", "vcg_m", "roll_period_s") if not case.ship_fixed else ()
@@ -141,7 +143,8 @@ def _validate(case):
                  f"{section.time_step_s:g} s)")
         _require(section.record_every >= 1, f"{title}.record_every", section.record_every, "",
                  "must be >= 1")
-    _validate_time_steps(case)
+    if run_limits:
+        _validate_time_steps(case)
     _require(0.0 < abs(case.decay.roll0_deg) <= 60.0, "decay.roll0_deg", case.decay.roll0_deg,
              "deg", "must be nonzero and at most 60")
     _require(abs(case.run.initial_roll_deg) <= 60.0, "run.initial_roll_deg",

@@ -79,8 +79,9 @@ def _hull_dimensions(name, ship_raw, hull=None):
     return dimensions
 
 
-def parse_case(text, source="case"):
-    """A Case from TOML text; CaseError names the first bad field."""
+def parse_case(text, source="case", run_limits=True):
+    """A Case from TOML text; CaseError names the first bad field. ``run_limits``: False for a
+    case read back from an archive to be drawn, not run (the time-step limits left out)."""
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
@@ -147,7 +148,7 @@ def parse_case(text, source="case"):
                          "center_z_above_keel_m")),
         hull_stations=hull_stations,
     )
-    return _validate(case)
+    return _validate(case, run_limits)
 
 
 def _zero_crossing_resolved(waves):

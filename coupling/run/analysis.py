@@ -7,7 +7,6 @@ import numpy as np
 from ship import analyse_decay
 from ship.statistics import (response_statistics, SIGNIFICANT_FRACTION, TRANSIENT_FRACTION,
                              TRANSIENT_PERIODS)
-from coupling.survival.outcomes import short_exposure
 
 from coupling.case import SEA_NAME
 
@@ -15,8 +14,7 @@ from coupling.case import SEA_NAME
 def outcome_attributes(outcomes, criterion):
     """A flooding run's outcomes as archive attributes, with the capsize criterion and the
     analysed window said in words."""
-    short = "" if outcomes["capsized"] else short_exposure(outcomes["exposure_after_damage_s"])
-    return {**outcomes, "short_exposure": short or "none",
+    return {**outcomes,
             "capsize_criterion": criterion.describe() if criterion is not None else
             "not watched (a decay: the run ends only at the intact ship's angle of vanishing "
             "stability)",

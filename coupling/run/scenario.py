@@ -34,9 +34,10 @@ from coupling.dynamics.trust import LidWatch, Trust, water_bodies
 from coupling.flooding import FloodWater
 from coupling.results.archive import abandon_status
 from coupling.survival import CapsizeCriterion, flooding_outcomes, FloodRecord
+from coupling.survival.outcomes import MSC141_EXPOSURE_S
 from coupling.run.build import (excitation_periods, flooding_of, fluids_for, moored,
-                                mooring_description, panel_warning, prepare, sea_of, flood_trim,
-                                shell_of, ship_description)
+                                mooring_description, prepare, sea_of, flood_trim, shell_of,
+                                ship_description, warn_panel_resolution)
 from coupling.run.record import _flooding_record, _open_archive, snapshot_row
 from coupling.run.analysis import (_decay_analysis, energy_attributes, energy_booking,
                                    irregular_attributes, irregular_statistics,
@@ -108,7 +109,7 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
     (its ``analysis`` is that result).
     ``watch_capsize``: a flooding run stops at the capsize criterion (``coupling.survival``;
     not for decays, which may start beyond its 30 deg).
-    ``check_panels``: log ``panel_warning`` once for the run (False: a sweep's point, the
+    ``check_panels``: log the panel warning (``warn_panel_resolution``) once for the run (False: a sweep's point, the
     sweep checks once)."""
     if case.ship_fixed:
         return _run_fixed(case, duration, time_step, record_every, sea, output, attributes,
@@ -124,9 +125,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
     try:
         waves = None
         periods = () if sea is None else excitation_periods(sea)
-        warning = panel_warning(case, periods) if check_panels else ""
-        if warning:
-            logger.warning(warning)
+        if check_panels:
+            warn_panel_resolution(case, periods)
         if sea is not None:
             waves = WaveForcing(sea, prepared.strip.excitation(periods))
         fluids = fluids_for(prepared)
@@ -177,8 +177,10 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         history = simulate_coupled(coupled, duration, record_every, progress, on_record, stop)
         outcomes, steady = None, ""
         if record is not None:
-            outcomes, steady = flooding_outcomes(record, history.status,
-                                                 damage_time(case), damage_heel_sign(case))
+            # survival is judged in waves only, against MSC.141(76)'s exposure
+            outcomes, steady = flooding_outcomes(
+                record, history.status, damage_time(case), damage_heel_sign(case),
+                MSC141_EXPOSURE_S if criterion is not None and sea is not None else None)
         largest = None
         if record is not None and record.volume:
             largest = dict(enumerate(np.max(np.array(record.volume), axis=0)))

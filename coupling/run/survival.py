@@ -194,7 +194,9 @@ def realisation_row(case, significant_height, seed, duration):
         # Ended otherwise (non-finite state, the hull sunk out of its hydrostatic range, a
         # shallow-water compartment filled to its ceiling): neither a survivor nor a capsize
         # by the criterion.
-        row.update(capsized=0, capsize_heel_sign=0, status=f"failed: {result.status}")
+        failed = result.status if result.status.startswith("failed") else \
+            f"failed: {result.status}"
+        row.update(capsized=0, capsize_heel_sign=0, status=failed)
     return row
 
 
@@ -216,14 +218,14 @@ def run_survival(case, heights, seeds, duration, output, *, kgs=None, workers=No
     (ValueError); one below MSC.141(76)'s, to a lower minimum, says so in the archive
     (``short_exposure``)."""
     case = with_overrides(case, run__duration_s=float(duration))
-    # once for the sweep, over the seas of all its heights (the realisations do not warn)
-    warn_panel_resolution(case, np.concatenate([
-        excitation_periods(sea_of(realisation_case(case, h, case.waves.seed, duration)))
-        for h in heights]))
     exposure = float(duration) - damage_time(case)
     if not exposure >= minimum_exposure:
         raise ValueError(f"duration = {float(duration):g} s: {exposure:g} s after the damage, "
                          f"under the minimum exposure of {minimum_exposure:g} s")
+    # once for the sweep, over the seas of all its heights (the realisations do not warn)
+    warn_panel_resolution(case, np.concatenate([
+        excitation_periods(sea_of(realisation_case(case, h, case.waves.seed, duration)))
+        for h in heights]))
     kg_axis = kgs is not None
     statistics = kg_survival_attributes if kg_axis else survival_attributes
     return run_sweep(survival_point_function(case, duration, kg_axis),

@@ -287,8 +287,8 @@ _PACKAGES = ("sloshing", "ship", "coupling")
 
 
 class _WarningCollector(logging.Handler):
-    """Keeps the messages of WARNING and above; hands anything lower on to the root logger's
-    handlers, as the record would have gone without it."""
+    """Keeps (level, message) of WARNING and above; hands anything lower on to the root
+    logger's handlers, as the record would have gone without it."""
 
     def __init__(self):
         super().__init__()
@@ -296,13 +296,13 @@ class _WarningCollector(logging.Handler):
 
     def emit(self, record):
         if record.levelno >= logging.WARNING:
-            self.messages.append(record.getMessage())
+            self.messages.append((record.levelno, record.getMessage()))
         else:
             logging.getLogger().handle(record)
 
 
 def _point_with_warnings(point, p):
-    """(``point(p)``, the messages of the warnings logged while it ran). A worker process has
+    """(``point(p)``, (level, message) of the warnings and errors logged while it ran). A worker process has
     no log handler of its own (its warnings would reach stderr bare, across the progress bar,
     naming no point); the sweep's process logs them instead, each after the point's name. Done
     alike in this process, so that a warning is reported once, the same way, whatever runs the
@@ -502,8 +502,8 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
             while todo:
                 for p, (row, warnings) in executor.run(partial(_point_with_warnings, point),
                                                        todo):
-                    for message in warnings:
-                        logger.warning("%s: %s", layout.describe(p), message)
+                    for level, message in warnings:
+                        logger.log(level, "%s: %s", layout.describe(p), message)
                     row = dict(row, **layout.fields(p))
                     rows[layout.key(row)] = row
                     append(row)

@@ -53,6 +53,8 @@ OUTCOME_ATTRIBUTES = {
     "roll_max_deg": "largest |roll| in the record",
     "exposure_after_damage_s": "time the ship was exposed after the damage: to the end of the "
                                "record, or the capsize",
+    "short_exposure": "none, or why a run in waves that did not capsize is no survival verdict: "
+                      "its exposure after the damage was under MSC.141(76)'s 30 min",
     "outcome_window_start_s": "start of the analysed window",
     "outcome_window_end_s": "end of the analysed window (the end of the record or the capsize)",
     "capsize_rule": "what ended a capsized run: roll (|roll| beyond the limit at once), mean "
@@ -131,11 +133,13 @@ def short_exposure(exposure, minimum=MSC141_EXPOSURE_S):
             "survival verdict needs (MSC.141(76): 30 min after the damage)")
 
 
-def flooding_outcomes(record, status, damage_time, damage_heel_sign=0):
+def flooding_outcomes(record, status, damage_time, damage_heel_sign=0, minimum_exposure=None):
     """(attributes, steady-state text: "" when steady or not applicable, else why not) of a
     flooding run's ``record`` ending with ``status``; ``damage_time`` the first opening time;
     ``damage_heel_sign`` the sign of a heel towards the damage (+1: starboard, -1: port, 0:
-    on the centre line or unknown)."""
+    on the centre line or unknown). ``minimum_exposure`` (s after the damage; None: a run
+    whose survival is not judged, such as a damaged ship in calm water): a run that did not
+    capsize within less says so in ``short_exposure``."""
     time = np.array(record.time)
     roll = np.degrees(np.array(record.roll))
     deck = record.deck_volume()
@@ -160,6 +164,9 @@ def flooding_outcomes(record, status, damage_time, damage_heel_sign=0):
     out["capsize_heel_sign"] = side
     out["capsize_towards_damage"] = (float(side == damage_heel_sign)
                                      if capsized and damage_heel_sign != 0 else math.nan)
+    out["short_exposure"] = ((short_exposure(out["exposure_after_damage_s"], minimum_exposure)
+                              if minimum_exposure is not None and not capsized else "")
+                             or "none")
     out["deck_water_height_asymptotic_m"] = _window_mean(time, height, start, end)
     out["mean_heel_deg"] = _window_mean(time, roll, start, end)
     out["deck_water_height_before_capsize_m"] = (

@@ -255,8 +255,8 @@ def rao_checks(results):
                                 f"peak roll RAO {span} {peak_four:.2f} deg/m (swe1d) vs "
                                 f"{peak_intact:.2f} deg/m intact",
                                 peak_four < 0.5 * peak_intact))
-            checks.append(Check(f"4 m, H = {height:g} m: ... over the whole 8-12 s range (below "
-                                f"intact at every period run: {span})",
+            checks.append(Check(f"4 m, H = {height:g} m: ... over the whole range, below intact at "
+                                f"every period (periods run: {span})",
                                 f"roll RAO / intact at most {worst:.2f}; at or above intact at "
                                 + (", ".join(f"{p:g}" for p in above) + " s" if above
                                    else "no period"),

@@ -242,7 +242,7 @@ def animation_scene(path, every=1, max_frames=None):
     variables, attributes = data["variables"], data["attributes"]
     if "time" not in variables or "roll" not in variables:
         raise AnimationError(f"archive {path}: no roll time series (time, roll) to animate")
-    case = parse_case(attributes.get("case", ""), f"archive {path}, case")
+    case = parse_case(attributes.get("case", ""), f"archive {path}, case", run_limits=False)
     bodies = _snapshot_bodies(variables, case) if SNAPSHOT_DIMENSION in variables else []
     if not bodies:
         raise AnimationError(_refusal(path, case, attributes))

@@ -9,6 +9,7 @@ def archive_models(attributes):
     if attributes.get("water_models"):
         return f"water: {attributes['water_models']}"
     try:
-        return f"water: {water_models(parse_case(attributes['case'], 'archived case'))}"
+        stored = parse_case(attributes["case"], "archived case", run_limits=False)
+        return f"water: {water_models(stored)}"
     except (KeyError, CaseError):
         return f"fluid model {attributes.get('fluid_model', '?')}"

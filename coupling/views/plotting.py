@@ -155,7 +155,7 @@ SURFACE_PANEL_TITLE = "tank water surface, ship-fixed frame"
 def _archive_tanks(attributes):
     """The tanks of the archive's case (``TankCase``), or () when its case cannot be read."""
     try:
-        return parse_case(attributes.get("case", ""), "archive case").tanks
+        return parse_case(attributes.get("case", ""), "archive case", run_limits=False).tanks
     except CaseError:
         return ()
 
@@ -227,7 +227,7 @@ DRAIN_MARKS = 4                # about this many round heads marked on a drainin
 def _archive_case(attributes):
     """The archive's case (``coupling.case`` Case), or None when it cannot be read."""
     try:
-        return parse_case(attributes.get("case", ""), "archive case")
+        return parse_case(attributes.get("case", ""), "archive case", run_limits=False)
     except CaseError:
         return None
 
@@ -626,7 +626,8 @@ def _shown_kg(rows, attributes):
     when it was run, else the middle of those run."""
     kgs = [kg for kg, _ in per_kg(rows)]
     try:
-        own = round(parse_case(attributes.get("case", ""), "archive case").ship.vcg_m, 9)
+        stored = parse_case(attributes.get("case", ""), "archive case", run_limits=False)
+        own = round(stored.ship.vcg_m, 9)
     except CaseError:
         own = None
     return own if own in kgs else kgs[len(kgs) // 2]
