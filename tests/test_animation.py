@@ -14,6 +14,9 @@ from coupling.views.animation import AnimationError, animate_archive
 from coupling.results.archive import read_archive
 from coupling.app.cli import main
 
+# minutes of runs: the slow tests, run by CI as `pytest -m slow` (README)
+pytestmark = pytest.mark.slow
+
 SNAPSHOTS = 13          # 6 s at the decay's default snapshot_every_s = 0.5 s, both ends
 
 

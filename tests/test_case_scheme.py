@@ -247,6 +247,7 @@ def summary_bodies(out):
     return bodies
 
 
+@pytest.mark.slow
 def test_a_conservative_tank_runs_with_it_and_the_archive_says_so(tmp_path, capsys):
     """dekat-4m with ``[fluid] scheme = "conservative"``, swe1d and swe2d, 2 s decays: the
     resolved case in the archive carries the scheme, the solver ran it (the water bodies come
@@ -318,6 +319,7 @@ def builtin_run(name, tmp_path_factory, capsys):
     return _BUILTIN_RUNS[name]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", builtin_cases())
 def test_every_builtin_case_reports_the_scheme_of_every_water_body(name, tmp_path_factory,
                                                                     capsys):
@@ -349,6 +351,7 @@ def test_builtin_conservative_bodies_need_no_correction_beyond_the_clipping(
     assert "regression" not in attributes["status"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("plane", ["1d", "2d"])
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_water_dropped_from_a_handed_in_state_is_clipping_that_took(plane, scheme):

@@ -46,6 +46,7 @@ def test_the_role_or_else_the_model_makes_a_deck():
         _roro("quasi-static", "bilge")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("hold_model", ["quasi-static", "swe1d"])
 def test_a_shallow_water_hold_is_counted_as_hold_water(hold_model):
     result = run_scenario(_roro(hold_model, "hold"))

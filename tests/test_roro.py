@@ -224,6 +224,7 @@ def _given(item):
             if not (isinstance(value, float) and math.isnan(value))}
 
 
+@pytest.mark.slow
 def test_half_hold_flooded_in_calm_water_settles_at_its_hydrostatic_equilibrium(tmp_path):
     """Calm water, the starboard half of the lower hold opened to the sea at 20 s (HOLD_CASE):
     the ship floods, heels to starboard and settles within 300 s (the roll over the last 30 s
@@ -320,6 +321,7 @@ def _contents(path):
     return datasets, root
 
 
+@pytest.mark.slow
 def test_roro_s2_is_deterministic_and_its_seed_matters(tmp_path):
     """roro-s2 as built in (radiation memory, swe2d deck, seed 1) shortened to 35 s (damage at
     20 s), run twice: bit-identical archives - every dataset (the deck's depth snapshots

@@ -199,6 +199,7 @@ def _datasets(path):
     return {name: np.asarray(v["values"]) for name, v in variables.items()}
 
 
+@pytest.mark.slow
 def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case, tmp_path,
                                                                       capsys):
     """``sloshroll survival`` over 2 heights x 2 seeds of 30 s (the damage at 20 s) on two

@@ -46,6 +46,7 @@ def test_a_run_starts_from_its_initial_roll(tmp_path):
     assert roll[0] == pytest.approx(math.radians(1.0), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_msc141_sweeps_with_tp_4_sqrt_hs_heeled_towards_the_damage(tmp_path, capsys):
     case = with_overrides(load_case("roro-s2"), ship__radiation="single-period")
     path = tmp_path / "roro-s2.toml"

@@ -122,6 +122,7 @@ def test_x_uniform_conservative_deck_water_reproduces_the_swe1d_coupled_decay(tm
         assert np.abs(data["variables"][name]["values"]).max() <= 1e-12 * roll_moment, name
 
 
+@pytest.mark.slow
 def test_x_uniform_glimm_deck_water_reproduces_the_swe1d_decay_statistics():
     statistics = {}
     for model, grid in (("swe1d", {"cells": CELLS}), ("swe2d", {"cells_x": 2,

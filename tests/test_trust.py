@@ -39,6 +39,7 @@ def case_file(tmp_path, name, fill, wave, duration):
     return path
 
 
+@pytest.mark.slow
 def test_water_above_the_tank_top_is_detected_recorded_and_flagged(tmp_path, capsys):
     """18 m in the 20.87 m de Kat compartment, 6 m waves at 10.5 s: the water used to reach
     21.61 m with status "done". Now the run says when and where it first touched the top."""
@@ -54,6 +55,7 @@ def test_water_above_the_tank_top_is_detected_recorded_and_flagged(tmp_path, cap
     assert attributes["volume_correction"] < VOLUME_CORRECTION_LIMIT
 
 
+@pytest.mark.slow
 def test_a_decay_the_volume_correction_dominated_is_flagged(tmp_path, capsys):
     """A 5 cm layer in the compartment: its bores on a thin layer make the correction hand back
     25 % of the water over 300 s (measured), five times the limit."""

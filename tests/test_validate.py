@@ -1,4 +1,6 @@
 """sloshroll validate --quick: the whole validation suite on short runs, inside the test suite."""
+import pytest
+
 from coupling.app.cli import main
 from coupling.validation.suite import rao_checks
 
@@ -21,6 +23,7 @@ def test_rao_checks_name_the_periods_they_judged():
     assert checks[1].passed and measured[2].startswith("mean heave RAO 9-11 s (3 periods): ")
 
 
+@pytest.mark.slow
 def test_validate_quick_passes_and_prints_the_table(tmp_path, capsys):
     # Exit code 0: every check passes or is a documented known failure (the 1 m decay period,
     # validation/README.md). The table names each observation with the number the runs give.
