@@ -107,9 +107,11 @@ def test_a_calm_flooding_decay_books_the_flood_waters_fall(tmp_path, capsys):
     """Reference: energy conservation. Flood water enters from the calm sea at zero head
     (p / rho + g Z = 0 on the sea's side of the damage): the energy it holds at the end, below
     the sea surface, it released falling in, so the budget books it beside the start's, and
-    what is left is the ship's own energy (>= 0). The budget then closes to rounding (atol
-    1e-9 of what was supplied: an identity of the recorded energies) and no share is negative
-    (the unbooked fall gave -165 % left before)."""
+    what is left is the ship's own energy (>= 0). The checks that can fail: the fall is booked
+    (> 0), nothing left is negative and no share is negative (the unbooked fall gave -165 %
+    left before). The closure to rounding below is bookkeeping, not physics: the water's share
+    is the residual of the recorded energies, so it only checks that the summary and the
+    archive add up the same terms."""
     output = tmp_path / "d.h5"
     assert main(["decay", "box-flooding", "--duration", "10", "-o", str(output)]) == 0
     line = next(x for x in capsys.readouterr().out.splitlines() if "energy budget" in x)

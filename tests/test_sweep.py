@@ -262,3 +262,13 @@ def test_a_point_s_warnings_reach_the_sweep_s_log_naming_the_point(workers, tmp_
                       if "the water did something" in r.getMessage())
     assert messages == ["Hs 1.5 m, seed 0: the water did something at Hs 1.5",
                         "Hs 3 m, seed 1: the water did something at Hs 3"]
+
+
+def test_a_sweep_of_another_case_names_only_the_fields_that_differ():
+    """nan (a value a case leaves out, as sea_level_above_keel_m) is the same in both cases,
+    not a difference to report (it was listed as "nan there, nan here")."""
+    from coupling.run.sweep import _case_difference
+    there = "[flooding]\nsea_level_above_keel_m = nan\n[run]\nduration_s = 60.0\n"
+    here = "[flooding]\nsea_level_above_keel_m = nan\n[run]\nduration_s = 90.0\n"
+    assert _case_difference(there, here) == " (run.duration_s = 60.0 there, 90.0 here)"
+    assert _case_difference(there, there) == ""

@@ -23,7 +23,7 @@ from coupling.case import (CaseError, builtin_cases, damage_time, fluid_option_e
                            load_case, models_tag, tank_fluid_model, water_models,
                            with_overrides)
 from coupling.dynamics.fluids import FLUID_MODELS
-from coupling.run.sweep import SweepError
+from coupling.run.sweep import PERIOD_LAYOUT, SURVIVAL_LAYOUT, SweepError
 from coupling.survival.outcomes import MSC141_EXPOSURE_S, short_exposure
 from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
 from coupling.app.damage_report import (DamageReportError, damage_lines, damage_report,
@@ -133,7 +133,7 @@ def _kept_line(command, output):
                 f"kept {where}; plot or export it as it is; a {command} does not resume: run "
                 "it again to start afresh")
     unit = "periods" if command == "rao" else "realisations"
-    finished = ("done",) if command == "rao" else ("done", "capsized")
+    finished = (PERIOD_LAYOUT if command == "rao" else SURVIVAL_LAYOUT).finished
     count = sum(str(status).startswith(finished)
                 for status in variables.get("status", {}).get("values", ()))
     return (f"{count} finished {unit} kept {where}; run the same command again (the same -o) "

@@ -231,6 +231,12 @@ def _flat(table, prefix=""):
     return flat
 
 
+def _same(a, b):
+    """Whether two case values are the same; nan (a value left out) is the same as nan."""
+    return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a)
+                      and math.isnan(b))
+
+
 def _case_difference(archived, wanted):
     """" (KEY = A there, B here; ...)": the fields in which two cases' TOML texts differ, at
     most three; "" when either cannot be read as TOML."""
@@ -238,7 +244,7 @@ def _case_difference(archived, wanted):
         there, here = _flat(tomllib.loads(str(archived))), _flat(tomllib.loads(str(wanted)))
     except tomllib.TOMLDecodeError:
         return ""
-    keys = [k for k in sorted(set(there) | set(here)) if there.get(k) != here.get(k)]
+    keys = [k for k in sorted(set(there) | set(here)) if not _same(there.get(k), here.get(k))]
     if not keys:
         return ""
     shown = "; ".join(f"{k} = {there.get(k, '(none)')!r} there, {here.get(k, '(none)')!r} here"
