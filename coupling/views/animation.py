@@ -27,6 +27,8 @@ from ship.constants import RHO_SEA  # noqa: E402
 from coupling.case import case_hull, parse_case  # noqa: E402
 from coupling.results.archive import read_archive  # noqa: E402
 from coupling.views.labels import archive_models  # noqa: E402
+from coupling.views.snapshots import (COMPARTMENT_DEPTH, COMPARTMENT_SURFACE,  # noqa: E402
+                                      TANK_DEPTH, TANK_SURFACE, cell_edges)
 
 SUFFIXES = (".gif", ".mp4")
 DPI = 80                      # 640 x 640 pixel frames
@@ -111,8 +113,6 @@ class _Background(Artist):
         gc.restore()
 
 
-TANK_SURFACE, TANK_DEPTH = "surface", "depth"
-COMPARTMENT_SURFACE, COMPARTMENT_DEPTH = "compartment_surface", "compartment_depth"
 SNAPSHOT_DIMENSION = "time_snapshot"
 
 
@@ -343,7 +343,7 @@ def animation_scene(path, every=1, max_frames=None):
         x, y = body.deck
         field = depths[body.name][indices]
         high = float(np.nanmax(field)) if np.isfinite(np.nanmax(field)) else 1.0
-        mesh = ax.pcolormesh(_cell_edges(x), _cell_edges(y), field[0].T, vmin=0.0,
+        mesh = ax.pcolormesh(cell_edges(x), cell_edges(y), field[0].T, vmin=0.0,
                              vmax=max(high, 1e-6), cmap="viridis", shading="flat")
         ax.set_aspect("equal")
         ax.set_xlabel("x, forward of G (m)")
@@ -398,14 +398,6 @@ def animation_scene(path, every=1, max_frames=None):
     moving.append(legend)
     artists["moving"] = tuple(moving)
     return Scene(figure, update, len(indices), artists)
-
-
-def _cell_edges(centres):
-    """Cell edges of a uniform grid from its cell centres (for pcolormesh)."""
-    if centres.size == 1:
-        return np.array([centres[0] - 0.5, centres[0] + 0.5])
-    half = 0.5 * (centres[1] - centres[0])
-    return np.concatenate([centres - half, [centres[-1] + half]])
 
 
 def animate_archive(path, output, fps=10, every=1, max_frames=None):

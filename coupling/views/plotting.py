@@ -26,6 +26,8 @@ from coupling.survival.summary import (CONFIDENCE, archive_rows, has_kg_axis,  #
                                        per_kg, summarise)
 from coupling.results.archive import ArchiveError, read_archive  # noqa: E402
 from coupling.views.labels import archive_models  # noqa: E402
+from coupling.views.snapshots import (COMPARTMENT_DEPTH, COMPARTMENT_SURFACE,  # noqa: E402
+                                      TANK_DEPTH, TANK_SURFACE, cell_edges)
 
 
 def _title(data):
@@ -147,7 +149,6 @@ def _has_snapshots(variables, name):
     return name in variables and np.asarray(variables[name]["values"]).shape[0] > 0
 
 
-TANK_SURFACE = "surface"       # snapshot variable (time_snapshot, cell) of swe1d tank archives
 SURFACE_HEIGHT = 4.5           # inches of the tank surface panel
 SURFACE_PANEL_TITLE = "tank water surface, ship-fixed frame"
 
@@ -352,8 +353,6 @@ def _flooding(variables, attributes, figure=None, lines=(), snapshots=None):
 
 
 RAO_NEEDS = ("roll_rao_deg_per_m", "heave_rao")
-COMPARTMENT_SURFACE = "compartment_surface"     # snapshots of a swe1d compartment's depth
-COMPARTMENT_DEPTH = "compartment_depth"         # ... of a swe2d compartment's (x, y) depth
 SNAPSHOT_DIMENSION = "time_snapshot"
 
 
@@ -377,7 +376,7 @@ def _snapshot_spaces(variables, attributes, grid_axes):
 def _space_name(variable, case):
     """The water body a snapshot variable belongs to: "tank", a compartment's name from the
     case, or the variable's own name when the case does not say."""
-    if variable in (TANK_SURFACE, DECK_DEPTH):
+    if variable in (TANK_SURFACE, TANK_DEPTH):
         return "tank"
     base, _, index = variable.rpartition("_")
     if case is None:
@@ -518,7 +517,6 @@ def _uniform(t):
     return int(np.sum(on_grid))
 
 
-DECK_DEPTH = "depth"           # snapshot variable (time_snapshot, x, y) of swe2d tank archives
 DEFAULT_MAPS = 4
 MAX_MAPS = 8
 MAP_ROW = 2.3                  # inches per row of deck maps
@@ -546,14 +544,6 @@ def _map_rows(count):
     return 1 if count <= 1 else -(-count // 2)
 
 
-def _cell_edges(centres):
-    """Cell edges of a uniform grid from its cell centres (for pcolormesh)."""
-    if centres.size == 1:
-        return np.array([centres[0] - 0.5, centres[0] + 0.5])
-    half = 0.5 * (centres[1] - centres[0])
-    return np.concatenate([centres - half, [centres[-1] + half]])
-
-
 def _deck_maps(variables, name, space, snapshots, figure):
     """Top view of the water of one swe2d tank or compartment (snapshot variable ``name``, the
     space called ``space``): depth maps at the chosen snapshots, x (forward) along, y (to
@@ -571,7 +561,7 @@ def _deck_maps(variables, name, space, snapshots, figure):
     low, high = float(np.nanmin(depth)), float(np.nanmax(depth))
     if high <= low:                        # water at rest upright: a flat map still needs a range
         low, high = low - 0.5, high + 0.5
-    x_edges, y_edges = _cell_edges(x), _cell_edges(y)
+    x_edges, y_edges = cell_edges(x), cell_edges(y)
     for index, (ax, field, t) in enumerate(zip(axes, depth, snapshot_times)):
         # depth is (x, y); pcolormesh wants rows along its vertical axis (y)
         mesh = ax.pcolormesh(x_edges, y_edges, field.T, vmin=low, vmax=high, cmap="viridis",
