@@ -13,6 +13,7 @@ from coupling.case import CaseError, load_case, parse_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip
 from coupling.dynamics.fluids import Tank
 from coupling.dynamics.ladder import make_fluid
+from coupling.dynamics.trust import CENTRE_CORRECTION_LIMIT, Trust, centre_correction_of
 from coupling.flooding.graph import Pose
 from coupling.results.archive import read_archive
 from coupling.run.build import flooding_of, moored, prepare, sea_of
@@ -191,10 +192,13 @@ def test_ship_and_water_keep_their_centre_of_mass_in_calm_water(rung):
         # Exact in the equations; the RK4 truncation of the rolled water's sway momentum
         # (nonlinear in the state) is ~1e-12 of the metre-scale offsets per step.
         assert np.max(np.abs(shifts)) < 1e-7      # m
+        assert centre_correction_of(coupled) is None          # nothing to correct
     elif rung in ("oscillator", "multimodal"):
         # The sliders' loads are their momentum balance; what is left is the once-a-step
         # exchange's truncation, measured at 0.03 mm (and 0.03 mm before the account).
         assert np.max(np.abs(shifts)) < 1e-4      # m
+        # and the correction that removes it is tiny: 2.5e-5 of the sway load (measured)
+        assert 0.0 < coupled.centre_correction_share < 1e-3
     else:
         # The depth-averaged flow's sway reaction misses the water's vertical acceleration
         # and Coriolis force at the roll frequency (and Glimm's sampling moves the water by up
@@ -204,3 +208,29 @@ def test_ship_and_water_keep_their_centre_of_mass_in_calm_water(rung):
         # going.
         assert np.max(np.abs(shifts)) < 0.05      # m
         assert abs(np.mean(last)) < 0.01          # m: no drift
+        # The correction's weight: measured 1.7 % (swe1d) of the water's largest sway load,
+        # under the limit at which a run is marked unreliable.
+        assert 1e-3 < coupled.centre_correction_share < CENTRE_CORRECTION_LIMIT
+
+
+def test_a_correction_that_carries_weight_marks_the_run_unreliable():
+    """The oscillator's exchanged sway load with a steady 2 MN it should not have (7.7 % of its
+    largest sway load; the bug it stands for: a rigid-block term with its sign slipped): the
+    centre-of-mass account must take it up, and its share must say so. Reference: in the
+    steady state the correction cancels the bias, so its share is at least 2 MN over the
+    largest load; measured 0.11 against 2.5e-5 without the bias."""
+    bias = 2.0e6                                  # N
+    ship = bare_box_ship()
+    fluid = make_fluid("oscillator", DECAY_TANK)
+    exchanged = fluid.loads
+    fluid.loads = lambda motion: exchanged(motion) + np.array([bias, 0.0, 0.0])
+    coupled = CoupledShip(ship, [fluid], 0.05, ShipState(roll=math.radians(10.0)))
+    for _ in range(1200):                         # 60 s, the correction's own period
+        assert coupled.step()
+    share = centre_correction_of(coupled)
+    assert share > max(CENTRE_CORRECTION_LIMIT, bias / coupled._largest_departure)
+    trust = Trust.of([], centre_correction=share)
+    assert trust.status("done").startswith("done (unreliable: the centre-of-mass correction "
+                                           "reached ")
+    assert f"{100 * share:.2f} % of the water's largest sway load" in \
+        "\n".join(trust.summary_lines())

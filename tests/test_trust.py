@@ -5,12 +5,14 @@ References: the tank's own height (water deeper than the tank is high cannot be,
 not modelled), and the volume-correction threshold VOLUME_CORRECTION_LIMIT (documented in
 coupling/dynamics/trust.py with the values measured on the de Kat cases).
 """
+import math
+
 import h5py
 import pytest
 
 from coupling.results.archive import read_archive
 from coupling.app.cli import main
-from coupling.dynamics.trust import VOLUME_CORRECTION_LIMIT, Trust
+from coupling.dynamics.trust import CENTRE_CORRECTION_LIMIT, VOLUME_CORRECTION_LIMIT, Trust
 
 TANK = """
 name = "{name}"
@@ -74,7 +76,11 @@ def test_reliable_runs_report_their_correction_and_stay_done(tmp_path, capsys):
     assert main(["decay", "dekat-4m", "--duration", "60", "-o", str(output)]) == 0
     out = capsys.readouterr().out
     assert "volume correction: " in out and "UNRELIABLE" not in out
-    assert read_archive(output)["attributes"]["status"] == "done"
+    assert "centre-of-mass correction: " in out
+    attributes = read_archive(output)["attributes"]
+    assert attributes["status"] == "done"
+    # the de Kat decays' correction takes 0.3-1.5 % of the water's sway load (measured)
+    assert 1e-3 < attributes["centre_correction"] < CENTRE_CORRECTION_LIMIT
 
 
 def test_trust_status_strings():
@@ -89,3 +95,13 @@ def test_trust_status_strings():
     assert Trust(0.2).status("failed: NaN") == "failed: NaN"
     assert Trust(0.2).status("interrupted") == "interrupted"
     assert Trust(0.0, "water reached the tank top").reasons() == ["water reached the tank top"]
+    # the centre-of-mass correction: judged when there is dynamic water, nan in the archive
+    # when there is none
+    assert Trust(0.0, centre_correction=0.049).status("done") == "done"
+    assert Trust(0.0, centre_correction=0.2).reasons() == [
+        "the centre-of-mass correction reached 20.0 % of the water's largest sway load "
+        "(limit 5 %)"]
+    assert Trust(0.0, centre_correction=float("nan")).reasons()      # never passes unseen
+    none = Trust(0.0)
+    assert not any("centre-of-mass" in line for line in none.summary_lines())
+    assert math.isnan(none.attributes("done")["centre_correction"])

@@ -146,6 +146,10 @@ class CoupledShip:
         self._departure_impulse = 0.0
         self._departure_integral = 0.0
         self._defect_filtered = 0.0
+        # The largest correction force and departure sway load (N) over the accepted steps:
+        # how much weight the correction carried (``centre_correction_share``).
+        self._largest_correction = 0.0
+        self._largest_departure = 0.0
         # Work of the ship's damping and of the waves since the start (J), by the trapezoid
         # over the accepted steps (second order in the step, as the coupling).
         self.damping_work = 0.0
@@ -183,6 +187,17 @@ class CoupledShip:
         omega = 2.0 * math.pi / CENTRE_SERVO_PERIOD
         self.centre_correction = -(omega ** 2 * self._defect_filtered
                                    + 2.0 * omega * (self._defect_filtered - previous) / dt)
+        self._largest_correction = max(self._largest_correction, abs(self.centre_correction))
+        self._largest_departure = max(self._largest_departure, abs(force))
+
+    @property
+    def centre_correction_share(self):
+        """The largest centre-of-mass correction force over the run so far against the largest
+        departure sway load the dynamic water exchanged with the ship (0 without dynamic water,
+        or before any step): the weight the correction carried (``coupling.dynamics.trust``)."""
+        if self._largest_departure <= 0.0:
+            return 0.0
+        return self._largest_correction / self._largest_departure
 
     def _external(self, t, state):
         total = np.zeros(3)

@@ -19,13 +19,19 @@ Safeguards that can make a run look valid when it is not:
 * the tank top (lid): it is not modelled, so water deeper than the tank is high (in the
   resolving models, swe1d and swe2d) is physically impossible and the loads are wrong from that
   instant on;
+* the centre-of-mass correction (``coupling.dynamics.coupled``): a slow force on the ship's sway
+  that holds the centre of mass of ship and dynamic water where the exchanged loads leave it
+  (the depth-averaged pressure and Glimm's sampling do not move it exactly as the water does).
+  Its weight is its largest force against the largest sway load the dynamic water exchanged
+  beyond its rigid block's; above ``CENTRE_CORRECTION_LIMIT`` = 5 % the correction, not the
+  water's pressure, shapes the ship's sway (the de Kat decays and RAO runs take 0.3-1.5 %);
 * steady-state detection: a flooding run's asymptotic height of water on deck is the mean over
   the stationary part of its record (``coupling.survival.outcomes``); when the water has not
   settled there, that number is not the asymptote.
 
 A run that crossed any is still kept, but its status reads "done (unreliable: ...)" (or
 "capsized at t = ... (unreliable: ...)") in the summary and the archive (attributes ``status``, ``volume_correction`` as a fraction,
-``volume_beyond_clipping``, ``water_bodies`` and ``lid_contact``), RAO rows carry the same
+``volume_beyond_clipping``, ``centre_correction``, ``water_bodies`` and ``lid_contact``), RAO rows carry the same
 status and are drawn hollow in plots. Every summary names each water body with its model and
 scheme and gives its figure (``WaterBody``).
 """
@@ -38,6 +44,10 @@ VOLUME_CORRECTION_LIMIT = 0.05
 # Rounding of the conservative scheme's volume sums over a long run stays orders below this
 # fraction of the water; an excess above it is a bug, not sampling.
 CONSERVATIVE_VOLUME_LIMIT = 1e-10
+# Largest centre-of-mass correction force against the largest dynamic sway load. The de Kat
+# tanks (swe1d, swe2d, decays and waves) measure 0.3-1.5 %; as with the volume correction, a
+# safeguard at 5 % of what it corrects is deciding the motion rather than tidying it.
+CENTRE_CORRECTION_LIMIT = 0.05
 # The models whose water a shallow-water solver carries (and so has a scheme).
 SHALLOW_WATER_MODELS = ("swe1d", "swe2d")
 
@@ -126,6 +136,12 @@ def volume_beyond_clipping(bodies):
     return max((b.beyond_clipping for b in bodies if b.scheme == "conservative"), default=0.0)
 
 
+def centre_correction_of(coupled):
+    """``Trust.centre_correction`` of a ``CoupledShip`` run: its ``centre_correction_share``,
+    None when it carries no dynamic water (nothing to correct)."""
+    return coupled.centre_correction_share if coupled.dynamic else None
+
+
 @dataclass
 class LidWatch:
     """Water reaching the tank top in the resolving models, checked at the instants given:
@@ -174,11 +190,15 @@ class Trust:
     # asymptotic water on deck, coupling.survival.outcomes)
     steady_state: str = ""
     bodies: tuple = ()             # WaterBody of every tank and compartment of the run
+    # CoupledShip.centre_correction_share: the centre-of-mass correction's largest force over
+    # the dynamic water's largest sway load (None: a run without dynamic water in a free ship)
+    centre_correction: float = None
 
     @classmethod
-    def of(cls, bodies, lid_contact="", steady_state=""):
+    def of(cls, bodies, lid_contact="", steady_state="", centre_correction=None):
         """The trust of a run whose water bodies are ``bodies`` (``water_bodies``)."""
-        return cls(volume_correction_fraction(bodies), lid_contact, steady_state, tuple(bodies))
+        return cls(volume_correction_fraction(bodies), lid_contact, steady_state, tuple(bodies),
+                   centre_correction)
 
     @property
     def volume_beyond_clipping(self):
@@ -198,6 +218,11 @@ class Trust:
                            f"{body.beyond_clipping:.2g} of its largest volume, limit "
                            f"{CONSERVATIVE_VOLUME_LIMIT:g}), which a volume-conserving scheme "
                            "never needs")
+        if self.centre_correction is not None and \
+                not self.centre_correction <= CENTRE_CORRECTION_LIMIT:
+            out.append(f"the centre-of-mass correction reached "
+                       f"{100 * self.centre_correction:.1f} % of the water's largest sway load "
+                       f"(limit {100 * CENTRE_CORRECTION_LIMIT:g} %)")
         if self.lid_contact:
             out.append(self.lid_contact)
         if self.steady_state:
@@ -227,6 +252,10 @@ class Trust:
         if not self.bodies or any(body.scheme == "glimm" for body in self.bodies):
             lines.append(f"  volume correction: {100 * self.volume_correction:.2f} % of the "
                          f"water volume handed back (limit {100 * VOLUME_CORRECTION_LIMIT:g} %)")
+        if self.centre_correction is not None:
+            lines.append(f"  centre-of-mass correction: {100 * self.centre_correction:.2f} % of "
+                         f"the water's largest sway load (limit "
+                         f"{100 * CENTRE_CORRECTION_LIMIT:g} %)")
         lines += [f"  UNRELIABLE: {reason}" for reason in self.reasons()]
         return lines
 
@@ -234,6 +263,8 @@ class Trust:
         return {"status": self.status(run_status),
                 "volume_correction": float(self.volume_correction),
                 "volume_beyond_clipping": float(self.volume_beyond_clipping),
+                "centre_correction": (float("nan") if self.centre_correction is None
+                                      else float(self.centre_correction)),
                 "water_bodies": self.describe_bodies() or "none",
                 "lid_contact": self.lid_contact or "none",
                 "steady_state": self.steady_state or "reached, or not needed"}

@@ -25,7 +25,7 @@ from coupling.results.archive import RAO_VARIABLES, Variable
 from coupling.case import parse_case, with_overrides
 from coupling.dynamics.coupled import CoupledShip, simulate_coupled
 from coupling.run.build import fluids_for, moored, prepare
-from coupling.dynamics.trust import LidWatch, Trust, water_bodies
+from coupling.dynamics.trust import LidWatch, Trust, centre_correction_of, water_bodies
 
 RAO_EXTRA_VARIABLES = {
     "roll_amplitude": Variable("rad", "steady roll amplitude"),
@@ -42,6 +42,9 @@ RAO_EXTRA_VARIABLES = {
                                        "(glimm scheme; 0 for other models and for the "
                                        "conservative scheme, whose correction is held to its "
                                        "dry-depth clipping: the status says when it was not)"),
+    "centre_correction": Variable("1", "largest centre-of-mass correction force on the ship's "
+                                       "sway against the largest sway load of the dynamic "
+                                       "water (nan without dynamic water)"),
 }
 SWEEP_VARIABLES = {**RAO_VARIABLES, **RAO_EXTRA_VARIABLES}
 
@@ -111,11 +114,13 @@ def _rao_point(case, period, wave_height, block_periods, min_periods, max_period
             break
     time = np.concatenate([p.time for p in pieces])
     state = np.concatenate([p.state for p in pieces])
-    trust = Trust.of(water_bodies(fluids), lid.describe())
+    trust = Trust.of(water_bodies(fluids), lid.describe(),
+                     centre_correction=centre_correction_of(coupled))
     row = {"period": float(period), "wave_height": float(wave_height),
            "wavenumber": float(sea.wavenumbers[0]), "steepness": sea.steepness,
            "periods_run": float(run), "status": trust.status(status),
-           "volume_correction": trust.volume_correction}
+           "volume_correction": trust.volume_correction,
+           "centre_correction": trust.attributes(status)["centre_correction"]}
     if time[-1] - time[0] >= 10.0 * period:
         roll = harmonic_response(time, state[:, 2], period, tolerance=tolerance)
         heave = harmonic_response(time, state[:, 1], period, tolerance=tolerance)

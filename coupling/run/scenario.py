@@ -30,7 +30,7 @@ from ship.integrate import step_count
 
 from coupling.case import CaseError, damage_heel_sign, damage_time, is_deck, with_overrides
 from coupling.dynamics.coupled import CoupledHistory, CoupledShip, simulate_coupled, tank_motion
-from coupling.dynamics.trust import LidWatch, Trust, water_bodies
+from coupling.dynamics.trust import LidWatch, Trust, centre_correction_of, water_bodies
 from coupling.flooding import FloodWater
 from coupling.results.archive import abandon_status
 from coupling.survival import CapsizeCriterion, flooding_outcomes, FloodRecord
@@ -185,7 +185,8 @@ def _run(case, state, duration, time_step, record_every, sea, output, attributes
         if record is not None and record.volume:
             largest = dict(enumerate(np.max(np.array(record.volume), axis=0)))
         trust = Trust.of(water_bodies(fluids, flood.graph if flood is not None else None,
-                                      largest), lid.describe(), steady)
+                                      largest), lid.describe(), steady,
+                         centre_correction_of(coupled))
         statistics, statistics_error = None, ""
         if sea is not None and not sea.is_regular:
             statistics, statistics_error = irregular_statistics(history, sea,
