@@ -8,11 +8,12 @@ from sloshing import Glimm1D, HarmonicRoll, TankMotion
 
 from conftest import (DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, assert_bit_identical,
                       on_each_thread_count, swe_first_mode_period)
+from solver_checks import require_threads, rounding_bound
 
 
-def resonant_run(fill=1.0, periods=10, **options):
+def resonant_run(fill=1.0, periods=10, n_cells=64, **options):
     """The de Kat compartment rolled 3 deg at its shallow-water first-mode period: bores."""
-    solver = Glimm1D(64, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, **options)
+    solver = Glimm1D(n_cells, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, **options)
     h, u = solver.hydrostatic_state(fill_depth=fill)
     period = swe_first_mode_period(DEKAT_BREADTH, fill)
     times = np.linspace(0.0, periods * period, periods * 20 + 1)
@@ -21,16 +22,75 @@ def resonant_run(fill=1.0, periods=10, **options):
     return solver, history
 
 
-def test_volume_correction_keeps_the_volume_through_resonant_bores():
-    # The correction gives back what the sampling loses or gains, every step: the volume stays
-    # to rounding (rel 1e-12 of 31.76 m^3/m after ~7000 steps), and what it gave back is counted.
+def test_volume_correction_bookkeeping_through_resonant_bores():
+    """Bookkeeping of the volume correction (not the scheme's conservation, which the next two
+    tests judge): with it on, every snapshot holds the start volume (31.76 m^3/m) to rounding
+    (solver_checks.rounding_bound, ~5000 steps) and what it gave back is counted; with it off
+    (same start) it gives nothing back and the volume does move, by more than rounding, so the
+    first half is not vacuous. Catches a correction whose target drifts (a wrong start volume,
+    a step it skips) or that is not switched off."""
     solver, history = resonant_run()
     assert np.max(np.abs(history.velocity)) > 1.0            # bores really ran
-    assert history.volume == pytest.approx(np.full_like(history.volume, DEKAT_BREADTH),
-                                           rel=1e-12)
+    bound = rounding_bound(solver, DEKAT_BREADTH)
+    assert np.max(np.abs(history.volume - DEKAT_BREADTH)) <= bound
     assert solver.volume_added != 0.0
     raw_solver, raw = resonant_run(volume_correction=False)
-    assert raw_solver.volume_added == 0.0     # switched off, it does nothing
+    assert raw_solver.volume_added == 0.0
+    assert np.max(np.abs(raw.volume - DEKAT_BREADTH)) > 1e3 * bound
+
+
+def test_conservative_scheme_keeps_the_volume_through_resonant_bores_without_the_correction():
+    """The same resonant bores with scheme="conservative" and the correction off. Reference:
+    exact conservation in a closed tank - every snapshot holds the start volume to rounding
+    (solver_checks: 2 eps x (sweeps + cells) of it, 2.4e-12 relative over ~5400 steps).
+    Measured: 1.0e-15 relative; no cell dries (depths >= 0.13 m), so nothing is clipped. Catches a flux that differs between the two cells
+    of a face, a wall face that passes water, or an update that is not in flux form."""
+    solver, history = resonant_run(scheme="conservative", volume_correction=False)
+    assert np.max(np.abs(history.velocity)) > 1.0            # bores ran here too
+    assert solver.volume_added == 0.0 and solver.boundary_inflow == 0.0
+    assert solver.clipped_volume == 0.0 and history.depth.min() > 0.05     # no cell dries
+    drift = history.volume - DEKAT_BREADTH
+    assert np.max(np.abs(drift)) <= rounding_bound(solver, DEKAT_BREADTH)
+
+
+# Starts of the random-choice statistics below: a 1-D tank, 20 (as the deck tests).
+STARTS = range(1, 21)
+
+
+def handed_back_and_drift(n_cells):
+    """Over STARTS: |volume_added| / V of the resonant run with the correction, and the largest
+    |V(t) / V - 1| of the same run without it."""
+    handed_back, drift = [], []
+    for start in STARTS:
+        solver, _ = resonant_run(n_cells=n_cells, sequence_start=start)
+        handed_back.append(abs(solver.volume_added) / DEKAT_BREADTH)
+        _, raw = resonant_run(n_cells=n_cells, sequence_start=start, volume_correction=False)
+        drift.append(np.max(np.abs(raw.volume / DEKAT_BREADTH - 1.0)))
+    return np.array(handed_back), np.array(drift)
+
+
+def test_glimm_volume_handed_back_through_resonant_bores_falls_with_the_grid():
+    """What the correction hands back in the resonant tank (3 deg at the first-mode period, 1 m
+    fill, 10 periods), and how far the volume wanders without it, over 20 sequence starts.
+    Reference: the scheme - a step's volume change averages to zero over the sampling number
+    (test_glimm_conservation), and random choice places each bore within a few cells, so the
+    volume a sample moves is a bore height times a cell: it falls like the cell width. Measured
+    (fraction of the 31.76 m^3/m held, median [range]): handed back 10.3 % [0.2-24.9] at 64
+    cells, 2.8 % [0.2-6.3] at 256; the largest drift without the correction 13.9 % [5.5-27.9]
+    and 3.7 % [2.0-9.5]: 4x finer cells, 3.6x and 3.7x smaller medians, 4.0x and 2.9x smaller
+    largest values. Allowed: at least 2x smaller, median and largest value, both ways; at 256
+    cells the median handed back within the trust limit for a run (5 %,
+    coupling.dynamics.trust) and every start within 10 %. At 64 cells the median is twice
+    the trust limit: a run on this coarse grid is flagged unreliable. Catches a volume leak
+    that does not refine away (one that acts every step grows with the steps, 4x here) and a
+    correction that stops counting what it hands back."""
+    coarse_back, coarse_drift = handed_back_and_drift(64)
+    fine_back, fine_drift = handed_back_and_drift(256)
+    for coarse, fine in ((coarse_back, fine_back), (coarse_drift, fine_drift)):
+        assert np.median(fine) <= 0.5 * np.median(coarse), (np.median(fine), np.median(coarse))
+        assert np.max(fine) <= 0.5 * np.max(coarse), (np.max(fine), np.max(coarse))
+    assert np.median(fine_back) <= 0.05 and np.max(fine_back) <= 0.10, (
+        np.median(fine_back), np.max(fine_back))
 
 
 def test_same_input_and_sequence_start_are_bit_identical():
@@ -146,10 +206,18 @@ def test_public_interface_of_design_section_4():
 
 
 def test_threads_and_serial_give_bit_identical_results():
-    # A tank of 1100 cells (three chunks of the parallel passes) rolled into bores: serially, on
-    # one numba thread and on all of them the same bits, volume correction included.
+    """A tank of 1100 cells (three chunks of the parallel passes) rolled into bores: serially, on
+    one numba thread and on all of them the same bits, volume correction included. Reference:
+    the serial run. The parallel run must really use more than one thread (solver_checks:
+    skipped on one core), else it compares one thread with itself. Catches a chunk boundary
+    that drops or repeats a face, and sums formed in thread order."""
+    from sloshing import _kernels
+    n_cells = 1100
+    require_threads([(n_cells + _kernels.PARALLEL_CHUNK - 1) // _kernels.PARALLEL_CHUNK])
+
     def run(parallel):
-        solver = Glimm1D(1100, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, parallel=parallel)
+        solver = Glimm1D(n_cells, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z,
+                         parallel=parallel)
         h, u = solver.hydrostatic_state(fill_depth=1.0)
         period = swe_first_mode_period(DEKAT_BREADTH, 1.0)
         h, u = solver.run(h, u, 1.5 * period, HarmonicRoll(math.radians(3.0), period))
