@@ -16,6 +16,8 @@ from sloshing import Glimm1D, HarmonicRoll, TankMotion
 from sloshing.riemann import star_state
 
 from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
+from solver_checks import (assert_conserved, assert_distribution, assert_on_target, rounding_bound,
+                           volume_balance)
 
 # Uniform thetas from the sequence itself: in base k1 with k2 = 1, van_der_corput(n) = n / k1
 # for 0 <= n < k1, so sequence starts 0 .. k1 - 1 give the grid n / k1 (k1 prime).
@@ -53,27 +55,72 @@ def test_volume_change_of_a_step_averages_to_zero_over_theta(fill, periods):
     assert abs(changes.mean()) <= 2.0 * spread / THETA_GRID, (changes.mean(), spread)
 
 
-def test_correction_follows_the_water_through_an_open_side():
-    # A dam break in a channel open at its downstream end (y_max): 1 m deep upstream, 0.1 m
-    # downstream, 2 m long. Reference: once the Stoker shock has passed the open end, the outflow
-    # is the star state's discharge h* u* (exact solver); before, nothing leaves. The volume
-    # correction (on) must keep the volume at its start value plus the boundary flow, to
-    # rounding; the boundary flow itself is the exact outflow to within the arrival time of the
-    # shock, which random choice places within a few cells (here 3 cells, 0.015 m, of 0.55 m).
-    solver = Glimm1D(400, 2.0, g=GRAVITY, boundary={"y_min": "wall", "y_max": "open"})
-    y = solver.cell_y
-    h0 = np.where(y < 0.0, 1.0, 0.1)
-    volume0 = solver.volume(h0)
-    h_star, u_star = star_state(1.0, 0.0, 0.1, 0.0, GRAVITY)
-    shock_speed = h_star * u_star / (h_star - 0.1)
-    arrival = 1.0 / shock_speed
-    t_end = 0.5      # before the rarefaction, reflected at the wall, comes back to the star region
-    h, u = solver.run(h0, np.zeros(400), t_end)
-    assert solver.volume(h) == pytest.approx(volume0 + solver.boundary_inflow, rel=1e-13)
-    expected = -h_star * u_star * (t_end - arrival)
-    tolerance = h_star * u_star * 3 * solver.cell_width / shock_speed
-    assert solver.boundary_inflow == pytest.approx(expected, abs=tolerance)
+def open_side_dam_break(**options):
+    """A dam break in a channel open at its downstream end (y_max): 1 m deep upstream, 0.1 m
+    downstream, 2 m long, 400 cells, 0.5 s (before the rarefaction, reflected at the wall, comes
+    back to the star region): the solver, the start volume and the final depths."""
+    solver = Glimm1D(400, 2.0, g=GRAVITY, boundary={"y_min": "wall", "y_max": "open"}, **options)
+    h0 = np.where(solver.cell_y < 0.0, 1.0, 0.1)
+    h, _ = solver.run(h0, np.zeros(400), OPEN_SIDE_T_END)
+    return solver, solver.volume(h0), h
+
+
+OPEN_SIDE_T_END = 0.5
+H_STAR, U_STAR = star_state(1.0, 0.0, 0.1, 0.0, GRAVITY)
+SHOCK_SPEED = H_STAR * U_STAR / (H_STAR - 0.1)
+# Reference: once the Stoker shock has passed the open end the outflow is the star state's
+# discharge h* u* (exact solver); before, nothing leaves.
+OPEN_SIDE_OUTFLOW = -H_STAR * U_STAR * (OPEN_SIDE_T_END - 1.0 / SHOCK_SPEED)
+# The outflow's error when the shock reaches the open end one cell early or late.
+OUTFLOW_PER_CELL = H_STAR * U_STAR * (2.0 / 400) / SHOCK_SPEED
+# The volume a bore misplaced by one cell moves: its height (h* - 0.1 m) times a cell.
+BORE_CELL = (H_STAR - 0.1) * (2.0 / 400)
+
+
+def test_open_side_outflow_is_the_star_discharge_and_conserved_by_the_conservative_scheme():
+    """The open-side dam break with scheme="conservative" and the correction off. Reference:
+    exact conservation - the volume is the start volume plus the boundary flow, to rounding
+    (solver_checks.rounding_bound); and the boundary flow is the exact outflow to within the
+    arrival time of the shock, which the scheme smears over a few cells (3 cells' worth of
+    outflow allowed, as for Glimm). Measured: balance 0.01 of the bound (5.7e-15 of the
+    volume), outflow 0.12 cells' worth from the exact. Catches an open-end flux that is
+    counted but not applied (or applied twice), and a wrong sign of the outflow."""
+    solver, volume0, h = open_side_dam_break(scheme="conservative", volume_correction=False)
+    assert_conserved(solver, volume0, h)
     assert solver.boundary_inflow < 0.0
+    assert solver.boundary_inflow == pytest.approx(OPEN_SIDE_OUTFLOW, abs=3 * OUTFLOW_PER_CELL)
+
+
+def test_open_side_glimm_outflow_and_hand_back_over_sequence_starts():
+    """The open-side dam break with Glimm over 20 sequence starts, with the correction and
+    without. Reference: the exact outflow (above) - random choice places the shock within a
+    few cells, so the outflow is the exact one to within a few cells' worth of it, and a
+    misplaced bore moves a few times its height times a cell of volume, which the correction
+    hands back (on) or the volume keeps (off). Measured (median [range]) in cells' worth of
+    outflow: -0.19 [-1.14, +0.66] on, -0.78 [-1.50, +0.69] off; handed back, in bore-cells
+    (0.30 m x 5 mm): -1.66 [-2.98, +0.52]; the volume's change beyond the boundary flow
+    without the correction: +1.48 [-0.70, +2.89]. Allowed: every start within 3 cells of
+    outflow and 5 bore-cells of volume, the medians within 1 cell and 3 bore-cells (~1.5-2x
+    the measured). Bookkeeping (on): the volume is start + boundary flow to rounding. Catches a
+    shock that runs at the wrong speed, an outflow sampled off the face, and a sampler that
+    loses or gains volume at an open end."""
+    outflow, handed_back, kept = {True: [], False: []}, [], []
+    for start in range(1, 21):
+        for correction in (True, False):
+            solver, volume0, h = open_side_dam_break(volume_correction=correction,
+                                                     sequence_start=start)
+            outflow[correction].append((solver.boundary_inflow - OPEN_SIDE_OUTFLOW)
+                                       / OUTFLOW_PER_CELL)
+            if correction:
+                assert_on_target(solver, volume0, h)                    # bookkeeping
+                handed_back.append(solver.volume_added / BORE_CELL)
+            else:
+                assert solver.volume_added == 0.0
+                kept.append(volume_balance(solver, volume0, h) / BORE_CELL)
+    for correction in (True, False):
+        assert_distribution(outflow[correction], 1.0, 3.0, f"outflow error, cells ({correction})")
+    assert_distribution(handed_back, 3.0, 5.0, "handed back, bore-cells")
+    assert_distribution(kept, 3.0, 5.0, "kept without the correction, bore-cells")
 
 
 def through_flow(**options):
@@ -87,29 +134,44 @@ def through_flow(**options):
     return solver, solver.volume(h) - solver.volume(h0) - solver.boundary_inflow
 
 
-def test_correction_keeps_a_through_flow_at_its_inflow_minus_outflow():
-    # What comes in equals what goes out plus the change inside: with the correction the
-    # volume equals start + boundary flow to rounding (rel 1e-13).
-    solver, imbalance = through_flow()
-    assert abs(imbalance) <= 1e-13 * solver.volume(np.full(200, 1.0))
-    assert solver.volume_added != 0.0
+def test_through_flow_keeps_inflow_minus_outflow_with_the_conservative_scheme():
+    """What comes in equals what goes out plus the change inside. Reference: exact conservation,
+    with scheme="conservative" and the correction off: to rounding (solver_checks, of the 20.7
+    m^3/m held). Measured: 1.7e-14 m^3/m, 0.003 of the bound. Catches an open-end flux that
+    differs from the one the end cell is updated with."""
+    solver, imbalance = through_flow(scheme="conservative", volume_correction=False)
+    assert solver.volume_added == 0.0 and solver.clipped_volume == 0.0
+    assert solver.boundary_inflow != 0.0            # the hump pushed some water out
+    held = solver.volume(np.full(200, 1.0))
+    assert abs(imbalance) <= rounding_bound(solver, 1.2 * held, solver.boundary_inflow)
+
+
+def test_through_flow_correction_bookkeeping_and_hand_back_over_sequence_starts():
+    """The through-flow with Glimm and the correction on, over 20 sequence starts. Bookkeeping:
+    the volume is start + boundary flow to rounding, every start. What the correction hands
+    back is the sampling's volume error: a few cells of the hump's height (0.2 m x dy), as
+    without it (next test). Measured in those units: median +0.11, range [-0.65, +0.88].
+    Allowed: every start within 5, the median within 1. Catches a sampler that gains or loses
+    water at the open ends (the correction would hand it back every step)."""
+    handed_back = []
+    for start in range(1, 21):
+        solver, imbalance = through_flow(sequence_start=start)
+        assert abs(imbalance) <= rounding_bound(solver, solver.volume(np.full(200, 1.2)))
+        handed_back.append(solver.volume_added / (0.2 * solver.cell_width))
+    assert_distribution(handed_back, 1.0, 5.0, "handed back, hump-cells")
 
 
 def test_through_flow_without_the_correction_moves_volume_by_sampling_noise_only():
     # The same stream without the correction: what the sampling moves is a Glimm statistic, so
-    # it is judged over 20 sequence starts (issue 22), median and range, never one sequence.
-    # Bound (unchanged): a few cells' worth of the hump's height, 5 x 0.2 m x dy. Measured over
-    # starts 1-20, imbalance / bound: median |.| 0.059, range [-0.175, +0.122].
+    # it is judged over 20 sequence starts, median and range, never one sequence. Bound: a few
+    # cells' worth of the hump's height, 0.2 m x dy: every start within 5, the median within 1.
+    # Measured in those units: median -0.11, range [-0.88, +0.61].
     imbalances = []
     for start in range(1, 21):
         solver, imbalance = through_flow(volume_correction=False, sequence_start=start)
         assert solver.volume_added == 0.0
-        imbalances.append(imbalance)
-    imbalances = np.array(imbalances)
-    bound = 5 * 0.2 * solver.cell_width
-    assert abs(np.median(imbalances)) < bound
-    assert np.min(imbalances) > -bound and np.max(imbalances) < bound, (
-        np.min(imbalances) / bound, np.max(imbalances) / bound)
+        imbalances.append(imbalance / (0.2 * solver.cell_width))
+    assert_distribution(imbalances, 1.0, 5.0, "kept without the correction, hump-cells")
 
 
 def test_2d_step_volume_change_averages_to_zero_over_both_thetas():
@@ -150,25 +212,60 @@ def test_2d_step_volume_change_averages_to_zero_over_both_thetas():
     assert abs(changes.mean()) <= bound, (changes.mean(), spread, bound)
 
 
-def test_opening_flow_through_a_side_wall_is_counted_to_rounding():
-    """Water let in through an opening in the starboard wall (0.05 m^2/s per metre, for 20 s)
-    while the tank rolls: the volume is the start volume plus what passed, to rounding (rel
-    1e-13; the correction keeps it there), and what passed is the discharge times the time.
-    Then drained through the port wall faster than the water can follow: the outflow never takes
-    more than the wall cell holds, so depths stay >= 0 and the volume still balances."""
-    solver = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z)
-    h, u = solver.hydrostatic_state(fill_depth=1.0)
-    volume0 = solver.volume(h)
+def side_wall_opening(**options):
+    """The de Kat compartment (1 m fill, 128 cells) rolled 3 deg at 12 s while water comes in
+    through an opening in the starboard wall (0.05 m^2/s per metre, entering at 1 m/s, 20 s),
+    then drained through the port wall faster than the water can follow (50 m^2/s per metre
+    asked, 40 s): the two solvers and the start, middle and final depths."""
+    filled = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, **options)
+    h0, u = filled.hydrostatic_state(fill_depth=1.0)
     roll = HarmonicRoll(math.radians(3.0), 12.0, ramp_time=12.0)
-    h, u = solver.run(h, u, 20.0, roll, opening_flow={"y_min": (0.05, 1.0)})
-    assert solver.opening_volume == pytest.approx(0.05 * 20.0, rel=1e-12)
-    assert solver.volume(h) == pytest.approx(volume0 + solver.opening_volume, rel=1e-13)
-    drained = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z)
-    h2, u2 = drained.run(h, u, 60.0, roll, t_start=20.0, opening_flow={"y_max": -50.0})
+    h1, u = filled.run(h0, u, 20.0, roll, opening_flow={"y_min": (0.05, 1.0)})
+    drained = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, **options)
+    h2, _ = drained.run(h1, u, 60.0, roll, t_start=20.0, opening_flow={"y_max": -50.0})
+    return filled, drained, h0, h1, h2
+
+
+def test_opening_flow_through_a_side_wall_keeps_the_volume_with_the_conservative_scheme():
+    """The side-wall opening with scheme="conservative" and the correction off. Reference: the
+    source contract (sloshing/sources.py) - what passed is the discharge times the time (rel
+    1e-12: a sum of ~700 equal steps) - and exact conservation: the volume is the start volume
+    plus what passed, to rounding (solver_checks), filling and draining. The drain never takes
+    more than the wall cell holds, so depths stay >= 0 and it takes less than the tank holds.
+    Measured: balances 0.002 and 0.0006 of the bound (7e-16, 5e-16 of the volume); the drain
+    took 85 % of the water. Catches an opening that passes more or less water than it counts,
+    and a drain that takes water a cell does not hold."""
+    filled, drained, h0, h1, h2 = side_wall_opening(scheme="conservative",
+                                                    volume_correction=False)
+    assert filled.opening_volume == pytest.approx(0.05 * 20.0, rel=1e-12)
+    assert_conserved(filled, filled.volume(h0), h1)
     assert np.all(h2 >= 0.0)
-    assert -drained.opening_volume < solver.volume(h)       # limited by the water there
-    assert drained.volume(h2) == pytest.approx(solver.volume(h) + drained.opening_volume,
-                                               rel=1e-12, abs=1e-12)
+    assert 0.5 * filled.volume(h1) < -drained.opening_volume < filled.volume(h1)
+    assert_conserved(drained, filled.volume(h1), h2)
+
+
+def test_opening_flow_through_a_side_wall_glimm_hands_back_sampling_noise_only():
+    """The side-wall opening with Glimm and the correction, over 20 sequence starts. Bookkeeping,
+    every start: the opening passes the discharge times the time (rel 1e-12), the drain never
+    more than the water there (depths >= 0), and the volume is start + passed to rounding. What
+    the correction hands back is the sampling's volume error of the rolled tank, as a fraction
+    of the water held (32.8 m^3/m after filling). Measured, median [range]: filling -0.47 %
+    [-1.50, +0.40], draining -1.16 % [-1.92, +0.11]. Allowed (about twice the measured, well
+    inside the 5 % trust limit of a run): filling median 1 %, every start 3 %; draining
+    median 2.5 %, every start 4 %. Catches a sampler that loses water next to a wall cell an
+    opening feeds or drains."""
+    filling, draining = [], []
+    for start in range(1, 21):
+        filled, drained, h0, h1, h2 = side_wall_opening(sequence_start=start)
+        held = filled.volume(h1)
+        assert filled.opening_volume == pytest.approx(0.05 * 20.0, rel=1e-12)
+        assert_on_target(filled, filled.volume(h0), h1)
+        assert np.all(h2 >= 0.0) and -drained.opening_volume < held
+        assert_on_target(drained, held, h2)
+        filling.append(filled.volume_added / held)
+        draining.append(drained.volume_added / held)
+    assert_distribution(filling, 0.01, 0.03, "handed back filling / volume")
+    assert_distribution(draining, 0.025, 0.04, "handed back draining / volume")
 
 
 def test_opening_source_carries_mass_and_momentum():
@@ -197,38 +294,116 @@ def test_opening_flow_needs_a_wall():
         solver.run(np.ones(16), np.zeros(16), 0.1, opening_flow={"y_max": math.nan})
 
 
-def test_a_dry_tank_fills_through_an_opening_without_error():
-    """A tank that starts dry and fills through a side opening: the volume warning's reference
-    is the water there after the call (it used to divide by the dry start's zero volume)."""
-    solver = Glimm1D(32, 4.0, g=GRAVITY)
-    h, u = solver.run(np.zeros(32), np.zeros(32), 5.0, opening_flow={"y_min": 0.2})
-    assert solver.volume(h) == pytest.approx(0.2 * 5.0, rel=1e-12)
+@pytest.mark.parametrize("scheme", ["glimm", "conservative"])
+def test_a_dry_tank_fills_through_an_opening_without_error(scheme):
+    """A tank that starts dry and fills through a side opening in one call of 5 s. Bookkeeping
+    of the volume warning: its reference is the water there after the call (it used to divide
+    by the dry start's zero volume), with the correction on. With nothing moving there is no
+    wave to size a step on, so the call is one step and the source held over it enters at its
+    end: the volume is the discharge times the time, to rounding, with the correction and
+    without it (then it is the source's own arithmetic)."""
+    for correction in (True, False):
+        solver = Glimm1D(32, 4.0, g=GRAVITY, scheme=scheme, volume_correction=correction)
+        h, u = solver.run(np.zeros(32), np.zeros(32), 5.0, opening_flow={"y_min": 0.2})
+        assert solver.steps == 1
+        assert abs(solver.volume(h) - solver.clipped_volume * (not correction) - 0.2 * 5.0) \
+            <= rounding_bound(solver, 1.0)
 
 
-def test_cell_sources_through_the_floor_are_counted_per_group():
-    """Openings anywhere (``CellSources``): a floor inlet spread over 6 cells (0.04 m^2/s per
-    metre, entering at rest) and a drain under 3 cells that takes more than they can hold,
-    while the tank rolls. Reference: the source contract (sloshing/sources.py) - the inlet passes
-    rate x time exactly (rel 1e-12: the sum of equal steps), the drain no more than the water
-    it finds, every group's passed volume is reported, their sum is ``opening_volume`` and the
-    volume is the start volume plus it to rounding (rel 1e-12, the correction's target)."""
+def dry_tank_filled_in_short_calls(**options):
+    """The dry 4 m tank (32 cells) filled through its starboard wall at 0.2 m^2/s per metre for
+    5 s in calls of 0.05 s (as a coupled run drives a flooded compartment): the water
+    spreads over the dry floor as a thin layer."""
+    solver = Glimm1D(32, 4.0, g=GRAVITY, **options)
+    h, u = np.zeros(32), np.zeros(32)
+    for k in range(100):
+        h, u = solver.run(h, u, 0.05 * (k + 1), t_start=0.05 * k, opening_flow={"y_min": 0.2})
+    assert solver.opening_volume == pytest.approx(1.0, rel=1e-12)
+    return solver, h
+
+
+def test_a_dry_tank_filled_in_short_calls_keeps_its_volume_with_the_conservative_scheme():
+    """Reference: exact conservation - the volume is what came in plus what the dry-depth
+    clipping moved, to rounding (solver_checks), and the clipping only takes the water of cells
+    left below the 1e-9 m dry depth (at most 1e-6 of the inflow, as for the fed deck below).
+    Measured: balance -1.1e-15 m^3/m (0.008 of the bound), clipping -2.6e-9 of the inflow."""
+    solver, h = dry_tank_filled_in_short_calls(scheme="conservative", volume_correction=False)
+    assert solver.steps > 100 and np.count_nonzero(h > 0.01) == 32        # spread over it all
+    assert_conserved(solver, 0.0, h)
+    assert -1e-6 <= solver.clipped_volume <= 0.0
+
+
+@pytest.mark.xfail(strict=True, reason="known Glimm defect: a thin layer fed onto a dry floor "
+                   "loses water in the random-choice update (as on the fed deck below); over "
+                   "sequence starts 1-20 the correction hands back 32.3 % [27.7-40.5] of the "
+                   "inflow (median [range])")
+def test_a_dry_tank_filled_in_short_calls_keeps_its_volume_without_the_correction():
+    """Reference: exact conservation - the correction may hand back at most the 5 % of the
+    inflow a run is trusted with (coupling.dynamics.trust), median and every one of 20 sequence
+    starts (a thin layer)."""
+    handed_back = []
+    for start in range(1, 21):
+        solver, _ = dry_tank_filled_in_short_calls(sequence_start=start)
+        handed_back.append(solver.volume_added / solver.opening_volume)
+    assert_distribution(handed_back, 0.05, 0.05, "handed back / inflow")
+
+
+def floor_sources(**options):
+    """A floor inlet spread over 6 cells (0.04 m^2/s per metre, entering at rest) and a drain
+    under 3 cells that asks for more than they can hold (30 m^2/s per metre), in the de Kat
+    compartment (0.5 m fill, 128 cells) rolled 3 deg at 12 s for 10 s: the solver and the start
+    and final depths."""
     from sloshing.sources import CellSources, footprint_weights
-    solver = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z)
-    h, u = solver.hydrostatic_state(fill_depth=0.5)
-    volume0 = solver.volume(h)
+    solver = Glimm1D(128, DEKAT_BREADTH, g=GRAVITY, floor_z=DEKAT_FLOOR_Z, **options)
+    h0, u = solver.hydrostatic_state(fill_depth=0.5)
     edges = solver.center_y - 0.5 * solver.length + solver.cell_width * np.arange(129)
     inlet_cells, inlet_weights = footprint_weights(-3.0, 3.0, edges)
     assert inlet_weights.sum() == pytest.approx(6.0, rel=1e-12)
     sources = CellSources.of([(inlet_cells, inlet_weights, 0.04, (0.0, 0.0)),
                               ([100, 101, 102], [1.0, 1.0, 1.0], -30.0, (0.0, 0.0))])
     roll = HarmonicRoll(math.radians(3.0), 12.0, ramp_time=12.0)
-    h, u = solver.run(h, u, 10.0, roll, sources=sources)
+    h, _ = solver.run(h0, u, 10.0, roll, sources=sources)
+    return solver, h0, h
+
+
+def assert_floor_sources_counted(solver, volume0, h):
+    """The source contract (sloshing/sources.py): the inlet passes rate x time exactly (rel
+    1e-12: the sum of equal steps; its cells stay wet), the drain no more than the water it
+    finds, every group's passed volume is reported and their sum is ``opening_volume``."""
     inlet, drain = solver.source_passed
     assert inlet == pytest.approx(0.04 * 10.0, rel=1e-12)
     assert drain < 0.0 and -drain < volume0 + inlet       # limited: it asked for 300 m^2/m
     assert solver.opening_volume == pytest.approx(inlet + drain, rel=1e-12)
     assert np.all(h >= 0.0)
-    assert solver.volume(h) == pytest.approx(volume0 + solver.opening_volume, rel=1e-12)
+
+
+def test_cell_sources_through_the_floor_keep_the_volume_with_the_conservative_scheme():
+    """Openings anywhere (``CellSources``) with scheme="conservative" and the correction off:
+    the source contract (assert_floor_sources_counted), and exact conservation - the volume is
+    the start volume plus what the groups passed, to rounding (solver_checks). Measured:
+    balance 3.6e-15 m^3/m (0.001 of the bound); the drain took 6.10 of the 15.88 m^3/m.
+    Catches a group whose passed volume is not what its cells gained or lost."""
+    solver, h0, h = floor_sources(scheme="conservative", volume_correction=False)
+    assert_floor_sources_counted(solver, solver.volume(h0), h)
+    assert_conserved(solver, solver.volume(h0), h)
+
+
+def test_cell_sources_through_the_floor_glimm_hand_back_sampling_noise_only():
+    """The floor openings with Glimm and the correction, over 20 sequence starts. Bookkeeping,
+    every start: the source contract (assert_floor_sources_counted) and the volume is start +
+    passed to rounding. What the correction hands back, as a fraction of the start volume
+    (15.88 m^3/m): measured median -0.50 %, range [-1.49, +0.69]; allowed (about twice the
+    measured, inside the 5 % trust limit): median 1 %, every start 3 %. Catches a sampler
+    that loses the water a floor inlet brings in (the fed-film defect below, at 35 % of
+    the inflow, would be 1 % of the volume here in every start)."""
+    handed_back = []
+    for start in range(1, 21):
+        solver, h0, h = floor_sources(sequence_start=start)
+        volume0 = solver.volume(h0)
+        assert_floor_sources_counted(solver, volume0, h)
+        assert_on_target(solver, volume0, h)
+        handed_back.append(solver.volume_added / volume0)
+    assert_distribution(handed_back, 0.01, 0.03, "handed back / start volume")
 
 
 def test_cell_sources_are_checked():
