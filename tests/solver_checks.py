@@ -89,16 +89,17 @@ def _cores():
 
 def require_threads(chunks):
     """Before a thread test: skipped on a machine with one core; otherwise numba must run more
-    than one thread, the kernel's parallel loop must have at least as many chunks as threads (a
-    loop of one chunk runs on one thread whatever the count), and numba's threading layer must
-    really hand the chunks of a parallel loop to more than one thread. Returns the threads."""
+    than one thread, each of the kernel's parallel loops must have more than one chunk (a loop
+    of one chunk runs on one thread whatever the count), and numba's threading layer must
+    really hand the chunks of a parallel loop to more than one thread. ``chunks``: the number of
+    chunks of each of the kernel's parallel loops, at least 2. Returns the threads."""
     numba = pytest.importorskip("numba")
     if _cores() < 2:
         pytest.skip("one core: a parallel run cannot use more than one thread here")
     threads = numba.get_num_threads()
     assert threads > 1, (f"numba runs {threads} thread on {_cores()} cores (NUMBA_NUM_THREADS):"
                          " the parallel run would be the one-thread run again")
-    assert min(chunks) >= threads, (chunks, threads)
+    assert min(chunks) >= 2, chunks
     used = np.unique(_thread_ids(8 * threads))
     assert used.size > 1, used
     return threads

@@ -13,6 +13,8 @@ from sloshing import _kernels2d as kernels2d
 from sloshing.riemann import sample, star_state
 
 from conftest import GRAVITY, assert_bit_identical, cambered_deck, on_each_thread_count
+from solver_checks import (assert_conserved, assert_distribution, assert_on_target,
+                           require_threads, volume_balance)
 
 # Dam break (test_dam_break.py): 1 m against 0.1 m, 2 m of channel, 0.2 s.
 DAM_T = 0.2
@@ -37,107 +39,142 @@ def total_variation():
 # Reference: the exact self-similar solution (sloshing.riemann.sample). Random choice copies exact
 # states, so its L1 error is where it puts the waves, a few cells (test_dam_break.py); with the
 # dimensional splitting a wave along a grid axis sees only trivial problems across it, so the
-# 1-D bound, 3 dx times the total variation, must hold on every row (measured 0.8-1.4 dx TV at
-# 100-400 cells, volume correction on). Open sides; the waves stay < 0.9 m from the dam.
+# 1-D bound, 3 dx times the total variation, must hold on every row. Where a wave lands is a
+# random-choice statistic: judged over 20 sequence starts, median and every start. Open sides;
+# the waves stay < 0.9 m from the dam.
+STARTS = range(1, 21)
+
+
 @pytest.mark.parametrize("axis", ["x", "y"])
 @pytest.mark.parametrize("n", [100, 400])
 def test_dam_break_along_an_axis_is_the_1d_solution_on_every_row(axis, n):
+    """Every start: nothing moves across, every row is the same row, the Courant number holds.
+    L1 errors over 20 starts, in dx TV, median [range], measured: depth 0.83 [0.39, 1.66],
+    0.91 [0.55, 1.79] along x at 100 and 400 cells, 0.90 [0.38, 2.37], 1.18 [0.55, 2.72] along
+    y; velocity 0.77 [0.30, 1.49], 0.59 [0.40, 1.31], 0.80 [0.29, 2.23], 0.94 [0.40, 2.30].
+    Allowed: every start within the 1-D bound 3, the median within 1.5 (the 1-D median
+    measured 0.3-1.1). Catches a sweep that mixes rows or samples the wrong face, a wrong
+    wave speed, and a sequence pair that repeats in both sweeps."""
     across = 4
-    if axis == "x":
-        solver = Glimm2D(n, across, DAM_LENGTH, across * DAM_LENGTH / n, g=GRAVITY,
-                         boundary="open")
-    else:
-        solver = Glimm2D(across, n, across * DAM_LENGTH / n, DAM_LENGTH, g=GRAVITY,
-                         boundary="open")
-    x, y = grid(solver)
-    along = x if axis == "x" else y
-    h, u, v = solver.run(np.where(along < 0.0, 1.0, 0.1), np.zeros_like(x), np.zeros_like(x),
-                         DAM_T)
-    normal, tangential = (u, v) if axis == "x" else (v, u)
-    if axis == "y":
-        h, normal = h.T, normal.T           # rows along the dam-break direction
-    cells = solver.cell_x if axis == "x" else solver.cell_y
-    spacing = solver.dx if axis == "x" else solver.dy
-    exact_h, exact_u = exact_dam_break(cells / DAM_T)
     variation_h, variation_u = total_variation()
-    assert solver.max_courant <= solver.cfl + 1e-12
-    assert np.max(np.abs(tangential)) == 0.0          # nothing moves across
-    assert np.ptp(h, axis=1).max() == 0.0             # every row the same
-    error_h = np.sum(np.abs(h[:, 0] - exact_h)) * spacing
-    error_u = np.sum(np.abs(normal[:, 0] - exact_u)) * spacing
-    assert error_h <= 3.0 * spacing * variation_h, error_h / (spacing * variation_h)
-    assert error_u <= 3.0 * spacing * variation_u, error_u / (spacing * variation_u)
+    errors_h, errors_u = [], []
+    for start in STARTS:
+        if axis == "x":
+            solver = Glimm2D(n, across, DAM_LENGTH, across * DAM_LENGTH / n, g=GRAVITY,
+                             boundary="open", sequence_start=start)
+        else:
+            solver = Glimm2D(across, n, across * DAM_LENGTH / n, DAM_LENGTH, g=GRAVITY,
+                             boundary="open", sequence_start=start)
+        x, y = grid(solver)
+        along = x if axis == "x" else y
+        h, u, v = solver.run(np.where(along < 0.0, 1.0, 0.1), np.zeros_like(x),
+                             np.zeros_like(x), DAM_T)
+        normal, tangential = (u, v) if axis == "x" else (v, u)
+        if axis == "y":
+            h, normal = h.T, normal.T           # rows along the dam-break direction
+        cells = solver.cell_x if axis == "x" else solver.cell_y
+        exact_h, exact_u = exact_dam_break(cells / DAM_T)
+        assert solver.max_courant <= solver.cfl + 1e-12
+        assert np.max(np.abs(tangential)) == 0.0          # nothing moves across
+        assert np.ptp(h, axis=1).max() == 0.0             # every row the same
+        errors_h.append(np.sum(np.abs(h[:, 0] - exact_h)) / variation_h)
+        errors_u.append(np.sum(np.abs(normal[:, 0] - exact_u)) / variation_u)
+    assert_distribution(errors_h, 1.5, 3.0, "depth L1 / (dx TV)")
+    assert_distribution(errors_u, 1.5, 3.0, "velocity L1 / (dx TV)")
 
 
 @pytest.mark.parametrize("n", [50, 100])
 def test_diagonal_dam_break_follows_the_1d_solution_across_the_dam(n):
-    # A 45-degree dam x + y = 0 on a square grid (4 m x 4 m, open sides). Reference: the 1-D
-    # solution in xi = (x + y) / sqrt(2) with the normal velocity u_n = (u + v) / sqrt(2) and no
-    # tangential one. Compared on the inner square |x|, |y| < 0.8 m, which the sides' zero-gradient
-    # ghosts (not exact for an oblique wave) cannot reach in 0.2 s (speeds < 5.4 m/s from 2 m
-    # away). Measure: the L1 error over that square per metre of dam in it (2.26 m), the 1-D L1
-    # error of a profile across the dam. The staircase dam is sampled by both sweeps, so a wave is
-    # placed within about a cell in each direction: measured 0.6-1.3 dx TV; allowed 3 dx TV, as
-    # along the axes, with dx the grid step (sqrt(2) times the step of the staircase along xi).
+    """A 45-degree dam x + y = 0 on a square grid (4 m x 4 m, open sides). Reference: the 1-D
+    solution in xi = (x + y) / sqrt(2) with the normal velocity u_n = (u + v) / sqrt(2) and no
+    tangential one. Compared on the inner square |x|, |y| < 0.8 m, which the sides'
+    zero-gradient ghosts (not exact for an oblique wave) cannot reach in 0.2 s (speeds < 5.4 m/s
+    from 2 m away). Measure: the L1 error over that square per metre of dam in it (2.26 m), the
+    1-D L1 error of a profile across the dam, in dx TV (dx the grid step, sqrt(2) times the
+    staircase's step along xi). The staircase dam is sampled by both sweeps, so a wave is
+    placed within about a cell in each direction. Over 20 sequence starts, median [range], at
+    50 and 100 cells: depth 0.60 [0.38, 0.82], 0.83 [0.62, 1.46]; normal velocity
+    0.61 [0.35, 0.89], 0.89 [0.57, 1.60]; the splitting's tangential velocity (it lives at the
+    staircase fronts only) 0.58 [0.36, 0.74], 0.64 [0.52, 0.97]. Allowed, as along the axes:
+    every start 3, the median 1.5. Catches a sweep order that is not alternated (the
+    staircase's error then builds up on one side) and a tangential velocity not carried."""
     length = 4.0
-    solver = Glimm2D(n, n, length, length, g=GRAVITY, boundary="open")
-    x, y = grid(solver)
-    xi = (x + y) / math.sqrt(2.0)
-    h, u, v = solver.run(np.where(xi < 0.0, 1.0, 0.1), np.zeros_like(x), np.zeros_like(x),
-                         DAM_T)
-    exact_h, exact_u = exact_dam_break(xi / DAM_T)
-    inner = (np.abs(x) < 0.8) & (np.abs(y) < 0.8)
-    dam_length = math.sqrt(2.0) * 1.6
-    area = solver.dx * solver.dy
-    normal = (u + v) / math.sqrt(2.0)
-    tangential = (v - u) / math.sqrt(2.0)
-    error_h = np.sum(np.abs(h - exact_h)[inner]) * area / dam_length
-    error_u = np.sum(np.abs(normal - exact_u)[inner]) * area / dam_length
-    error_t = np.sum(np.abs(tangential)[inner]) * area / dam_length
     variation_h, variation_u = total_variation()
-    assert solver.max_courant <= solver.cfl + 1e-12
-    assert error_h <= 3.0 * solver.dx * variation_h, error_h / (solver.dx * variation_h)
-    assert error_u <= 3.0 * solver.dx * variation_u, error_u / (solver.dx * variation_u)
-    # The splitting's tangential velocity lives at the staircase fronts only: measured
-    # 0.6-0.9 dx TV_u; allowed 3 dx TV_u.
-    assert error_t <= 3.0 * solver.dx * variation_u, error_t / (solver.dx * variation_u)
+    errors = {"h": [], "u": [], "t": []}
+    for start in STARTS:
+        solver = Glimm2D(n, n, length, length, g=GRAVITY, boundary="open", sequence_start=start)
+        x, y = grid(solver)
+        xi = (x + y) / math.sqrt(2.0)
+        h, u, v = solver.run(np.where(xi < 0.0, 1.0, 0.1), np.zeros_like(x), np.zeros_like(x),
+                             DAM_T)
+        assert solver.max_courant <= solver.cfl + 1e-12
+        exact_h, exact_u = exact_dam_break(xi / DAM_T)
+        inner = (np.abs(x) < 0.8) & (np.abs(y) < 0.8)
+        per_dx_tv = solver.dx * solver.dy / (math.sqrt(2.0) * 1.6) / solver.dx
+        normal = (u + v) / math.sqrt(2.0)
+        tangential = (v - u) / math.sqrt(2.0)
+        errors["h"].append(np.sum(np.abs(h - exact_h)[inner]) * per_dx_tv / variation_h)
+        errors["u"].append(np.sum(np.abs(normal - exact_u)[inner]) * per_dx_tv / variation_u)
+        errors["t"].append(np.sum(np.abs(tangential)[inner]) * per_dx_tv / variation_u)
+    for name, values in errors.items():
+        assert_distribution(values, 1.5, 3.0, f"{name} L1 / (dx TV)")
 
 
 def test_circular_dam_break_stays_close_to_radially_symmetric():
-    # 1 m inside r < 0.5 m, 0.1 m outside, walls at +-1 m, 0.12 s (before the shock reaches the
-    # walls). No exact solution; measure the spread over cells at the same radius (bins one cell
-    # wide): the rms of the within-bin standard deviation of the depth, relative to the initial
-    # jump 0.9 m (measured 4.5 % at 64 cells, 4.1 % at 128: random choice puts a front within
-    # about a cell, and a cell-wide bin straddles it), and the rms azimuthal velocity relative to
-    # the rms radial one (measured 14 %, 12 %). Allowed: 6 % and 20 %.
+    """1 m inside r < 0.5 m, 0.1 m outside, walls at +-1 m, 0.12 s (before the shock reaches the
+    walls), 64 x 64 cells. No exact solution; the measure of symmetry: the spread over cells at
+    the same radius (bins one cell wide), the rms of the within-bin standard deviation of the
+    depth relative to the initial jump 0.9 m (random choice puts a front within about a cell,
+    and a cell-wide bin straddles it), and the rms azimuthal velocity relative to the rms
+    radial one. Over 20 sequence starts, median [range]: spread 4.5 % [4.0, 5.7], azimuthal
+    13.2 % [11.9, 14.3] (at 128 cells, one start: 4.1 % and 12 %: they fall with the cell).
+    Allowed: every start 6 % and 20 % (as before, for one start), the median 5 % and 15 %.
+    Catches an x-sweep and a y-sweep that are not the same sweep (the front would go out
+    faster along one axis) and a sweep order that favours one axis."""
     n = 64
-    solver = Glimm2D(n, n, 2.0, 2.0, g=GRAVITY)
-    x, y = grid(solver)
-    r = np.hypot(x, y)
-    h, u, v = solver.run(np.where(r < 0.5, 1.0, 0.1), np.zeros_like(x), np.zeros_like(x), 0.12)
-    bins = np.floor(r / solver.dx).astype(int)
-    spreads = [np.std(h[bins == b]) for b in range(int(0.9 / solver.dx))
-               if np.count_nonzero(bins == b) >= 4]
-    assert np.sqrt(np.mean(np.square(spreads))) <= 0.06 * 0.9
-    radial = (u * x + v * y) / r
-    azimuthal = (v * x - u * y) / r
-    assert np.sqrt(np.mean(azimuthal ** 2)) <= 0.2 * np.sqrt(np.mean(radial ** 2))
-    # the shock has gone out to about the same radius along the axes and the diagonals
-    assert np.sqrt(np.mean(radial ** 2)) > 0.5
+    spreads, azimuthals = [], []
+    for start in STARTS:
+        solver = Glimm2D(n, n, 2.0, 2.0, g=GRAVITY, sequence_start=start)
+        x, y = grid(solver)
+        r = np.hypot(x, y)
+        h, u, v = solver.run(np.where(r < 0.5, 1.0, 0.1), np.zeros_like(x), np.zeros_like(x),
+                             0.12)
+        bins = np.floor(r / solver.dx).astype(int)
+        spread = [np.std(h[bins == b]) for b in range(int(0.9 / solver.dx))
+                  if np.count_nonzero(bins == b) >= 4]
+        spreads.append(np.sqrt(np.mean(np.square(spread))) / 0.9)
+        radial = (u * x + v * y) / r
+        azimuthal = (v * x - u * y) / r
+        azimuthals.append(np.sqrt(np.mean(azimuthal ** 2)) / np.sqrt(np.mean(radial ** 2)))
+        # the shock has gone out to about the same radius along the axes and the diagonals
+        assert np.sqrt(np.mean(radial ** 2)) > 0.5
+    for name, values, median_bound, bound in (("depth spread", spreads, 0.05, 0.06),
+                                              ("azimuthal / radial", azimuthals, 0.15, 0.20)):
+        assert_distribution(values, median_bound, bound, name)
 
 
 # ---- sloshing modes --------------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("m, n", [(1, 0), (0, 1), (1, 1)])
 def test_first_modes_of_a_rectangular_tank_ring_at_the_long_wave_period(m, n):
-    # Reference: linear long waves in a closed rectangular tank, T = 2 / (sqrt(g h)
-    # sqrt((m/Lx)^2 + (n/Ly)^2)) (plain shallow water, no dispersion). Initial condition: the
-    # standing wave cos(m pi X / Lx) cos(n pi Y / Ly) of amplitude 1e-3 h (linear), at rest.
-    # Probe: the projection of the surface on the mode shape; period from the mean spacing of its
-    # up- and down-crossings over four periods. As in 1-D the error is O(dx / L) (wall reflection
-    # resolved to a cell): measured -0.41 %, -0.79 %, -0.43 % at 128 x 64 cells (1-D at 64 cells
-    # across: 0.9 %). Allowed: 1 %.
+    """Reference: linear long waves in a closed rectangular tank, T = 2 / (sqrt(g h)
+    sqrt((m/Lx)^2 + (n/Ly)^2)) (plain shallow water, no dispersion). Initial condition: the
+    standing wave cos(m pi X / Lx) cos(n pi Y / Ly) of amplitude 1e-3 h (linear), at rest.
+    Probe: the projection of the surface on the mode shape; period from the mean spacing of
+    its up- and down-crossings over four periods. As in 1-D the error is O(dx / L) (wall
+    reflection resolved to a cell). Over 8 sequence starts at 128 x 64 cells, median [range]:
+    -0.40 % [-0.45, -0.38], -0.78 % [-0.80, -0.71], -0.44 % [-0.49, -0.42] (1-D at 64 cells
+    across: 0.9 %). Allowed: 1 %, the median and every start. Slow: 8 runs of ~2300 steps of
+    8192 cells per mode (10-20 s a mode). Catches a wrong wave speed along either axis and a
+    wall that reflects late."""
+    errors = [mode_period_error(m, n, start) for start in range(1, 9)]
+    assert_distribution(errors, 0.01, 0.01, "period error")
+
+
+def mode_period_error(m, n, sequence_start):
+    """The relative error of the (m, n) mode's period, one sequence start."""
     depth, length_x, length_y = 0.1, 2.0, 1.0
-    solver = Glimm2D(128, 64, length_x, length_y, g=GRAVITY)
+    solver = Glimm2D(128, 64, length_x, length_y, g=GRAVITY, sequence_start=sequence_start)
     x, y = grid(solver)
     shape = np.cos(m * math.pi * (x / length_x + 0.5)) * np.cos(n * math.pi * (y / length_y + 0.5))
     period = 2.0 / (math.sqrt(GRAVITY * depth) * math.hypot(m / length_x, n / length_y))
@@ -159,9 +196,8 @@ def test_first_modes_of_a_rectangular_tank_ring_at_the_long_wave_period(m, n):
         crossings = times[at] - signal[at] * (times[at + 1] - times[at]) \
             / (signal[at + 1] - signal[at])
         spacings.extend(np.diff(crossings))
-    measured = np.mean(spacings)
     assert len(spacings) >= 6
-    assert measured == pytest.approx(period, rel=0.01)
+    return np.mean(spacings) / period - 1.0
 
 
 # ---- equilibria (well balance) ---------------------------------------------------------------
@@ -222,58 +258,116 @@ def rolling_deck(**options):
     return solver, h, u, v, motion
 
 
-def test_volume_is_conserved_with_walls():
-    # With walls the target is the start volume; the correction keeps it to rounding (rel 1e-12
-    # after ~140 steps) and counts what it gave back. (Without it the volume moves by sampling
-    # noise: a random-choice statistic, tested over 20 sequence starts in
-    # test_glimm_statistics.py.)
-    solver, h, u, v, motion = rolling_deck()
+def test_rolling_deck_keeps_its_volume_with_the_conservative_scheme():
+    """The rolled and pitched deck with shorelines, scheme="conservative" and the correction
+    off. Reference: exact conservation with walls - the volume is the start volume (plus what
+    the dry-depth clipping moved) to rounding (solver_checks: 2 eps x (sweeps + cells) of it).
+    Measured: -2.2e-14 of the 172.8 m^3, 0.04 of the bound, no clipping. Catches a flux that
+    differs between the two cells of a face, a wall that passes water and a transposition
+    that drops a line."""
+    solver, h, u, v, motion = rolling_deck(scheme="conservative", volume_correction=False)
     volume = solver.volume(h)
     h1, u1, v1 = solver.run(h, u, v, 8.0, motion)
     assert np.max(np.abs(u1)) > 0.1
-    assert solver.volume(h1) == pytest.approx(volume, rel=1e-12)
-    assert solver.volume_added != 0.0
     assert solver.boundary_inflow == 0.0
+    assert_conserved(solver, volume, h1)
 
 
-def test_open_side_bookkeeping_follows_the_water_out():
-    # A dam break along x in a 2 m x 0.5 m channel, open at x_max only. Reference (as
-    # test_glimm_conservation for 1-D): once the Stoker shock has reached the open end the
-    # outflow is the star discharge h* u* times the width; the shock arrives within a few cells of
-    # its exact time (3 cells allowed). With the correction the volume is start + inflow to
-    # rounding; without it the two differ by sampling noise only (a few cells of the 0.3 m
-    # bore, over the width).
-    boundary = {"x_min": "wall", "x_max": "open", "y_min": "wall", "y_max": "wall"}
-    h_star, u_star = star_state(1.0, 0.0, 0.1, 0.0, GRAVITY)
-    shock_speed = h_star * u_star / (h_star - 0.1)
-    t_end = 0.5
+def test_rolling_deck_glimm_hands_back_sampling_noise_only():
+    """The same deck with Glimm and the correction on, over 20 sequence starts (deck water).
+    Bookkeeping, every start: the volume is the start volume to rounding (the target with
+    walls). What the correction hands back is the sampling's volume error: a cell's worth of
+    the 0.1 m waves along the 24 m deck is 0.7 % of the 172.8 m^3. Measured, of the volume:
+    median -0.23 %, range [-1.29, +1.32]. Allowed: the median within 1 % (the bound the
+    correction-off median is held to, test_glimm_statistics), every start within 3 % (about
+    twice the measured; the trust limit of a run is 5 %). Catches a sampler that loses or gains
+    water at the shorelines or the walls every step."""
+    handed_back = []
+    for start in STARTS:
+        solver, h, u, v, motion = rolling_deck(sequence_start=start)
+        volume = solver.volume(h)
+        h1, u1, v1 = solver.run(h, u, v, 8.0, motion)
+        assert np.max(np.abs(u1)) > 0.1
+        assert solver.boundary_inflow == 0.0
+        assert_on_target(solver, volume, h1)
+        handed_back.append(solver.volume_added / volume)
+    assert_distribution(handed_back, 0.01, 0.03, "handed back / volume")
+
+
+OPEN_END = {"x_min": "wall", "x_max": "open", "y_min": "wall", "y_max": "wall"}
+H_STAR, U_STAR = star_state(1.0, 0.0, 0.1, 0.0, GRAVITY)
+SHOCK_SPEED = H_STAR * U_STAR / (H_STAR - 0.1)
+
+
+def open_end_dam_break(**options):
+    """A dam break along x in a 2 m x 0.5 m channel (200 x 4 cells), open at x_max only, 0.5 s:
+    the solver, start volume and final depths; the exact outflow (the star discharge h* u*
+    times the width once the Stoker shock has reached the open end), the outflow's change when
+    the shock arrives a cell early or late, and the volume of the 0.3 m bore over a cell."""
+    solver = Glimm2D(200, 4, 2.0, 0.5, g=GRAVITY, boundary=OPEN_END, **options)
+    x, _ = grid(solver)
+    h0 = np.where(x < 0.0, 1.0, 0.1)
+    h, _, _ = solver.run(h0, np.zeros_like(h0), np.zeros_like(h0), 0.5)
+    width = solver.length_y
+    exact = -H_STAR * U_STAR * (0.5 - 1.0 / SHOCK_SPEED) * width
+    per_cell = H_STAR * U_STAR * solver.dx / SHOCK_SPEED * width
+    bore_cell = (H_STAR - 0.1) * solver.dx * width
+    return solver, solver.volume(h0), h, exact, per_cell, bore_cell
+
+
+def test_open_end_outflow_is_the_star_discharge_and_conserved_by_the_conservative_scheme():
+    """The open-end channel with scheme="conservative" and the correction off. Reference (as
+    test_glimm_conservation for 1-D): the exact outflow, within 3 cells' worth of the shock's
+    arrival, and exact conservation: the volume is start + boundary flow to rounding
+    (solver_checks). Measured: outflow 0.12 cells' worth from the exact; balance 0.02 of the
+    bound (1.9e-14 of the volume). Catches an open side's flux that is counted but not applied,
+    or counted over the wrong width."""
+    solver, volume0, h, exact, per_cell, _ = open_end_dam_break(scheme="conservative",
+                                                               volume_correction=False)
+    assert solver.boundary_inflow == pytest.approx(exact, abs=3 * per_cell)
+    assert_conserved(solver, volume0, h)
+
+
+def test_open_end_glimm_outflow_and_hand_back_over_sequence_starts():
+    """The open-end channel with Glimm, with and without the correction, over 20 sequence
+    starts. Reference: the exact outflow (random choice places the shock within a few cells)
+    and the sampling's volume error, a few bore-cells (0.3 m x dx x the width). Measured,
+    median [range]: outflow error in cells' worth -0.26 [-1.08, +0.64] on, -0.40 [-1.51, +0.68]
+    off; handed back (on) -1.86 [-3.21, +0.20] bore-cells; kept beyond the boundary flow
+    (off) +1.38 [-0.43, +2.67]. Allowed, as in 1-D: outflow every start 3 cells, median 1;
+    volume every start 5 bore-cells, median 3. Bookkeeping (on): the volume is
+    start + boundary flow to rounding. Catches a shock at the wrong speed, an outflow sampled
+    off the face and a sampler that loses water at an open side."""
+    outflow, handed_back, kept = {True: [], False: []}, [], []
+    for start in STARTS:
+        for correction in (True, False):
+            solver, volume0, h, exact, per_cell, bore_cell = open_end_dam_break(
+                volume_correction=correction, sequence_start=start)
+            outflow[correction].append((solver.boundary_inflow - exact) / per_cell)
+            if correction:
+                assert_on_target(solver, volume0, h)                    # bookkeeping
+                handed_back.append(solver.volume_added / bore_cell)
+            else:
+                assert solver.volume_added == 0.0
+                kept.append(volume_balance(solver, volume0, h) / bore_cell)
     for correction in (True, False):
-        solver = Glimm2D(200, 4, 2.0, 0.5, g=GRAVITY, boundary=boundary,
-                         volume_correction=correction)
-        x, _ = grid(solver)
-        h0 = np.where(x < 0.0, 1.0, 0.1)
-        volume0 = solver.volume(h0)
-        h, _, _ = solver.run(h0, np.zeros_like(h0), np.zeros_like(h0), t_end)
-        expected = -h_star * u_star * (t_end - 1.0 / shock_speed) * 0.5
-        tolerance = h_star * u_star * 3 * solver.dx / shock_speed * 0.5
-        assert solver.boundary_inflow == pytest.approx(expected, abs=tolerance)
-        if correction:
-            assert solver.volume(h) == pytest.approx(volume0 + solver.boundary_inflow,
-                                                     rel=1e-13)
-        else:
-            assert abs(solver.volume(h) - volume0 - solver.boundary_inflow) \
-                < 5 * 0.3 * solver.dx * 0.5
+        assert_distribution(outflow[correction], 1.0, 3.0, f"outflow error, cells ({correction})")
+    assert_distribution(handed_back, 3.0, 5.0, "handed back, bore-cells")
+    assert_distribution(kept, 3.0, 5.0, "kept without the correction, bore-cells")
 
 
 # ---- friction --------------------------------------------------------------------------------
-def test_manning_decay_of_a_uniform_stream_is_the_exact_one():
+@pytest.mark.parametrize("correction", [True, False], ids=["corrected", "uncorrected"])
+def test_manning_decay_of_a_uniform_stream_is_the_exact_one(correction):
     # A uniform stream (h = 0.5 m, (u, v) = (2, 1) m/s) over a flat bed, all sides open, so it
     # stays uniform. Reference: du/dt = -g n^2 |U| u / h^(4/3), whose solution keeps the
     # direction and has 1/|U| = 1/|U0| + g n^2 t / h^(4/3). The implicit step makes 1/|U| grow
     # by exactly dt g n^2 / h^(4/3) per step, so the discrete solution is the exact one to
-    # rounding: rel 1e-12.
+    # rounding: rel 1e-12. The depth stays exactly the same without the volume correction too
+    # (the open sides' fluxes cancel and the sweeps see only trivial problems).
     manning, depth, t_end = 0.03, 0.5, 5.0
-    solver = Glimm2D(8, 6, 8.0, 6.0, g=GRAVITY, boundary="open", manning=manning)
+    solver = Glimm2D(8, 6, 8.0, 6.0, g=GRAVITY, boundary="open", manning=manning,
+                     volume_correction=correction)
     shape = (8, 6)
     h, u, v = solver.run(np.full(shape, depth), np.full(shape, 2.0), np.full(shape, 1.0), t_end)
     speed = 1.0 / (1.0 / math.hypot(2.0, 1.0) + GRAVITY * manning ** 2 * t_end
@@ -395,8 +489,15 @@ def test_forcing_is_the_rigid_body_apparent_acceleration_with_pitch():
 
 # ---- determinism and threads -----------------------------------------------------------------
 def test_threads_and_serial_give_bit_identical_results():
-    # Serially, on one numba thread and on all of them: the same bits (state and volume
-    # correction), in a rolled and pitched deck with shorelines.
+    """Serially, on one numba thread and on all of them: the same bits (state and volume
+    correction), in a rolled and pitched deck with shorelines. Reference: the serial run. The
+    parallel runs must really use more than one thread (solver_checks: each sweep has two
+    chunks of lines here; skipped on one core). Catches chunk boundaries that split or repeat a
+    line and sums formed in thread order."""
+    solver = rolling_deck()[0]
+    require_threads([kernels2d._chunking2d(solver.ny, solver.nx)[1],
+                     kernels2d._chunking2d(solver.nx, solver.ny)[1]])
+
     def run(parallel):
         solver, h, u, v, motion = rolling_deck(parallel=parallel)
         h, u, v = solver.run(h, u, v, 6.0, motion)
@@ -481,17 +582,52 @@ def test_bad_states_are_named():
         solver.hydrostatic_state(fill_depth=-1.0)
 
 
-def test_solid_cells_stay_dry_and_walled():
-    # A dam break hitting a solid block: no water ever enters the block, none leaves the deck.
+def solid_block_dam_break(**options):
+    """A dam break (1 m over x < -1 m, 0.1 m elsewhere) hitting a solid block in a walled
+    4 m x 2 m deck of 40 x 20 cells, 1 s: the solver, the block, the start and final depths and
+    velocities."""
     solid = np.zeros((40, 20), dtype=bool)
     solid[25:30, 5:15] = True
-    solver = Glimm2D(40, 20, 4.0, 2.0, g=GRAVITY, solid=solid)
+    solver = Glimm2D(40, 20, 4.0, 2.0, g=GRAVITY, solid=solid, **options)
     x, _ = grid(solver)
     h0 = np.where((x < -1.0) & ~solid, 1.0, np.where(solid, 0.0, 0.1))
     h, u, v = solver.run(h0, np.zeros_like(h0), np.zeros_like(h0), 1.0)
+    return solver, solid, h0, h, u, v
+
+
+def assert_block_stays_dry(solid, h, u, v):
+    """No water ever enters the block; the bore piled up in front of it."""
     assert np.all(h[solid] == 0.0) and np.all(u[solid] == 0.0) and np.all(v[solid] == 0.0)
-    assert np.max(h[20:25, 5:15]) > 0.3             # the bore piled up in front of the block
-    assert solver.volume(h) == pytest.approx(solver.volume(h0), rel=1e-12)
+    return np.max(h[20:25, 5:15])
+
+
+def test_solid_cells_stay_dry_and_walled_with_the_conservative_scheme():
+    """Reference: exact conservation - none leaves the walled deck, so the volume is the start
+    volume to rounding (solver_checks), scheme="conservative", correction off; the block's
+    cells stay dry. Measured: balance 1.0e-14 of the 2.55 m^3 (0.02 of the bound); the bore in
+    front of the block 0.72 m (piled up from 0.1 m). Catches a solid cell's face that passes
+    water."""
+    solver, solid, h0, h, u, v = solid_block_dam_break(scheme="conservative",
+                                                       volume_correction=False)
+    assert assert_block_stays_dry(solid, h, u, v) > 0.3
+    assert_conserved(solver, solver.volume(h0), h)
+
+
+def test_solid_cells_stay_dry_and_walled_with_glimm_over_sequence_starts():
+    """Glimm with the correction over 20 sequence starts: the block dry in every start; the
+    bore in front of it, median [range] 0.79 m [0.72, 0.92] (above 0.3 m in every start);
+    bookkeeping: the volume is the start volume to rounding. What the correction hands back,
+    in cells' worth of the 0.3 m bore across the 2 m deck (0.06 m^3, 2.4 % of the volume):
+    median -1.2, range [-3.5, +1.1]. Allowed: the median 2.5, every start 7 (about twice the
+    measured). Catches a sampler that loses water against a solid cell's face."""
+    piled, handed_back = [], []
+    for start in STARTS:
+        solver, solid, h0, h, u, v = solid_block_dam_break(sequence_start=start)
+        piled.append(assert_block_stays_dry(solid, h, u, v))
+        assert_on_target(solver, solver.volume(h0), h)
+        handed_back.append(solver.volume_added / (0.3 * solver.dx * solver.length_y))
+    assert min(piled) > 0.3, piled
+    assert_distribution(handed_back, 2.5, 7.0, "handed back, bore-cells")
 
 
 def test_a_ring_of_solid_cells_is_a_wall_bit_for_bit():
