@@ -117,7 +117,7 @@ def _thread_ids_kernel():
     if not _KERNEL:
         import numba
 
-        @numba.njit(parallel=True)
+        @numba.njit(parallel=True, cache=True)
         def thread_ids(n):
             ids = np.empty(n, dtype=np.int64)
             for i in numba.prange(n):

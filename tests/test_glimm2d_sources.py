@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from sloshing import Glimm1D, Glimm2D, HarmonicRoll, TankMotion
+from sloshing import _kernels2d as kernels2d
 from sloshing.sources import CellSources
 
 from conftest import GRAVITY, assert_bit_identical, on_each_thread_count
+from solver_checks import assert_conserved, assert_distribution, assert_on_target, require_threads
 
 
 def flat(solver, i, j):
@@ -18,13 +20,13 @@ def flat(solver, i, j):
     return i * solver.ny + j
 
 
-def sloshing_deck(**options):
-    """A 16 m x 8 m deck with a trough floor (0.5 m higher at the sides than on the centre
-    line), filled to 0.4 m above its lowest line, so the outer cells start dry, and rolled
-    (4 deg, 5 s, ramped over 2 s: the shorelines move); with two inlets - a 2 x 2 block
+def sloshing_deck(nx=32, ny=16, **options):
+    """A 16 m x 8 m deck (32 x 16 cells) with a trough floor (0.5 m higher at the sides than on
+    the centre line), filled to 0.4 m above its lowest line, so the outer cells start dry, and
+    rolled (4 deg, 5 s, ramped over 2 s: the shorelines move); with two inlets - a 2 x 2 block
     (weights 1:2:3:4) entering at (0.5, -0.3) m/s, a single floor inlet entering at rest - and a
-    drain under three cells of the centre line."""
-    nx, ny, length_y = 32, 16, 8.0
+    drain under three cells (of the centre line on the 32 x 16 grid)."""
+    length_y = 8.0
     y = (np.arange(ny) + 0.5) * length_y / ny - 0.5 * length_y
     trough = np.tile(0.5 * (2.0 * y / length_y) ** 2, (nx, 1))
     solver = Glimm2D(nx, ny, 16.0, length_y, g=GRAVITY, floor_z=-3.0, floor_elevation=trough,
@@ -41,25 +43,74 @@ def sloshing_deck(**options):
 
 
 # ---- volume ----------------------------------------------------------------------------------
-def test_volume_is_the_start_volume_plus_what_the_openings_passed():
-    # Reference: the source contract (sloshing/sources.py) - the volume correction's target is
-    # the start volume plus what passed, so the volume equals it to rounding: rel 1e-12 (~60
-    # steps of sums of 512 depths, each ~1e-16 relative). opening_volume is the sum of
-    # the groups' passed volumes, summed in another order: rel 1e-12. It carries on from run to
-    # run while source_passed is the last run's.
-    solver, h, u, v, sources, roll = sloshing_deck()
+# Starts of the random-choice statistics: deck water, 20.
+STARTS = range(1, 21)
+
+
+def two_runs_with_openings(check, **options):
+    """The sloshing deck with its openings over 6 s, then on to 8 s, ``check(solver, start
+    volume, depths)`` after each run: the solver and the start volume."""
+    solver, h, u, v, sources, roll = sloshing_deck(**options)
     assert np.count_nonzero(h == 0.0) > 10                  # with shorelines
     volume0 = solver.volume(h)
     h, u, v = solver.run(h, u, v, 6.0, roll, sources=sources)
     assert np.max(np.abs(v)) > 0.1                          # sloshing, not at rest
     assert not np.any(u[h == 0.0]) and not np.any(v[h == 0.0])
+    check(solver, volume0, h)
     first = solver.source_passed
+    # Bookkeeping of the counters: opening_volume is the sum of the groups' passed volumes,
+    # summed in another order (rel 1e-12); it carries on from run to run while source_passed
+    # is the last run's.
     assert solver.opening_volume == pytest.approx(first.sum(), rel=1e-12)
-    assert solver.volume(h) == pytest.approx(volume0 + solver.opening_volume, rel=1e-12)
     h, u, v = solver.run(h, u, v, 8.0, roll, t_start=6.0, sources=sources)
     assert solver.opening_volume == pytest.approx(first.sum() + solver.source_passed.sum(),
                                                   rel=1e-12)
-    assert solver.volume(h) == pytest.approx(volume0 + solver.opening_volume, rel=1e-12)
+    check(solver, volume0, h)
+    return solver, volume0
+
+
+def test_volume_is_the_start_volume_plus_what_the_openings_passed():
+    """Reference: the source contract (sloshing/sources.py) and exact conservation, with
+    scheme="conservative" and the correction off: after each run the volume is the start
+    volume plus what the openings passed (plus what the dry-depth clipping moved) to rounding
+    (solver_checks). Measured: 8.6e-15 and 9.3e-15 of the 30.58 m^3, 0.03 of the bound; the
+    clipping took 4.8e-11 m^3 (at most 1e-6 of the water allowed, as test_conservative).
+    Catches a group whose cells gain or lose other than what it counts, and a count that
+    restarts with every run."""
+    solver, volume0 = two_runs_with_openings(assert_conserved, scheme="conservative",
+                                             volume_correction=False)
+    assert -1e-6 * volume0 <= solver.clipped_volume <= 0.0
+
+
+def glimm_sloshing_deck_handed_back():
+    """What the correction hands back over the sloshing deck's 8 s with its openings, / the
+    start volume, per sequence start; the bookkeeping checked on the way (the volume is start +
+    passed to rounding)."""
+    handed_back = []
+    for start in STARTS:
+        solver, volume0 = two_runs_with_openings(assert_on_target, sequence_start=start)
+        handed_back.append(solver.volume_added / volume0)
+    return handed_back
+
+
+def test_glimm_sloshing_deck_with_openings_hands_back_within_its_measured_spread():
+    """The deck with Glimm and the correction on, over 20 sequence starts. Bookkeeping: every
+    start ends on start + passed to rounding. What the correction hands back (of the 30.58
+    m^3), measured: median -6.0 %, range [-13.9, +6.0] - the sampling of the moving shorelines
+    over the trough's dry sides gains water (next test). Allowed: about twice the measured,
+    median 12 %, every start 28 %. Catches the correction's share growing further (a sampler
+    that loses water at a wet-dry face every step)."""
+    assert_distribution(glimm_sloshing_deck_handed_back(), 0.12, 0.28, "handed back / volume")
+
+
+@pytest.mark.xfail(strict=True, reason="known Glimm defect: thin layers at moving shorelines "
+                   "move water in the random-choice update; over sequence starts 1-20 the "
+                   "correction hands back -6.0 % [-13.9, +6.0] of this deck's water (median "
+                   "[range]), the median above the 5 % a run is trusted with")
+def test_glimm_sloshing_deck_with_openings_hands_back_within_the_trust_limit():
+    """Reference: exact conservation; a run is trusted while the correction hands back at most
+    5 % of its water (coupling.dynamics.trust): median and every one of 20 starts."""
+    assert_distribution(glimm_sloshing_deck_handed_back(), 0.05, 0.05, "handed back / volume")
 
 
 def test_unlimited_groups_pass_rate_times_duration():
@@ -74,12 +125,16 @@ def test_unlimited_groups_pass_rate_times_duration():
     assert np.array_equal(solver.source_passed, np.zeros(3))
 
 
-def test_outflow_takes_no_more_than_the_water_there():
-    # One step from a layer at rest (the sweeps leave it as it is): a drain asking 100 m^3 in
-    # one step from three cells holding 0.15 m^3 each takes exactly what they hold (rel 1e-12)
-    # and leaves them empty to rounding (< 1e-15 m: h + (-h A) / A may leave an ulp of h), the
-    # rest untouched but for the volume correction's rounding (1e-14 m).
-    solver = Glimm2D(32, 16, 16.0, 8.0, g=GRAVITY, floor_z=-3.0)
+@pytest.mark.parametrize("scheme", ["glimm", "conservative"])
+def test_outflow_takes_no_more_than_the_water_there(scheme):
+    """One step from a layer at rest, correction off (the sweeps leave it as it is): a drain
+    asking 100 m^3 in one step from three cells holding 0.15 m^3 each takes exactly what they
+    hold (rel 1e-12) and leaves them empty to rounding (< 1e-15 m: h + (-h A) / A may leave an
+    ulp of h), every other cell exactly as it was, and the volume the start volume less what
+    was taken, to rounding (solver_checks; measured 2e-16 of it, 0.001 of the bound). Catches
+    a drain that takes more than a cell holds, or from the wrong cells."""
+    solver = Glimm2D(32, 16, 16.0, 8.0, g=GRAVITY, floor_z=-3.0, scheme=scheme,
+                     volume_correction=False)
     h0 = np.full((32, 16), 0.6)
     drain = [flat(solver, 10, 5), flat(solver, 10, 6), flat(solver, 11, 5)]
     sources = CellSources.of([(drain, [1.0, 1.0, 1.0], -1e4, (0.0, 0.0))])
@@ -88,19 +143,45 @@ def test_outflow_takes_no_more_than_the_water_there():
     held = 3 * 0.6 * solver.cell_area
     assert solver.source_passed[0] == pytest.approx(-held, rel=1e-12)
     assert np.all(h >= 0.0) and np.all(h.reshape(-1)[drain] < 1e-15)
-    assert np.max(np.abs(np.delete(h.reshape(-1), drain) - 0.6)) < 1e-14
-    assert solver.volume(h) == pytest.approx(solver.volume(h0) - held, rel=1e-12)
-    # Over a rolled run the drain, asking 20 times the deck's water, takes less than the deck
-    # holds; depths stay >= 0 and the volume balances (rel 1e-12, abs 1e-12 m^3 once nearly
-    # dry).
-    solver, h, u, v, _, roll = sloshing_deck()
-    volume0 = solver.volume(h)
+    assert np.all(np.delete(h.reshape(-1), drain) == 0.6)
+    assert_conserved(solver, solver.volume(h0), h)
+
+
+def rolled_drain(**options):
+    """The sloshing deck rolled for 6 s with a drain under three cells asking 20 times the
+    deck's water: the solver, the start volume and the final depths."""
+    solver, h, u, v, _, roll = sloshing_deck(**options)
+    drain = [flat(solver, 10, 5), flat(solver, 10, 6), flat(solver, 11, 5)]
     sources = CellSources.of([(drain, [1.0, 1.0, 1.0], -100.0, (0.0, 0.0))])
+    volume0 = solver.volume(h)
     h, u, v = solver.run(h, u, v, 6.0, roll, sources=sources)
-    assert 0.0 < -solver.source_passed[0] < volume0
+    assert 0.0 < -solver.source_passed[0] < volume0        # limited by the water there
     assert np.all(h >= 0.0)
-    assert solver.volume(h) == pytest.approx(volume0 + solver.opening_volume, rel=1e-12,
-                                             abs=1e-12)
+    return solver, volume0, h
+
+
+def test_a_rolled_drain_takes_what_it_finds_and_keeps_the_volume_with_the_conservative_scheme():
+    """Over a rolled run the drain takes less than the deck holds, depths stay >= 0 and,
+    scheme="conservative" without the correction, the volume is the start volume plus what the
+    drain took (and the clipping moved) to rounding (solver_checks). Measured: 9.1e-15 of the
+    volume (0.03 of the bound); the drain took 18.9 % of the water, the clipping 2.1e-9 m^3."""
+    solver, volume0, h = rolled_drain(scheme="conservative", volume_correction=False)
+    assert_conserved(solver, volume0, h)
+    assert -1e-6 * volume0 <= solver.clipped_volume <= 0.0
+
+
+def test_a_rolled_drain_glimm_hands_back_within_its_measured_spread():
+    """The same with Glimm and the correction over 20 sequence starts: the drain limited and
+    depths >= 0 in every start; bookkeeping: the volume ends on start + passed to rounding. What
+    the correction hands back (of the start volume), measured: median -3.8 %, range
+    [-8.2, +11.9]; allowed about twice that, median 8 %, every start 24 %. The drain took
+    18.9 % [18.2, 19.4]."""
+    handed_back = []
+    for start in STARTS:
+        solver, volume0, h = rolled_drain(sequence_start=start)
+        assert_on_target(solver, volume0, h)
+        handed_back.append(solver.volume_added / volume0)
+    assert_distribution(handed_back, 0.08, 0.24, "handed back / volume")
 
 
 @pytest.mark.parametrize("sequence_start", [0, 7], ids=["x-then-y", "y-then-x"])
@@ -109,7 +190,8 @@ def test_cells_a_lowering_empties_after_a_source_are_at_rest(sequence_start):
     # the volume correction lowers the level without the sweep's sums (sources make them out of
     # date) and empties a moving film of 1e-6 m: those cells must lose both velocity components
     # (correct_volume zeroes the one of the flat array it is given, the solver the other), in
-    # either layout. Reference: the volume-correction contract (dry cells hold no velocity).
+    # either layout. Reference: the volume-correction contract (dry cells hold no velocity);
+    # its bookkeeping: the volume ends on start + passed to rounding.
     solver = Glimm2D(24, 12, 12.0, 6.0, g=GRAVITY, sequence_start=sequence_start)
     i, j = np.meshgrid(np.arange(24), np.arange(12), indexing="ij")
     film = (i >= 17) & (i <= 22) & (j >= 2) & (j <= 9)
@@ -120,8 +202,7 @@ def test_cells_a_lowering_empties_after_a_source_are_at_rest(sequence_start):
     assert solver.steps == 1 and solver.volume_added < 0.0
     assert np.count_nonzero(film & (h == 0.0)) > 20
     assert not np.any(u[h == 0.0]) and not np.any(v[h == 0.0])
-    assert solver.volume(h) == pytest.approx(solver.volume(h0) + solver.opening_volume,
-                                             rel=1e-12)
+    assert_on_target(solver, solver.volume(h0), h)
 
 
 # ---- against the 1-D solver ------------------------------------------------------------------
@@ -227,10 +308,17 @@ def test_outflow_leaves_at_the_cells_velocity(sequence_start):
 
 # ---- threads ---------------------------------------------------------------------------------
 def test_threads_and_serial_give_bit_identical_results_with_sources():
-    # As test_glimm2d's thread test, with openings: serially, on one numba thread and on all of
-    # them, the same bits in the state and in what every group passed.
+    """As test_glimm2d's thread test, with openings: serially, on one numba thread and on all of
+    them, the same bits in the state and in what every group passed. Reference: the serial
+    run. The deck on 48 x 24 cells, so that each sweep has two chunks of lines (on 32 x 16 it
+    has one, and the parallel run is one thread whatever the count); the parallel runs must
+    really use more than one thread (solver_checks; skipped on one core). Catches sources
+    applied per chunk (twice, or not at all, at a chunk boundary)."""
+    nx, ny = 48, 24
+    require_threads([kernels2d._chunking2d(ny, nx)[1], kernels2d._chunking2d(nx, ny)[1]])
+
     def run(parallel):
-        solver, h, u, v, sources, roll = sloshing_deck(parallel=parallel)
+        solver, h, u, v, sources, roll = sloshing_deck(nx, ny, parallel=parallel)
         h, u, v = solver.run(h, u, v, 4.0, roll, sources=sources)
         return h, u, v, solver.source_passed, solver.opening_volume, solver.volume_added
 
