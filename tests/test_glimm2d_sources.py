@@ -114,15 +114,17 @@ def test_glimm_sloshing_deck_with_openings_hands_back_within_the_trust_limit():
 
 
 def test_unlimited_groups_pass_rate_times_duration():
-    # Reference: a group whose cells keep water passes rate x dt every step, so rate x duration
-    # over the run: rel 1e-12 (a sum of ~60 steps). The drain's cells on the centre
-    # line stay wet (0.4 m there, refilled), so it is not limited either. An empty run passes
-    # nothing.
-    solver, h, u, v, sources, roll = sloshing_deck()
-    h, u, v = solver.run(h, u, v, 6.0, roll, sources=sources)
-    assert solver.source_passed == pytest.approx(sources.rates * 6.0, rel=1e-12)
-    solver.run(h, u, v, 6.0, roll, t_start=6.0, sources=sources)
-    assert np.array_equal(solver.source_passed, np.zeros(3))
+    """Reference: a group whose cells keep water passes rate x dt every step, so rate x duration
+    over the run: rel 1e-12 (a sum of ~60 steps). The drain's cells on the centre line stay
+    wet (0.4 m there, refilled), so it is not limited either - whether they do is an outcome of
+    the sampling, so every one of 20 sequence starts must hold it. An empty run passes
+    nothing. Catches a source applied on some steps only, or to a share of its cells."""
+    for start in STARTS:
+        solver, h, u, v, sources, roll = sloshing_deck(sequence_start=start)
+        h, u, v = solver.run(h, u, v, 6.0, roll, sources=sources)
+        assert solver.source_passed == pytest.approx(sources.rates * 6.0, rel=1e-12), start
+        solver.run(h, u, v, 6.0, roll, t_start=6.0, sources=sources)
+        assert np.array_equal(solver.source_passed, np.zeros(3))
 
 
 @pytest.mark.parametrize("scheme", ["glimm", "conservative"])

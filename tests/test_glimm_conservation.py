@@ -452,8 +452,8 @@ def fed_deck_film(roll_deg, **options):
 def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_without_the_correction(roll_deg):
     """Reference: exact conservation - what a source feeds into a deck stays on it. Glimm2D
     with its volume correction on: the correction may hand back at most 5 % of the inflow (the
-    trust limit, coupling.dynamics.trust). A Glimm statistic, so judged over 20 sequence starts
-    (issue 22): the median and every start of the range must hold it."""
+    trust limit, coupling.dynamics.trust). A Glimm statistic, so judged over 20 sequence
+    starts: the median and every start of the range must hold it."""
     handed_back = []
     for start in range(1, 21):
         solver, _ = fed_deck_film(roll_deg, sequence_start=start)
@@ -465,7 +465,7 @@ def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_without_the_correction(roll
 
 @pytest.mark.parametrize("roll_deg", [0.0, -6.0])
 def test_a_film_fed_onto_a_dry_deck_keeps_its_volume_with_the_conservative_scheme(roll_deg):
-    """The conservative twin of the xfail above (issue 22): the same fed deck with
+    """The conservative twin of the xfail above: the same fed deck with
     scheme="conservative" and the correction off. Reference: exact conservation - the volume
     is the inflow plus what the dry-depth clipping added, to rounding (rel 1e-12 of the inflow:
     800 calls of sums of 768 cells at 1e-16 stay below 1e-13). Measured: rel 2e-16 and 5e-16.

@@ -110,8 +110,14 @@ def test_sequence_index_carries_on_between_runs():
 
 
 def test_courant_number_never_exceeds_the_setting():
-    solver, _ = resonant_run(cfl=0.3)
-    assert 0.25 < solver.max_courant <= 0.3 + 1e-12
+    """The steps are sized on the exact wave speeds of every face problem: the largest Courant
+    number of a run never exceeds the setting (to rounding) and comes close to it (the steps
+    left to an output time share it equally, so some are shorter), in every one of 8 sequence
+    starts of the resonant run (measured 0.29998-0.30000 for cfl = 0.3). Catches a step sized on
+    an estimate of the speeds below the exact one, or a step never sized up again."""
+    for start in range(1, 9):
+        solver, _ = resonant_run(cfl=0.3, sequence_start=start)
+        assert 0.25 < solver.max_courant <= 0.3 + 1e-12, (start, solver.max_courant)
 
 
 @pytest.mark.parametrize("kwargs, message", [
