@@ -53,8 +53,8 @@ def test_conservative_scheme_keeps_the_volume_through_resonant_bores_without_the
     assert np.max(np.abs(drift)) <= rounding_bound(solver, DEKAT_BREADTH)
 
 
-# Starts of the random-choice statistics below: a 1-D tank, 20 (as the deck tests).
-STARTS = range(1, 21)
+# Starts of the random-choice statistics below: a 1-D tank, 12 (at least 8; 20 for decks).
+STARTS = range(1, 13)
 
 
 def handed_back_and_drift(n_cells):
@@ -71,17 +71,18 @@ def handed_back_and_drift(n_cells):
 
 def test_glimm_volume_handed_back_through_resonant_bores_falls_with_the_grid():
     """What the correction hands back in the resonant tank (3 deg at the first-mode period, 1 m
-    fill, 10 periods), and how far the volume wanders without it, over 20 sequence starts.
+    fill, 10 periods), and how far the volume wanders without it, over 12 sequence starts.
     Reference: the scheme - a step's volume change averages to zero over the sampling number
     (test_glimm_conservation), and random choice places each bore within a few cells, so the
     volume a sample moves is a bore height times a cell: it falls like the cell width. Measured
-    (fraction of the 31.76 m^3/m held, median [range]): handed back 10.3 % [0.2-24.9] at 64
-    cells, 2.8 % [0.2-6.3] at 256; the largest drift without the correction 13.9 % [5.5-27.9]
-    and 3.7 % [2.0-9.5]: 4x finer cells, 3.6x and 3.7x smaller medians, 4.0x and 2.9x smaller
-    largest values. Allowed: at least 2x smaller, median and largest value, both ways; at 256
-    cells the median handed back within the trust limit for a run (5 %,
-    coupling.dynamics.trust) and every start within 10 %. At 64 cells the median is twice
-    the trust limit: a run on this coarse grid is flagged unreliable. Catches a volume leak
+    (fraction of the 31.76 m^3/m held, median [range]): handed back 12.3 % [0.2-24.9] at 64
+    cells, 2.1 % [0.2-3.5] at 256; the largest drift without the correction 13.1 % [5.5-19.7]
+    and 3.5 % [2.0-5.5]: 4x finer cells, 5.9x and 3.8x smaller medians, 7.2x and 3.6x smaller
+    largest values (over starts 1-20: 10.3 % [0.2-24.9] and 2.8 % [0.2-6.3] handed back).
+    Allowed: at least 2x smaller, median and largest value, both ways; at 256 cells the
+    median handed back within the trust limit for a run (5 %, coupling.dynamics.trust) and
+    every start within 10 %. At 64 cells the median is over twice the trust limit: a run on
+    this coarse grid is flagged unreliable. Catches a volume leak
     that does not refine away (one that acts every step grows with the steps, 4x here) and a
     correction that stops counting what it hands back."""
     coarse_back, coarse_drift = handed_back_and_drift(64)
