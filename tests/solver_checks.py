@@ -16,6 +16,7 @@ the same way). Measured: 1e-3 to 0.1 of this bound in 1-D (rounding errors of bo
 """
 import os
 
+import numba
 import numpy as np
 import pytest
 
@@ -93,7 +94,6 @@ def require_threads(chunks):
     of one chunk runs on one thread whatever the count), and numba's threading layer must
     really hand the chunks of a parallel loop to more than one thread. ``chunks``: the number of
     chunks of each of the kernel's parallel loops, at least 2. Returns the threads."""
-    numba = pytest.importorskip("numba")
     if _cores() < 2:
         pytest.skip("one core: a parallel run cannot use more than one thread here")
     threads = numba.get_num_threads()
@@ -105,24 +105,10 @@ def require_threads(chunks):
     return threads
 
 
+@numba.njit(parallel=True, cache=True)
 def _thread_ids(n):
     """The numba thread that ran each iteration of a parallel loop of n iterations."""
-    return _thread_ids_kernel()(n)
-
-
-_KERNEL = []
-
-
-def _thread_ids_kernel():
-    if not _KERNEL:
-        import numba
-
-        @numba.njit(parallel=True, cache=True)
-        def thread_ids(n):
-            ids = np.empty(n, dtype=np.int64)
-            for i in numba.prange(n):
-                ids[i] = numba.get_thread_id()
-            return ids
-        _KERNEL.append(thread_ids)
-    return _KERNEL[0]
-
+    ids = np.empty(n, dtype=np.int64)
+    for i in numba.prange(n):
+        ids[i] = numba.get_thread_id()
+    return ids

@@ -1,5 +1,5 @@
 """The conservative scheme (``scheme="conservative"``: MUSCL-Hancock finite volumes on the exact
-face solver, sloshing/_kernels_fv.py) against the "Done means" table of issue 22, volume
+face solver, sloshing/_kernels_fv.py) on the cases the random choice handles badly, volume
 correction off throughout (``volume_correction=False``), so every figure here is the scheme's own.
 
 1. Volume: the water is updated by differences of one flux per face, so the volume is the start
@@ -29,6 +29,7 @@ from sloshing import _kernels_fv as kfv
 from sloshing.riemann import sample, star_state
 
 from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, cambered_deck, swe_first_mode_period
+from solver_checks import require_threads
 
 CONSERVATIVE = dict(g=GRAVITY, scheme="conservative", volume_correction=False)
 DECK_BREADTH = 22.7        # m, the Ro-Ro vehicle deck's section (the deck grid: 24 cells across)
@@ -41,7 +42,7 @@ VOLUME_RTOL = 1e-12
 CLIP_TAKEN_RTOL = 1e-6
 # At rest a step changes the state by rounding only: ~1e-16 relative per operation over
 # 150-1200 steps, times wave speeds of ~2-6 m/s: measured 1e-15 - 7e-14 m/s. Required 1e-12 m/s
-# (issue 22); the depth may move by rounding of the depth itself (~1e-14 m over these runs),
+#; the depth may move by rounding of the depth itself (~1e-14 m over these runs),
 # 1e-12 m allowed.
 REST_VELOCITY = 1e-12      # m/s
 REST_DEPTH = 1e-12         # m
@@ -68,13 +69,13 @@ def assert_volume_balance(solver, h0, h):
     assert solver.volume_added == 0.0
 
 
-# ---- 1. volume: the cases Glimm loses (issue 22, "Why") -------------------------------------
+# ---- 1. volume: the cases Glimm loses -------------------------------------
 @pytest.mark.parametrize("roll", [0.0, -HEEL_6], ids=["level", "heeled-6-down-the-stream"])
 def test_stream_running_to_the_wall_keeps_its_volume(roll):
     # A 0.1 m stream at 2 m/s over the port half (y < 0) of the 22.7 m deck section, 24 cells,
     # running into the starboard wall for 5 s; heeled 6 deg with the starboard side down
     # (TankMotion(roll=-6 deg) accelerates the water towards +y), i.e. down the stream. Glimm
-    # keeps 74 % [65-138] and 40.6 % [12-171] (median [range] over 20 starts, issue 22).
+    # keeps 74 % [65-138] and 40.6 % [12-171] (median [range] over 20 starts).
     # Reference: exact conservation. Measured: balance 2e-16; clipping 0 (+3.8e-4 of the volume
     # before the reconstruction's edges were made to hold the cell's water)
     # heeled, 0 level.
@@ -88,7 +89,7 @@ def test_stream_running_to_the_wall_keeps_its_volume(roll):
 def test_column_released_from_the_high_wall_keeps_its_volume():
     # A 0.5 m column over the quarter of the 22.7 m section next to the high wall (starboard,
     # y > 5.675 m; heel +6 deg drives the water towards port), 24 cells, 10 s: it runs down the
-    # dry floor, hits the low wall and sloshes back. Glimm keeps 12.9 % [0.1-54] (issue 22).
+    # dry floor, hits the low wall and sloshes back. Glimm keeps 12.9 % [0.1-54].
     # Reference: exact conservation. Measured: balance 5e-16; clipping -5e-10 of the volume
     # (+6.7e-5 before the edges held the cell's water).
     solver = Glimm1D(24, DECK_BREADTH, floor_z=DECK_FLOOR_Z, **CONSERVATIVE)
@@ -108,7 +109,7 @@ def inclined_film(t_end=5.0, depth=0.1, speed=2.0):
 
 
 def test_periodic_inclined_film_keeps_its_volume():
-    # No walls, no fronts: Glimm keeps 24.6 % [0.1-219] of this film (issue 22).
+    # No walls, no fronts: Glimm keeps 24.6 % [0.1-219] of this film.
     # Reference: exact conservation (a closed ring). Measured: balance 0, no clipping.
     solver, h0, h, _ = inclined_film()
     assert solver.boundary_inflow == 0.0
@@ -118,7 +119,7 @@ def test_periodic_inclined_film_keeps_its_volume():
 def test_periodic_inclined_film_accelerates_at_g_sin_phi():
     # Reference: a uniform layer on a uniform slope with no walls stays uniform and accelerates
     # at the along-floor gravity. With TankMotion(roll=+phi) the along-floor force points to -y,
-    # so u(t) = u0 - g sin(phi) t: 2 - 9.81 sin(6 deg) 5 = -3.12712 m/s. Required (issue 22):
+    # so u(t) = u0 - g sin(phi) t: 2 - 9.81 sin(6 deg) 5 = -3.12712 m/s. Required:
     # mean speed within 1 % of that, depth uniform to 1e-10 m; the uniform state has zero face
     # differences, so both hold to rounding (measured: rel 3.5e-16, depth spread 0).
     solver, h0, h, u = inclined_film()
@@ -155,7 +156,7 @@ def floor_channel(kind, along):
 @pytest.mark.parametrize("along", ["x", "y"])
 @pytest.mark.parametrize("kind", ["flat", "step-down", "step-up", "block", "hump"])
 def test_film_over_a_floor_feature_keeps_its_volume(kind, along):
-    # Glimm2D (x-channel, 3 s, issue 22): step down -24 %, raised block -16 % (-13 % along y),
+    # Glimm2D (x-channel, 3 s): step down -24 %, raised block -16 % (-13 % along y),
     # flat, step up, hump within 1.6 %. This channel with Glimm, 20 starts, volume kept median
     # [range]: flat 99.97 % [98.8-101.3], step down 91.2 % [88.3-93.5], step up 95.1 %
     # [90.5-106.9], block 97.8 % [90.7-104.5], hump 96.5 % [89.7-103.0].
@@ -175,7 +176,7 @@ def test_dam_break_over_a_low_box_keeps_its_volume(downstream):
     # A 1 m dam break (x < -1 m) in a closed 4 m x 2 m box (40 x 20 cells) over a 0.1 m box on
     # the floor (0.5 < x < 1.5 m, |y| < 0.5 m), dry or 0.05 m deep downstream (the box then
     # dry), 2 s: the bore overruns the box and reflects. Glimm2D needed 5.5 % of its water
-    # handed back (issue 22). Reference: exact conservation. Measured: balance 4e-16 (dry),
+    # handed back. Reference: exact conservation. Measured: balance 4e-16 (dry),
     # 2.6e-14 (wet); clipping -7.8e-10 (dry), -6.0e-11 (wet) of the volume (+1.1e-3, +6.2e-4
     # before the edges held the cell's water).
     nx, ny, length_x, length_y = 40, 20, 4.0, 2.0
@@ -285,7 +286,7 @@ def shock_distance_cells(y, h, low, high, dy):
 @pytest.mark.parametrize("depth_right", [0.1, 0.0], ids=["stoker", "ritter"])
 def test_dam_break_l1_error_and_shock_width(depth_right, n_cells):
     # Reference: the exact self-similar solution (Stoker 1957 wet, Ritter 1892 dry; the
-    # project's exact sampler, test_dam_break.py). Required (issue 22): L1 error of the depth
+    # project's exact sampler, test_dam_break.py). Required: L1 error of the depth
     # <= 0.5 dy TV (TV the exact depth's total variation; a second-order scheme smears each
     # discontinuity over ~1-2 cells, so the L1 error is a fraction of a cell times each jump);
     # Stoker shock <= 2 cells from 10 % to 90 % of the jump: at most two cells hold a depth
@@ -339,7 +340,7 @@ def amplitude_ratio_after(times, signal, period, periods=6):
 def test_4m_tank_first_mode_period_and_amplitude():
     # The de Kat compartment (31.76 m) filled 4 m, 128 cells. Reference: linear long waves,
     # T1 = 2 b / sqrt(g h) = 10.14 s (swe_first_mode_period, as test_glimm_tank). Required
-    # (issue 22): period within 0.5 % (the long-wave value is the continuum's; the scheme's
+    #: period within 0.5 % (the long-wave value is the continuum's; the scheme's
     # phase error at 128 cells per half wavelength is far below that), amplitude of the roll
     # moment after 6 periods >= 0.98 of the first (numerical damping of a second-order limited
     # scheme). Measured: period error < 1e-5, amplitude ratio 0.989 (wall elevation 0.9999).
@@ -351,7 +352,7 @@ def test_4m_tank_first_mode_period_and_amplitude():
 @pytest.mark.parametrize("n_cells, minimum", [(24, 0.8), (48, 0.97)])
 def test_deck_layer_first_mode_amplitude(n_cells, minimum):
     # A 0.3 m layer on the 22.7 m deck section (T1 = 26.5 s), 24 and 48 cells. Required
-    # (issue 22): amplitude of the roll moment after 6 periods >= 0.8 (24 cells) and >= 0.97
+    #: amplitude of the roll moment after 6 periods >= 0.8 (24 cells) and >= 0.97
     # (48 cells) of the first: the damping of a limited scheme falls with the cells per
     # wavelength. Measured: 0.980 and 0.985 (wall elevation 0.995, 0.9995); period errors
     # -0.06 %, -0.01 %.
@@ -393,8 +394,11 @@ def test_deck_threads_give_bit_identical_results():
     # (reference: the serial run itself). A 48 m x 24 m deck of 0.5 m cells filled 0.6 m,
     # rolled and pitched (shorelines move), 4 s; both sweeps have 3 batches.
     nx, ny = 96, 48
-    assert -(-ny // kfv._lines_per_batch(ny, nx)) >= 3
-    assert -(-nx // kfv._lines_per_batch(nx, ny)) >= 3
+    batches = [-(-ny // kfv._lines_per_batch(ny, nx)), -(-nx // kfv._lines_per_batch(nx, ny))]
+    assert min(batches) >= 3
+    # one chunk per thread, no more chunks than batches: with more than one thread, each sweep
+    # runs on at least two (otherwise the parallel run is the serial one again)
+    require_threads(batches)
     results = []
     for parallel in (False, True):
         solver = Glimm2D(nx, ny, 48.0, 24.0, floor_z=-3.0, parallel=parallel, **CONSERVATIVE)

@@ -1,9 +1,10 @@
-"""Glimm statistics judged over sequence starts (issue 22, "Tests that decide by statistics"):
-a volume kept without the correction is a random variable of the van der Corput sequence, so a
-test states its median and its range over 20 starts (sequence_start = 1..20), never one draw.
+"""Glimm statistics judged over sequence starts: a volume kept without the correction is a random
+variable of the van der Corput sequence, so a test states its median and its range over 20
+starts (sequence_start = 1..20), never one draw.
 
-Here: the 2-D rolling deck of test_glimm2d.py::test_volume_is_conserved_with_walls without the
-correction (that test's single-sequence bound, |dV| < 1 % of the volume, unchanged).
+Here: test_glimm2d.py's rolling deck (``rolling_deck``) without the correction, against the
+bound of a few cells' worth of its waves, |dV| < 1 % of the volume (what the correction hands
+back on the same deck is judged in test_glimm2d.py::test_rolling_deck_glimm_hands_back_sampling_noise_only).
 """
 import numpy as np
 import pytest

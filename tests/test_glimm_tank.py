@@ -111,7 +111,7 @@ def test_static_heel_partly_dry_wedge_stays_at_rest():
     motion = TankMotion(roll=HEEL)
     h_eq, u_eq = solver.hydrostatic_state(fill_depth=1.0, motion=motion)
     # Reference: the wedge of area b * h0 with slope tan(phi): width sqrt(2 b h0 / tan(phi)) =
-    # 26.95 m, depth at the low wall 2.357 m (issue #2). The discrete shoreline is resolved to a
+    # 26.95 m, depth at the low wall 2.357 m. The discrete shoreline is resolved to a
     # cell (width within dy); the wall depth then moves by O(dy^2 tan(phi) / width) ~ 2e-4 m.
     width = math.sqrt(2.0 * DEKAT_BREADTH * 1.0 / math.tan(HEEL))
     assert width == pytest.approx(26.95, abs=0.005)
