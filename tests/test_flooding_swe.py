@@ -1,11 +1,18 @@
-"""Shallow-water (swe1d) compartments in the flooding graph: mass balance in waves, the same
-equilibrium as the quasi-static model, no oscillation through a large opening, bad input.
+"""Shallow-water (swe1d) compartments in the flooding graph: the solver's volume with its volume
+correction off in waves, the trust of a run with trapped air, the same equilibrium as the
+quasi-static model, no oscillation through a large opening, bad input.
 
-References: the graph's own bookkeeping (every compartment's volume change is the sum of its
-openings' passed volumes) and the solver's volume (sum of depth x cell width x length), which
-must agree to round-off; the quasi-static model of the same compartment, whose equilibrium the
-flooding graph's tests already hold against the added-weight hydrostatics (its level is the
-outside level); for the fixed rig, the calm sea level itself.
+References: volume conservation of the conservative scheme itself - with the solver's volume
+correction switched off, its own volume (sum of depth x cell width x length) must equal the
+graph's (start + what its sources passed) plus what its dry-depth clipping added, to round-off;
+with the correction on, ``coupling.dynamics.trust``'s limit on what it may hand back beyond the
+clipping; the quasi-static model of the same compartment, whose equilibrium the flooding
+graph's tests already hold against the added-weight hydrostatics (its level is the outside
+level); for the fixed rig, the calm sea level itself. The graph's bookkeeping (every
+compartment's volume change is the sum of its openings' passed volumes) holds by construction
+(docs/flooding.md) and checks topology and hand-over only; with the correction on, the solver's
+volume equals the graph's by construction too (the correction restores start + passed every
+step), which is why it is checked here with the correction off.
 """
 import math
 import tomllib
@@ -16,6 +23,8 @@ import pytest
 from coupling.results.archive import read_archive
 from coupling.case import CaseError, load_case, parse_case
 from coupling.app.cli import main
+from coupling.dynamics.trust import CONSERVATIVE_VOLUME_LIMIT
+from coupling.flooding.compartments import DeckCompartment, SweCompartment
 from coupling.run.scenario import run_scenario
 
 
@@ -55,49 +64,107 @@ def solver_volumes(v, length):
     return v["compartment_surface"]["values"].sum(axis=1) * (y[1] - y[0]) * length, rows
 
 
-def test_mass_balance_of_a_swe1d_compartment_in_waves(tmp_path):
-    # deck-flooding: regular beam waves, water pouring in and out of the tween deck.
+class _Built(list):
+    """A list with a ``correction`` flag (``shallow_waters``)."""
+    correction = True
+
+
+@pytest.fixture
+def shallow_waters(monkeypatch):
+    """The shallow-water compartments' water (``SweWater`` / ``DeckWater``) of the runs that
+    follow, in the order they are built; ``shallow_waters.correction = False`` builds them
+    with the solver's volume correction off."""
+    built = _Built()
+
+    def recording(original):
+        def new_water(self):
+            water = original(self)
+            water.solver.volume_correction = built.correction
+            built.append(water)
+            return water
+        return new_water
+
+    for cls in (SweCompartment, DeckCompartment):
+        monkeypatch.setattr(cls, "_new_water", recording(cls.__dict__["_new_water"]))
+    return built
+
+
+def test_swe1d_compartment_in_waves_keeps_its_volume_with_the_correction_off(tmp_path,
+                                                                            shallow_waters):
+    """deck-flooding, 40 s: regular beam waves, water pouring in and out of the tween deck
+    (swe1d, conservative scheme), the solver's volume correction off. Reference: the
+    finite-volume scheme conserves volume by its fluxes (they telescope over the cells) and its
+    cell sources add what they report as passed, so the solver's own water must equal the
+    graph's (start + the opening's passed volume) plus what the dry-depth clipping added, to
+    round-off: atol 1e-12 m3 on 4 m3 (the worst case, linear growth of eps x 4 m3 over 1365
+    solver steps, is 1.2e-12 m3; measured 2.9e-16 m3, against a clipping of -1.74e-7 m3). A
+    solver step that changes the volume other than by what its sources report as passed -
+    face fluxes that do not telescope, a wall that leaks, a source that adds other than it
+    reports - breaks it by the size of the error, which the correction on restores every
+    step and so hides. The correction really was off: it handed back exactly 0. (A flow of
+    the wrong size passes it: the flows are held against the orifice law in
+    tests/test_flooding_flows.py.)
+
+    Bookkeeping (by construction, the module docstring): the volume change is the opening's
+    passed volume, ``fluid_volume`` the volume; atol 1e-12 m3 (round-off of sums of O(1) m3
+    increments; measured 0)."""
+    shallow_waters.correction = False
     raw = raw_case("deck-flooding")
     raw["run"]["duration_s"] = 40.0
     out = tmp_path / "deck.h5"
     result = run_scenario(parse_case(toml_of(raw)), out)
     assert result.history.status == "done"
+    water = shallow_waters[-1]                  # the run's tween deck (built last)
+    assert water.solver.volume_correction is False and water.volume_handed_back() == 0.0
     v = read_archive(out)["variables"]
     volume = v["compartment_volume"]["values"][:, 0]
     passed = v["opening_volume"]["values"][:, 0]
     flow = v["opening_flow"]["values"][:, 0]
     assert volume[-1] > 1.0 and flow.min() < 0.0 < flow.max()      # in and out
-    # bookkeeping: volume change = the opening's passed volume; the total = the sea's inflow.
-    # atol 1e-12 m3: round-off of sums of O(1) m3 increments (measured 0).
+    assert water.volume() == pytest.approx(volume[-1] + water.volume_clipped(), rel=0,
+                                           abs=1e-12)
+    # bookkeeping
     np.testing.assert_allclose(volume - volume[0], passed, rtol=0, atol=1e-12)
     np.testing.assert_allclose(v["fluid_volume"]["values"], volume, rtol=0, atol=1e-12)
-    # the solver holds what the graph counts. atol 1e-10 m3 on ~30 m3: the volume correction
-    # restores start + opening_volume every solver step to round-off (measured 1.6e-12 m3).
-    solver, rows = solver_volumes(v, length=16.0)
-    np.testing.assert_allclose(solver, volume[rows], rtol=0, atol=1e-10)
 
 
-def test_mass_balance_swe1d_behind_a_quasi_static_compartment_with_trapped_air(tmp_path):
-    # box-flooding with its store (no air pipe) as swe1d, in regular waves: sea -> wing
-    # (quasi-static) -> door -> store (swe1d, its air trapped once the door is covered).
+def test_swe1d_behind_a_quasi_static_compartment_with_trapped_air_trust_and_bookkeeping(
+        tmp_path):
+    """box-flooding with its store (no air pipe) as swe1d, in regular waves: sea -> wing
+    (quasi-static) -> door -> store (swe1d, its air trapped once the door is covered), 60 s,
+    as built (the volume correction on).
+
+    Trust (reference: ``coupling.dynamics.trust``): the conservative store's correction may
+    hand back only what its dry-depth clipping took; beyond that, within
+    ``CONSERVATIVE_VOLUME_LIMIT`` = 1e-10 of the largest volume it held (measured 7.6e-15:
+    1.9e-13 m3, rounding, of 24.6 m3, no clipping at all), and the run's status flags nothing.
+    A door that hands the store more or less than the wing gave would need the correction to
+    make up m3 and fail by orders.
+
+    Bookkeeping (by construction): wing = damage - door, store = door, total = the sea's
+    inflow, and the store's surface snapshots (the archive's) sum to its graph volume; atol
+    1e-11 m3 (round-off of O(10) m3 sums; measured 2e-13 m3). Boyle over the swe1d
+    compartment: its trapped air is compressed (above 1 kPa gauge)."""
     raw = raw_case("box-flooding")
     raw["compartments"][1].update(model="swe1d", cells=32)
     raw["waves"] = dict(kind="regular", height_m=1.0, period_s=6.0)
     raw["run"].update(duration_s=60.0, snapshot_every_s=1.0)
     out = tmp_path / "box.h5"
-    assert run_scenario(parse_case(toml_of(raw)), out).history.status == "done"
+    result = run_scenario(parse_case(toml_of(raw)), out)
+    assert result.history.status == "done"
+    store = next(b for b in result.trust.bodies if b.name == "compartment store")
+    assert (store.model, store.scheme) == ("swe1d", "conservative") and store.volume > 10.0
+    assert store.beyond_clipping <= CONSERVATIVE_VOLUME_LIMIT
+    assert result.trust.reasons() == [] and result.status == "done"
     v = read_archive(out)["variables"]
     volume = v["compartment_volume"]["values"]
     damage, door = v["opening_volume"]["values"].T
     assert door[-1] > 1.0
-    # wing = damage - door, store = door, total = the sea's inflow; atol 1e-11 m3: round-off
-    # of O(10) m3 sums.
     np.testing.assert_allclose(volume[:, 0] - volume[0, 0], damage - door, rtol=0, atol=1e-11)
     np.testing.assert_allclose(volume[:, 1] - volume[0, 1], door, rtol=0, atol=1e-11)
     np.testing.assert_allclose(volume.sum(axis=1) - volume[0].sum(), damage, rtol=0, atol=1e-11)
     solver, rows = solver_volumes(v, length=10.0)
-    np.testing.assert_allclose(solver, volume[rows, 1], rtol=0, atol=1e-10)
-    # Boyle over the swe1d compartment: its trapped air is compressed
+    np.testing.assert_allclose(solver, volume[rows, 1], rtol=0, atol=1e-11)
     assert v["air_pressure"]["values"][-1, 1] > 1000.0
 
 
@@ -141,7 +208,7 @@ def test_swe1d_compartment_fills_through_a_large_opening_without_oscillating(tmp
     # it after 30 s (measured 0.75 mm: the sloshing the inflow bore leaves pumps a little
     # through the opening). With the looser 1e-3 m target (2 sub-steps) it overshot by 15 mm
     # and kept chattering: the wall cell answers the held flow faster than the plan area does.
-    text = f"""
+    text = """
 name = "swe-rig"
 [ship]
 length_m = 20.0

@@ -1,11 +1,14 @@
 """Openings anywhere on shallow-water compartments: a floor hatch and an end-bulkhead door of
 swe1d compartments, doors between two shallow-water compartments, and swe2d compartments.
 
-References: the graph's bookkeeping (every compartment's volume change is the sum of its
-openings' passed volumes, to round-off) and each solver's own volume (sum of depth x cell size,
-times the length for one cross-section), which must agree with the graph's to round-off; calm
-water with air pipes: every compartment floods to the outside level (hydrostatics: the head
-across every opening vanishes).
+References: volume conservation of the conservative scheme - with every solver's volume
+correction off, its own volume (sum of depth x cell size, times the length for one
+cross-section) must equal the graph's plus what its dry-depth clipping added, to round-off; with
+the correction on, ``coupling.dynamics.trust``'s limit on what it may hand back beyond the
+clipping; calm water with air pipes: every compartment floods to the outside level
+(hydrostatics: the head across every opening vanishes). The graph's bookkeeping (every
+compartment's volume change is the sum of its openings' passed volumes) holds by construction
+(docs/flooding.md): it checks the topology and the hand-over between two solvers, not the flows.
 """
 import math
 
@@ -14,6 +17,7 @@ import pytest
 
 from coupling.results.archive import read_archive
 from coupling.case import parse_case
+from coupling.dynamics.trust import CONSERVATIVE_VOLUME_LIMIT
 from coupling.flooding import FloodWater
 from coupling.run.build import flooding_of
 from coupling.run.scenario import run_scenario
@@ -84,11 +88,15 @@ def rig(aft, fore, duration=100.0):
     return parse_case(RIG.format(aft=aft, fore=fore, duration=duration))
 
 
-def rolled_graph_run(case, duration, dt=0.1, amplitude_deg=4.0, period=6.0):
+def rolled_graph_run(case, duration, dt=0.1, amplitude_deg=4.0, period=6.0, correction=True):
     """The case's flooding on the fixed rig's reference (the keel), driven through FloodWater
-    along a prescribed harmonic roll (O fixed, the sea calm at the case's level): returns the
-    graph after the run, with the volumes recorded every step."""
+    along a prescribed harmonic roll (O fixed, the sea calm at the case's level), the
+    shallow-water solvers' volume correction on or off: returns the graph after the run, with
+    the volumes and passed volumes recorded every step, and the largest |solver volume - graph
+    volume - clipped volume| of any shallow-water compartment after any step."""
     flood = FloodWater(flooding_of(case, 0.0), 0.0, case.flooding.sea_level_above_keel_m)
+    for k in flood.graph.swe:
+        flood.graph.compartments[k].solver.volume_correction = correction
     omega = 2.0 * math.pi / period
     amplitude = math.radians(amplitude_deg)
 
@@ -100,36 +108,49 @@ def rolled_graph_run(case, duration, dt=0.1, amplitude_deg=4.0, period=6.0):
         return np.array([0.0, 0.0, -amplitude * omega ** 2 * math.sin(omega * t)])
 
     flood.start(0.0, state(0.0), acceleration(0.0))
-    volumes, passed = [flood.graph.volume.copy()], [flood.graph.passed.copy()]
+    graph = flood.graph
+    volumes, passed = [graph.volume.copy()], [graph.passed.copy()]
+    drift = 0.0
     for k in range(int(round(duration / dt))):
         t = k * dt
         assert flood.advance(t, dt, state(t), acceleration(t)), flood.status
         assert flood.commit(t + dt, state(t + dt), acceleration(t + dt)), flood.status
-        volumes.append(flood.graph.volume.copy())
-        passed.append(flood.graph.passed.copy())
-    return flood.graph, np.array(volumes), np.array(passed)
-
-
-def solver_volume(compartment):
-    """The compartment's water volume as its own solver holds it (m3)."""
-    return compartment.water.volume()
+        volumes.append(graph.volume.copy())
+        passed.append(graph.passed.copy())
+        for j in graph.swe:
+            water = graph.compartments[j].water
+            drift = max(drift, abs(water.volume() - graph.volume[j] - water.volume_clipped()))
+    return graph, np.array(volumes), np.array(passed), drift
 
 
 @pytest.mark.parametrize("aft, fore", [("swe1d", "swe1d"), ("swe1d", "quasi-static"),
                                        ("quasi-static", "swe1d"), ("swe2d", "swe1d"),
                                        ("swe2d", "swe2d")])
-def test_floor_hatch_and_door_balance_mass_in_a_rolling_ship(aft, fore):
+def test_floor_hatch_and_door_keep_the_volume_with_the_correction_off_in_a_rolling_ship(
+        aft, fore):
     """Sea -> floor hatch -> aft -> door in the end bulkhead -> fore, the rig rolling 4 deg at
-    6 s: every compartment's volume change equals its openings' passed volumes (atol 1e-11 m3:
-    round-off of O(10) m3 sums), and every shallow-water solver holds the graph's volume
-    (atol 1e-10 m3: its volume correction restores start + passed every solver step)."""
-    graph, volumes, passed = rolled_graph_run(rig(aft, fore), 40.0)
+    6 s for 40 s, every shallow-water solver's volume correction off (it hands back exactly
+    0). Reference: the conservative scheme keeps the volume by its fluxes and its cell sources
+    add what they report as passed, so after every step each solver's own water equals the
+    graph's volume (start + its openings' passed volumes) plus what its dry-depth clipping
+    added, atol 1e-11 m3 (round-off of O(10) m3 sums over 3,200-5,300 solver steps; measured
+    at most 1.3e-13 m3, the clipping -4e-9 to -1.5e-7 m3). Between two shallow-water spaces
+    it checks that the taker's solver holds what the giver's gave (the withdraw of a shortfall
+    included); a solver step that changes the volume other than by what its sources report -
+    face fluxes that do not telescope (swe2d's two sweeps), a leaking wall, a source adding
+    other than it reports - breaks it, which the correction on restores every step and hides.
+
+    Bookkeeping (by construction, the module docstring): every compartment's volume change
+    equals its openings' passed volumes (atol 1e-11 m3: round-off of O(10) m3 sums), and
+    nothing went short."""
+    graph, volumes, passed, drift = rolled_graph_run(rig(aft, fore), 40.0, correction=False)
     assert passed[-1, 0] > 5.0 and passed[-1, 1] > 1.0          # water came in and went on
+    for k in graph.swe:
+        water = graph.compartments[k].water
+        assert water.solver.volume_correction is False and water.volume_handed_back() == 0.0
+    assert drift <= 1e-11
     np.testing.assert_allclose(volumes - volumes[0], passed @ graph.incidence.T, rtol=0,
                                atol=1e-11)
-    for k in graph.swe:
-        assert solver_volume(graph.compartments[k]) == pytest.approx(graph.volume[k], rel=0,
-                                                                     abs=1e-10)
     assert abs(graph.shortfall) < 1e-12
 
 
@@ -137,9 +158,16 @@ def test_two_swe1d_spaces_flood_to_the_sea_level_through_a_floor_hatch(tmp_path)
     """Calm water, air pipes: both spaces end at the outside level (hydrostatics), within 3 mm
     after 100 s (measured 0.3 mm; the explicit held flows chatter about equal heads), holding
     the volumes of the boxes below it (aft 5 x 3 x 1.5 = 22.5 m3, fore 5 x 6 x 1.5 = 45 m3,
-    rtol 1e-3 for the same 1.5 mm)."""
+    rtol 1e-3 for the same 1.5 mm). Trust, as built (the correction on): each conservative
+    solver's correction handed back nothing beyond its clipping, within
+    ``CONSERVATIVE_VOLUME_LIMIT`` = 1e-10 of its largest volume, and the status flags nothing.
+    Bookkeeping (by construction): aft = hatch - door, fore = door."""
     out = tmp_path / "rig.h5"
-    assert run_scenario(rig("swe1d", "swe1d"), out).history.status == "done"
+    result = run_scenario(rig("swe1d", "swe1d"), out)
+    assert result.history.status == "done" and result.trust.reasons() == []
+    bodies = [b for b in result.trust.bodies if b.scheme == "conservative"]
+    assert len(bodies) == 2
+    assert all(b.beyond_clipping <= CONSERVATIVE_VOLUME_LIMIT for b in bodies), bodies
     v = read_archive(out)["variables"]
     level = v["compartment_level"]["values"]
     assert np.max(np.abs(level[-1])) < 3e-3
