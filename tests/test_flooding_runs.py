@@ -1,11 +1,16 @@
-"""Flooding runs: the draining bucket, mass balance, the Boyle equilibrium, the damaged box
-barge's final heel against its hydrostatics, and bad flooding input.
+"""Flooding runs: the draining bucket, the Boyle equilibrium, the damaged box barge's final heel
+against its hydrostatics, the flooding graph's bookkeeping, and bad flooding input.
 
 References: the seed's draining-bucket table (opening type 1, 3 cm x 3 cm, Cd 0.694, free
 surface 0.276 m2: 25 -> 20 -> 15 -> 10 -> 5 cm above the opening at 0, 10.89, 22.90, 36.99,
 55.62 s); Torricelli's law for constant area and Cd, t = 2 A (sqrt(h0) - sqrt(h)) /
 (Cd a sqrt(2 g)); Boyle's law with hydrostatics for the trapped compartment; the added-weight
 equilibrium of the same hull with the final flood water (exact polygon hydrostatics).
+The bookkeeping checks (every compartment's volume change equals its openings' passed volumes)
+hold by construction - the graph integrates volumes and passed volumes with the same stage
+flows and weights (docs/flooding.md) - so they check the topology (which opening leads where)
+and the archive, not the flows; the flows are held against the orifice law by the bucket here
+and in tests/test_flooding_flows.py.
 """
 import math
 import tomllib
@@ -76,12 +81,16 @@ def test_bucket_drains_by_the_sqrt_law_and_meets_the_published_times(bucket):
     np.testing.assert_allclose(times, PUBLISHED_TIMES, rtol=0.04)
 
 
-def test_bucket_flow_is_outward_and_balances_to_round_off(bucket):
+def test_bucket_flow_is_outward_and_its_bookkeeping_closes(bucket):
+    """The bucket's flow is outward at every record; bookkeeping (by construction, the module
+    docstring): its volume change is the opening's passed volume and ``fluid_volume`` its
+    volume, which catches a sign or an archive column mixed up, not a wrong flow; the archive
+    names its variables and units."""
     v = bucket["variables"]
     assert np.all(v["opening_flow"]["values"][1:, 0] < 0.0)       # + into the ship
     assert v["opening_flow"]["units"] == "m3/s"
     change = v["compartment_volume"]["values"][:, 0] - v["compartment_volume"]["values"][0, 0]
-    # atol 1e-15 m3 on 0.08 m3: round-off of the sums
+    # bookkeeping; atol 1e-15 m3 on 0.08 m3: round-off of the sums
     np.testing.assert_allclose(change, v["opening_volume"]["values"][:, 0], rtol=0, atol=1e-15)
     assert list(v["compartment"]["values"]) == ["bucket"]
     assert v["compartment"]["long_name"] and v["opening"]["long_name"]
@@ -181,6 +190,15 @@ def box_flooding(tmp_path_factory):
 
 
 def test_box_flooding_final_heel_matches_the_added_weight_hydrostatics(box_flooding):
+    """The damaged barge after 150 s against the added-weight equilibrium of the same hull with
+    its final flood water (``added_weight_heel``, exact polygon hydrostatics): the same model,
+    so its only error is that the run is not at rest. The equilibrium must lie within the range
+    the roll swept over the last 20 s (4 roll periods; measured a range of 7.8e-7 rad, the
+    last roll 3.6e-8 rad = 5.4e-7 of the angle off the equilibrium). The old rel 1 % was
+    6.7e-4 rad: a 0.1 % error in the flood water's mass or its centroid's shift with heel
+    passes that but not this. The wing's level is the sea's (air pipe) within 1e-4 m
+    (measured 6e-6 m) and the store's gauge pressure holds its water below the wing's:
+    p = rho g (L_wing - L_store) within rtol 1e-3 (measured 1.6e-5)."""
     case, result, data = box_flooding
     v = data["variables"]
     assert result.history.status == "done"
@@ -188,8 +206,7 @@ def test_box_flooding_final_heel_matches_the_added_weight_hydrostatics(box_flood
     volumes = v["compartment_volume"]["values"][-1]
     assert np.ptp(roll[-100:]) < 1e-5                         # settled (rad, last 20 s)
     expected = added_weight_heel(case, volumes, roll[-1])
-    # the issue's criterion: within 1 % of the angle (measured ~1e-5)
-    assert roll[-1] == pytest.approx(expected, rel=0.01)
+    assert roll[-100:].min() <= expected <= roll[-100:].max()
     assert math.degrees(roll[-1]) > 2.0                       # starboard damage: + roll
     # the wing (air pipe) is at the sea level at its opening; the store's trapped air holds
     # its water below the wing's by its gauge pressure: p = rho g (L_wing - L_store)
@@ -244,12 +261,14 @@ def test_the_flooding_plot_gives_each_compartments_water_in_tonnes(tmp_path):
         plt.close(figure)
 
 
-def test_box_flooding_balances_mass_in_calm_water(box_flooding):
+def test_box_flooding_bookkeeping_in_calm_water(box_flooding):
+    """Bookkeeping (by construction, the module docstring): the wing gains the damage's
+    passed volume less the door's, the store the door's; it catches a wrong incidence."""
     _, _, data = box_flooding
-    check_balance(data["variables"])
+    check_bookkeeping(data["variables"])
 
 
-def check_balance(v):
+def check_bookkeeping(v):
     # wing <- damage - door, store <- door; atol 1e-11 m3 on ~80 m3 (round-off of ~1e4 sums)
     passed = v["opening_volume"]["values"]
     change = v["compartment_volume"]["values"] - v["compartment_volume"]["values"][0]
@@ -259,7 +278,9 @@ def check_balance(v):
                                atol=1e-11)
 
 
-def test_box_flooding_balances_mass_in_waves(tmp_path):
+def test_box_flooding_bookkeeping_in_waves(tmp_path):
+    """Bookkeeping (by construction) in regular waves: as in calm water, the heads now moving
+    with the waves and the ship."""
     case = with_overrides(load_case("box-flooding"), run__duration_s=40.0, waves__kind="regular",
                           waves__height_m=1.0, waves__period_s=6.0)
     output = tmp_path / "waves.h5"
@@ -267,7 +288,7 @@ def test_box_flooding_balances_mass_in_waves(tmp_path):
     v = read_archive(output)["variables"]
     assert result.history.status == "done"
     assert np.ptp(v["roll"]["values"]) > 0.01                # the waves move the ship
-    check_balance(v)
+    check_bookkeeping(v)
 
 
 def test_cli_runs_and_plots_a_flooding_case(tmp_path, capsys):
@@ -398,6 +419,7 @@ def test_flooding_forward_trims_the_ship_to_its_free_trim_equilibrium(tmp_path):
     assert abs(math.degrees(v["roll"]["values"][-1])) < 1e-4
     # the compartment's plane (earth height above calm water) at the sea's level
     assert v["compartment_level"]["values"][-1, 0] == pytest.approx(0.0, abs=1e-3)
+    # bookkeeping (by construction): the volume change is the damage's passed volume
     np.testing.assert_allclose(volume - volume[0], v["opening_volume"]["values"][:, 0],
                                rtol=0, atol=1e-11)
 
@@ -417,5 +439,6 @@ def test_a_swe2d_forward_compartment_trims_the_ship_as_the_quasi_static_one(tmp_
     volume = v["compartment_volume"]["values"][:, 0]
     expected = free_trim_of_the_box(case, volume[-1])
     assert v["trim"]["values"][-1] == pytest.approx(expected, rel=0.01)
+    # bookkeeping (by construction): the volume change is the damage's passed volume
     np.testing.assert_allclose(volume - volume[0], v["opening_volume"]["values"][:, 0],
                                rtol=0, atol=1e-11)
