@@ -1,5 +1,7 @@
 """The coupled ship and water: static heel with free-surface effect under every model, frozen
-water against the ship carrying the water's mass, the coupling scheme's order, volume."""
+water against the ship carrying the water's mass, the coupling scheme's order, the water's
+volume (the walls with the volume correction off, and what the correction hands back), the
+system's energy."""
 import math
 
 import numpy as np
@@ -118,23 +120,64 @@ def test_coupling_scheme_is_second_order():
     assert errors[0] / errors[1] > 3.5 and errors[1] / errors[2] > 3.5
 
 
-def test_shallow_water_keeps_its_volume_in_a_coupled_decay():
-    # Walls hold the water; the solver restores the volume every step (sloshing.Glimm1D): the
-    # tank volume stays at l b h to rounding (rel 1e-12).
+def _one_metre_decay(scheme="glimm", correction=True, start=1):
+    """A 60 s coupled decay from 10 deg with 1 m of water in the compartment (swe1d, 32 cells):
+    (its history, the water model)."""
     tank = Tank(breadth=31.76, length=82.5, height=20.87, floor_z=-4.8, fill_depth=1.0)
-    coupled = CoupledShip(loaded_model(tank), [make_fluid("swe1d", tank, G, n_cells=32)], 0.1,
-                          ShipState(roll=math.radians(10.0)))
-    history = simulate_coupled(coupled, 60.0)
-    np.testing.assert_allclose(history.fluid_volume, tank.volume, rtol=1e-12)
+    fluid = make_fluid("swe1d", tank, G, n_cells=32, scheme=scheme, sequence_start=start)
+    fluid.solver.volume_correction = correction
+    coupled = CoupledShip(loaded_model(tank), [fluid], 0.1, ShipState(roll=math.radians(10.0)))
+    return simulate_coupled(coupled, 60.0), fluid
+
+
+def test_walls_hold_the_water_without_the_volume_correction():
+    """Reference: the tank's volume l b h. The finite-volume scheme conserves volume in flux
+    form and the walls pass none, so with the volume correction off the water's volume stays at
+    l b h to rounding over the whole coupled decay: measured 6.7e-16, allowed rtol 1e-14 (the
+    rounding of a 32-cell sum is a few 1e-15). Nothing is handed back or clipped. Catches a
+    leak through a wall or a coupling that changes depths outside the flux form, which the
+    correction (on by default) would hand back unseen."""
+    history, fluid = _one_metre_decay("conservative", correction=False)
     assert history.status == "done"
+    tank_volume = fluid.tank.volume
+    np.testing.assert_allclose(history.fluid_volume, tank_volume, rtol=1e-14)
+    assert fluid.volume_handed_back() == 0.0 and fluid.volume_clipped() == 0.0
 
 
-def _undamped_energy(model_name, fill, dt, **options):
+VOLUME_STARTS = range(1, 9)
+
+
+def test_the_volume_correction_hands_back_what_the_sampling_moves():
+    """Glimm's random choice is not conservative; its volume correction restores l b h after
+    every step (to rounding: measured 9.8e-15 over the 60 s decay at 1 m, rtol 1e-13). What it
+    hands back is compared with what the sampling moves with it off, the same decay and starts
+    (8 each; random-choice statistics): with the correction off the volume wanders, |change| by
+    60 s median 2.4 % of the water (range 0.1 to 4.2 %, and never more than 8.2 % on the way);
+    with it on |net handed back| median 2.3 % (range 0.6 to 6.7 %). The two medians must agree
+    within a factor 3 (the median of 8 draws of a spread this wide scatters by about 30 %), and
+    no start may need more than 20 % (three times the largest measured). Catches a correction
+    whose account is off by a factor (the tank length, the cell width) or that hands back a
+    leak, and a sampling that drifts systematically."""
+    corrected, drifted = [], []
+    for start in VOLUME_STARTS:
+        history, fluid = _one_metre_decay(start=start)
+        tank_volume = fluid.tank.volume
+        np.testing.assert_allclose(history.fluid_volume, tank_volume, rtol=1e-13)
+        assert history.status == "done"
+        corrected.append(abs(fluid.volume_handed_back()) / tank_volume)
+        history, _ = _one_metre_decay(correction=False, start=start)
+        drifted.append(abs(history.fluid_volume[-1] / tank_volume - 1.0))
+    ratio = np.median(corrected) / np.median(drifted)
+    assert 1.0 / 3.0 < ratio < 3.0
+    assert max(corrected) < 0.2 and max(drifted) < 0.2
+
+
+def _undamped_energy(model_name, fill, dt, duration=100.0, **options):
     tank = Tank(breadth=31.76, length=82.5, height=20.87, floor_z=-4.8, fill_depth=fill)
     model = loaded_model(tank, added=(0.0, 2e8, 5e9), damping=(0.0, 0.0, 0.0))
     coupled = CoupledShip(model, [make_fluid(model_name, tank, G, **options)], dt,
                           ShipState(roll=math.radians(10.0)))
-    return simulate_coupled(coupled, 100.0).energies[:, 1]
+    return simulate_coupled(coupled, duration).energies[:, 1]
 
 
 def test_system_energy_is_conserved_without_damping():
@@ -151,13 +194,36 @@ def test_system_energy_is_conserved_without_damping():
     assert coarse_error < 2e-4 and coarse_error / fine_error > 3.0
 
 
-def test_shallow_water_does_not_create_energy():
-    # Bores dissipate; the random-choice sampling and the volume correction are not exactly
-    # conservative, so the system energy may wander, but not grow: measured at most +0.3 % of the
-    # initial energy at 4 m (and a loss of 98 % by 100 s): below 1 %.
-    energy = _undamped_energy("swe1d", 4.0, 0.05, n_cells=64)
-    assert energy.max() < 1.01 * energy[0]
-    assert energy[-1] < 0.5 * energy[0]
+ENERGY_STARTS = range(1, 9)
+
+
+def test_shallow_water_sampling_adds_no_energy():
+    """The undamped ship with 4 m of swe1d water (64 cells) over 30 s: bores dissipate 90 % of
+    the energy. Reference: the conservative scheme, the same equations without random sampling
+    or volume correction. Both first gain energy, in the quarter roll period before the bores
+    form: the conservative run 0.284 % of the start energy, the same at 0.025 s and 128 cells
+    and for 2.5 to 10 deg of heel, growing with the fill (0.015 % at 1 m, 1.2 % at 8 m), so a
+    linear-order mismatch between the depth-averaged loads and the water's energy, not a
+    numerical one. Glimm's largest gain over 8 sequence starts: median 0.322 %, range 0.316 to
+    0.332 %; its energy left at 30 s median 0.0942 of the start energy, range 0.0914 to 0.0952
+    (the conservative run's 0.0954).
+    Allowed: the median gain within 0.1 % of the start energy of the conservative one (2.6
+    times the measured excess), none above it by 0.2 %; the median energy at 30 s within 0.01
+    of the conservative one's (8 times the measured). Catches a sampling biased to one side of
+    the Riemann fans or a volume correction that feeds energy (handing back 0.3 % of the water
+    at 4 m lifts its potential energy by about 0.5 % of the start energy), and a Glimm scheme
+    that dissipates at its bores differently from the finite-volume one."""
+    def energy(scheme, start=1):
+        values = _undamped_energy("swe1d", 4.0, 0.05, duration=30.0, n_cells=64,
+                                  scheme=scheme, sequence_start=start)
+        return values.max() / values[0] - 1.0, values[-1] / values[0]
+
+    reference_gain, reference_end = energy("conservative")
+    gains, ends = zip(*(energy("glimm", start) for start in ENERGY_STARTS))
+    assert abs(np.median(gains) - reference_gain) < 1e-3
+    assert max(gains) < reference_gain + 2e-3
+    assert np.median(ends) == pytest.approx(reference_end, abs=0.01)
+    assert max(ends) < 0.5
 
 
 def test_impulsive_roll_inertia_tends_to_the_columns_riding_the_floor():
