@@ -8,16 +8,20 @@ coupling/dynamics/trust.py with the values measured on the de Kat cases).
 import math
 
 import h5py
+import numpy as np
 import pytest
 
+from coupling.case import parse_case, with_overrides
 from coupling.results.archive import read_archive
 from coupling.app.cli import main
+from coupling.run.scenario import run_decay
 from coupling.dynamics.trust import CENTRE_CORRECTION_LIMIT, VOLUME_CORRECTION_LIMIT, Trust
 
 TANK = """
 name = "{name}"
 [ship]
 builtin = "dekat-tanker"
+{ship}
 [[tanks]]
 breadth_m = 31.76
 length_m = 82.5
@@ -26,6 +30,7 @@ floor_above_keel_m = 5.2
 fill_depth_m = {fill}
 [fluid]
 model = "swe1d"
+{fluid}
 [waves]
 kind = "regular"
 height_m = {wave}
@@ -35,9 +40,14 @@ duration_s = {duration}
 """
 
 
-def case_file(tmp_path, name, fill, wave, duration):
+def case_text(name, fill, wave, duration, fluid="", ship=""):
+    return TANK.format(name=name, fill=fill, wave=wave, duration=duration, fluid=fluid,
+                       ship=ship)
+
+
+def case_file(tmp_path, name, fill, wave, duration, fluid="", ship=""):
     path = tmp_path / f"{name}.toml"
-    path.write_text(TANK.format(name=name, fill=fill, wave=wave, duration=duration))
+    path.write_text(case_text(name, fill, wave, duration, fluid, ship))
     return path
 
 
@@ -57,13 +67,44 @@ def test_water_above_the_tank_top_is_detected_recorded_and_flagged(tmp_path, cap
     assert attributes["volume_correction"] < VOLUME_CORRECTION_LIMIT
 
 
-@pytest.mark.slow
+# A 5 cm layer in the compartment rolled from 10 deg: the water runs to the low side as a thin
+# wedge on a dry floor, where the random choice's sampling moves water the correction then
+# hands back. Coarse and short (32 cells, 30 s), and with single-period coefficients (no
+# radiation-memory tables to compute), so that 20 sequence starts stay cheap.
+THIN = {"name": "thin", "fill": 0.05, "wave": 2.0, "duration": 100.0, "fluid": "cells = 32",
+        "ship": 'radiation = "single-period"'}
+THIN_DECAY_S = 30.0
+THIN_STARTS = range(1, 21)
+
+
+def test_a_thin_layer_decay_leans_on_the_volume_correction_for_every_start():
+    """What the volume correction hands back on the thin layer is a random-choice statistic:
+    over 20 sequence starts, median 111 % of the water, range 67 to 240 % (measured), against
+    the limit VOLUME_CORRECTION_LIMIT of 5 %. The verdict must not depend on the draw: the
+    median above five times the limit and the smallest of the 20 above the limit (measured
+    13 times it), and every start's status marked unreliable. Catches a trust check that
+    divides by the wrong volume, keeps only the last step's correction instead of the net, or
+    judges the clipped volume instead, and a thin-layer sampling gone quiet."""
+    base = parse_case(case_text(**THIN))
+    fractions = []
+    for start in THIN_STARTS:
+        result = run_decay(with_overrides(base, fluid__sequence_start=start,
+                                          decay__duration_s=THIN_DECAY_S))
+        fractions.append(result.trust.volume_correction)
+        assert result.trust.status("done").startswith(
+            "done (unreliable: the volume correction handed back")
+    assert np.median(fractions) > 5 * VOLUME_CORRECTION_LIMIT
+    assert min(fractions) > VOLUME_CORRECTION_LIMIT
+
+
 def test_a_decay_the_volume_correction_dominated_is_flagged(tmp_path, capsys):
-    """A 5 cm layer in the compartment: its bores on a thin layer make the correction hand back
-    25 % of the water over 300 s (measured), five times the limit."""
+    """The thin-layer decay above through the command line (its first sequence start, 82 %
+    handed back): the summary, the archive's status and attributes say it is unreliable, and
+    that the water never reached the lid. Catches a verdict lost between the run and what the
+    user reads."""
     output = tmp_path / "thin.h5"
-    assert main(["decay", str(case_file(tmp_path, "thin", 0.05, 2.0, 100.0)), "-o",
-                 str(output)]) == 0
+    assert main(["decay", str(case_file(tmp_path, **THIN)), "--duration", str(THIN_DECAY_S),
+                 "-o", str(output)]) == 0
     out = capsys.readouterr().out
     assert "UNRELIABLE: the volume correction handed back" in out
     with h5py.File(output, "r") as archive:
