@@ -6,6 +6,7 @@ not modelled), and the volume-correction threshold VOLUME_CORRECTION_LIMIT (docu
 coupling/dynamics/trust.py with the values measured on the de Kat cases).
 """
 import math
+import re
 
 import h5py
 import numpy as np
@@ -14,7 +15,7 @@ import pytest
 from coupling.case import parse_case, with_overrides
 from coupling.results.archive import read_archive
 from coupling.app.cli import main
-from coupling.run.scenario import run_decay
+from coupling.run.scenario import run_decay, run_scenario
 from coupling.dynamics.trust import CENTRE_CORRECTION_LIMIT, VOLUME_CORRECTION_LIMIT, Trust
 
 TANK = """
@@ -51,13 +52,42 @@ def case_file(tmp_path, name, fill, wave, duration, fluid="", ship=""):
     return path
 
 
+# 18 m in the 20.87 m de Kat compartment, 6 m regular waves at 10.5 s, 100 s (single-period
+# coefficients: the regular wave's, and no radiation-memory tables to compute).
+LID = {"name": "lid", "fill": 18.0, "wave": 6.0, "duration": 100.0,
+       "ship": 'radiation = "single-period"'}
+LID_STARTS = range(1, 9)
+LID_CONTACT = re.compile(r"first at t = ([0-9.]+) s .*; deepest ([0-9.]+) m in a ([0-9.]+) m tank")
+
+
 @pytest.mark.slow
 def test_water_above_the_tank_top_is_detected_recorded_and_flagged(tmp_path, capsys):
-    """18 m in the 20.87 m de Kat compartment, 6 m waves at 10.5 s: the water used to reach
-    21.61 m with status "done". Now the run says when and where it first touched the top."""
+    """The water used to reach 21.61 m in this run with status "done". Reference: the tank's
+    height, 20.87 m (the lid is not modelled). Whether and when the water reaches it is a
+    random-choice outcome, so over 8 sequence starts (measured): first contact at 47.10 s for
+    every start, the deepest water 21.51 to 21.54 m (median 21.535 m), the volume correction
+    0.0006 to 0.10 % (median 0.021 %). Asserted: every start flagged, its deepest water above the tank's height, the median
+    above it by more than 0.3 m, first contacts within one wave period of each other, and no
+    start's volume correction above the limit (the lid, not the sampling, makes the run
+    unreliable). The command line's run (start 1) says when and where in its summary and
+    archive. Catches a lid watch that looks at the wrong depth (the fill, a mean) or at one
+    record only, a verdict lost on the way to the user, and an outcome that depends on the
+    draw."""
+    base = parse_case(case_text(**LID))
+    deepest, first = [], []
+    for start in LID_STARTS:
+        trust = run_scenario(with_overrides(base, fluid__sequence_start=start)).trust
+        contact = LID_CONTACT.search(trust.lid_contact)
+        assert contact is not None and trust.status("done").startswith(
+            "done (unreliable: water reached the tank top")
+        assert trust.volume_correction < VOLUME_CORRECTION_LIMIT
+        first.append(float(contact.group(1)))
+        deepest.append(float(contact.group(2)))
+        assert float(contact.group(3)) == pytest.approx(20.87)
+    assert min(deepest) > 20.87 and np.median(deepest) > 20.87 + 0.3
+    assert max(first) - min(first) < 10.5
     output = tmp_path / "lid.h5"
-    assert main(["run", str(case_file(tmp_path, "lid", 18.0, 6.0, 100.0)), "-o",
-                 str(output)]) == 0
+    assert main(["run", str(case_file(tmp_path, **LID)), "-o", str(output)]) == 0
     out = capsys.readouterr().out
     assert "status: done (unreliable: water reached the tank top" in out
     assert "UNRELIABLE: water reached the tank top (not modelled) first at t = " in out
