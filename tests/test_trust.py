@@ -99,20 +99,20 @@ def test_water_above_the_tank_top_is_detected_recorded_and_flagged(tmp_path, cap
 
 # A 5 cm layer in the compartment rolled from 10 deg: the water runs to the low side as a thin
 # wedge on a dry floor, where the random choice's sampling moves water the correction then
-# hands back. Coarse and short (32 cells, 30 s), and with single-period coefficients (no
+# hands back. Coarse and short (32 cells, 20 s), and with single-period coefficients (no
 # radiation-memory tables to compute), so that 20 sequence starts stay cheap.
 THIN = {"name": "thin", "fill": 0.05, "wave": 2.0, "duration": 100.0, "fluid": "cells = 32",
         "ship": 'radiation = "single-period"'}
-THIN_DECAY_S = 30.0
+THIN_DECAY_S = 20.0
 THIN_STARTS = range(1, 21)
 
 
 def test_a_thin_layer_decay_leans_on_the_volume_correction_for_every_start():
     """What the volume correction hands back on the thin layer is a random-choice statistic:
-    over 20 sequence starts, median 111 % of the water, range 67 to 240 % (measured), against
+    over 20 sequence starts, median 96 % of the water, range 69 to 164 % (measured), against
     the limit VOLUME_CORRECTION_LIMIT of 5 %. The verdict must not depend on the draw: the
     median above five times the limit and the smallest of the 20 above the limit (measured
-    13 times it), and every start's status marked unreliable. Catches a trust check that
+    14 times it), and every start's status marked unreliable. Catches a trust check that
     divides by the wrong volume, keeps only the last step's correction instead of the net, or
     judges the clipped volume instead, and a thin-layer sampling gone quiet."""
     base = parse_case(case_text(**THIN))
@@ -128,7 +128,7 @@ def test_a_thin_layer_decay_leans_on_the_volume_correction_for_every_start():
 
 
 def test_a_decay_the_volume_correction_dominated_is_flagged(tmp_path, capsys):
-    """The thin-layer decay above through the command line (its first sequence start, 82 %
+    """The thin-layer decay above through the command line (its first sequence start, 71 %
     handed back): the summary, the archive's status and attributes say it is unreliable, and
     that the water never reached the lid. Catches a verdict lost between the run and what the
     user reads."""
