@@ -163,8 +163,9 @@ def test_shallow_waters_share_is_the_walls_work_less_its_gain():
     centre-of-mass correction on the ship's sway, which the budget books to the water ("the
     scheme's own"): measured 2.3e-4 and 2.9e-4 of the start energy by instrumenting the loop
     (two 300 s decays), which leaves 2e-5 of the differences; the differences over the 8 starts
-    are -2.5e-4 to -1.9e-4 (the budget lower): atol 1e-3 (4 times the largest). The recorded start energy agrees with
-    the formula to rel 7.0e-5 at 128 cells (2.8e-4 at 64: second order in the cell): rel 3e-4.
+    are -2.5e-4 to -1.9e-4 (the budget's share the lower): atol 1e-3 (4 times the largest). The
+    recorded start energy agrees with the formula to rel 7.0e-5 at 128 cells (2.8e-4 at 64:
+    second order in the cell): rel 3e-4.
 
     The share itself, a random-choice statistic: median 0.531 of the start energy, range 0.5305
     to 0.5319, the ship's damping 0.447 (bores take a share of the order of the ship's, the
