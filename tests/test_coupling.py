@@ -198,15 +198,16 @@ ENERGY_STARTS = range(1, 9)
 
 
 def test_shallow_water_sampling_adds_no_energy():
-    """The undamped ship with 4 m of swe1d water (64 cells) over 30 s: bores dissipate 90 % of
-    the energy. Reference: the conservative scheme, the same equations without random sampling
-    or volume correction. Both first gain energy, in the quarter roll period before the bores
+    """The undamped ship with 4 m of swe1d water (64 cells) over 30 s: bores dissipate 90 % of the
+    energy. Reference: the conservative scheme, the same equations without random sampling or
+    volume correction. Both first gain energy, in the quarter roll period before the bores
     form: the conservative run 0.284 % of the start energy, the same at 128 cells and for 2.5
-    to 10 deg of heel (Glimm's the same at 0.025 s as at 0.05 s), growing with the fill (0.015 %
-    at 1 m, 1.2 % at 8 m): a mismatch of the depth-averaged model's loads and energy at linear
-    order in the amplitude, not a numerical error and not the sampling's. Glimm's largest gain over 8 sequence starts: median 0.322 %, range 0.316 to
-    0.332 %; its energy left at 30 s median 0.0942 of the start energy, range 0.0914 to 0.0952
-    (the conservative run's 0.0954).
+    to 10 deg of heel (Glimm's the same at 0.025 s as at 0.05 s), growing with the fill
+    (0.015 % at 1 m, 1.2 % at 8 m): a mismatch of the depth-averaged model's loads and energy at
+    linear order in the amplitude, not a numerical error and not the sampling's. Glimm's
+    largest gain over 8 sequence starts: median 0.322 %, range 0.316 to 0.332 %; its energy
+    left at 30 s median 0.0942 of the start energy, range 0.0914 to 0.0952 (the conservative
+    run's 0.0954).
     Allowed: the median gain within 0.1 % of the start energy of the conservative one (2.6
     times the measured excess), none above it by 0.2 %; the median energy at 30 s within 0.01
     of the conservative one's (8 times the measured). Catches a sampling biased to one side of

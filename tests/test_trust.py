@@ -66,13 +66,13 @@ def test_water_above_the_tank_top_is_detected_recorded_and_flagged(tmp_path, cap
     height, 20.87 m (the lid is not modelled). Whether and when the water reaches it is a
     random-choice outcome, so over 8 sequence starts (measured): first contact at 47.10 s for
     every start, the deepest water 21.51 to 21.54 m (median 21.535 m), the volume correction
-    0.0006 to 0.10 % (median 0.021 %). Asserted: every start flagged, its deepest water above the tank's height, the median
-    above it by more than 0.3 m, first contacts within one wave period of each other, and no
-    start's volume correction above the limit (the lid, not the sampling, makes the run
-    unreliable). The command line's run (start 1) says when and where in its summary and
-    archive. Catches a lid watch that looks at the wrong depth (the fill, a mean) or at one
-    record only, a verdict lost on the way to the user, and an outcome that depends on the
-    draw."""
+    0.0006 to 0.10 % (median 0.021 %). Asserted: every start flagged, its deepest water above
+    the tank's height, the median above it by more than 0.3 m, first contacts within one wave
+    period of each other, and no start's volume correction above the limit (the lid, not the
+    sampling, makes the run unreliable). The command line's run (start 1) says when and where
+    in its summary and archive. Catches a lid watch that looks at the wrong depth (the fill, a
+    mean) or at one record only, a verdict lost on the way to the user, and an outcome that
+    depends on the draw."""
     base = parse_case(case_text(**LID))
     deepest, first = [], []
     for start in LID_STARTS:
