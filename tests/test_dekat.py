@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from ship import FroudeKrylovExcitation, ShipState, analyse_decay, simulate_ship
+from ship.constants import RHO_SEA
 from ship.dekat import PUBLISHED, dekat_tanker
 
 
@@ -13,17 +14,27 @@ def tanker():
     return dekat_tanker()
 
 
-def test_hydrostatics_match_the_published_particulars(tanker):
-    # validation README: the equivalent box floats 202,600 t at T = 16.00 m (the box gives
-    # 15.996 m: L_eq rounded to 261.8 m), KB 8.0, BM 11.6, KM 19.6; GM 9.60 against the published
-    # 9.50 (a box carries more waterplane inertia than the real hull) - documented, within 1.1 %.
+def test_hydrostatics_are_the_equivalent_boxs_closed_form(tanker):
+    """``dekat_tanker``'s equivalent box (L_eq 261.8 m, B 47.2 m, square bilges) at 202,600 t:
+    the reference is the closed form of a rectangular section, T = m / (rho L B), KB = T / 2,
+    BM = B^2 / (12 T), GM = KB + BM - KG; rel 1e-12 (the model integrates the same section: measured 4e-16).
+    Catches a wrong draft solve, waterplane inertia or reference height in the hydrostatics.
+    Against the published particulars (validation/README.md) the box's departures are its
+    assumptions, not a tolerance: T 15.996 m against 16.00 m (L_eq rounded up from 261.73 m:
+    dT = T dL / L = 0.004 m; asserted within 0.005 m), GM 9.604 m against 9.50 m (a full
+    rectangle carries more waterplane inertia than the real hull's fine ends: the box's GM must
+    lie above the published one)."""
     model = tanker.model
     upright = model.upright
-    assert model.mass == PUBLISHED["displacement"][0]
-    assert upright["draft"] == pytest.approx(16.0, abs=0.01)
-    assert upright["KB"] == pytest.approx(8.0, abs=0.01)
-    assert upright["BM"] == pytest.approx(11.6, abs=0.01)
-    assert upright["GM"] == pytest.approx(PUBLISHED["metacentric_height"][0], rel=0.011)
+    length, breadth = model.hull.length, PUBLISHED["breadth"][0]
+    draft = model.mass / (RHO_SEA * length * breadth)
+    assert model.mass == PUBLISHED["displacement"][0] and length == 261.8
+    assert upright["draft"] == pytest.approx(draft, rel=1e-12)
+    assert upright["KB"] == pytest.approx(draft / 2.0, rel=1e-12)
+    assert upright["BM"] == pytest.approx(breadth ** 2 / (12.0 * draft), rel=1e-12)
+    assert upright["GM"] == pytest.approx(draft / 2.0 + breadth ** 2 / (12.0 * draft)
+                                          - PUBLISHED["vcg"][0], rel=1e-12)
+    assert upright["draft"] == pytest.approx(PUBLISHED["draft"][0], abs=0.005)
     assert upright["GM"] > PUBLISHED["metacentric_height"][0]
 
 
@@ -37,27 +48,37 @@ def test_every_assumption_has_a_value_and_a_source(tanker):
     assert all(line.count("(") >= 1 for line in tanker.assumption_table())
 
 
-@pytest.mark.parametrize("roll0_deg", [2.0, 10.0])
-def test_intact_roll_decay_has_the_published_10_s_period(tanker, roll0_deg):
-    # de Kat (1996): intact natural roll period 10 s. The inertia is sized on the linearised
-    # coupled equations; the nonlinear 3-DOF decay (exact hydrostatics, quadratic damping) keeps
-    # it within 0.1 % at 2 and 10 deg (measured 10.0001 and 9.9988 s): rel 2e-3.
+@pytest.mark.parametrize("roll0_deg, rtol", [(2.0, 1e-4), (10.0, 5e-4)])
+def test_calibration_check_intact_decay_keeps_the_10_s_period_its_inertia_was_sized_for(
+        tanker, roll0_deg, rtol):
+    """Calibration check, not a prediction: the roll inertia is sized so that the linearised
+    coupled ship has de Kat's 10 s; the nonlinear 3-DOF decay (exact hydrostatics, quadratic
+    damping, dt 0.05 s) must keep it. Measured 10.000132 s from 2 deg and 9.998790 s from
+    10 deg (the same to 1e-8 at dt 0.025 s: the departures are the nonlinear terms', growing
+    with the amplitude, not the time step's). rtol 1e-4 at 2 deg and 5e-4 at 10 deg: 7.5x and
+    4x the measured. Catches an inertia sized on other equations (on the undamped uncoupled
+    roll period, ``natural_period``: 9.87 s for this inertia, 1.3 % off) or a decay analysis
+    miscounting its periods."""
     history = simulate_ship(tanker.model, 0.05, 300.0, ShipState(roll=math.radians(roll0_deg)))
     assert history.status == "done"
+    assert tanker.model.damped_roll_period() == pytest.approx(10.0, rel=1e-12)
     decay = analyse_decay(history.time, history.roll)
-    assert decay.period == pytest.approx(PUBLISHED["roll_period"][0], rel=2e-3)
+    assert decay.period == pytest.approx(PUBLISHED["roll_period"][0], rel=rtol)
 
 
-def test_diffraction_reduces_the_roll_moment_near_resonance(tanker):
-    # The issue: Froude-Krylov alone overpredicts the roll moment of so wide a hull near
-    # resonance. The BEM excitation (Haskind) at 10 s is 0.67 of the closed-form Froude-Krylov
-    # moment (measured 0.666): it must be well below it (< 0.8) yet the same order (> 0.4).
+def test_regression_diffraction_reduces_the_roll_moment_near_resonance(tanker):
+    """Regression (no independent reference for the number): the BEM excitation (Haskind) at
+    10 s over the closed-form Froude-Krylov roll moment of so wide a hull, recorded 0.66563 with
+    64 panels per section; rel 1e-3: above the panel refinement's effect (128 panels: 0.66576,
+    +2e-4), below a coarser section's (32 panels: 0.66862, +4.5e-3) or a lost diffraction
+    term (ratio 1). The physics the number illustrates, Froude-Krylov alone overpredicting the
+    roll moment near resonance, is the ratio's being well below 1."""
     model = tanker.model
     omega = 2 * math.pi / 10.0
     froude_krylov = FroudeKrylovExcitation(model.hull, model.draft, model.vcg)
     ratio = abs(tanker.excitation.coefficients(omega)[0, 2]) / abs(
         froude_krylov.coefficients(omega)[0, 2])
-    assert 0.4 < ratio < 0.8
+    assert ratio == pytest.approx(0.66563, rel=1e-3)
 
 
 def test_damping_is_positive_semi_definite_and_heave_decoupled(tanker):
