@@ -285,20 +285,22 @@ def test_time_domain_rao_with_memory_equals_the_frequency_domain_one(memory_ship
 
 # ---- 5. the decay --------------------------------------------------------------------------------
 
-def test_memory_decay_follows_the_laplace_root_of_the_convolution_equation(memory_ship,
-                                                                          single_ship):
-    # A free decay of x_dd (M + A_inf) + int K x_d + C x = 0 decays in its modes e^(s t), the
-    # roots of det[s^2 (M + A_inf) + s K^(s) + C] = 0 with K^(s) = int_0^Tc K e^(-s t) dt
-    # (Simpson on the table). The roll root of the de Kat box: s = -0.013318 + 0.628459i
-    # (period 9.99776 s, log decrement per half cycle pi Re(-s) / Im(s) = 0.066577). The
-    # linear decay from 2 deg (dt = 0.05 s, 400 s, no viscous damping): mean period within
-    # 2e-4 and the half-cycle log decrements from the fourth on within 1e-3 (measured 1e-6 and
-    # 3.7e-4; the first cycles carry the sway start-up).
-    # Against the single-period model (coefficients at 10 s): its decrement is 0.06471, the
-    # memory's 2.9 % larger: a decaying oscillation e^(s t) sees the kernel at the complex
-    # frequency, B(omega) - sigma (A(omega) - A_inf + omega A'(omega)) to first order in
-    # sigma = -Re s (roll: +2.6 %); the periods differ by 0.02 %.
-    model = memory_ship.model
+def _newton(characteristic, root):
+    """A root of the scalar function ``characteristic`` of complex s near ``root`` (Newton,
+    central-difference slope)."""
+    for _ in range(40):
+        step = 1e-7
+        slope = (characteristic(root + step) - characteristic(root - step)) / (2.0 * step)
+        change = characteristic(root) / slope
+        root -= change
+        if abs(change) < 1e-13:
+            break
+    return root
+
+
+def _memory_roll_root(model):
+    """The roll root of det[s^2 (M + A_inf) + s K^(s) + C] = 0, K^(s) = int_0^Tc K e^(-s t) dt
+    (Simpson on the table)."""
     memory = model.memory
     mass = np.diag([model.mass, model.mass, model.roll_inertia]) + memory.infinite_added_mass
 
@@ -307,37 +309,82 @@ def test_memory_decay_follows_the_laplace_root_of_the_convolution_equation(memor
                           x=memory.times, axis=0)
         return np.linalg.det(s * s * mass + s * laplace + model.stiffness)
 
-    root = complex(-0.0128, 2.0 * math.pi / ROLL_PERIOD)
-    for _ in range(40):
-        step = 1e-7
-        slope = (characteristic(root + step) - characteristic(root - step)) / (2.0 * step)
-        change = characteristic(root) / slope
-        root -= change
-        if abs(change) < 1e-13:
-            break
-    period = 2.0 * math.pi / root.imag
-    decrement = math.pi * -root.real / root.imag
-    assert period == pytest.approx(9.99776, abs=1e-3)
+    return _newton(characteristic, complex(-0.0128, 2.0 * math.pi / ROLL_PERIOD))
+
+
+def _single_period_roll_root(model):
+    """The roll root of det[s^2 (M + A) + s B + C] = 0 with the constant A, B of the
+    single-period model (its exact linear free decay)."""
+    mass = np.diag([model.mass, model.mass, model.roll_inertia]) + model.added_mass
+    return _newton(lambda s: np.linalg.det(s * s * mass + s * model.damping + model.stiffness),
+                   complex(-0.0128, 2.0 * math.pi / ROLL_PERIOD))
+
+
+def _decrement(root):
+    """Log decrement per half cycle of the mode e^(s t): pi Re(-s) / Im(s)."""
+    return math.pi * -root.real / root.imag
+
+
+def _half_cycle_logs(model):
     history = simulate_ship(model, 0.05, 400.0, ShipState(roll=math.radians(2.0)))
     decay = analyse_decay(history.time, history.roll)
-    logs = -np.log(decay.peaks[1:] / decay.peaks[:-1])
-    assert decay.period == pytest.approx(period, rel=2e-4)
-    assert np.allclose(logs[3:], decrement, rtol=1e-3, atol=0.0)
-    # The single-period model, for the record: 3 % less damped, same period to 0.1 %.
-    single = analyse_decay(*_roll(simulate_ship(single_ship.model, 0.05, 400.0,
-                                                ShipState(roll=math.radians(2.0)))))
-    single_logs = -np.log(single.peaks[1:] / single.peaks[:-1])
-    assert np.mean(logs[3:]) / np.mean(single_logs[3:]) == pytest.approx(1.029, abs=0.005)
-    assert decay.period == pytest.approx(single.period, rel=1e-3)
+    return decay, -np.log(decay.peaks[1:] / decay.peaks[:-1])
 
 
-def test_memory_model_reports_its_periods_at_its_own_frequency(memory_ship, single_ship):
-    # With memory the damped roll period of the linearised ship takes A(omega), B(omega) at its
-    # own frequency (fixed point): the roll inertia was sized to make the single-period
-    # model's 10 s, and the memory's back-transforms at 10 s are the BEM's within 3e-4, so the
-    # memory model's is 10 s within 1e-3 (measured 10.0004 s).
+def test_memory_decay_follows_the_laplace_root_of_the_convolution_equation(memory_ship,
+                                                                          single_ship):
+    """A free decay of x_dd (M + A_inf) + int K x_d + C x = 0 decays in its modes e^(s t), the
+    roots of det[s^2 (M + A_inf) + s K^(s) + C] = 0; a single-period model's in those of
+    det[s^2 (M + A) + s B + C] = 0. The linear decays of both from 2 deg (dt = 0.05 s, 400 s, no
+    viscous damping) against their own roots: mean period within 2e-4 and the half-cycle log
+    decrements from the fourth on within 1e-3 (measured: memory 3e-6 and 3.7e-4, single period
+    2.3e-5 and 2.5e-4; the first cycles carry the sway start-up).
+    The memory ship decays faster than the single-period one (coefficients at 10 s): a
+    decaying oscillation e^(s t) sees the kernel at the complex frequency, B(omega) - sigma
+    (A(omega) - A_inf + omega A'(omega)) to first order in sigma = -Re s. Reference for the
+    ratio of the mean decrements: the ratio of the two roots' decrements, 1.02880 (measured
+    from the decays 1.02873, 7e-5 off); rel 5e-4, 7x that, under the 1e-3 of each decrement
+    since the means average the cycle-to-cycle scatter. Catches a convolution that drops or
+    doubles part of the kernel, a decay whose memory is the 10 s coefficients' in disguise
+    (ratio 1), or a wrong Laplace transform in the reference."""
+    memory_root = _memory_roll_root(memory_ship.model)
+    single_root = _single_period_roll_root(single_ship.model)
+    decay, logs = _half_cycle_logs(memory_ship.model)
+    single, single_logs = _half_cycle_logs(single_ship.model)
+    assert decay.period == pytest.approx(2.0 * math.pi / memory_root.imag, rel=2e-4)
+    assert np.allclose(logs[3:], _decrement(memory_root), rtol=1e-3, atol=0.0)
+    assert single.period == pytest.approx(2.0 * math.pi / single_root.imag, rel=2e-4)
+    assert np.allclose(single_logs[3:], _decrement(single_root), rtol=1e-3, atol=0.0)
+    assert np.mean(logs[3:]) / np.mean(single_logs[3:]) == pytest.approx(
+        _decrement(memory_root) / _decrement(single_root), rel=5e-4)
+
+
+def test_regression_memory_roll_root_of_the_dekat_box(memory_ship):
+    """Regression (a recorded number, no independent reference): the roll root of the memory
+    model of the de Kat box, s = -0.0133183 + 0.6284595i, period 9.997757 s, decrement per half
+    cycle 0.0665767. rel 1e-5 on both: far above rounding and the Newton iteration's 1e-13,
+    20x below the memory model's departure from the single-period one (period -2.2e-4,
+    decrement +2.9 %). Catches a change of the kernel (its BEM table, truncation, tail) or of
+    the Laplace transform that moves the memory decay and its reference together, which the
+    decay test cannot see."""
+    root = _memory_roll_root(memory_ship.model)
+    assert 2.0 * math.pi / root.imag == pytest.approx(9.997757, rel=1e-5)
+    assert _decrement(root) == pytest.approx(0.0665767, rel=1e-5)
+
+
+def test_calibration_check_memory_model_keeps_the_sized_10_s_period(memory_ship, single_ship):
+    """Calibration check: the roll inertia was sized to give the single-period model (A, B at
+    10 s) a 10 s damped period of its linearised coupled equations (rel 1e-9: the sizing's
+    own solve, measured 1e-15). With memory the period takes A(omega), B(omega) at its own
+    frequency (fixed point) from the kernel's back-transforms, whose roll added inertia is
+    the BEM's within 4.8e-4 (the back-transform test); the period moves 1.9e-4 per 1e-3 of
+    added mass (measured), so by 1e-4 from it, plus the damping's share: rel 2e-4 (measured
+    10.00042 s, 4.2e-5). The undamped uncoupled natural periods of both agree within 1e-3
+    (measured 3.1e-4: the memory's A(omega) at 9.87 s against A at 10 s). Catches a period
+    taken at A_inf with B(10 s) (10.098 s, +1 %) or without the radiation damping (9.868 s,
+    -1.3 %), or a fixed point that does not converge."""
     assert single_ship.model.damped_roll_period() == pytest.approx(ROLL_PERIOD, rel=1e-9)
-    assert memory_ship.model.damped_roll_period() == pytest.approx(ROLL_PERIOD, rel=1e-3)
+    assert memory_ship.model.damped_roll_period() == pytest.approx(ROLL_PERIOD, rel=2e-4)
     assert memory_ship.model.natural_period("roll") == pytest.approx(
         single_ship.model.natural_period("roll"), rel=1e-3)
 
