@@ -85,17 +85,23 @@ def test_bad_hull_and_radiation_keys_are_one_line(extra, field):
     assert field in str(error.value) and "\n" not in str(error.value)
 
 
-def test_radiation_memory_from_the_case():
-    """ship.radiation = "memory" builds the Cummins model (A_inf and retardation functions):
-    the intact tanker's damped roll period stays the given 10 s within 0.1 % (its inertia is
-    sized on the single-period coefficients at that period; measured 10.0004 s)."""
+def test_radiation_memory_from_the_case_and_calibration_check_of_its_10_s_period():
+    """ship.radiation = "memory" builds the Cummins model (A_inf and retardation functions) on
+    the built-in tanker hull. Calibration check, not a prediction: the roll inertia is sized
+    for the case's 10 s on the single-period coefficients at that period, and the memory
+    model's damped period (A, B back-transformed at its own frequency) keeps it: measured
+    10.00097 s (9.7e-5); rel 5e-4, 5x that, and above the ~1e-4 a back-transformed roll added
+    inertia 5e-4 off the BEM's gives (tests/test_memory.py: 1.9e-4 of period per 1e-3 of added
+    mass). Catches the case key not reaching the model (no memory), or a memory model whose
+    period is taken at A_inf or without its radiation damping (1-1.3 % off on the de Kat
+    box)."""
     text = DEKAT_4M_CASE.replace('builtin = "dekat-tanker"',
                                  'builtin = "dekat-tanker"\nradiation = "memory"')
     text = text[:text.index("[[tanks]]")]
     prepared = prepare(parse_case(text))
     model = prepared.strip.model
     assert prepared.strip.radiation == "memory" and model.memory is not None
-    assert model.damped_roll_period() == pytest.approx(10.0, rel=1e-3)
+    assert model.damped_roll_period() == pytest.approx(10.0, rel=5e-4)
     assert math.isfinite(model.roll_inertia)
 
 
