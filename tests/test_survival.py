@@ -53,6 +53,35 @@ def test_capsize_criterion_mean_heel_over_three_minutes():
     assert not any(criterion.check(ti, ri) for ti, ri in zip(t, np.radians(25.0) * np.sin(t)))
 
 
+def test_a_decay_from_beyond_30_degrees_runs_to_its_end(tmp_path):
+    """The capsize criterion is a flooding run's, not a decay's: ``sloshroll decay`` of the
+    damaged box barge (box-flooding: free ship, quasi-static wing and store, water entering
+    through the damage) from 35 deg, beyond criterion 1's 30 deg, for 3 s runs to its end:
+    status "done", the last record at 3 s, the first at exactly 35 deg, the roll beyond 30 deg
+    for the first records (so a watching criterion would have stopped the run at t = 0, as
+    ``CapsizeCriterion`` does on that first record), water in the wing at the end, no capsize
+    in the outcomes and the criterion said not to be watched. Catches decays wired to the
+    flooding runs' capsize stop (watch_capsize), which would end every decay from a large
+    angle at its first step."""
+    from coupling.results.archive import read_archive as read
+    output = tmp_path / "decay35.h5"
+    assert main(["decay", "box-flooding", "--roll0-deg", "35", "--duration", "3", "-o",
+                 str(output)]) == 0
+    archive = read(output)
+    attributes, variables = archive["attributes"], archive["variables"]
+    assert archive["complete"] and attributes["status"] == "done"
+    time_s, roll = variables["time"]["values"], variables["roll"]["values"]
+    assert variables["roll"]["units"] == "rad"
+    assert time_s[0] == 0.0 and time_s[-1] == pytest.approx(3.0, abs=1e-9)
+    assert roll[0] == math.radians(35.0)
+    assert np.all(np.abs(roll[:4]) > math.radians(30.0))
+    assert CapsizeCriterion().check(time_s[0], roll[0]).startswith("capsized at t = 0.000 s")
+    wing = list(variables["compartment"]["values"]).index("wing")
+    assert variables["compartment_volume"]["values"][-1][wing] > 0.0
+    assert attributes["capsized"] == 0 and math.isnan(attributes["capsize_time_s"])
+    assert attributes["capsize_criterion"].startswith("not watched (a decay")
+
+
 def test_outcomes_of_a_synthetic_record():
     """A deck filling linearly to 300 m3 at t = 100 s and then holding it (deck 150 m2, so
     2 m), a hold at 50 m3, damage at 20 s, a 300 s run: the window is 160-300 s (the second
@@ -205,7 +234,9 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
     """``sloshroll survival`` over 2 heights x 2 seeds of 30 s (the damage at 20 s) on two
     workers; the same sweep interrupted after its first finished realisation (Ctrl-C from
     the progress callback) and run again completes from its partial archive to the same
-    datasets, bit for bit (determinism of the realisations)."""
+    datasets, bit for bit (determinism of the realisations). The outcome is known: all four
+    survive (no rule can fire in 10 s after the damage at rolls under 1 deg), so a capsize or
+    a failed row here is a bug, not chance."""
     from coupling.case import load_case as load
     output = tmp_path / "full.h5"
     assert main(["survival", str(short_case), "--hs", "1.5,3", "--seeds", "2", "--duration",
@@ -220,8 +251,12 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
     full = _datasets(output)
     assert full["significant_height_m"].tolist() == [1.5, 1.5, 3.0, 3.0]
     assert full["seed"].tolist() == [1, 2, 1, 2]
-    assert set(full["capsized"].tolist()) <= {0, 1}
-    assert all(s.startswith(("done", "capsized")) for s in full["status"].astype(str))
+    # The known outcome: every realisation survives its 10 s after the damage. The mean-heel
+    # rule needs a 180 s window (the record is 30 s) and the roll rule 30 deg; the sea rolls
+    # the ship at most 0.13-0.70 deg in these records (measured), asserted below 3 deg.
+    assert full["status"].astype(str).tolist() == ["done"] * 4
+    assert full["capsized"].tolist() == [0] * 4
+    assert np.all(full["roll_max_deg"] < 3.0), full["roll_max_deg"]
 
     case = load(str(short_case))
     interrupted = tmp_path / "resumed.h5"
@@ -259,6 +294,33 @@ def test_survival_sweep_on_two_workers_resumes_after_an_interruption(short_case,
         assert figure.axes[2].get_xlabel() == "time after the damage (s)"
     finally:
         plt.close(figure)
+
+
+@pytest.mark.slow
+def test_real_roro_survival_realisations_are_the_same_on_one_and_two_workers(tmp_path, capsys):
+    """``sloshroll survival roro-s2`` as built in (radiation memory, the vehicle deck in 2-D
+    shallow water, the quasi-static hold, the JONSWAP sea): two realisations (Hs 2.45 m, seeds
+    1 and 2) of 40 s, the damage at 20 s, on one worker and on two. Every dataset of the two
+    archives bit for bit (each realisation on its own process on two workers, both in turn in
+    one on one). Both survive (20 s after the damage, rolls of 4.5 and 7.8 deg measured), water
+    reached the hold (about 2,700 m3) and the deck (3.4 and 5.3 m3 at most), and the two seeds
+    differ, so the data compared is the physics' and not one realisation twice. About 30 s.
+    Catches a realisation that depends on what ran before it in the same process (a cache, a
+    sea or sampling sequence not reseeded per realisation, a memory table built differently
+    when read back) or on the worker count (threads)."""
+    from test_sweep import assert_same_archive_data
+    outputs = [tmp_path / f"workers{w}.h5" for w in (1, 2)]
+    for workers, output in zip((1, 2), outputs):
+        assert main(["survival", "roro-s2", "--hs", "2.45", "--seeds", "2", "--duration", "40",
+                     "--min-exposure", "0", "--workers", str(workers), "-o", str(output)]) == 0
+    capsys.readouterr()
+    assert_same_archive_data(*outputs)
+    rows = _datasets(outputs[0])
+    assert rows["seed"].tolist() == [1, 2]
+    assert rows["status"].astype(str).tolist() == ["done", "done"]
+    assert np.all(rows["hold_water_volume_final_m3"] > 1000.0)
+    assert np.all(rows["deck_water_volume_max_m3"] > 0.0)
+    assert rows["roll_max_deg"][0] != rows["roll_max_deg"][1]
 
 
 @pytest.mark.parametrize("arguments, message", [
