@@ -478,3 +478,72 @@ def test_a_stopped_survival_sweep_stops_its_workers_at_once(short_case, tmp_path
     assert len(lines) == 1 and lines[0].startswith("sloshroll: interrupted ("), err
     assert "run the same command again (the same -o)" in lines[0]
     assert "Traceback" not in err and "leaked" not in err
+
+
+# The main script of a sweep whose workers are slow to start: a spawned worker imports the main
+# module (as __mp_main__) before its initializer runs, here marking that it is importing (with
+# whether SIGINT is blocked in it) and waiting there, and marking a KeyboardInterrupt if one
+# reaches it.
+SLOW_STARTING_SWEEP = '''
+import os, signal, sys, time
+from pathlib import Path
+folder = Path(sys.argv[1])
+if __name__ == "__mp_main__":
+    try:
+        blocked = signal.SIGINT in signal.pthread_sigmask(signal.SIG_BLOCK, set())
+        (folder / f"importing-{os.getpid()}").write_text("blocked" if blocked else "open")
+        time.sleep(60.0)
+    except KeyboardInterrupt:
+        (folder / f"interrupted-{os.getpid()}").touch()
+        raise
+elif __name__ == "__main__":
+    from coupling.run.sweep import _Executor
+    try:
+        with _Executor(2, None) as executor:
+            list(executor.run(abs, [1, 2]))
+    except KeyboardInterrupt:
+        sys.exit(130)
+'''
+
+
+@pytest.mark.skipif(not hasattr(signal, "pthread_sigmask"), reason="POSIX signal masks")
+def test_ctrl_c_while_a_sweep_worker_starts_does_not_reach_the_worker(tmp_path):
+    """Ctrl-C (SIGINT to the process group) while a sweep's worker is still importing, before
+    its initializer ignores SIGINT (seconds on a loaded machine: the stopped-sweep test above
+    failed 1 run in 3 so, a worker's KeyboardInterrupt traceback in its stderr). The worker
+    here waits inside that import, so the moment is certain: SIGINT is blocked in it there
+    (the deterministic part: unblocked, a Ctrl-C raises in the worker unless the sweep's
+    SIGTERM beats it), the sweep's process exits on the Ctrl-C (130), the worker never sees it
+    (no KeyboardInterrupt marked, nothing on stderr) and is gone. Catches workers started
+    without SIGINT blocked."""
+    script = tmp_path / "slow_start.py"
+    script.write_text(SLOW_STARTING_SWEEP)
+    repository = Path(__file__).resolve().parents[1]
+    environment = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        filter(None, [str(repository), os.environ.get("PYTHONPATH")])))
+    process = subprocess.Popen(
+        [sys.executable, str(script), str(tmp_path)], cwd=repository, env=environment,
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and not list(tmp_path.glob("importing-*")):
+            assert process.poll() is None, process.communicate()[1]
+            time.sleep(0.1)
+        (marker,) = tmp_path.glob("importing-*")
+        os.killpg(process.pid, signal.SIGINT)
+        _, err = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert marker.read_text() == "blocked"
+    worker = int(marker.name.split("-")[1])
+    grace = time.time() + 10.0
+    while time.time() < grace and _alive(worker):
+        time.sleep(0.1)
+    if _alive(worker):
+        os.kill(worker, signal.SIGKILL)
+        pytest.fail("the worker outlived its sweep")
+    assert process.returncode == 130, err
+    assert not list(tmp_path.glob("interrupted-*")) and err == "", err

@@ -46,6 +46,7 @@ import os
 import signal
 import tomllib
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import partial
 from multiprocessing import get_context
@@ -330,8 +331,29 @@ def _point_with_warnings(point, p):
 
 def _ignore_ctrl_c():
     """Worker initializer: Ctrl-C at a terminal reaches every process of its group; the
-    sweep's own process stops the workers, which would otherwise each print a traceback."""
+    sweep's own process stops the workers, which would otherwise each print a traceback.
+    The worker started with SIGINT blocked (``_ctrl_c_blocked``): ignoring it discards one
+    that arrived while the worker was importing, and the block is lifted."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextmanager
+def _ctrl_c_blocked():
+    """SIGINT blocked in this thread while it starts worker processes, which inherit the mask
+    (as multiprocessing starts its resource tracker): a worker spends seconds importing before
+    its initializer ignores SIGINT, and a Ctrl-C at a terminal in that time would print its
+    KeyboardInterrupt traceback. This process still gets such a Ctrl-C: another thread takes
+    it, or this one once the block is lifted."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _terminate_workers(pool):
@@ -383,7 +405,9 @@ class _Executor:
                 # already initialised with all cores.
                 self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"),
                                                  initializer=_ignore_ctrl_c)
-                self._pool.submit(int, 0).result()       # start them under the limits
+                with _ctrl_c_blocked():                  # the pool starts a worker per submit
+                    started = self._pool.submit(int, 0)
+                started.result()                         # start them under the limits
             except BaseException as error:
                 # stopped while the workers start (Ctrl-C, SIGTERM): no ``with`` body to leave
                 if self._pool is not None:
@@ -415,7 +439,8 @@ class _Executor:
             for future in dask_completed(futures):
                 yield futures[future], future.result()
         elif self._pool is not None:
-            futures = {self._pool.submit(point, p): p for p in points}
+            with _ctrl_c_blocked():
+                futures = {self._pool.submit(point, p): p for p in points}
             for future in as_completed(futures):
                 yield futures[future], future.result()
         else:
