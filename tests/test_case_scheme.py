@@ -340,8 +340,11 @@ def test_every_builtin_case_reports_the_scheme_of_every_water_body(name, tmp_pat
     assert [c.scheme for c in resolved.compartments] == [c.scheme for c in case.compartments]
 
 
+# The Ro-Ro cases' runs (35-40 s each, most of it their hull's BEM tables) are slow tests; the
+# default run keeps deck-flooding's conservative swe2d deck.
 @pytest.mark.parametrize("name", [
-    name for name in builtin_cases()
+    pytest.param(name, marks=pytest.mark.slow) if name.startswith("roro") else name
+    for name in builtin_cases()
     if any(c.model in SHALLOW and c.scheme == "conservative"
            for c in load_case(name).compartments)])
 def test_builtin_conservative_bodies_need_no_correction_beyond_the_clipping(
