@@ -15,6 +15,7 @@ from ship import builtin_hull
 from ship.seed_hulls import roro_damaged_position
 
 from coupling.case import CaseError, is_deck, load_case, parse_case, with_overrides
+from coupling.results.archive import read_archive
 from coupling.run.scenario import run_scenario
 
 # m3: the flooded hold's water (lost buoyancy, free trim) that roro-s1's intact hold holds; its
@@ -63,6 +64,7 @@ def test_a_shallow_water_compartment_is_empty_space():
         parse_case(text)
 
 
+@pytest.mark.slow          # the Ro-Ro hull's BEM table, about 30 s of a fresh session
 def test_the_level_inside_an_opening_is_the_deck_above_the_sea_when_dry(tmp_path):
     """opening_inside_level: at rest, roro-s1's damage opens onto a dry deck whose lowest point
     stands at its floor height less the loaded draft above the calm waterline. Without the hold
@@ -73,7 +75,6 @@ def test_the_level_inside_an_opening_is_the_deck_above_the_sea_when_dry(tmp_path
     its damaged waterplane's centre of flotation (3.6 mm lower at the damage, measured). For a
     quasi-static second side it is that compartment's plane, compartment_level itself
     (box-flooding's door into the store: the same numbers)."""
-    from coupling.results.archive import read_archive
     text = load_case("roro-s1").to_toml()
     deck = load_case("roro-s1").compartments[0].floor_above_keel_m
     for hold_fill, tolerance in (("6.18", 1e-3), ("0.0", 1e-9)):

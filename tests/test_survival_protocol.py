@@ -38,6 +38,7 @@ def test_a_fixed_rule_keeps_the_case_period():
     assert realisation_case(case, 4.0, 1, 100.0).waves.peak_period_s == case.waves.peak_period_s
 
 
+@pytest.mark.slow          # the Ro-Ro hull's BEM table, about 30 s of a fresh session
 def test_a_run_starts_from_its_initial_roll(tmp_path):
     case = with_overrides(load_case("roro-s1"), ship__radiation="single-period",
                           run__duration_s=1.0, run__initial_roll_deg=1.0)
