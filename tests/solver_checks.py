@@ -81,6 +81,30 @@ def assert_distribution(values, median_bound, range_bound, what=""):
     assert max(-low, high) <= range_bound, message
 
 
+def assert_open_boundary_over_starts(dam_break, starts):
+    """An open-boundary dam break with Glimm over sequence ``starts``, with the correction and
+    without: ``dam_break(correction, start) -> (solver, volume0, h, exact outflow, outflow per
+    cell, bore-cell volume)``. Every start within 3 cells' worth of the exact outflow and 5
+    bore-cells of volume (handed back with the correction, kept beyond the boundary flow
+    without it), the medians within 1 cell and 3 bore-cells; with the correction the volume is
+    on its target to rounding (bookkeeping)."""
+    outflow, handed_back, kept = {True: [], False: []}, [], []
+    for start in starts:
+        for correction in (True, False):
+            solver, volume0, h, exact, per_cell, bore_cell = dam_break(correction, start)
+            outflow[correction].append((solver.boundary_inflow - exact) / per_cell)
+            if correction:
+                assert_on_target(solver, volume0, h)                    # bookkeeping
+                handed_back.append(solver.volume_added / bore_cell)
+            else:
+                assert solver.volume_added == 0.0
+                kept.append(volume_balance(solver, volume0, h) / bore_cell)
+    for correction in (True, False):
+        assert_distribution(outflow[correction], 1.0, 3.0, f"outflow error, cells ({correction})")
+    assert_distribution(handed_back, 3.0, 5.0, "handed back, bore-cells")
+    assert_distribution(kept, 3.0, 5.0, "kept without the correction, bore-cells")
+
+
 def _cores():
     try:
         return len(os.sched_getaffinity(0))

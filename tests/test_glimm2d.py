@@ -14,7 +14,7 @@ from sloshing.riemann import sample, star_state
 
 from conftest import GRAVITY, assert_bit_identical, cambered_deck, on_each_thread_count
 from solver_checks import (assert_conserved, assert_distribution, assert_on_target,
-                           require_threads, volume_balance)
+                           assert_open_boundary_over_starts, require_threads)
 
 # Dam break (test_dam_break.py): 1 m against 0.1 m, 2 m of channel, 0.2 s.
 DAM_T = 0.2
@@ -338,22 +338,9 @@ def test_open_end_glimm_outflow_and_hand_back_over_sequence_starts():
     volume every start 5 bore-cells, median 3. Bookkeeping (on): the volume is
     start + boundary flow to rounding. Catches a shock at the wrong speed, an outflow sampled
     off the face and a sampler that loses water at an open side."""
-    outflow, handed_back, kept = {True: [], False: []}, [], []
-    for start in STARTS:
-        for correction in (True, False):
-            solver, volume0, h, exact, per_cell, bore_cell = open_end_dam_break(
-                volume_correction=correction, sequence_start=start)
-            outflow[correction].append((solver.boundary_inflow - exact) / per_cell)
-            if correction:
-                assert_on_target(solver, volume0, h)                    # bookkeeping
-                handed_back.append(solver.volume_added / bore_cell)
-            else:
-                assert solver.volume_added == 0.0
-                kept.append(volume_balance(solver, volume0, h) / bore_cell)
-    for correction in (True, False):
-        assert_distribution(outflow[correction], 1.0, 3.0, f"outflow error, cells ({correction})")
-    assert_distribution(handed_back, 3.0, 5.0, "handed back, bore-cells")
-    assert_distribution(kept, 3.0, 5.0, "kept without the correction, bore-cells")
+    assert_open_boundary_over_starts(
+        lambda correction, start: open_end_dam_break(volume_correction=correction,
+                                                     sequence_start=start), STARTS)
 
 
 # ---- friction --------------------------------------------------------------------------------

@@ -16,8 +16,8 @@ from sloshing import Glimm1D, HarmonicRoll, TankMotion
 from sloshing.riemann import star_state
 
 from conftest import DEKAT_BREADTH, DEKAT_FLOOR_Z, GRAVITY, swe_first_mode_period
-from solver_checks import (assert_conserved, assert_distribution, assert_on_target, rounding_bound,
-                           volume_balance)
+from solver_checks import (assert_conserved, assert_distribution, assert_on_target,
+                           assert_open_boundary_over_starts, rounding_bound)
 
 # Uniform thetas from the sequence itself: in base k1 with k2 = 1, van_der_corput(n) = n / k1
 # for 0 <= n < k1, so sequence starts 0 .. k1 - 1 give the grid n / k1 (k1 prime).
@@ -104,23 +104,12 @@ def test_open_side_glimm_outflow_and_hand_back_over_sequence_starts():
     the measured). Bookkeeping (on): the volume is start + boundary flow to rounding. Catches a
     shock that runs at the wrong speed, an outflow sampled off the face, and a sampler that
     loses or gains volume at an open end."""
-    outflow, handed_back, kept = {True: [], False: []}, [], []
-    for start in range(1, 21):
-        for correction in (True, False):
-            solver, volume0, h = open_side_dam_break(volume_correction=correction,
-                                                     sequence_start=start)
-            outflow[correction].append((solver.boundary_inflow - OPEN_SIDE_OUTFLOW)
-                                       / OUTFLOW_PER_CELL)
-            if correction:
-                assert_on_target(solver, volume0, h)                    # bookkeeping
-                handed_back.append(solver.volume_added / BORE_CELL)
-            else:
-                assert solver.volume_added == 0.0
-                kept.append(volume_balance(solver, volume0, h) / BORE_CELL)
-    for correction in (True, False):
-        assert_distribution(outflow[correction], 1.0, 3.0, f"outflow error, cells ({correction})")
-    assert_distribution(handed_back, 3.0, 5.0, "handed back, bore-cells")
-    assert_distribution(kept, 3.0, 5.0, "kept without the correction, bore-cells")
+    def dam_break(correction, start):
+        solver, volume0, h = open_side_dam_break(volume_correction=correction,
+                                                 sequence_start=start)
+        return solver, volume0, h, OPEN_SIDE_OUTFLOW, OUTFLOW_PER_CELL, BORE_CELL
+
+    assert_open_boundary_over_starts(dam_break, range(1, 21))
 
 
 def through_flow(**options):

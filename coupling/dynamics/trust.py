@@ -24,7 +24,8 @@ Safeguards that can make a run look valid when it is not:
   (the depth-averaged pressure and Glimm's sampling do not move it exactly as the water does).
   Its weight is its largest force against the largest sway load the dynamic water exchanged
   beyond its rigid block's; above ``CENTRE_CORRECTION_LIMIT`` = 5 % the correction, not the
-  water's pressure, shapes the ship's sway (the de Kat decays and RAO runs take 0.3-1.5 %);
+  water's pressure, shapes the ship's sway (the de Kat decays and a 4 m run in waves take
+  0.3-1.5 %);
 * steady-state detection: a flooding run's asymptotic height of water on deck is the mean over
   the stationary part of its record (``coupling.survival.outcomes``); when the water has not
   settled there, that number is not the asymptote.
