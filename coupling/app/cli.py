@@ -1,5 +1,8 @@
 """The ``sloshroll`` command line.
 
+Start-up: this module imports only the standard library and two light modules (the fluid
+models' names, the version string); each command imports what it runs when it runs.
+
 Exit codes: 0 ok, 2 bad input (one line on stderr, no traceback), 1 internal error.
 """
 import argparse
@@ -13,21 +16,11 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from ship.constants import GRAVITY
-from ship import HullError, WaveError
-from sloshing import SloshingError
-from sloshing.periods import linear_first_mode_period, swe_first_mode_period
-
-from coupling.results.archive import PARTIAL_SUFFIX, ArchiveError, archive_scenario, read_archive
-from coupling.case import (CaseError, builtin_cases, damage_time, fluid_option_error, is_deck,
-                           load_case, models_tag, tank_fluid_model, water_models,
-                           with_overrides)
-from coupling.dynamics.fluids import FLUID_MODELS
-from coupling.run.sweep import PERIOD_LAYOUT, SURVIVAL_LAYOUT, SweepError
-from coupling.survival.outcomes import MSC141_EXPOSURE_S, short_exposure
-from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
-from coupling.app.damage_report import (DamageReportError, damage_lines, damage_report,
-                                        plot_damage_report)
+# Only what the parser needs is imported here: every other import is deferred into the command
+# handlers, so that `--version` and `--help` answer without loading numpy, numba, scipy, h5py or
+# matplotlib (tests/test_cli_startup.py; benchmarks/README.md has the start-up times).
+from coupling.dynamics.models import FLUID_MODELS
+from coupling.results.provenance import creator
 
 EXIT_BAD_INPUT = 2
 FLUID_HELP = (f"fluid model of the case's tanks ({', '.join(FLUID_MODELS)}; default: the "
@@ -114,6 +107,8 @@ _RESUMES = {"decay": False, "run": False, "rao": True, "survival": True}
 
 def _kept_line(command, output):
     """What a stopped ``command`` kept of its archive ``output`` and how to go on, in words."""
+    from coupling.results.archive import PARTIAL_SUFFIX, ArchiveError, read_archive
+    from coupling.run.sweep import PERIOD_LAYOUT, SURVIVAL_LAYOUT
     partial = output.with_name(output.name + PARTIAL_SUFFIX)
     data = None
     if partial.is_file():
@@ -185,7 +180,6 @@ def _sweep_options(command, default_output):
 
 def _parser():
     parser = _Parser(prog="sloshroll", description="Water sloshing inside a rolling ship.")
-    from coupling.results.archive import creator
     parser.add_argument("--version", action="version", version=creator())
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     slosh = commands.add_parser(
@@ -256,8 +250,8 @@ def _parser():
     survival.add_argument("--duration", type=_finite, default=3600.0, metavar="S",
                           help="simulated time of every realisation, s (default 3600, one hour "
                                "at full scale)")
-    survival.add_argument("--min-exposure", type=_finite, default=MSC141_EXPOSURE_S,
-                          metavar="S",
+    # default None: MSC141_EXPOSURE_S, set in _survival (its module loads numpy and scipy)
+    survival.add_argument("--min-exposure", type=_finite, default=None, metavar="S",
                           help="the least time after the damage a realisation must run, s "
                                "(default 1800: MSC.141(76)'s 30 min); a sweep shorter than it "
                                "is refused, one run to a lower minimum is flagged as short")
@@ -350,6 +344,7 @@ def _parser():
 
 
 def _check_slosh(args):
+    from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT
     c = DEKAT_COMPARTMENT
     if not 0.0 < args.fill < c.height:
         raise InputError(f"--fill = {args.fill:g} m: must lie between 0 and the compartment "
@@ -375,6 +370,9 @@ def _check_slosh(args):
 
 
 def _slosh(args):
+    from ship.constants import GRAVITY
+    from sloshing.periods import linear_first_mode_period, swe_first_mode_period
+    from coupling.dynamics.forced_tank import DEKAT_COMPARTMENT, forced_roll_run
     _check_slosh(args)
     c = DEKAT_COMPARTMENT
     g = GRAVITY
@@ -412,11 +410,13 @@ def _slosh(args):
 def _checked_fluid(args, case):
     """Refuse (InputError) --fluid for a case without tanks: their model is the only one it
     sets (a flooding space takes its own from the case)."""
+    from coupling.case import fluid_option_error
     if args.fluid is not None and fluid_option_error(case):
         raise InputError(fluid_option_error(case))
 
 
 def _case_for(args, section):
+    from coupling.case import CaseError, load_case, with_overrides
     case = load_case(args.case)
     _checked_fluid(args, case)
     changes = {"fluid__model": args.fluid, f"{section}__duration_s": args.duration}
@@ -502,6 +502,7 @@ def _progress_bar(total_seconds, label):
 
 
 def _output_path(args, case, suffix):
+    from coupling.case import models_tag
     if args.output:
         return Path(args.output)
     return Path(f"{case.name}-{models_tag(case)}-{suffix}.h5")
@@ -510,6 +511,7 @@ def _output_path(args, case, suffix):
 def _checked_output(args, output, command):
     """Refuse (InputError) an ``output`` path that is the case file read, or an existing file
     that is not an archive of ``command`` (unless --force): the archive would replace it."""
+    from coupling.results.archive import archive_scenario
     case_file = Path(args.case)
     if case_file.is_file() and output.exists() and case_file.samefile(output):
         raise InputError(f"-o {output}: is the case file this command reads; give the "
@@ -528,6 +530,7 @@ def _checked_output(args, output, command):
 def _timed(args, section, runner):
     """Load the case with the flags applied, run ``runner(case, output, progress)`` under a
     progress bar; returns (case, output, result, wall time s)."""
+    from coupling.case import models_tag
     case = _case_for(args, section)
     output = _output_path(args, case, section)
     _checked_output(args, output, section)
@@ -543,6 +546,7 @@ def _timed(args, section, runner):
 
 
 def _decay(args):
+    from coupling.case import water_models
     from coupling.run.analysis import amplitude_after_cycles
     from coupling.run.scenario import run_decay
     case, output, result, wall = _timed(args, "decay", run_decay)
@@ -641,6 +645,7 @@ def _energy_lines(result, case, calm):
 
 
 def _run_scenario(args):
+    from coupling.case import water_models
     from coupling.run.scenario import run_scenario
     case, output, result, wall = _timed(args, "run", run_scenario)
     history = result.history
@@ -707,6 +712,8 @@ def outcome_lines(o, case):
     """Summary lines of a flooding run's outcomes (coupling.survival.outcomes), the water on
     deck and in the other spaces under the names of the compartments that hold it (``case``'s,
     by role: ``coupling.case.is_deck``); what a case has no space for is left out."""
+    from coupling.case import is_deck
+    from coupling.survival.outcomes import MSC141_EXPOSURE_S
     decks = [c.name for c in case.compartments if is_deck(c)]
     others = [c.name for c in case.compartments if not is_deck(c)]
     on_deck = f"water on deck ({_listed(decks)})" if decks else ""
@@ -786,6 +793,7 @@ def _periods(text):
 
 
 def _rao(args):
+    from coupling.case import load_case, models_tag, tank_fluid_model, water_models, with_overrides
     from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
     from coupling.run.sweep import run_sweep
     periods = _periods(args.periods)
@@ -845,6 +853,8 @@ def _rao(args):
 def _check_rao_height(output, height):
     """InputError when the RAO archive at ``output`` (finished or partial) was swept at another
     wave height than ``height`` (m): a rerun resumes its archive, and only at its height."""
+    from coupling.results.archive import (PARTIAL_SUFFIX, ArchiveError, archive_scenario,
+                                          read_archive)
     for path in (output.with_name(output.name + PARTIAL_SUFFIX), output):
         if not path.is_file() or archive_scenario(path) != "rao":
             continue
@@ -872,6 +882,7 @@ def _kg_cases(text, case):
     """The --kg grid as {KG m: the case at that KG} (``coupling.run.survival.case_at_kg``);
     InputError unless every KG lies above the keel, below the deck and leaves the intact ship
     a positive GM."""
+    from coupling.case import CaseError
     from coupling.run.survival import case_at_kg
     kgs = _grid(text, "--kg", "KG values above the keel", "m", 0.01, case.ship.depth_m)
     cases = {}
@@ -886,9 +897,13 @@ def _kg_cases(text, case):
 
 
 def _survival(args):
+    from coupling.case import damage_time, load_case, with_overrides
+    from coupling.survival.outcomes import MSC141_EXPOSURE_S, short_exposure
     from coupling.run.survival import case_at_kg, msc141_case, run_survival
     from coupling.survival.statistics import critical_height, limiting_kg, limiting_kg_table
     from coupling.survival.summary import per_kg, summarise, summary_table
+    if args.min_exposure is None:
+        args.min_exposure = MSC141_EXPOSURE_S
     heights = _grid(args.hs, "--hs", "significant wave heights", "m", 0.01, 30.0)
     if not 1 <= args.seeds <= 10_000:
         raise InputError(f"--seeds = {args.seeds}: must lie in 1..10000")
@@ -1010,6 +1025,8 @@ def _validate(args):
 
 def _hull(args):
     """``hull NAME``: a built-in hull (its name wins), else a case (built-in or TOML file)."""
+    from ship import HullError
+    from coupling.case import builtin_cases, load_case
     import numpy as np
     from ship import builtin_hull, builtin_hulls
     from coupling.app.hull_report import (CaseReportError, case_lines, case_report,
@@ -1093,6 +1110,9 @@ def _write_figure(plot, report, output):
 
 def _damage(args):
     """``damage CASE``: the static damage stability report of a damaged case."""
+    from coupling.case import load_case
+    from coupling.app.damage_report import (DamageReportError, damage_lines, damage_report,
+                                            plot_damage_report)
     if args.hs is not None and not args.hs >= 0.0:
         raise InputError(f"--hs = {args.hs:g} m: must be >= 0 (a significant wave height)")
     output = _figure_output(args.output)
@@ -1108,6 +1128,7 @@ def _damage(args):
 
 def _archive_argument(text):
     """The FILE.h5 argument as a Path; InputError unless it names an existing file."""
+    from coupling.results.archive import PARTIAL_SUFFIX
     source = Path(text)
     if source.is_dir():
         raise InputError(f"archive {str(source)!r}: is a folder, not a file")
@@ -1161,6 +1182,7 @@ def _export(args):
 
 
 def _cases(args):
+    from coupling.case import builtin_cases, load_case
     for name in builtin_cases():
         case = load_case(name)
         print(f"{name:14s} {case.description}")
@@ -1205,6 +1227,22 @@ def _plot(args):
     return 0
 
 
+# The exceptions reported as bad input (one line, EXIT_BAD_INPUT), by the package or module
+# that exports them: these are imported by the commands, not here.
+_BAD_INPUT_ERRORS = (("coupling.case", "CaseError"), ("coupling.results.archive", "ArchiveError"),
+                     ("ship", "HullError"), ("ship", "WaveError"),
+                     ("coupling.run.sweep", "SweepError"), ("sloshing", "SloshingError"))
+
+
+def _bad_input_errors():
+    """``InputError`` and those of ``_BAD_INPUT_ERRORS`` whose modules are loaded: an exception
+    of a module not loaded cannot have been raised, and looking it up imports nothing (an
+    ``except`` clause is evaluated for every exception that reaches it, ``--version``'s
+    SystemExit included)."""
+    loaded = (getattr(sys.modules.get(module), name, None) for module, name in _BAD_INPUT_ERRORS)
+    return (InputError, *(error for error in loaded if error is not None))
+
+
 def main(argv=None):
     logging.basicConfig(level=logging.WARNING, format="sloshroll: %(levelname)s: %(message)s")
     # The one long silent step before a run starts: the hull's BEM table (once per draft).
@@ -1221,12 +1259,9 @@ def main(argv=None):
                     "rao": _rao, "survival": _survival, "validate": _validate, "plot": _plot,
                     "hull": _hull, "damage": _damage, "export": _export,
                     "animate": _animate}[command](args)
-    except (InputError, CaseError, ArchiveError, HullError, WaveError, SweepError) as error:
-        print(f"sloshroll: error: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except SloshingError as error:
-        # The model cannot follow the motion asked for (e.g. a roll so fast that the water would
-        # leave the floor): a consequence of the input, so reported like bad input.
+    except _bad_input_errors() as error:
+        # the model cannot follow the motion asked for (SloshingError, e.g. a roll so fast that
+        # the water would leave the floor) is a consequence of the input too
         print(f"sloshroll: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Interrupted as stop:

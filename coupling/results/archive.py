@@ -90,12 +90,9 @@ values) depends on the clock.
 from __future__ import annotations
 
 import datetime
-import functools
-import importlib.metadata
 import logging
 import os
 import re
-import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -104,6 +101,12 @@ from typing import Any, Mapping
 
 import h5py
 import numpy as np
+
+from coupling.results import provenance
+
+# The archive's creator attribute, also `sloshroll --version` (from the light provenance module)
+SOURCE_ROOT, creator, git_revision = (provenance.SOURCE_ROOT, provenance.creator,
+                                      provenance.git_revision)
 
 try:
     import fcntl
@@ -251,45 +254,6 @@ RAO_VARIABLES = MappingProxyType({
     "steepness": Variable("1", "wave steepness H/lambda"),
     "status": Variable("", "done, or failed: reason", kind="str"),
 })
-
-
-def git_revision(directory) -> str:
-    """The git commit checked out in ``directory`` (abbreviated, as ``git rev-parse --short``),
-    with "-dirty" after it when tracked files differ from it; "unknown" unless ``directory`` is
-    the top of a git work tree (not a folder that a repository merely encloses, e.g. an
-    installation inside someone's home repository) or when git cannot be run."""
-    directory = Path(directory).resolve()
-
-    def git(*command):
-        return subprocess.run(["git", *command], cwd=directory, capture_output=True, text=True,
-                              timeout=5.0)
-
-    try:
-        located = git("rev-parse", "--show-toplevel", "--short", "HEAD")
-        lines = located.stdout.split()
-        if located.returncode != 0 or len(lines) != 2 or Path(lines[0]).resolve() != directory:
-            return "unknown"
-        changed = git("status", "--porcelain", "--untracked-files=no")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    dirty = changed.returncode == 0 and bool(changed.stdout.strip())
-    return lines[1] + ("-dirty" if dirty else "")
-
-
-# The source tree holding the packages: this file is <root>/coupling/results/archive.py.
-SOURCE_ROOT = Path(__file__).resolve().parents[2]
-
-
-@functools.lru_cache(maxsize=1)
-def creator() -> str:
-    """"sloshroll <version> (git <revision>)": the installed package version and the git revision
-    of the source tree holding this module (``git_revision``), each "unknown" when not
-    available."""
-    try:
-        version = importlib.metadata.version("sloshroll")
-    except importlib.metadata.PackageNotFoundError:
-        version = "unknown"
-    return f"sloshroll {version} (git {git_revision(SOURCE_ROOT)})"
 
 
 def _utc_now() -> str:
