@@ -32,22 +32,32 @@ decrement, build the ``ShipModel`` and the wave excitation table:
   per (hull, draft, G, rho, g, panels, grid), so building the ship again in the same process
   costs the transform only; with ``cache_dir`` it is also stored on disk (below).
 
-The BEM table on disk (``cache_dir``, a folder; None keeps nothing on disk): one ``.npz`` file per
-table, named by the SHA-256 of everything the table depends on - the hull's polygons and
-stations, the draft, G, rho, g, the panel count, the frequencies, and the source code of the BEM
-(``ship/radiation.py``, ``ship/strip_stations.py``, this file), so a changed BEM never reads an
-old table. Float64 arrays stored as they are, so a table read back is bit-identical to the one
-computed and the run's results do not depend on whether the cache was warm. A file that cannot
-be read is computed again (a warning is logged) and replaced; written under a temporary name and
-renamed, so parallel processes never see half a file (docs/costs.md: tens of seconds of BEM
-per draft for a station hull, milliseconds read back). The rigid roll inertia is still sized with
+The BEM table on disk: one ``.npz`` file per table, named by the SHA-256 of everything the
+table depends on - the hull's polygons and stations, the draft, G, rho, g, the panel count, the
+frequencies, and the source code of the BEM (``ship/radiation.py``, ``ship/strip_stations.py``
+and ``_cleaned`` here; ``table_name``), so a changed BEM never reads an old table. Looked up
+first among the tables shipped with the package (``SHIPPED_TABLES``, ``ship/data/bem``: those of
+the built-in cases, written by scripts/make_bem_tables.py, so a first run of a built-in case
+solves none), then in ``cache_dir`` (a folder; None keeps nothing on disk), else solved and
+written there. Float64 arrays stored as they are, so a table read back is bit-identical to the
+one computed and the run's results do not depend on whether the cache was warm (a shipped table
+is the one solved where it was written: another machine's LAPACK may round a fresh solve
+differently in the last bits). The radiation memory made from a table (its kernel, A_inf and
+diagnostics) is kept beside it in ``cache_dir`` (``memory-kernel-<same digest>.npz``, valid for
+the source of ``ship/memory.py`` it was made by): the transform costs about a second for the
+tanker's long heave tail. A file that cannot be read is computed again (a warning is logged)
+and replaced; written under a temporary name and renamed, so parallel processes never see half
+a file (docs/costs.md: tens of seconds of BEM per draft for a station hull, milliseconds read
+back). The rigid roll inertia is still sized with
   the single-period coefficients at the roll period (the intact ship's damped roll period of
   the linearised equations at that period is the given one; with memory the linearised ship's
   A(omega), B(omega) at its own roll frequency are the same numbers to the back-transform's
   accuracy, ``ShipModel.damped_roll_period``). ``coefficient_period`` then only names the
   period of the excitation kept at hand.
 """
+import functools
 import hashlib
+import inspect
 import logging
 import math
 import os
@@ -61,7 +71,7 @@ from scipy.optimize import brentq
 from .constants import GRAVITY, RHO_SEA
 from .dynamics import HEAVE, ROLL, SWAY, ShipModel, damped_roll_period
 from .hydrostatics import HullError
-from .memory import RadiationMemory
+from .memory import KERNEL_TOLERANCE, TAIL_POWER, RadiationMemory
 from .memory import memory_frequencies as default_memory_frequencies
 from .radiation import PANELS_PER_WAVELENGTH, shortest_wave
 from .strip_stations import (hull_hydrodynamics, hull_key, hull_longest_panel,
@@ -98,13 +108,13 @@ class StripShip:
         return ExcitationTable(periods, excitation, source)
 
 
-def _symmetric_section_coefficients(hull, draft, omega, vcg, rho, g, panels):
+def _symmetric_section_coefficients(hull, draft, omega, vcg, rho, g, panels, cache_dir=None):
     """Whole-ship added mass, damping and excitation at one frequency; heave exactly decoupled
-    (a symmetric section: the BEM leaves rounding-level cross terms)."""
-    added, damping, excitation = hull_hydrodynamics(hull, draft, np.array([omega]), vcg, rho,
-                                                    g, panels=panels)
-    added, damping = _cleaned(added[0], damping[0])
-    return added, damping, excitation[0]
+    (a symmetric section: the BEM leaves rounding-level cross terms). A table of one frequency
+    (``_coefficient_table``): shipped, kept in ``cache_dir``, or solved."""
+    added, damping, excitation = _coefficient_table(hull, draft, np.array([omega], dtype=float),
+                                                    vcg, rho, g, panels, cache_dir)
+    return added[0].copy(), damping[0].copy(), excitation[0].copy()
 
 
 def _cleaned(added, damping):
@@ -128,15 +138,36 @@ _TABLES = {}
 _TABLES_KEPT = 8
 
 
+# The BEM tables shipped with the package (``ship/data/make_bem_tables.py`` writes them): those
+# of the built-in cases, named as in a cache folder, read before ``cache_dir``.
+SHIPPED_TABLES = Path(__file__).parent / "data" / "bem"
+
+
+@functools.cache
 def _source_digest():
-    """SHA-256 of the code that makes a BEM table: a table on disk is only used by that code."""
+    """SHA-256 of the code that makes a BEM table (the section BEM, the strip sum and the
+    cleaning ``_cleaned``): a table on disk, shipped or cached, is only used by that code. The
+    rest of this module (the ship built on the table) is not in it, so editing it leaves the
+    tables valid."""
     digest = hashlib.sha256()
-    for name in ("radiation.py", "strip_stations.py", "strip.py"):
+    for name in ("radiation.py", "strip_stations.py"):
         digest.update((Path(__file__).parent / name).read_bytes())
+    digest.update(inspect.getsource(_cleaned).encode())
     return digest.digest()
 
 
-_SOURCE_DIGEST = _source_digest()
+def table_name(hull, draft, frequencies, vcg, rho, g, panels):
+    """The file name (``bem-table-<digest>.npz``) of the BEM table of these inputs, shipped or
+    in a cache folder: the SHA-256 of the code (``_source_digest``) and of every input."""
+    digest = hashlib.sha256(_source_digest())
+    for part in _table_key(hull, draft, frequencies, vcg, rho, g, panels):
+        digest.update(part if isinstance(part, bytes) else np.float64(part).tobytes())
+    return f"bem-table-{digest.hexdigest()[:40]}.npz"
+
+
+def _table_key(hull, draft, frequencies, vcg, rho, g, panels):
+    return (hull_key(hull), float(draft), float(vcg), float(rho), float(g), int(panels),
+            np.asarray(frequencies, dtype=float).tobytes())
 
 
 def _read_table(path):
@@ -151,31 +182,37 @@ def _read_table(path):
 
 
 def _write_table(path, table):
+    _write_arrays(path, added_mass=table[0], damping=table[1], excitation=table[2])
+
+
+def _write_arrays(path, **arrays):
+    """``np.savez`` under a temporary name, then renamed: parallel processes never see half a
+    file; a failure only warns."""
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(handle, "wb") as stream:
-            np.savez(stream, added_mass=table[0], damping=table[1], excitation=table[2])
+            np.savez(stream, **arrays)
         os.replace(temporary, path)
     except OSError as error:            # the cache is an economy, never a reason to stop
-        log.warning("BEM table not kept in %s (%s)", path.parent, error)
+        log.warning("%s not kept in %s (%s)", "BEM table" if path.name.startswith("bem-")
+                    else "memory kernel", path.parent, error)
 
 
 def _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels, cache_dir=None):
     """Whole-ship A(omega), B(omega) ((n, 3, 3), cleaned as ``_cleaned``) and the wave
-    excitation ((n, 3) complex, per m of wave amplitude) on ``frequencies``; read from /
-    written to ``cache_dir`` when given (module docstring)."""
-    key = (hull_key(hull), float(draft), float(vcg), float(rho), float(g), int(panels),
-           np.asarray(frequencies, dtype=float).tobytes())
+    excitation ((n, 3) complex, per m of wave amplitude) on ``frequencies``: kept in this
+    process, else the shipped table (``SHIPPED_TABLES``), else read from / written to
+    ``cache_dir`` when given (module docstring), else solved."""
+    key = _table_key(hull, draft, frequencies, vcg, rho, g, panels)
     table = _TABLES.get(key)
     if table is not None:
         return table
-    path = None
-    if cache_dir is not None:
-        digest = hashlib.sha256(_SOURCE_DIGEST)
-        for part in key:
-            digest.update(part if isinstance(part, bytes) else np.float64(part).tobytes())
-        path = Path(cache_dir) / f"bem-table-{digest.hexdigest()[:40]}.npz"
+    name = table_name(hull, draft, frequencies, vcg, rho, g, panels)
+    shipped = SHIPPED_TABLES / name
+    table = _read_table(shipped) if shipped.is_file() else None
+    path = None if cache_dir is None else Path(cache_dir) / name
+    if table is None and path is not None:
         table = _read_table(path)
     if table is None:
         count = len(frequencies)
@@ -199,17 +236,66 @@ def ship_memory(hull, draft, vcg, rho=RHO_SEA, g=GRAVITY, panels=64, frequencies
                 cache_dir=None):
     """The ``RadiationMemory`` of the hull at ``draft`` (whole ship, about G at ``vcg``) from the
     2-D BEM on ``frequencies`` (rad/s; default ``ship.memory.memory_frequencies`` for the
-    waterline beam and the draft); the BEM table kept in ``cache_dir`` when given."""
+    waterline beam and the draft); the BEM table and the memory's kernel kept in ``cache_dir``
+    when given (``_memory_from_table``)."""
     if frequencies is None:
         frequencies = default_memory_frequencies(hull_waterline_beam(hull, draft), draft, g)
     frequencies = np.asarray(frequencies, dtype=float)
     added, damping, _ = _coefficient_table(hull, draft, frequencies, vcg, rho, g, panels,
                                            cache_dir)
-    return RadiationMemory.from_coefficients(
-        frequencies, added, damping,
-        source=f"2-D BEM (ship.radiation, {panels} panels) over L = {hull.length:g} m on "
-               f"{frequencies.size} frequencies {frequencies[0]:.4g}..{frequencies[-1]:.4g} "
-               "rad/s")
+    source = (f"2-D BEM (ship.radiation, {panels} panels) over L = {hull.length:g} m on "
+              f"{frequencies.size} frequencies {frequencies[0]:.4g}..{frequencies[-1]:.4g} "
+              "rad/s")
+    kernel_name = None
+    if cache_dir is not None:
+        kernel_name = "memory-kernel-" + table_name(
+            hull, draft, frequencies, vcg, rho, g, panels)[len("bem-table-"):]
+    return _memory_from_table(frequencies, added, damping, source, cache_dir, kernel_name)
+
+
+@functools.cache
+def _memory_digest():
+    """SHA-256 of the code that turns a BEM table into a memory (``ship/memory.py``)."""
+    return hashlib.sha256((Path(__file__).parent / "memory.py").read_bytes()).digest()
+
+
+_CONSISTENCY_FLOATS = ("cutoff_s",)
+_CONSISTENCY_ARRAYS = ("infinite_added_mass_spread", "added_mass_rebuilt_error",
+                       "damping_back_error")
+
+
+def _memory_from_table(frequencies, added, damping, source, cache_dir, name):
+    """``RadiationMemory.from_coefficients`` of the table (defaults), its kernel, A_inf and
+    diagnostics kept in ``cache_dir`` as ``name`` (None: nothing kept). The transform costs a
+    second or more for a long heave tail, reading it back milliseconds; the file holds the
+    digest of ``ship/memory.py`` and is used only by that code, and its float64 arrays are the
+    computed ones bit for bit."""
+    path = None if cache_dir is None or name is None else Path(cache_dir) / name
+    if path is not None:
+        try:
+            with np.load(path) as stored:
+                if stored["memory_digest"].tobytes() == _memory_digest():
+                    consistency = {key: float(stored[key]) for key in _CONSISTENCY_FLOATS}
+                    consistency["infinite_added_mass_band_rad_s"] = tuple(
+                        float(w) for w in stored["infinite_added_mass_band_rad_s"])
+                    consistency.update({key: stored[key] for key in _CONSISTENCY_ARRAYS})
+                    return RadiationMemory(stored["infinite_added_mass"], stored["times"],
+                                           stored["kernel"], None, frequencies, added, damping,
+                                           TAIL_POWER, float(KERNEL_TOLERANCE), consistency,
+                                           source)
+        except FileNotFoundError:
+            pass
+        except Exception as error:      # a damaged file: computed again and replaced
+            log.warning("memory kernel %s cannot be read (%s): computing it again", path, error)
+    memory = RadiationMemory.from_coefficients(frequencies, added, damping, source=source)
+    if path is not None:
+        arrays = {key: memory.consistency[key] for key in _CONSISTENCY_FLOATS + _CONSISTENCY_ARRAYS}
+        arrays["infinite_added_mass_band_rad_s"] = np.array(
+            memory.consistency["infinite_added_mass_band_rad_s"])
+        _write_arrays(path, memory_digest=np.frombuffer(_memory_digest(), dtype=np.uint8),
+                      infinite_added_mass=memory.infinite_added_mass, times=memory.times,
+                      kernel=memory.kernel, **arrays)
+    return memory
 
 
 def solved_frequencies(hull, draft, roll_period, coefficient_period, radiation,
@@ -224,6 +310,26 @@ def solved_frequencies(hull, draft, roll_period, coefficient_period, radiation,
                  if memory_frequencies is None else memory_frequencies)
         omegas += list(np.asarray(table, dtype=float))
     return np.array(omegas)
+
+
+def ship_tables(hull, mass, vcg, roll_period, coefficient_period, carried_mass, radiation,
+                memory_frequencies=None, rho=RHO_SEA, g=GRAVITY):
+    """The BEM tables ``strip_theory_ship`` reads, as (draft m, frequencies rad/s) pairs: the
+    intact ship's at its roll period (the rigid inertia is sized on it), then with memory the
+    loaded ship's memory table, or the loaded ship's at the coefficient period when it differs
+    from the intact one (water on board, or another period). ``table_name`` names their files;
+    the run's excitation periods come on top (``StripShip.excitation``)."""
+    intact_draft = hull.draft(mass, rho)
+    tables = [(intact_draft, np.array([2.0 * math.pi / roll_period]))]
+    draft = hull.draft(mass + carried_mass, rho)
+    if radiation == "memory":
+        if memory_frequencies is None:
+            memory_frequencies = default_memory_frequencies(hull_waterline_beam(hull, draft),
+                                                            draft, g)
+        tables.append((draft, np.asarray(memory_frequencies, dtype=float)))
+    elif carried_mass or coefficient_period != roll_period:
+        tables.append((draft, np.array([2.0 * math.pi / coefficient_period])))
+    return tables
 
 
 def panel_resolution(hull, draft, panels, omega, g=GRAVITY):
@@ -282,9 +388,11 @@ def _strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period, viscous
         raise HullError(f"radiation = {radiation!r}: must be 'single-period' or 'memory'")
     # The rigid inertia is the ship's own: sized with the intact coefficients at the roll
     # period, whatever period the model's coefficients are evaluated at.
-    intact_draft = hull.draft(mass, rho)
+    tables = ship_tables(hull, mass, vcg, roll_period, coefficient_period, carried_mass,
+                         radiation, memory_frequencies, rho, g)
+    (intact_draft, (roll_omega,)), loaded = tables[0], tables[1:]
     added, damping, excitation = _symmetric_section_coefficients(
-        hull, intact_draft, 2.0 * math.pi / roll_period, vcg, rho, g, panels)
+        hull, intact_draft, roll_omega, vcg, rho, g, panels, cache_dir)
     upright = hull.upright(mass, vcg, rho)
     if not upright["GM"] > 0.0:
         raise HullError(f"GM = {upright['GM']:.4g} m (KB + BM - KG with KG = vcg = {vcg:g} m): "
@@ -311,11 +419,13 @@ def _strip_theory_ship(hull, mass, vcg, roll_period, coefficient_period, viscous
     if radiation == "memory":
         # The coefficient period names only the excitation kept at hand: made on demand.
         excitation = None
-    elif carried_mass or coefficient_period != roll_period:
+    elif loaded:
+        (_, (omega,)), = loaded
         added, damping, excitation = _symmetric_section_coefficients(
-            hull, draft, 2.0 * math.pi / coefficient_period, vcg, rho, g, panels)
+            hull, draft, omega, vcg, rho, g, panels, cache_dir)
     if radiation == "memory":
-        memory = ship_memory(hull, draft, vcg, rho, g, panels, memory_frequencies, cache_dir)
+        (_, frequencies), = loaded
+        memory = ship_memory(hull, draft, vcg, rho, g, panels, frequencies, cache_dir)
         model = ShipModel(hull=hull, mass=mass, vcg=vcg, roll_inertia=roll_inertia,
                           roll_quadratic_damping=quadratic, restoring="hull", draft=draft,
                           rho=rho, g=g, memory=memory)

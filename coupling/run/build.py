@@ -14,7 +14,8 @@ from ship.dekat import assumption_lines
 from ship.free_trim import free_trim_hull
 from ship.radiation import PANELS_PER_WAVELENGTH
 from ship.spaces import box_in_hull, inside_fraction
-from ship.strip import panel_resolution, solved_frequencies, strip_theory_ship
+from ship.strip import (panel_resolution, ship_tables, solved_frequencies,
+                        strip_theory_ship, table_name)
 
 from ship.constants import GRAVITY, RHO_SEA
 
@@ -211,21 +212,44 @@ def loaded_draft(case, hull):
     return hull.draft(own_mass_and_kg(case)[0] + carried_mass(case, hull), RHO_SEA)
 
 
+def _ship_arguments(case):
+    """The hull and the arguments ``prepare`` builds the case's ship with (a free ship)."""
+    s = case.ship
+    hull = case_hull(case)
+    mass, vcg = own_mass_and_kg(case)
+    return hull, dict(mass=mass, vcg=vcg, roll_period=s.roll_period_s,
+                      coefficient_period=s.coefficient_period_s,
+                      carried_mass=carried_mass(case, hull), radiation=s.radiation)
+
+
 def prepare(case):
     """The ship (its own mass, the tank and flood water carried at the loaded draft) and its
     tanks; for a fixed ship (flooding rig) no ship model (``strip`` None)."""
     s = case.ship
-    hull = case_hull(case)
     tanks = tanks_of(case)
     if case.ship_fixed:
         return Prepared(case, None, tanks)
-    carried = carried_mass(case, hull)
-    mass, vcg = own_mass_and_kg(case)
-    strip = strip_theory_ship(hull, mass, vcg, s.roll_period_s, s.coefficient_period_s,
-                              s.viscous_decrement_per_deg, carried_mass=carried, panels=s.panels,
-                              rho=RHO_SEA, g=GRAVITY, radiation=s.radiation,
-                              cache_dir=bem_cache_dir())
+    hull, arguments = _ship_arguments(case)
+    strip = strip_theory_ship(hull, viscous_decrement_per_deg=s.viscous_decrement_per_deg,
+                              panels=s.panels, rho=RHO_SEA, g=GRAVITY,
+                              cache_dir=bem_cache_dir(), **arguments)
     return Prepared(case, strip, tanks)
+
+
+def bem_table_names(case):
+    """The file names (``ship.strip.table_name``) of the BEM tables the case's ship is built on
+    (``prepare``) and its ``run`` scenario's waves are solved on (``excitation_periods``); none
+    for a fixed ship. Geometry and hydrostatics only: no BEM is solved."""
+    if case.ship_fixed:
+        return []
+    hull, arguments = _ship_arguments(case)
+    tables = ship_tables(hull, **arguments, rho=RHO_SEA, g=GRAVITY)
+    sea = sea_of(case)
+    if sea is not None:
+        loaded = hull.draft(arguments["mass"] + arguments["carried_mass"], RHO_SEA)
+        tables.append((loaded, 2.0 * math.pi / np.asarray(excitation_periods(sea), dtype=float)))
+    return [table_name(hull, draft, frequencies, arguments["vcg"], RHO_SEA, GRAVITY,
+                       case.ship.panels) for draft, frequencies in tables]
 
 
 def panel_warning(case, periods=()):
