@@ -7,7 +7,10 @@ stale copy after an edit.
 * ``submerged_section``: area and centroid of the part of a polygon below a horizontal level,
   after rotating it by the heel and lifting it by the heave (Sutherland-Hodgman clipping with the
   shoelace sums accumulated on the fly, so no clipped polygon is ever built);
-* ``clip_below``: the clipped polygon itself (the wetted contour, for wave pressure integrals).
+* ``stations_submerged`` (and ``stations_submerged_shared``, each distinct section clipped
+  once): the same summed over the stations of a hull with the integration weights along x;
+* ``clip_below``: the clipped polygon itself (the wetted contour, for wave pressure integrals);
+* ``ship_rk4_step``, ``ship_derivative``: the sway-heave-roll equations compiled (below).
 """
 import math
 
@@ -126,6 +129,36 @@ def stations_submerged(all_y, all_z, offsets, weights, pivot_z, heel, lift, leve
 
 
 @njit(cache=True)
+def stations_submerged_shared(all_y, all_z, offsets, weights, representative, pivot_z, heel,
+                              lift, level):
+    """``stations_submerged`` with each distinct section clipped once: ``representative[k]``
+    is the first station whose section is identical to station k's (k itself for the first of
+    its kind). The sums run over the stations in order with the same products, so the result is
+    ``stations_submerged``'s to the bit; a hull whose parallel midbody repeats one section
+    clips it once."""
+    count = weights.shape[0]
+    areas = np.empty(count)
+    centroids_y = np.empty(count)
+    centroids_z = np.empty(count)
+    for k in range(count):
+        if representative[k] == k:
+            areas[k], centroids_y[k], centroids_z[k] = submerged_section(
+                all_y[offsets[k]:offsets[k + 1]], all_z[offsets[k]:offsets[k + 1]], pivot_z,
+                heel, lift, level)
+    volume = 0.0
+    moment_y = 0.0
+    moment_z = 0.0
+    for k in range(count):
+        j = representative[k]
+        volume += weights[k] * areas[j]
+        moment_y += weights[k] * areas[j] * centroids_y[j]
+        moment_z += weights[k] * areas[j] * centroids_z[j]
+    if volume <= 0.0:
+        return 0.0, 0.0, 0.0
+    return volume, moment_y / volume, moment_z / volume
+
+
+@njit(cache=True)
 def _rectangle_moments(rect_y, rect_z, s, c, heel, level):
     """Area and first moments (ship axes, about the rectangle's centre) of the part of the
     rectangle with y sin(heel) + z cos(heel) <= level (``submerged_section`` at the heel,
@@ -202,3 +235,143 @@ def box_volume_residual(level, x_min, x_max, y_min, y_max, floor, ceiling, roll,
     return box_integrals(x_min, x_max, y_min, y_max, floor, ceiling, level, roll, trim)[0] - volume
 
 
+# ---- the compiled sway-heave-roll step -------------------------------------------------------
+# One RK4 step of the sway-heave-roll equations, or their derivative at one instant.
+# ``ship.dynamics.ShipIntegrator`` owns the
+# configuration and calls them when every load of a stage is either the ship's own (hydrostatics
+# over the hull, damping, mooring, radiation memory) or known before the step as a function of time
+# only (waves, the water's exchanged load), and the inertia carried on board is rigid blocks
+# rolling with the ship.
+#
+# The arithmetic is the Python path's, operation for operation (``ShipIntegrator.loads`` and
+# ``derivative``, ``ShipModel.accelerations``, ``ship.integrate.rk4_step``), so the two paths give
+# the same bits: matrix products and the mass solve call the BLAS and LAPACK routines numpy calls
+# (``np.dot``, ``np.linalg.solve``), and the square in the carried blocks' roll inertia is taken
+# with a run-time exponent (``square_exponent`` = 2.0), because CPython's ``**`` calls the C
+# library's ``pow`` and that differs from ``x * x`` in the last bit for about one value in a
+# thousand.
+#
+# Hull arguments: ``hull_kind`` HULL_PRISM (``section_y``, ``section_z`` one section, ``length``)
+# or HULL_STATIONS (``section_y``, ``section_z`` the stations' vertices one after another,
+# ``offsets``, ``weights`` and ``representative`` as ``stations_submerged_shared``);
+# ``hull_scalars`` = (length m, vcg m, draft m, mass kg, rho kg/m3, g m/s2, capacity m3).
+# Stage tables are indexed by the RK stage time: 0 at t_n, 1 at t_n + dt/2, 2 at t_n + dt. Return codes: STEP_OK, or
+# STEP_LEFT_RANGE once a stage's hull has no hydrostatic state (sunk or lifted clear).
+HULL_PRISM, HULL_STATIONS = 0, 1
+STEP_OK, STEP_LEFT_RANGE = 0, 1
+
+
+@njit(cache=True)
+def _hydrostatic(hull_kind, section_y, section_z, offsets, weights, representative,
+                 hull_scalars, heave, roll, out):
+    length, vcg, draft, mass, rho, g, capacity = hull_scalars
+    weight = mass * g
+    lift = vcg - draft + heave
+    if hull_kind == HULL_PRISM:
+        area, centroid_y, _ = submerged_section(section_y, section_z, vcg, roll, lift, 0.0)
+        volume = length * area
+    else:
+        volume, centroid_y, _ = stations_submerged_shared(section_y, section_z, offsets,
+                                                          weights, representative, vcg, roll,
+                                                          lift, 0.0)
+    if volume <= 0.0 or volume >= capacity * (1.0 - 1e-12):
+        return False
+    buoyancy = rho * g * volume
+    out[0] = 0.0
+    out[1] = buoyancy - weight
+    out[2] = buoyancy * centroid_y
+    return True
+
+
+@njit(cache=True)
+def _carried_mass(blocks, roll, square_exponent):
+    """Sum of the rigid blocks' mass matrices about G at ``roll``; ``blocks`` rows (mass kg,
+    centroid y m, centroid z m in ship axes from G, roll inertia about the centroid kg m2)."""
+    extra = np.zeros((3, 3))
+    c, s = math.cos(roll), math.sin(roll)
+    for k in range(blocks.shape[0]):
+        mass, y, z, inertia = blocks[k, 0], blocks[k, 1], blocks[k, 2], blocks[k, 3]
+        offset_y = y * c - z * s
+        offset_z = y * s + z * c
+        roll_term = offset_y ** square_exponent + offset_z ** square_exponent + inertia / mass
+        extra[0, 0] += mass * 1.0
+        extra[0, 1] += mass * 0.0
+        extra[0, 2] += mass * -offset_z
+        extra[1, 0] += mass * 0.0
+        extra[1, 1] += mass * 1.0
+        extra[1, 2] += mass * offset_y
+        extra[2, 0] += mass * -offset_z
+        extra[2, 1] += mass * offset_y
+        extra[2, 2] += mass * roll_term
+    return extra
+
+
+@njit(cache=True)
+def ship_derivative(state, stage, wave_loads, external_loads, has_waves, has_external,
+                    hull_kind, section_y, section_z, offsets, weights, representative,
+                    hull_scalars, total_mass, mass_inverse, damping, roll_quadratic_damping,
+                    mooring_stiffness, mooring_damping, has_mooring,
+                    implicit_mass, blocks, square_exponent,
+                    memory_sums, memory_stage, has_memory, out):
+    """d(state)/dt into ``out`` (6) at RK stage ``stage`` (its rows of ``wave_loads``,
+    ``external_loads``, ``memory_sums``, ``memory_stage``); False if the hull left its
+    hydrostatic range. ``memory_sums`` (3, 3) the history part of the memory force per stage,
+    ``memory_stage`` (3, 3, 3) the matrices on the stage velocity (``ship.memory``)."""
+    loads = np.empty(3)
+    if not _hydrostatic(hull_kind, section_y, section_z, offsets, weights, representative,
+                        hull_scalars, state[1], state[2], loads):
+        return False
+    velocity = state[3:]
+    if has_mooring:
+        loads[0] = loads[0] + (-mooring_stiffness * state[0] - mooring_damping * state[3])
+        loads[1] = loads[1] + 0.0
+        loads[2] = loads[2] + 0.0
+    if has_waves:
+        loads = loads + wave_loads[stage]
+    if has_external:
+        loads = loads + external_loads[stage]
+    if has_memory:
+        loads = loads + -(memory_sums[stage] + np.dot(memory_stage[stage], velocity))
+    resisting = np.dot(damping, velocity)
+    resisting[2] += roll_quadratic_damping * velocity[2] * abs(velocity[2])
+    if implicit_mass:
+        extra = _carried_mass(blocks, state[2], square_exponent)
+        acceleration = np.linalg.solve(total_mass + extra, loads - resisting)
+    else:
+        acceleration = np.dot(mass_inverse, loads - resisting)
+    out[:3] = velocity
+    out[3:] = acceleration
+    return True
+
+
+@njit(cache=True)
+def ship_rk4_step(state, time_step, wave_loads, external_loads, has_waves, has_external,
+                  hull_kind, section_y, section_z, offsets, weights, representative,
+                  hull_scalars, total_mass, mass_inverse, damping, roll_quadratic_damping,
+                  mooring_stiffness, mooring_damping, has_mooring,
+                  implicit_mass, blocks, square_exponent,
+                  memory_sums, memory_stage, has_memory, out):
+    """One classical RK4 step from ``state`` into ``out`` (6); a return code (module
+    docstring). Stage k uses row k of the stage tables (0 at t_n, 1 at the two middle stages,
+    2 at t_n + dt)."""
+    slopes = np.empty((4, 6))
+    half = 0.5 * time_step
+    stage_state = state
+    for k in range(4):
+        if k == 1:
+            stage_state = state + half * slopes[0]
+        elif k == 2:
+            stage_state = state + half * slopes[1]
+        elif k == 3:
+            stage_state = state + time_step * slopes[2]
+        row = (k + 1) // 2                         # stage tables: t_n, t_n + dt/2 twice, t_n + dt
+        if not ship_derivative(stage_state, row, wave_loads, external_loads, has_waves,
+                               has_external, hull_kind, section_y, section_z, offsets, weights,
+                               representative, hull_scalars, total_mass, mass_inverse, damping,
+                               roll_quadratic_damping, mooring_stiffness, mooring_damping,
+                               has_mooring, implicit_mass, blocks, square_exponent, memory_sums,
+                               memory_stage, has_memory, slopes[k]):
+            return STEP_LEFT_RANGE
+    out[:] = state + time_step / 6.0 * (slopes[0] + 2.0 * slopes[1] + 2.0 * slopes[2]
+                                        + slopes[3])
+    return STEP_OK

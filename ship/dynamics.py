@@ -47,7 +47,9 @@ import numpy as np
 
 from .constants import GRAVITY, RHO_SEA
 from ._checks import finite_positive
-from ._kernels import stations_submerged, submerged_section
+from ._kernels import stations_submerged_shared, submerged_section
+from ._kernels import (HULL_PRISM, HULL_STATIONS, STEP_LEFT_RANGE, ship_derivative,
+                            ship_rk4_step)
 from .hydrostatics import HullError
 from .integrate import rk4_step, step_count
 from .memory import MemoryConvolution
@@ -191,11 +193,15 @@ class ShipModel:
         if stations:
             sections = [np.asarray(p, dtype=float) for p in self.hull.sections]
             offsets = np.cumsum([0] + [p.shape[0] for p in sections]).astype(np.int64)
+            # Stations of one shape (a parallel midbody) are clipped once per evaluation.
+            first = {}
+            representative = np.array([first.setdefault(p.tobytes(), k)
+                                       for k, p in enumerate(sections)], dtype=np.int64)
             object.__setattr__(self, "_section", None)
             object.__setattr__(self, "_stations", (
                 np.ascontiguousarray(np.concatenate([p[:, 0] for p in sections])),
                 np.ascontiguousarray(np.concatenate([p[:, 1] for p in sections])), offsets,
-                np.ascontiguousarray(self.hull.even_keel_weights)))
+                np.ascontiguousarray(self.hull.even_keel_weights), representative))
             displacement = self.rho * self.hull.hydrostatics(self.draft).volume
         else:
             object.__setattr__(self, "_section",
@@ -349,7 +355,7 @@ class ShipModel:
             area, centroid_y, centroid_z = submerged_section(*self._section, self.vcg, roll,
                                                              lift, 0.0)
             return self.hull.length * area, centroid_y, centroid_z
-        return stations_submerged(*self._stations, self.vcg, roll, lift, 0.0)
+        return stations_submerged_shared(*self._stations, self.vcg, roll, lift, 0.0)
 
     def kinetic_energy(self, state):
         velocity = state[3:]
@@ -391,6 +397,19 @@ class ShipLeftHydrostaticRange(Exception):
     """Raised inside the integrator only, turned into a status by ``ShipIntegrator``."""
 
 
+@dataclass(frozen=True)
+class StageLoads:
+    """What the caller of ``ShipIntegrator`` promises about its ``external`` and ``extra_mass``
+    so that the integrator may take its compiled step (``ship._kernels.ship_rk4_step``):
+    ``external(t, state)`` equals ``timed_external(t)``, a function of time alone (None: ``external`` is
+    None), and ``extra_mass(t, state)`` equals the mass matrix about G of the rigid ``blocks``
+    rolled to the stage's roll, summed in row order as ``FluidModel.rigid_mass`` builds each:
+    rows (mass kg, centroid y m, centroid z m, ship axes from G, roll inertia about the
+    centroid kg m2); an empty (0, 4) array when ``extra_mass`` is None."""
+    timed_external: object = None
+    blocks: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+
+
 class ShipIntegrator:
     """Fixed-step RK4 of the 3-DOF equations, one step at a time, so a coupling can exchange
     loads every step. ``external(t, state) -> (F_Y, F_Z, M)`` (N, N, N m, earth axes) is called
@@ -400,13 +419,19 @@ class ShipIntegrator:
     vanishing stability) or leaving the hydrostatic range (sunk or lifted clear) sets
     ``status`` and stops stepping; no exception reaches the caller.
 
+    The compiled step: with hull restoring (not a GZ curve), and either no ``external`` and no
+    ``extra_mass`` or ``stage_loads`` (a ``StageLoads``) describing them, a step is one call of
+    ``ship._kernels.ship_rk4_step`` with the waves' and the timed external loads evaluated
+    at the three stage times beforehand; the same arithmetic as the Python path, bit for bit
+    (``tests/test_compiled_step.py``). ``compiled=False`` keeps the Python path (the reference).
+
     A model with radiation memory: the velocities of the accepted steps are stored (from the
     start state on; ``rewind`` takes the last back) and the memory force mu at every RK stage is
     added to the loads in ``derivative`` (``ship.memory.MemoryConvolution``); ``memory_force``
     gives it at any (t, state) of the current step."""
 
     def __init__(self, model, time_step, state=None, time=0.0, waves=None, external=None,
-                 extra_mass=None):
+                 extra_mass=None, stage_loads=None, compiled=True):
         _finite_positive("time_step", time_step, "s")
         self.model = model
         self.time_step = float(time_step)
@@ -420,6 +445,62 @@ class ShipIntegrator:
         memory = getattr(model, "memory", None)
         self._memory = None if memory is None else MemoryConvolution(memory, self.time_step,
                                                                      self.state[3:])
+        self._kernel_arguments = self._compiled_arguments(stage_loads) if compiled else None
+
+    def _compiled_arguments(self, stage_loads):
+        """The compiled step's fixed arguments (``ship._kernels.ship_rk4_step``), or None when
+        a load is not one it can take (a GZ curve, or callbacks that ``stage_loads`` does not
+        describe)."""
+        model = self.model
+        if not isinstance(model.restoring, str):
+            return None
+        if stage_loads is None:
+            if self.external is not None or self.extra_mass is not None:
+                return None
+            stage_loads = StageLoads()
+        elif (stage_loads.timed_external is None) != (self.external is None):
+            raise ValueError("stage_loads.timed_external must be given exactly when external is")
+        blocks = np.ascontiguousarray(stage_loads.blocks, dtype=float).reshape(-1, 4)
+        if model._section is not None:
+            kind, length = HULL_PRISM, float(model.hull.length)
+            section_y, section_z = model._section
+            offsets, weights = np.zeros(1, dtype=np.int64), np.zeros(1)
+            representative = np.zeros(1, dtype=np.int64)
+        else:
+            kind, length = HULL_STATIONS, 0.0
+            section_y, section_z, offsets, weights, representative = model._stations
+        scalars = np.array([length, model.vcg, model.draft, model.mass, model.rho, model.g,
+                            model._hydrostatics[2]], dtype=float)
+        mooring = model.mooring
+        self._timed_external = stage_loads.timed_external
+        return (kind, section_y, section_z, offsets, weights, representative, scalars,
+                np.ascontiguousarray(model._total_mass), np.ascontiguousarray(
+                    model._mass_matrix_inverse), np.ascontiguousarray(model.damping),
+                float(model.roll_quadratic_damping),
+                0.0 if mooring is None else float(mooring.stiffness),
+                0.0 if mooring is None else float(mooring.damping), mooring is not None,
+                self.extra_mass is not None, blocks, 2.0)
+
+    @property
+    def compiled(self):
+        """True when steps are taken by the compiled kernel (class docstring)."""
+        return self._kernel_arguments is not None
+
+    def _stage_tables(self, times):
+        """Waves, timed external load (3, 3) at the stage ``times``; the memory's tables."""
+        waves = np.zeros((3, 3))
+        external = np.zeros((3, 3))
+        for row, t in times:
+            if self.waves is not None:
+                waves[row] = self.waves.loads(t)
+            if self._timed_external is not None:
+                external[row] = self._timed_external(t)
+        if self._memory is None:
+            sums, matrices = np.zeros((3, 3)), np.zeros((3, 3, 3))
+        else:
+            sums, matrices = self._memory.stage_tables()
+        return (waves, external, self.waves is not None, self._timed_external is not None,
+                *self._kernel_arguments, sums, matrices, self._memory is not None)
 
     def loads(self, t, state):
         """Every load but damping and inertia at (t, state): hydrostatics + waves + external,
@@ -457,6 +538,15 @@ class ShipIntegrator:
         return float(velocity @ damping), float(velocity @ wave)
 
     def derivative(self, t, state):
+        if self._kernel_arguments is not None:
+            fraction = 2.0 * (t - self.time) / self.time_step
+            stage = round(fraction)
+            if abs(fraction - stage) < 1e-6 and 0 <= stage <= 2:
+                out = np.empty(6)
+                if not ship_derivative(np.ascontiguousarray(state, dtype=float), stage,
+                                       *self._stage_tables([(stage, t)]), out):
+                    raise ShipLeftHydrostaticRange
+                return out
         extra = None if self.extra_mass is None else self.extra_mass(t, state)
         if self._memory is not None:
             loads = self.loads(t, state) + self._memory.force((t - self.time) / self.time_step,
@@ -478,11 +568,21 @@ class ShipIntegrator:
         """Advance one step; returns False (and sets ``status``) once the run has ended."""
         if self.status != "running":
             return False
-        try:
-            new_state = rk4_step(self.derivative, self.time, self.state, self.time_step)
-        except ShipLeftHydrostaticRange:
-            self.status = left_range_status(self.time)
-            return False
+        if self._kernel_arguments is not None:
+            # the stage times exactly as rk4_step forms them
+            step = self.time_step
+            times = [(0, self.time), (1, self.time + 0.5 * step), (2, self.time + step)]
+            new_state = np.empty(6)
+            if ship_rk4_step(self.state, step, *self._stage_tables(times),
+                             new_state) == STEP_LEFT_RANGE:
+                self.status = left_range_status(self.time)
+                return False
+        else:
+            try:
+                new_state = rk4_step(self.derivative, self.time, self.state, self.time_step)
+            except ShipLeftHydrostaticRange:
+                self.status = left_range_status(self.time)
+                return False
         self.time += self.time_step
         self.steps += 1
         self.state = new_state

@@ -404,6 +404,7 @@ class MemoryConvolution:
         self._instant = memory.instantaneous_damping
         # Per stage c: (c dt / 2) K(0) + the instantaneous damping, times the stage velocity.
         self._stage = [0.5 * c * dt * k0 + self._instant for c in self.OFFSETS]
+        self._stage_table = np.ascontiguousarray(np.array(self._stage))
         self._has_kernel = bool(np.any(table != 0.0))
         self._zero = np.zeros((3, 3))
         self._history = np.empty(3 * 1024)
@@ -456,6 +457,12 @@ class MemoryConvolution:
                 self._sums = {key: value for key, value in self._sums.items() if key >= n - 1}
             self._sums[n] = sums
         return sums
+
+    def stage_tables(self):
+        """The current step's memory force at the three RK stage times as tables, for the
+        compiled step (``ship._kernels.ship_rk4_step``): mu at stage k = -(sums[k] + matrices[k] @ v),
+        ``sums`` (3, 3) the history part, ``matrices`` (3, 3, 3); exactly ``force``'s."""
+        return np.ascontiguousarray(self._sums_now()), self._stage_table
 
     def force(self, c, velocity):
         """mu (N, N, N m) at t_n + c dt (0 <= c <= 1) with stage velocity ``velocity``."""

@@ -25,6 +25,7 @@ class GZCurve:
     heel: np.ndarray
     gz: np.ndarray
     _interpolant: object = field(init=False, repr=False, compare=False)
+    _vanishing: float = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         heel = np.asarray(self.heel, dtype=float)
@@ -46,6 +47,8 @@ class GZCurve:
         object.__setattr__(self, "gz", gz)
         object.__setattr__(self, "_interpolant", PchipInterpolator(both_heel, both_gz,
                                                                    extrapolate=True))
+        # asked after every step of a run (the capsize check)
+        object.__setattr__(self, "_vanishing", self._first_zero_beyond_maximum())
 
     @classmethod
     def from_hull(cls, hull, displacement, vcg, rho=RHO_SEA, max_heel=math.radians(90.0),
@@ -71,6 +74,9 @@ class GZCurve:
     def vanishing_angle(self):
         """Angle of vanishing stability (rad): the first heel beyond the maximum where GZ falls
         to zero; inf if GZ stays positive over the table."""
+        return self._vanishing
+
+    def _first_zero_beyond_maximum(self):
         negative = np.flatnonzero(self.gz[1:] <= 0.0)
         if negative.size == 0:
             return math.inf

@@ -1,6 +1,6 @@
 """Motion of a tank in the ship-fixed frame, and the switches of the apparent-acceleration terms."""
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,17 +21,20 @@ _MOTION_UNITS = {"roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2", "pit
 
 def _finite_fields(record):
     """Every field of a frozen motion record as a finite float, or ValueError naming it."""
-    kind = type(record).__name__
-    for f in fields(record):
-        value = getattr(record, f.name)
-        unit = _MOTION_UNITS[f.name]
+    # (the field names straight from the class: this runs for every motion of a coupled step)
+    for name in type(record).__dataclass_fields__:
+        value = getattr(record, name)
+        if type(value) is float and math.isfinite(value):
+            continue
         try:
             number = float(value)
         except (TypeError, ValueError):
-            raise ValueError(f"{kind}.{f.name} = {value!r}: must be a number ({unit})") from None
+            raise ValueError(f"{type(record).__name__}.{name} = {value!r}: must be a number "
+                             f"({_MOTION_UNITS[name]})") from None
         if not math.isfinite(number):
-            raise ValueError(f"{kind}.{f.name} = {value!r}: must be finite ({unit})")
-        object.__setattr__(record, f.name, number)
+            raise ValueError(f"{type(record).__name__}.{name} = {value!r}: must be finite "
+                             f"({_MOTION_UNITS[name]})")
+        object.__setattr__(record, name, number)
 
 
 @dataclass(frozen=True)

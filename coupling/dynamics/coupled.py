@@ -53,7 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ship.dynamics import (HEAVE, ROLL, SWAY, ShipIntegrator, ShipLeftHydrostaticRange,
-                           left_range_status)
+                           StageLoads, left_range_status)
 from ship.integrate import step_count
 from sloshing import TankMotion
 
@@ -109,18 +109,24 @@ class CoupledHistory:
 class CoupledShip:
     """A ship with water in its tanks. ``fluids`` are ``coupling.dynamics.fluids`` models;
     ``waves`` a ``ship.WaveForcing`` or None; ``external(t, state)`` any further load (earth axes);
-    ``flooding`` a ``coupling.flooding.FloodWater`` or None."""
+    ``flooding`` a ``coupling.flooding.FloodWater`` or None.
+
+    With only dynamic water (no instantaneous model, no flood water, no ``external``) the ship's
+    loads over a step are the exchanged load, a function of time, and the water's rigid blocks:
+    the integrator takes its compiled step (``ship.dynamics.StageLoads``); ``compiled=False``
+    keeps the Python path, the reference it is tested against."""
 
     def __init__(self, model, fluids, time_step, state=None, waves=None, external=None,
-                 flooding=None):
+                 flooding=None, compiled=True):
         self.model = model
         self.fluids = list(fluids)
         self.flooding = flooding
         self.dynamic = [f for f in self.fluids if not f.instantaneous]
         self.instant = [f for f in self.fluids if f.instantaneous]
-        self.integrator = ShipIntegrator(model, time_step, state, 0.0, waves,
-                                         self._external, self._extra_mass)
         self.user_external = external
+        self.integrator = ShipIntegrator(model, time_step, state, 0.0, waves,
+                                         self._external, self._extra_mass,
+                                         self._stage_loads(), compiled)
         self._load_start = np.zeros(3)        # dynamic water at t_n (+ rigid-mass correction)
         self._load_previous = None            # the same at t_n-1, for the predictor
         self._load_end = np.zeros(3)
@@ -157,6 +163,26 @@ class CoupledShip:
         self._powers = self.integrator.powers(self.integrator.time, state0)
 
     # ---- loads handed to the ship integrator ---------------------------------------------------
+    def _stage_loads(self):
+        """The ``StageLoads`` that let the integrator compile its step, or None (class
+        docstring): the exchanged load alone, and blocks exactly ``FluidModel.rigid_mass``."""
+        if self.instant or self.flooding is not None or self.user_external is not None:
+            return None
+        if any(type(fluid).rigid_mass is not FluidModel.rigid_mass for fluid in self.dynamic):
+            return None
+        blocks = np.array([(fluid.tank.mass, *fluid.rest_centroid, fluid.centroidal_inertia)
+                           for fluid in self.dynamic], dtype=float).reshape(-1, 4)
+        return StageLoads(self._exchanged_load, blocks)
+
+    def _exchanged_load(self, t):
+        """The dynamic water's load on the ship at t in the current step (earth axes), the
+        centre-of-mass correction included: zero without dynamic water."""
+        total = np.zeros(3)
+        if self.dynamic:
+            total += self._interpolated(t, self._load_start, self._load_end)
+            total[SWAY] += self.centre_correction
+        return total
+
     def _interpolated(self, t, start, end):
         span = self.integrator.time_step
         w = min(max((t - self._t_start) / span, 0.0), 1.0)
@@ -200,10 +226,7 @@ class CoupledShip:
         return self._largest_correction / self._largest_departure
 
     def _external(self, t, state):
-        total = np.zeros(3)
-        if self.dynamic:
-            total += self._interpolated(t, self._load_start, self._load_end)
-            total[SWAY] += self.centre_correction
+        total = self._exchanged_load(t)
         if self.instant:
             motion = tank_motion(state, np.zeros(3))
             for fluid in self.instant:
