@@ -161,6 +161,8 @@ class CoupledShip:
         self.damping_work = 0.0
         self.wave_work = 0.0
         self._powers = self.integrator.powers(self.integrator.time, state0)
+        # the ship's hydrostatic potential at calm equilibrium, the zero of its energy
+        self._calm_potential = model.potential_energy(0.0, 0.0)
 
     # ---- loads handed to the ship integrator ---------------------------------------------------
     def _stage_loads(self):
@@ -369,7 +371,7 @@ class CoupledShip:
         model = self.model
         ship = (model.kinetic_energy(state)
                 + model.potential_energy(state[1], state[2], state[0])
-                - model.potential_energy(0.0, 0.0))
+                - self._calm_potential)
         water = sum(fluid.energy(state) for fluid in self.fluids) - self._water_energy_at_rest
         if self.flooding is not None:
             water += self.flooding.energy(state)
