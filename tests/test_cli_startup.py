@@ -62,9 +62,11 @@ def test_bad_input_errors_are_every_commands_one_line_errors():
 
 
 def test_light_modules_agree_with_the_ones_they_stand_in_for():
-    """The fluid models' names the parser offers are the ladder's; the version string is the
-    archive's creator."""
-    from coupling.dynamics import fluids, models
+    """Every fluid model name the parser offers builds a rung of the ladder; the version string
+    is the archive's creator."""
+    from coupling.dynamics import fluids, ladder, models
     from coupling.results import archive, provenance
-    assert models.FLUID_MODELS == fluids.FLUID_MODELS
+    tank = fluids.Tank(breadth=31.76, length=82.5, height=20.87, floor_z=-4.8, fill_depth=4.0)
+    built = {name: type(ladder.make_fluid(name, tank)).__name__ for name in models.FLUID_MODELS}
+    assert len(set(built.values())) == len(models.FLUID_MODELS), built
     assert archive.creator is provenance.creator and archive.git_revision is provenance.git_revision

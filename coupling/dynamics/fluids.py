@@ -35,10 +35,11 @@ from sloshing.motion import N_TERMS, apparent_acceleration
 from sloshing.periods import linear_first_mode_period
 from sloshing.glimm1d import DEFAULT_CFL
 
+from coupling.dynamics.models import FLUID_MODELS  # noqa: F401 (the names, re-exported here)
+
 
 logger = logging.getLogger(__name__)
 
-FLUID_MODELS = ("frozen", "quasi-static", "oscillator", "multimodal", "swe1d", "swe2d")
 ALL_TERMS = np.ones(N_TERMS)          # every apparent-acceleration term on
 
 
