@@ -8,13 +8,13 @@ Run by hand (never from the test suite):
 
 Each row builds the case's ship and water once (outside the timing: BEM table, memory kernel,
 hull tables), then times ``simulate_coupled`` alone (the marginal cost a longer run or another
-realisation pays) on fresh copies, best of the repeats, wall time (time.perf_counter) on one
-thread after a warm-up run, so numba compilation is never timed. Columns: `path` compiled (the
-ship's RK4 in ``ship._kernels.ship_rk4_step``) or python (``compiled=False``); `steps` coupled
-steps of 0.05 s; `us/step` wall microseconds per coupled step (two ship RK4 steps, one water
-advance, three load evaluations, one record); `sim s/wall s` the marginal real-time factor;
-`x python` the python row's time over the row's; `same bits` whether the histories (state,
-loads, volume, energies) are identical to the python path's.
+realisation pays) on fresh copies, best of the repeats (the two paths' interleaved), wall time
+(time.perf_counter) on one thread after a warm-up run, so numba compilation is never timed.
+Columns: `path` compiled (the ship's RK4 in ``ship._kernels.ship_rk4_step``) or python
+(``compiled=False``); `steps` coupled steps of 0.05 s; `us/step` wall microseconds per coupled
+step (two ship RK4 steps, one water advance, three load evaluations, one record); `sim s/wall
+s` the marginal real-time factor; `x python` the python row's time over the row's; `same bits`
+whether the histories (state, loads, volume, energies) are identical to the python path's.
 """
 import argparse
 import math
@@ -61,10 +61,12 @@ def main():
         model = moored(case, prepared.strip.model, in_waves=False)
         _history(case, prepared, model, True, 1.0)          # warm-up: compilation, caches
         _history(case, prepared, model, False, 1.0)
-        results = {}
-        for compiled in (False, True):
-            runs = [_history(case, prepared, model, compiled, duration) for _ in range(repeats)]
-            results[compiled] = (min(t for t, _ in runs), runs[0][1])
+        # the two paths' repeats interleaved, so a change in the machine's load hits both
+        runs = {False: [], True: []}
+        for _ in range(repeats):
+            for compiled in (False, True):
+                runs[compiled].append(_history(case, prepared, model, compiled, duration))
+        results = {compiled: (min(t for t, _ in r), r[0][1]) for compiled, r in runs.items()}
         python_time = results[False][0]
         reference = results[False][1]
         for compiled in (False, True):
@@ -72,8 +74,9 @@ def main():
             steps = history.time.size - 1
             same = all(np.array_equal(getattr(history, f), getattr(reference, f))
                        for f in ("state", "fluid_loads", "fluid_volume", "energies"))
-            rows.append((name, "none" if not prepared.tanks else fluid or case.fluid.model, "compiled" if compiled else "python",
-                         steps, f"{wall / steps * 1e6:.0f}", f"{duration / wall:.0f}",
+            water = "none" if not prepared.tanks else fluid or case.fluid.model
+            rows.append((name, water, "compiled" if compiled else "python", steps,
+                         f"{wall / steps * 1e6:.0f}", f"{duration / wall:.0f}",
                          f"{python_time / wall:.2f}", "yes" if same else "NO"))
     print_table(f"Coupled decays, {duration:g} s simulated, best of {repeats} "
                 "(simulate_coupled only; the build is outside the timing)",
