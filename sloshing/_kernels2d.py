@@ -300,6 +300,12 @@ CHUNK_CELLS_2D = 1024
 # The first sweep's transposition writes CHUNK_LINES_2D consecutive values of each column (a
 # cache line) per chunk.
 CHUNK_LINES_2D = 8
+# Chunks per tile. The second sweep of a step (its time step known) does a tile's faces and then
+# its cells in tile records, which stay in the cache between the two; the first sweep (whose
+# faces size the step) keeps a whole face record, shared by the two layouts. Read by Glimm2D at
+# every call and passed to ``advance_glimm2d``: the result does not depend on it (the chunks,
+# which fix the order of every sum, do not change), which tests/test_glimm2d.py checks.
+TILE_CHUNKS_2D = 1
 
 
 @njit(cache=CACHE_2D, inline="always")
@@ -427,36 +433,43 @@ def _store_face2d(record, slot, hl, ul, vl, hr, ur, vr, gravity):
 @njit(cache=CACHE_2D, error_model="numpy")
 def _solve_chunk2d(first_line, last_line, n, depth, normal_velocity, tangential_velocity,
                    floor_level, floor_elevation, solid, solid_count, along, across, c,
-                   root_uniform, spacing, boundary_lo, boundary_hi, cells, faces, ends,
-                   line_flux):
+                   root_uniform, spacing, boundary_lo, boundary_hi, cells, cell_base, faces,
+                   face_base, ends, end_base, line_flux):
     """Forcing of the cells of lines first_line..last_line-1 (n cells each; state arrays flat)
     and the exact solution of each of their n + 1 faces. Faces between two fluid cells are
     reconstructed with the ground jump of the module note; a face next to a solid cell or a wall
     is posed against the mirrored ghost (h, -u_n, u_t), an open end against the copied one, with
     the fluid cell's own state and gravity; a face with no fluid on either side is a dry record.
-    Writes each line's h u_n at x/t = 0 on its open first face minus that on its open last face
-    (m^2/s) into ``line_flux``; returns the fastest wave speed, or -1 if G <= 0 in a fluid
-    cell."""
+    The records may hold a tile of the sweep only: cell k is column k - ``cell_base`` of
+    ``cells``, the face before it column k - ``face_base`` of ``faces``, the last face of line l
+    column l - ``end_base`` of ``ends``. Writes each line's h u_n at x/t = 0 on its open first
+    face minus that on its open last face (m^2/s) into ``line_flux``; returns the fastest wave
+    speed, or -1 if G <= 0 in a fluid cell."""
     c0 = first_line * n
     c1 = last_line * n
+    r0 = c0 - cell_base
+    r1 = c1 - cell_base
     if not _cell_pass2d(c1 - c0, c, root_uniform, along[c0:c1], across[c0:c1],
                         floor_level[c0:c1], depth[c0:c1], normal_velocity[c0:c1],
-                        tangential_velocity[c0:c1], solid[c0:c1], cells[CELL2D_NORMAL, c0:c1],
-                        cells[CELL2D_ROOT, c0:c1], cells[CELL2D_Q, c0:c1],
-                        cells[CELL2D_S, c0:c1]):
+                        tangential_velocity[c0:c1], solid[c0:c1], cells[CELL2D_NORMAL, r0:r1],
+                        cells[CELL2D_ROOT, r0:r1], cells[CELL2D_Q, r0:r1],
+                        cells[CELL2D_S, r0:r1]):
         return -1.0
     lo = c0
     hi = c1 - 1
+    a = lo - cell_base
+    b = hi - cell_base
+    fa = lo + 1 - face_base
+    fb = hi + 1 - face_base
     _face_pass2d(hi - lo, spacing, depth[lo:hi], normal_velocity[lo:hi],
-                 tangential_velocity[lo:hi], cells[CELL2D_S, lo:hi], cells[CELL2D_Q, lo:hi],
-                 cells[CELL2D_ROOT, lo:hi], floor_elevation[lo:hi], depth[lo + 1:hi + 1],
+                 tangential_velocity[lo:hi], cells[CELL2D_S, a:b], cells[CELL2D_Q, a:b],
+                 cells[CELL2D_ROOT, a:b], floor_elevation[lo:hi], depth[lo + 1:hi + 1],
                  normal_velocity[lo + 1:hi + 1], tangential_velocity[lo + 1:hi + 1],
-                 cells[CELL2D_S, lo + 1:hi + 1], cells[CELL2D_Q, lo + 1:hi + 1],
-                 cells[CELL2D_ROOT, lo + 1:hi + 1], floor_elevation[lo + 1:hi + 1],
-                 faces[FACE_HL, lo + 1:hi + 1], faces[FACE_UL, lo + 1:hi + 1],
-                 faces[FACE2D_VL, lo + 1:hi + 1], faces[FACE_HR, lo + 1:hi + 1],
-                 faces[FACE_UR, lo + 1:hi + 1], faces[FACE2D_VR, lo + 1:hi + 1],
-                 faces[FACE_G, lo + 1:hi + 1])
+                 cells[CELL2D_S, a + 1:b + 1], cells[CELL2D_Q, a + 1:b + 1],
+                 cells[CELL2D_ROOT, a + 1:b + 1], floor_elevation[lo + 1:hi + 1],
+                 faces[FACE_HL, fa:fb], faces[FACE_UL, fa:fb], faces[FACE2D_VL, fa:fb],
+                 faces[FACE_HR, fa:fb], faces[FACE_UR, fa:fb], faces[FACE2D_VR, fa:fb],
+                 faces[FACE_G, fa:fb])
     normal = cells[CELL2D_NORMAL]
     for line in range(first_line, last_line):
         # The line's first face (the bulk loop put the junction with the line before there),
@@ -464,13 +477,13 @@ def _solve_chunk2d(first_line, last_line, n, depth, normal_velocity, tangential_
         k = line * n
         hl, ul, vl, hr, ur, vr, g_face = _ghost_face2d(
             False, solid[k] == 0, boundary_lo, 0.0, 0.0, 0.0, 1.0, depth[k],
-            normal_velocity[k], tangential_velocity[k], normal[k])
-        _store_face2d(faces, k, hl, ul, vl, hr, ur, vr, g_face)
+            normal_velocity[k], tangential_velocity[k], normal[k - cell_base])
+        _store_face2d(faces, k - face_base, hl, ul, vl, hr, ur, vr, g_face)
         k = line * n + n - 1
         hl, ul, vl, hr, ur, vr, g_face = _ghost_face2d(
             solid[k] == 0, False, boundary_hi, depth[k], normal_velocity[k],
-            tangential_velocity[k], normal[k], 0.0, 0.0, 0.0, 1.0)
-        _store_face2d(ends, line, hl, ul, vl, hr, ur, vr, g_face)
+            tangential_velocity[k], normal[k - cell_base], 0.0, 0.0, 0.0, 1.0)
+        _store_face2d(ends, line - end_base, hl, ul, vl, hr, ur, vr, g_face)
         if solid_count[line] > 0:
             for k in range(line * n + 1, line * n + n):
                 left_fluid = solid[k - 1] == 0
@@ -478,19 +491,20 @@ def _solve_chunk2d(first_line, last_line, n, depth, normal_velocity, tangential_
                 if not (left_fluid and right_fluid):
                     hl, ul, vl, hr, ur, vr, g_face = _ghost_face2d(
                         left_fluid, right_fluid, BOUNDARY_WALL, depth[k - 1],
-                        normal_velocity[k - 1], tangential_velocity[k - 1], normal[k - 1],
-                        depth[k], normal_velocity[k], tangential_velocity[k], normal[k])
-                    _store_face2d(faces, k, hl, ul, vl, hr, ur, vr, g_face)
-    fastest = max(_solve_face_record(c0, c1, faces),
-                  _solve_face_record(first_line, last_line, ends))
+                        normal_velocity[k - 1], tangential_velocity[k - 1],
+                        normal[k - 1 - cell_base], depth[k], normal_velocity[k],
+                        tangential_velocity[k], normal[k - cell_base])
+                    _store_face2d(faces, k - face_base, hl, ul, vl, hr, ur, vr, g_face)
+    fastest = max(_solve_face_record(c0 - face_base, c1 - face_base, faces),
+                  _solve_face_record(first_line - end_base, last_line - end_base, ends))
     for line in range(first_line, last_line):
         base = line * n
         flux = 0.0
         if boundary_lo == BOUNDARY_OPEN and solid[base] == 0:
-            hb, ub, _ = _record_sample2d(faces, base, 0.0)
+            hb, ub, _ = _record_sample2d(faces, base - face_base, 0.0)
             flux += hb * ub
         if boundary_hi == BOUNDARY_OPEN and solid[base + n - 1] == 0:
-            hb, ub, _ = _record_sample2d(ends, line, 0.0)
+            hb, ub, _ = _record_sample2d(ends, line - end_base, 0.0)
             flux -= hb * ub
         line_flux[line] = flux
     return fastest
@@ -535,36 +549,42 @@ def _sampled_cells2d(count, use_left_face, xi, dt_over_d, dry_depth, depth, norm
 
 @njit(cache=CACHE_2D, error_model="numpy")
 def _last_cells2d(first_line, last_line, n, use_left_face, xi, dt_over_d, dry_depth, depth,
-                  normal_velocity, tangential_velocity, faces, ends, last):
+                  state_base, normal_velocity, tangential_velocity, faces, face_base, ends,
+                  end_base, last, last_base):
     """The sampled update of the last cell of each line, whose next face is in ``ends``, into
-    ``last`` (rows: depth, normal and tangential velocity, clipped depth; one column per line),
-    from the state before the update."""
+    ``last`` (rows: depth, normal and tangential velocity, clipped depth; line l in column
+    l - ``last_base``), from the state before the update (cell k at k - ``state_base``; the
+    record bases as in ``_solve_chunk2d``)."""
     for line in range(first_line, last_line):
         k = line * n + n - 1
+        f = k - face_base
+        e = line - end_base
+        s = k - state_base
         if use_left_face:
-            h_sample, u_sample, v_sample = _record_sample2d(faces, k, xi)
-            h_own = faces[FACE_HR, k]
-            u_own = faces[FACE_UR, k]
-            v_own = faces[FACE2D_VR, k]
+            h_sample, u_sample, v_sample = _record_sample2d(faces, f, xi)
+            h_own = faces[FACE_HR, f]
+            u_own = faces[FACE_UR, f]
+            v_own = faces[FACE2D_VR, f]
         else:
-            h_sample, u_sample, v_sample = _record_sample2d(ends, line, xi)
-            h_own = ends[FACE_HL, line]
-            u_own = ends[FACE_UL, line]
-            v_own = ends[FACE2D_VL, line]
-        h_minus = faces[FACE_HR, k]
-        u_minus = faces[FACE_UR, k]
-        h_plus = ends[FACE_HL, line]
-        u_plus = ends[FACE_UL, line]
-        h, u, cut = _sampled_state(depth[k], normal_velocity[k], h_own, u_own, h_sample,
+            h_sample, u_sample, v_sample = _record_sample2d(ends, e, xi)
+            h_own = ends[FACE_HL, e]
+            u_own = ends[FACE_UL, e]
+            v_own = ends[FACE2D_VL, e]
+        h_minus = faces[FACE_HR, f]
+        u_minus = faces[FACE_UR, f]
+        h_plus = ends[FACE_HL, e]
+        u_plus = ends[FACE_UL, e]
+        h, u, cut = _sampled_state(depth[s], normal_velocity[s], h_own, u_own, h_sample,
                                    u_sample, h_minus, u_minus, h_plus, u_plus, dt_over_d,
                                    dry_depth)
-        last[0, line] = h
-        last[1, line] = u
-        last[2, line] = _sampled_tangential2d(h, depth[k], tangential_velocity[k], h_own, v_own,
-                                              h_sample, v_sample, h_minus * u_minus,
-                                              faces[FACE2D_VR, k], h_plus * u_plus,
-                                              ends[FACE2D_VL, line], dt_over_d)
-        last[3, line] = cut
+        column = line - last_base
+        last[0, column] = h
+        last[1, column] = u
+        last[2, column] = _sampled_tangential2d(h, depth[s], tangential_velocity[s], h_own,
+                                                v_own, h_sample, v_sample, h_minus * u_minus,
+                                                faces[FACE2D_VR, f], h_plus * u_plus,
+                                                ends[FACE2D_VL, e], dt_over_d)
+        last[3, column] = cut
 
 
 @njit(cache=CACHE_2D, error_model="numpy")
@@ -584,74 +604,92 @@ def _all_finite2d(values):
 
 @njit(cache=CACHE_2D, error_model="numpy")
 def _update_chunk2d(first_line, last_line, n, use_left_face, xi, dt_over_d, dry_depth, depth,
-                    normal_velocity, tangential_velocity, solid, solid_count, cells, faces, ends,
-                    last):
+                    state_base, normal_velocity, tangential_velocity, solid, solid_count, cells,
+                    cell_base, faces, face_base, ends, end_base, last, last_base):
     """Sampled update in place of the cells of lines first_line..last_line-1 (state arrays
-    flat); solid cells stay dry. Returns the depth clipped (m), the sum of the new depths (m),
-    the number of wet cells and whether every new state is finite."""
+    flat, cell k at k - ``state_base``; ``solid`` the whole layout's; records and ``last`` as in
+    ``_solve_chunk2d`` and ``_last_cells2d``); solid cells stay dry. Returns the depth clipped
+    (m), the sum of the new depths (m), the number of wet cells and whether every new state is
+    finite."""
     c0 = first_line * n
     c1 = last_line * n
+    s0 = c0 - state_base
+    s1 = c1 - state_base
+    r0 = c0 - cell_base
+    r1 = c1 - cell_base
+    f0 = c0 - face_base
+    e = c1 + 1 - face_base
     # A depth exactly 0 is dry even with dry_depth = 0 (_sampled_state keeps h >= its threshold).
     threshold = dry_depth if dry_depth > 0.0 else 5e-324
     _last_cells2d(first_line, last_line, n, use_left_face, xi, dt_over_d, threshold, depth,
-                  normal_velocity, tangential_velocity, faces, ends, last)
-    e = c1 + 1
-    _sampled_cells2d(c1 - c0, use_left_face, xi, dt_over_d, threshold, depth[c0:c1],
-                     normal_velocity[c0:c1], tangential_velocity[c0:c1],
-                     cells[CELL2D_CLIPPED, c0:c1], faces[FACE_HL, c0:e], faces[FACE_UL, c0:e],
-                     faces[FACE2D_VL, c0:e], faces[FACE_HR, c0:e], faces[FACE_UR, c0:e],
-                     faces[FACE2D_VR, c0:e], faces[FACE_G, c0:e], faces[FACE_HS, c0:e],
-                     faces[FACE_US, c0:e], faces[FACE_AL, c0:e], faces[FACE_AR, c0:e],
-                     faces[FACE_LEFT_LO, c0:e], faces[FACE_LEFT_HI, c0:e],
-                     faces[FACE_RIGHT_LO, c0:e], faces[FACE_RIGHT_HI, c0:e])
+                  state_base, normal_velocity, tangential_velocity, faces, face_base, ends,
+                  end_base, last, last_base)
+    _sampled_cells2d(c1 - c0, use_left_face, xi, dt_over_d, threshold, depth[s0:s1],
+                     normal_velocity[s0:s1], tangential_velocity[s0:s1],
+                     cells[CELL2D_CLIPPED, r0:r1], faces[FACE_HL, f0:e], faces[FACE_UL, f0:e],
+                     faces[FACE2D_VL, f0:e], faces[FACE_HR, f0:e], faces[FACE_UR, f0:e],
+                     faces[FACE2D_VR, f0:e], faces[FACE_G, f0:e], faces[FACE_HS, f0:e],
+                     faces[FACE_US, f0:e], faces[FACE_AL, f0:e], faces[FACE_AR, f0:e],
+                     faces[FACE_LEFT_LO, f0:e], faces[FACE_LEFT_HI, f0:e],
+                     faces[FACE_RIGHT_LO, f0:e], faces[FACE_RIGHT_HI, f0:e])
     for line in range(first_line, last_line):
         k = line * n + n - 1
-        depth[k] = last[0, line]
-        normal_velocity[k] = last[1, line]
-        tangential_velocity[k] = last[2, line]
-        cells[CELL2D_CLIPPED, k] = last[3, line]
+        column = line - last_base
+        depth[k - state_base] = last[0, column]
+        normal_velocity[k - state_base] = last[1, column]
+        tangential_velocity[k - state_base] = last[2, column]
+        cells[CELL2D_CLIPPED, k - cell_base] = last[3, column]
         if solid_count[line] > 0:
             for j in range(line * n, (line + 1) * n):
                 if solid[j] != 0:
-                    depth[j] = 0.0
-                    normal_velocity[j] = 0.0
-                    tangential_velocity[j] = 0.0
-                    cells[CELL2D_CLIPPED, j] = 0.0
-    clipped_sum, total_depth, n_wet, finite = _cell_sums(depth[c0:c1], normal_velocity[c0:c1],
-                                                         cells[CELL2D_CLIPPED, c0:c1])
-    finite = finite and _all_finite2d(tangential_velocity[c0:c1]) \
+                    depth[j - state_base] = 0.0
+                    normal_velocity[j - state_base] = 0.0
+                    tangential_velocity[j - state_base] = 0.0
+                    cells[CELL2D_CLIPPED, j - cell_base] = 0.0
+    clipped_sum, total_depth, n_wet, finite = _cell_sums(depth[s0:s1], normal_velocity[s0:s1],
+                                                         cells[CELL2D_CLIPPED, r0:r1])
+    finite = finite and _all_finite2d(tangential_velocity[s0:s1]) \
         and math.isfinite(clipped_sum)
     return clipped_sum, total_depth, n_wet, finite
 
 
 @njit(cache=CACHE_2D, error_model="numpy")
 def _update_block2d(chunk, lines_per_chunk, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
-                    depth, normal_velocity, tangential_velocity, solid, solid_count, cells, faces,
-                    ends, last, transposed, stage_depth, stage_normal, stage_tangential,
+                    depth, normal_velocity, tangential_velocity, solid, solid_count, cells,
+                    cell_base, faces, face_base, ends, end_base, last, transposed, stage,
                     out_depth, out_normal, out_tangential, chunk_values, chunk_counts):
-    """``_update_chunk2d`` of one chunk: in place, or (``transposed``) on a copy in the staging
-    arrays (the input stays intact: a step can be redone), written as a block of columns into
-    the other layout ``out[k, line]``."""
+    """``_update_chunk2d`` of one chunk (records as in ``_solve_chunk2d``; ``cells``, ``last``
+    and ``stage`` those of its tile, which starts at cell ``cell_base``): in place, or
+    (``transposed``) on a copy in the staging rows (the input stays intact: a step can be
+    redone), written as a block of columns into the other layout ``out[k, line]``."""
     first_line = chunk * lines_per_chunk
     last_line = min(n_lines, first_line + lines_per_chunk)
+    last_base = cell_base // n
     if transposed:
         c0 = first_line * n
         c1 = last_line * n
-        stage_depth[c0:c1] = depth[c0:c1]
-        stage_normal[c0:c1] = normal_velocity[c0:c1]
-        stage_tangential[c0:c1] = tangential_velocity[c0:c1]
+        r0 = c0 - cell_base
+        r1 = c1 - cell_base
+        stage_depth = stage[0]
+        stage_normal = stage[1]
+        stage_tangential = stage[2]
+        stage_depth[r0:r1] = depth[c0:c1]
+        stage_normal[r0:r1] = normal_velocity[c0:c1]
+        stage_tangential[r0:r1] = tangential_velocity[c0:c1]
         values = _update_chunk2d(first_line, last_line, n, use_left_face, xi, dt_over_d,
-                                 dry_depth, stage_depth, stage_normal, stage_tangential, solid,
-                                 solid_count, cells, faces, ends, last)
+                                 dry_depth, stage_depth, cell_base, stage_normal,
+                                 stage_tangential, solid, solid_count, cells, cell_base, faces,
+                                 face_base, ends, end_base, last, last_base)
         for k in range(n):
             for line in range(first_line, last_line):
-                out_depth[k, line] = stage_depth[line * n + k]
-                out_normal[k, line] = stage_normal[line * n + k]
-                out_tangential[k, line] = stage_tangential[line * n + k]
+                out_depth[k, line] = stage_depth[line * n + k - cell_base]
+                out_normal[k, line] = stage_normal[line * n + k - cell_base]
+                out_tangential[k, line] = stage_tangential[line * n + k - cell_base]
     else:
         values = _update_chunk2d(first_line, last_line, n, use_left_face, xi, dt_over_d,
-                                 dry_depth, depth, normal_velocity, tangential_velocity, solid,
-                                 solid_count, cells, faces, ends, last)
+                                 dry_depth, depth, 0, normal_velocity, tangential_velocity, solid,
+                                 solid_count, cells, cell_base, faces, face_base, ends, end_base,
+                                 last, last_base)
     chunk_values[chunk, 0] = values[0]
     chunk_values[chunk, 1] = values[1]
     chunk_counts[chunk, 0] = values[2]
@@ -687,62 +725,122 @@ def _chunking2d(n_lines, n):
     return lines_per_chunk, (n_lines + lines_per_chunk - 1) // lines_per_chunk
 
 
+@njit(cache=CACHE_2D, inline="always")
+def _tiling2d(n_lines, n, tile_chunks):
+    """(lines per chunk, chunks, chunks per tile, tiles) of a sweep."""
+    lines_per_chunk, n_chunks = _chunking2d(n_lines, n)
+    per_tile = max(1, min(tile_chunks, n_chunks))
+    return lines_per_chunk, n_chunks, per_tile, (n_chunks + per_tile - 1) // per_tile
+
+
 # Every chunk of a sweep depends on the state before the sweep alone and writes its own results
 # (its faces, its cells, its entries of the per-chunk and per-line sums), so the chunks run in
-# any order on any number of threads.
-@njit(cache=CACHE_2D, error_model="numpy", parallel=True)
-def _faces_parallel2d(n_lines, n, depth, normal_velocity, tangential_velocity, floor_level,
-                      floor_elevation, solid, solid_count, along, across, c, root_uniform,
-                      spacing, boundary_lo, boundary_hi, cells, faces, ends, line_flux,
-                      chunk_speed):
-    lines_per_chunk, n_chunks = _chunking2d(n_lines, n)
-    for chunk in prange(n_chunks):
-        first_line = chunk * lines_per_chunk
-        chunk_speed[chunk] = _solve_chunk2d(
-            first_line, min(n_lines, first_line + lines_per_chunk), n, depth, normal_velocity,
-            tangential_velocity, floor_level, floor_elevation, solid, solid_count, along, across,
-            c, root_uniform, spacing, boundary_lo, boundary_hi, cells, faces, ends, line_flux)
+# any order on any number of threads. A thread ("slot") takes a run of whole tiles, each in its
+# own tile records, so the result does not depend on the number of slots either.
+@njit(cache=CACHE_2D, error_model="numpy")
+def _faces_slot2d(slot, n_slots, n_lines, n, depth, normal_velocity, tangential_velocity,
+                  floor_level, floor_elevation, solid, scratch, c, root_uniform, spacing,
+                  boundary_lo, boundary_hi):
+    """The face pass of slot ``slot``'s tiles into the sweep's whole face record."""
+    (solid_count, along, across, line_flux, chunk_speed, _, _, faces, ends, tile_cells, _, _, _,
+     _, tile_chunks) = scratch
+    lines_per_chunk, n_chunks, per_tile, n_tiles = _tiling2d(n_lines, n, tile_chunks)
+    cells = tile_cells[slot]
+    for tile in range(slot * n_tiles // n_slots, (slot + 1) * n_tiles // n_slots):
+        cell_base = tile * per_tile * lines_per_chunk * n
+        for chunk in range(tile * per_tile, min(n_chunks, (tile + 1) * per_tile)):
+            first_line = chunk * lines_per_chunk
+            chunk_speed[chunk] = _solve_chunk2d(
+                first_line, min(n_lines, first_line + lines_per_chunk), n, depth,
+                normal_velocity, tangential_velocity, floor_level, floor_elevation, solid,
+                solid_count, along, across, c, root_uniform, spacing, boundary_lo, boundary_hi,
+                cells, cell_base, faces, 0, ends, 0, line_flux)
 
 
 @njit(cache=CACHE_2D, error_model="numpy")
-def _faces_serial2d(n_lines, n, depth, normal_velocity, tangential_velocity, floor_level,
-                    floor_elevation, solid, solid_count, along, across, c, root_uniform, spacing,
-                    boundary_lo, boundary_hi, cells, faces, ends, line_flux, chunk_speed):
-    lines_per_chunk, n_chunks = _chunking2d(n_lines, n)
-    for chunk in range(n_chunks):
-        first_line = chunk * lines_per_chunk
-        chunk_speed[chunk] = _solve_chunk2d(
-            first_line, min(n_lines, first_line + lines_per_chunk), n, depth, normal_velocity,
-            tangential_velocity, floor_level, floor_elevation, solid, solid_count, along, across,
-            c, root_uniform, spacing, boundary_lo, boundary_hi, cells, faces, ends, line_flux)
-
-
-@njit(cache=CACHE_2D, error_model="numpy", parallel=True)
-def _update_parallel2d(n_lines, n, use_left_face, xi, dt_over_d, dry_depth, depth,
-                       normal_velocity, tangential_velocity, solid, solid_count, cells, faces,
-                       ends, last, transposed, stage_depth, stage_normal, stage_tangential,
-                       out_depth, out_normal, out_tangential, chunk_values, chunk_counts):
-    lines_per_chunk, n_chunks = _chunking2d(n_lines, n)
-    for chunk in prange(n_chunks):
-        _update_block2d(chunk, lines_per_chunk, n_lines, n, use_left_face, xi, dt_over_d,
-                        dry_depth, depth, normal_velocity, tangential_velocity, solid,
-                        solid_count, cells, faces, ends, last, transposed, stage_depth,
-                        stage_normal, stage_tangential, out_depth, out_normal, out_tangential,
-                        chunk_values, chunk_counts)
+def _update_slot2d(slot, n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth, depth,
+                   normal_velocity, tangential_velocity, solid, scratch, transposed, out_depth,
+                   out_normal, out_tangential):
+    """The update of slot ``slot``'s tiles from the sweep's whole face record."""
+    (solid_count, _, _, _, _, chunk_values, chunk_counts, faces, ends, tile_cells, _, _,
+     tile_last, tile_stage, tile_chunks) = scratch
+    lines_per_chunk, n_chunks, per_tile, n_tiles = _tiling2d(n_lines, n, tile_chunks)
+    for tile in range(slot * n_tiles // n_slots, (slot + 1) * n_tiles // n_slots):
+        cell_base = tile * per_tile * lines_per_chunk * n
+        for chunk in range(tile * per_tile, min(n_chunks, (tile + 1) * per_tile)):
+            _update_block2d(chunk, lines_per_chunk, n_lines, n, use_left_face, xi, dt_over_d,
+                            dry_depth, depth, normal_velocity, tangential_velocity, solid,
+                            solid_count, tile_cells[slot], cell_base, faces, 0, ends, 0,
+                            tile_last[slot], transposed, tile_stage[slot], out_depth,
+                            out_normal, out_tangential, chunk_values, chunk_counts)
 
 
 @njit(cache=CACHE_2D, error_model="numpy")
-def _update_serial2d(n_lines, n, use_left_face, xi, dt_over_d, dry_depth, depth,
-                     normal_velocity, tangential_velocity, solid, solid_count, cells, faces,
-                     ends, last, transposed, stage_depth, stage_normal, stage_tangential,
-                     out_depth, out_normal, out_tangential, chunk_values, chunk_counts):
-    lines_per_chunk, n_chunks = _chunking2d(n_lines, n)
-    for chunk in range(n_chunks):
-        _update_block2d(chunk, lines_per_chunk, n_lines, n, use_left_face, xi, dt_over_d,
-                        dry_depth, depth, normal_velocity, tangential_velocity, solid,
-                        solid_count, cells, faces, ends, last, transposed, stage_depth,
-                        stage_normal, stage_tangential, out_depth, out_normal, out_tangential,
-                        chunk_values, chunk_counts)
+def _fused_slot2d(slot, n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth, depth,
+                  normal_velocity, tangential_velocity, floor_level, floor_elevation, solid,
+                  scratch, c, root_uniform, spacing, boundary_lo, boundary_hi):
+    """Faces and in-place update of slot ``slot``'s tiles, tile by tile in the tile records
+    (they stay in the cache between the two): all faces of a tile, then all its cells."""
+    (solid_count, along, across, line_flux, chunk_speed, chunk_values, chunk_counts, _, _,
+     tile_cells, tile_faces, tile_ends, tile_last, tile_stage, tile_chunks) = scratch
+    lines_per_chunk, n_chunks, per_tile, n_tiles = _tiling2d(n_lines, n, tile_chunks)
+    cells = tile_cells[slot]
+    faces = tile_faces[slot]
+    ends = tile_ends[slot]
+    for tile in range(slot * n_tiles // n_slots, (slot + 1) * n_tiles // n_slots):
+        line_base = tile * per_tile * lines_per_chunk
+        cell_base = line_base * n
+        chunks = range(tile * per_tile, min(n_chunks, (tile + 1) * per_tile))
+        for chunk in chunks:
+            first_line = chunk * lines_per_chunk
+            chunk_speed[chunk] = _solve_chunk2d(
+                first_line, min(n_lines, first_line + lines_per_chunk), n, depth,
+                normal_velocity, tangential_velocity, floor_level, floor_elevation, solid,
+                solid_count, along, across, c, root_uniform, spacing, boundary_lo, boundary_hi,
+                cells, cell_base, faces, cell_base, ends, line_base, line_flux)
+        for chunk in chunks:
+            if chunk_speed[chunk] < 0.0:
+                # G <= 0: the step ends here (its state is not used).
+                chunk_values[chunk, 0] = 0.0
+                chunk_values[chunk, 1] = 0.0
+                chunk_counts[chunk, 0] = 0
+                chunk_counts[chunk, 1] = 1
+                continue
+            _update_block2d(chunk, lines_per_chunk, n_lines, n, use_left_face, xi, dt_over_d,
+                            dry_depth, depth, normal_velocity, tangential_velocity, solid,
+                            solid_count, cells, cell_base, faces, cell_base, ends, line_base,
+                            tile_last[slot], False, tile_stage[slot], tile_stage[slot],
+                            tile_stage[slot], tile_stage[slot], chunk_values, chunk_counts)
+
+
+@njit(cache=CACHE_2D, error_model="numpy", parallel=True)
+def _faces_parallel2d(n_slots, n_lines, n, depth, normal_velocity, tangential_velocity,
+                      floor_level, floor_elevation, solid, scratch, c, root_uniform, spacing,
+                      boundary_lo, boundary_hi):
+    for slot in prange(n_slots):
+        _faces_slot2d(slot, n_slots, n_lines, n, depth, normal_velocity, tangential_velocity,
+                      floor_level, floor_elevation, solid, scratch, c, root_uniform, spacing,
+                      boundary_lo, boundary_hi)
+
+
+@njit(cache=CACHE_2D, error_model="numpy", parallel=True)
+def _update_parallel2d(n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth, depth,
+                       normal_velocity, tangential_velocity, solid, scratch, transposed,
+                       out_depth, out_normal, out_tangential):
+    for slot in prange(n_slots):
+        _update_slot2d(slot, n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
+                       depth, normal_velocity, tangential_velocity, solid, scratch, transposed,
+                       out_depth, out_normal, out_tangential)
+
+
+@njit(cache=CACHE_2D, error_model="numpy", parallel=True)
+def _fused_parallel2d(n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth, depth,
+                      normal_velocity, tangential_velocity, floor_level, floor_elevation, solid,
+                      scratch, c, root_uniform, spacing, boundary_lo, boundary_hi):
+    for slot in prange(n_slots):
+        _fused_slot2d(slot, n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
+                      depth, normal_velocity, tangential_velocity, floor_level, floor_elevation,
+                      solid, scratch, c, root_uniform, spacing, boundary_lo, boundary_hi)
 
 
 @njit(cache=CACHE_2D, error_model="numpy", parallel=True)
@@ -849,12 +947,35 @@ def _apply_sources2d(depth, normal_velocity, tangential_velocity, y_lines, cells
 # Time loop
 # --------------------------------------------------------------------------------------------
 @njit(cache=CACHE_2D)
-def _sweep_scratch2d(solid, along, across):
+def _tile_lines2d(n_lines, n, tile_chunks):
+    """Lines in one tile of a sweep of n_lines lines of n cells."""
+    lines_per_chunk, _, per_tile, _ = _tiling2d(n_lines, n, tile_chunks)
+    return min(n_lines, per_tile * lines_per_chunk)
+
+
+@njit(cache=CACHE_2D)
+def _shared_scratch2d(nx, ny, n_slots, tile_chunks):
+    """The records both layouts' sweeps use in turn, allocated once per call: the whole face
+    record of a first sweep and its end faces, and per slot (thread) the tile records (cells,
+    faces, end faces, last cells, staging rows of the first sweep's copy), sized for the larger
+    tile of the two layouts."""
+    size = nx * ny
+    lines = max(_tile_lines2d(ny, nx, tile_chunks), _tile_lines2d(nx, ny, tile_chunks))
+    cells = max(_tile_lines2d(ny, nx, tile_chunks) * nx, _tile_lines2d(nx, ny, tile_chunks) * ny)
+    return (np.empty((N_FACE2D_FIELDS, size + 1)), np.empty((N_FACE2D_FIELDS, max(nx, ny))),
+            np.zeros((n_slots, N_CELL2D_FIELDS, cells)),
+            np.empty((n_slots, N_FACE2D_FIELDS, cells + 1)),
+            np.empty((n_slots, N_FACE2D_FIELDS, lines)), np.empty((n_slots, 4, lines)),
+            np.empty((n_slots, 3, cells)))
+
+
+@njit(cache=CACHE_2D)
+def _sweep_scratch2d(solid, along, across, shared, tile_chunks):
     """The records and scratch of one layout's sweeps (``solid`` in that layout, ``along`` and
-    ``across`` the cell positions along and across its lines), allocated once per call: (solid
-    cells per line, flat positions along and across, cell record, face record, end-face record,
-    last cells, flux per line, speed per chunk, sums per chunk, counts per chunk, and the first
-    sweep's copy of the depth, normal and tangential velocity)."""
+    ``across`` the cell positions along and across its lines; ``shared`` from
+    ``_shared_scratch2d``): (solid cells per line, flat positions along and across, flux per
+    line, speed, sums and counts per chunk, the whole face and end-face records, the tile
+    records per slot: cells, faces, end faces, last cells, staging rows; chunks per tile)."""
     n_lines, n = solid.shape
     size = n_lines * n
     solid_count = np.empty(n_lines, dtype=np.int64)
@@ -862,42 +983,30 @@ def _sweep_scratch2d(solid, along, across):
     across_flat = np.empty(size)
     _line_cells2d(solid, along, across, solid_count, along_flat, across_flat)
     _, n_chunks = _chunking2d(n_lines, n)
-    return (solid_count, along_flat, across_flat, np.zeros((N_CELL2D_FIELDS, size)),
-            np.empty((N_FACE2D_FIELDS, size + 1)), np.empty((N_FACE2D_FIELDS, n_lines)),
-            np.empty((4, n_lines)), np.empty(n_lines), np.empty(n_chunks),
-            np.empty((n_chunks, 2)), np.empty((n_chunks, 2), dtype=np.int64), np.empty(size),
-            np.empty(size), np.empty(size))
+    faces, ends, tile_cells, tile_faces, tile_ends, tile_last, tile_stage = shared
+    return (solid_count, along_flat, across_flat, np.empty(n_lines), np.empty(n_chunks),
+            np.empty((n_chunks, 2)), np.empty((n_chunks, 2), dtype=np.int64), faces, ends,
+            tile_cells, tile_faces, tile_ends, tile_last, tile_stage, tile_chunks)
 
 
-@njit(cache=CACHE_2D, error_model="numpy")
-def _sweep_faces2d(parallel, depth, normal_velocity, tangential_velocity, floor_level,
-                   floor_elevation, solid, coefficients, spacing, boundary_lo, boundary_hi,
-                   scratch):
-    """All faces of one sweep (state arrays in the sweep's layout, ``scratch`` from
-    ``_sweep_scratch2d``); returns (fastest speed or -1 if G <= 0, sum over the lines in line
-    order of the open-end flux h u_n, m^2/s)."""
-    (solid_count, along, across, cells, faces, ends, _, line_flux, chunk_speed, _, _, _, _,
-     _) = scratch
-    n_lines, n = depth.shape
-    size = n_lines * n
+@njit(cache=CACHE_2D, inline="always")
+def _sweep_rows2d(coefficients):
+    """The sweep's 12 coefficients as a tuple, and sqrt(G) if G is uniform (else 0)."""
     k = coefficients
     c = (k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7], k[8], k[9], k[10], k[11])
     root_uniform = 0.0
     if c[7] == 0.0 and c[8] == 0.0 and c[9] == 0.0 and c[10] == 0.0 and c[11] == 0.0 \
             and c[6] > 0.0:
         root_uniform = math.sqrt(c[6])
-    if parallel:
-        _faces_parallel2d(n_lines, n, depth.reshape(size), normal_velocity.reshape(size),
-                          tangential_velocity.reshape(size), floor_level.reshape(size),
-                          floor_elevation.reshape(size), solid.reshape(size), solid_count,
-                          along, across, c, root_uniform, spacing, boundary_lo, boundary_hi,
-                          cells, faces, ends, line_flux, chunk_speed)
-    else:
-        _faces_serial2d(n_lines, n, depth.reshape(size), normal_velocity.reshape(size),
-                        tangential_velocity.reshape(size), floor_level.reshape(size),
-                        floor_elevation.reshape(size), solid.reshape(size), solid_count, along,
-                        across, c, root_uniform, spacing, boundary_lo, boundary_hi, cells,
-                        faces, ends, line_flux, chunk_speed)
+    return c, root_uniform
+
+
+@njit(cache=CACHE_2D, inline="always")
+def _sweep_speed_flux2d(scratch, n_lines):
+    """(fastest speed over the chunks, or -1 if one found G <= 0; open-end flux summed over the
+    lines in line order)."""
+    line_flux = scratch[3]
+    chunk_speed = scratch[4]
     fastest = 0.0
     for chunk in range(chunk_speed.shape[0]):
         if chunk_speed[chunk] < 0.0:
@@ -910,31 +1019,11 @@ def _sweep_faces2d(parallel, depth, normal_velocity, tangential_velocity, floor_
     return fastest, flux
 
 
-@njit(cache=CACHE_2D, error_model="numpy")
-def _sweep_update2d(parallel, use_left_face, xi, dt_over_d, dry_depth, depth, normal_velocity,
-                    tangential_velocity, solid, scratch, transposed, out_depth, out_normal,
-                    out_tangential):
-    """All cells of one sweep (in place, or ``transposed`` into ``out``) from the faces its
-    ``_sweep_faces2d`` left in ``scratch``; returns (clipped depth, total depth, wet cells, all
-    finite), summed over the chunks in chunk order."""
-    (solid_count, _, _, cells, faces, ends, last, _, _, chunk_values, chunk_counts, stage_depth,
-     stage_normal, stage_tangential) = scratch
-    n_lines, n = depth.shape
-    size = n_lines * n
-    if parallel:
-        _update_parallel2d(n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
-                           depth.reshape(size), normal_velocity.reshape(size),
-                           tangential_velocity.reshape(size), solid.reshape(size), solid_count,
-                           cells, faces, ends, last, transposed, stage_depth, stage_normal,
-                           stage_tangential, out_depth, out_normal, out_tangential, chunk_values,
-                           chunk_counts)
-    else:
-        _update_serial2d(n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
-                         depth.reshape(size), normal_velocity.reshape(size),
-                         tangential_velocity.reshape(size), solid.reshape(size), solid_count,
-                         cells, faces, ends, last, transposed, stage_depth, stage_normal,
-                         stage_tangential, out_depth, out_normal, out_tangential, chunk_values,
-                         chunk_counts)
+@njit(cache=CACHE_2D, inline="always")
+def _sweep_sums2d(scratch):
+    """(clipped depth, total depth, wet cells, all finite), summed over the chunks in order."""
+    chunk_values = scratch[5]
+    chunk_counts = scratch[6]
     clipped = 0.0
     total = 0.0
     n_wet = 0
@@ -945,6 +1034,84 @@ def _sweep_update2d(parallel, use_left_face, xi, dt_over_d, dry_depth, depth, no
         n_wet += chunk_counts[chunk, 0]
         finite = finite and chunk_counts[chunk, 1] != 0
     return clipped, total, n_wet, finite
+
+
+@njit(cache=CACHE_2D, error_model="numpy")
+def _sweep_faces2d(parallel, depth, normal_velocity, tangential_velocity, floor_level,
+                   floor_elevation, solid, coefficients, spacing, boundary_lo, boundary_hi,
+                   scratch):
+    """All faces of one sweep into its whole face record (state arrays in the sweep's layout,
+    ``scratch`` from ``_sweep_scratch2d``); returns (fastest speed or -1 if G <= 0, sum over
+    the lines in line order of the open-end flux h u_n, m^2/s)."""
+    n_lines, n = depth.shape
+    size = n_lines * n
+    c, root_uniform = _sweep_rows2d(coefficients)
+    n_slots = scratch[9].shape[0] if parallel else 1
+    if parallel:
+        _faces_parallel2d(n_slots, n_lines, n, depth.reshape(size),
+                          normal_velocity.reshape(size), tangential_velocity.reshape(size),
+                          floor_level.reshape(size), floor_elevation.reshape(size),
+                          solid.reshape(size), scratch, c, root_uniform, spacing, boundary_lo,
+                          boundary_hi)
+    else:
+        _faces_slot2d(0, 1, n_lines, n, depth.reshape(size), normal_velocity.reshape(size),
+                      tangential_velocity.reshape(size), floor_level.reshape(size),
+                      floor_elevation.reshape(size), solid.reshape(size), scratch, c,
+                      root_uniform, spacing, boundary_lo, boundary_hi)
+    return _sweep_speed_flux2d(scratch, n_lines)
+
+
+@njit(cache=CACHE_2D, error_model="numpy")
+def _sweep_update2d(parallel, use_left_face, xi, dt_over_d, dry_depth, depth, normal_velocity,
+                    tangential_velocity, solid, scratch, transposed, out_depth, out_normal,
+                    out_tangential):
+    """All cells of one sweep (in place, or ``transposed`` into ``out``) from the faces its
+    ``_sweep_faces2d`` left in the whole face record; returns (clipped depth, total depth, wet
+    cells, all finite), summed over the chunks in chunk order."""
+    n_lines, n = depth.shape
+    size = n_lines * n
+    n_slots = scratch[9].shape[0] if parallel else 1
+    if parallel:
+        _update_parallel2d(n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
+                           depth.reshape(size), normal_velocity.reshape(size),
+                           tangential_velocity.reshape(size), solid.reshape(size), scratch,
+                           transposed, out_depth, out_normal, out_tangential)
+    else:
+        _update_slot2d(0, 1, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
+                       depth.reshape(size), normal_velocity.reshape(size),
+                       tangential_velocity.reshape(size), solid.reshape(size), scratch,
+                       transposed, out_depth, out_normal, out_tangential)
+    return _sweep_sums2d(scratch)
+
+
+@njit(cache=CACHE_2D, error_model="numpy")
+def _sweep_fused2d(parallel, use_left_face, xi, dt_over_d, dry_depth, depth, normal_velocity,
+                   tangential_velocity, floor_level, floor_elevation, solid, coefficients,
+                   spacing, boundary_lo, boundary_hi, scratch):
+    """A second sweep, in place, tile by tile: each tile's faces and then its cells, so that its
+    records stay in the cache (the time step is known before a second sweep). Returns (fastest
+    speed or -1 if G <= 0, open-end flux, clipped depth, total depth, wet cells, all finite):
+    ``_sweep_faces2d`` then ``_sweep_update2d`` bit for bit. A step whose second sweep exceeds
+    the Courant number is redone from the first sweep, which rewrites this layout."""
+    n_lines, n = depth.shape
+    size = n_lines * n
+    c, root_uniform = _sweep_rows2d(coefficients)
+    n_slots = scratch[9].shape[0] if parallel else 1
+    if parallel:
+        _fused_parallel2d(n_slots, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
+                          depth.reshape(size), normal_velocity.reshape(size),
+                          tangential_velocity.reshape(size), floor_level.reshape(size),
+                          floor_elevation.reshape(size), solid.reshape(size), scratch, c,
+                          root_uniform, spacing, boundary_lo, boundary_hi)
+    else:
+        _fused_slot2d(0, 1, n_lines, n, use_left_face, xi, dt_over_d, dry_depth,
+                      depth.reshape(size), normal_velocity.reshape(size),
+                      tangential_velocity.reshape(size), floor_level.reshape(size),
+                      floor_elevation.reshape(size), solid.reshape(size), scratch, c,
+                      root_uniform, spacing, boundary_lo, boundary_hi)
+    fastest, flux = _sweep_speed_flux2d(scratch, n_lines)
+    clipped, total, n_wet, finite = _sweep_sums2d(scratch)
+    return fastest, flux, clipped, total, n_wet, finite
 
 
 @njit(cache=CACHE_2D, inline="always")
@@ -1011,7 +1178,7 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
                     boundaries, sequence_index, k1_x, k2_x, k1_y, k2_y, dry_depth,
                     target_volume, volume_correction, manning, parallel, max_steps,
                     diagnostics, source_cells, source_weights, source_offsets, source_rates,
-                    source_velocities, source_passed):
+                    source_velocities, source_passed, n_slots, tile_chunks):
     """Advance the deck from t_start to t_end in place (arrays nx x ny; glimm2d.py, module
     docstring, for the scheme). ``floor_elevation`` b (m above the floor plane) and
     ``floor_level`` = floor_z + b (m relative to G) are given per cell, ``solid`` as uint8,
@@ -1024,6 +1191,8 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
     cell sources (``sloshing.sources.CellSources.arrays``, cells i * ny + j), held over the
     call, applied after every step's sweeps and friction (``_apply_sources2d``; each group's
     passed volume is added to ``source_passed``) and added to the volume target.
+    ``n_slots``: how many runs of tiles a sweep with ``parallel`` hands to numba's threads (the
+    thread count), ``tile_chunks``: chunks per tile (TILE_CHUNKS_2D); neither changes the result.
     Returns (status, next sequence index)."""
     nx, ny = depth.shape
     # Layout per direction d (SWEEP2D_X: lines j, cells i; SWEEP2D_Y: lines i, cells j).
@@ -1042,9 +1211,11 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
     h_y = depth
     un_y = velocity_y
     ut_y = velocity_x
-    # Per layout: its sweeps' records and scratch (_sweep_scratch2d).
-    scratch_x = _sweep_scratch2d(solid_x, cell_x, cell_y)
-    scratch_y = _sweep_scratch2d(solid, cell_y, cell_x)
+    # Per layout: its sweeps' records and scratch (_sweep_scratch2d); the records proper are
+    # shared by the two layouts, whose sweeps take turns.
+    shared = _shared_scratch2d(nx, ny, max(1, n_slots) if parallel else 1, tile_chunks)
+    scratch_x = _sweep_scratch2d(solid_x, cell_x, cell_y, shared, tile_chunks)
+    scratch_y = _sweep_scratch2d(solid, cell_y, cell_x, shared, tile_chunks)
     coefficients = np.zeros((3, 6))
     sweep_rows = np.zeros((2, N_SWEEP2D_COEFFICIENTS))
     spacing = np.array([dx, dy])
@@ -1146,6 +1317,10 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
         finite1 = True
         fastest2 = 0.0
         flux2 = 0.0
+        clipped2 = 0.0
+        total_depth = 0.0
+        n_wet = 0
+        finite2 = True
         for attempt in range(MAX_STEP_ATTEMPTS_2D):
             dt = _steps_to(remaining, dt_cap)
             use_left1 = theta1 < 0.5
@@ -1156,8 +1331,12 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
                 True, h2, ut2, un2)
             if not finite1:
                 break
-            fastest2, flux2 = _sweep_faces2d(parallel, h2, un2, ut2, lev2, b2, sol2,
-                                             sweep_rows[second], d2, lo2, hi2, scratch2)
+            # Second sweep, faces and update together (in place: a redo rewrites layout 2).
+            use_left2 = theta2 < 0.5
+            xi2 = (theta2 if use_left2 else theta2 - 1.0) * d2 / dt
+            fastest2, flux2, clipped2, total_depth, n_wet, finite2 = _sweep_fused2d(
+                parallel, use_left2, xi2, dt / d2, dry_depth, h2, un2, ut2, lev2, b2, sol2,
+                sweep_rows[second], d2, lo2, hi2, scratch2)
             if fastest2 < 0.0:
                 break
             if fastest2 * dt <= cfl * d2 * (1.0 + 1e-12):
@@ -1189,11 +1368,6 @@ def advance_glimm2d(depth, velocity_x, velocity_y, floor_elevation, floor_level,
         # Water through open sides: the exact face flux at x/t = 0 of each sweep, times dt and
         # the face length.
         inflow += dt * (flux1 * d2 + flux2 * d1)
-        use_left2 = theta2 < 0.5
-        xi2 = (theta2 if use_left2 else theta2 - 1.0) * d2 / dt
-        clipped2, total_depth, n_wet, finite2 = _sweep_update2d(
-            parallel, use_left2, xi2, dt / d2, dry_depth, h2, un2, ut2, sol2, scratch2, False,
-            h2, un2, ut2)
         layout = second
         if not finite2:
             status = STATUS_NONFINITE_STATE

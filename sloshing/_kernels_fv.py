@@ -102,7 +102,7 @@ from ._kernels2d import (DIAG2D_LAST_DT, DIAG2D_MAX_COURANT, DIAG2D_SPEED_X, DIA
                          sources_and_correction2d, store_diagnostics2d, sweep_coefficients2d)
 
 # See "Cache" above; tests/test_conservative.py prints the new value when a dependency changed.
-DEPENDENCY_DIGEST = "f61473e700ae1581"
+DEPENDENCY_DIGEST = "bcf757a9a18d71e9"
 
 
 def dependency_digest():
@@ -848,6 +848,9 @@ def advance_fv1d(depth, velocity, cell_y, cell_width, floor_z, t_start, t_end, c
 # long one (called once per line, a pass's some 170 array arguments cost about 5 us per line),
 # and a batch's records (some 60 rows, about 1 MB) stay in one core's cache between the passes.
 # 512 to 4096 measured within the timing noise of each other on 32 x 24 to 256 x 256 decks.
+# Read by Glimm2D at every call and passed to ``advance_fv2d``: the batches do not change the
+# result (every line is computed as alone, the sums are per line), which
+# tests/test_conservative.py checks.
 BATCH_CELLS = 2048
 
 # Rows of a batch's gathered state: depth, normal and tangential velocity, floor elevation, G
@@ -939,7 +942,7 @@ def _sweep_chunk(chunk, c, along, across, level, h, un, ut, floor, solid, spacin
     batch, batch_solid, cells, faces, sums = scratch
     n_chunks = batch.shape[0]
     n_lines, n = h.shape
-    per_batch = _lines_per_batch(n_lines, n)
+    per_batch = (batch.shape[2] + 1) // (n + 1)
     n_batches = (n_lines + per_batch - 1) // per_batch
     for index in range(chunk * n_batches // n_chunks, (chunk + 1) * n_batches // n_chunks):
         first_line = index * per_batch
@@ -1003,17 +1006,17 @@ def _sweep(parallel, c, along, across, level, h, un, ut, floor, solid, spacing, 
 
 
 @njit(cache=CACHE_FV)
-def _lines_per_batch(n_lines, n):
-    """Lines of n cells in a batch of a sweep (``BATCH_CELLS``)."""
-    return max(1, min(n_lines, BATCH_CELLS // (n + 1)))
+def _lines_per_batch(n_lines, n, batch_cells=BATCH_CELLS):
+    """Lines of n cells in a batch of a sweep of about ``batch_cells`` cells."""
+    return max(1, min(n_lines, batch_cells // (n + 1)))
 
 
 @njit(cache=CACHE_FV)
-def _fv_scratch2d(n_chunks, n_lines, n):
+def _fv_scratch2d(n_chunks, n_lines, n, batch_cells):
     """Per layout: per chunk of batches (one per thread; no more chunks than batches) a batch's
     gathered state, cell and face records; per line its sums. The batches, and so the result,
     do not depend on the number of chunks."""
-    per_batch = _lines_per_batch(n_lines, n)
+    per_batch = _lines_per_batch(n_lines, n, batch_cells)
     n_chunks = max(1, min(n_chunks, (n_lines + per_batch - 1) // per_batch))
     size = per_batch * (n + 1) - 1
     return (np.zeros((n_chunks, N_BATCH_ROWS, size)), np.zeros((n_chunks, size), dtype=np.uint8),
@@ -1026,12 +1029,15 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
                  cell_y, dx, dy, t_start, t_end, cfl, gravity, weights, motion_table,
                  boundaries, dry_depth, target_volume, volume_correction, manning, parallel,
                  n_blocks, second_order, max_steps, diagnostics, source_cells, source_weights,
-                 source_offsets, source_rates, source_velocities, source_passed, sequence_index):
+                 source_offsets, source_rates, source_velocities, source_passed, sequence_index,
+                 batch_cells):
     """Advance the deck from t_start to t_end in place with the conservative scheme (module
     note); the arguments are ``advance_glimm2d``'s without the sampling numbers, and
     ``n_blocks``, the number of blocks of lines a sweep runs concurrently with ``parallel`` (the
     thread count; it does not change the result). As there, step n sweeps X then Y for even
-    ``sequence_index`` n and Y then X for odd n; returns (status, next sequence index)."""
+    ``sequence_index`` n and Y then X for odd n; ``batch_cells``: the cells of a batch of lines
+    (BATCH_CELLS; it does not change the result either). Returns (status, next sequence
+    index)."""
     nx, ny = depth.shape
     h_x = np.empty((ny, nx))
     un_x = np.empty((ny, nx))
@@ -1057,8 +1063,8 @@ def advance_fv2d(depth, velocity_x, velocity_y, floor_elevation, floor_level, so
     spare_uny = np.empty((nx, ny))
     spare_uty = np.empty((nx, ny))
     n_blocks = max(1, n_blocks) if parallel else 1
-    scratch_x = _fv_scratch2d(n_blocks, ny, nx)
-    scratch_y = _fv_scratch2d(n_blocks, nx, ny)
+    scratch_x = _fv_scratch2d(n_blocks, ny, nx, batch_cells)
+    scratch_y = _fv_scratch2d(n_blocks, nx, ny, batch_cells)
     coefficients = np.zeros((3, 6))
     sweep_rows = np.zeros((2, N_SWEEP2D_COEFFICIENTS))
     spacing = np.array([dx, dy])

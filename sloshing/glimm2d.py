@@ -359,14 +359,15 @@ class Glimm2D(WaterSolver):
                 table, self._boundary_codes, self.dry_depth, volume, self.volume_correction,
                 self.manning, self.parallel, numba.get_num_threads() if self.parallel else 1,
                 True, self.max_steps, self._diagnostics, *sources.arrays(), passed,
-                self.sequence_index)
+                self.sequence_index, kfv.BATCH_CELLS)
         else:
             status, self.sequence_index = kd.advance_glimm2d(
                 h, u, v, self.floor_elevation, self.floor_level, self._solid_codes, self.cell_x,
                 self.cell_y, self.dx, self.dy, t_start, t_end, self.cfl, self.g, self._weights,
                 table, self._boundary_codes, self.sequence_index, self.k1, self.k2, self.k1_y,
                 self.k2_y, self.dry_depth, volume, self.volume_correction, self.manning,
-                self.parallel, self.max_steps, self._diagnostics, *sources.arrays(), passed)
+                self.parallel, self.max_steps, self._diagnostics, *sources.arrays(), passed,
+                numba.get_num_threads() if self.parallel else 1, kd.TILE_CHUNKS_2D)
         return status
 
     def run(self, h0, u0, v0, t_end, motion=None, t_start=0.0, sources=None):

@@ -417,6 +417,27 @@ def test_deck_threads_give_bit_identical_results():
     assert np.array_equal(h0, h1) and np.array_equal(u0, u1) and np.array_equal(v0, v1)
 
 
+
+@pytest.mark.parametrize("parallel", [False, True])
+def test_deck_batches_give_the_result_of_one_batch(parallel, monkeypatch):
+    """A sweep does each batch of lines, faces and update, in batch records that stay in the
+    cache; every line is computed as alone and the sums are per line, so the result is the same
+    bits whatever the batch. Reference: the same run with one batch for all the lines of a
+    sweep; batches of 300 cells (4 lines of 70 cells, 1 of 157; 4 does not divide 157 lines)
+    and of 2048 (the default) must give it exactly (atol 0): a batch record read
+    at the wrong offset, or the last batch's lines dropped, would not. The deck: the 2-D
+    random-choice tile test's (floor step, solid cells, an open side, sources, friction)."""
+    from test_glimm2d import tiled_deck_run
+    runs = []
+    for batch in (200 * 158, 300, 2048):
+        monkeypatch.setattr(kfv, "BATCH_CELLS", batch)
+        runs.append(tiled_deck_run(parallel, 1, monkeypatch, scheme="conservative"))
+    assert kfv._lines_per_batch(70, 157, 300) == 1 and kfv._lines_per_batch(157, 70, 300) == 4
+    assert runs[0][3] > 30 and np.max(np.abs(runs[0][1])) > 0.05
+    for result in runs[1:]:
+        for item, reference in zip(result, runs[0]):
+            assert np.array_equal(item, reference)
+
 @pytest.mark.parametrize("boundary", [kernels.BOUNDARY_WALL, kernels.BOUNDARY_OPEN])
 def test_lines_in_a_batch_are_solved_as_alone(boundary):
     # A deck sweep lays its lines end to end with one solid cell between two of them, so that

@@ -495,6 +495,45 @@ def test_threads_and_serial_give_bit_identical_results():
     assert_bit_identical(results)
 
 
+
+
+def tiled_deck_run(parallel, tile_chunks, monkeypatch, scheme="glimm"):
+    """A 157 x 70 deck (neither a multiple of a chunk's lines: the y-sweeps have 11 chunks of 15
+    lines, the last of 7, the x-sweeps 9 chunks of 8 lines, the last of 6) with a floor step,
+    solid cells, an open side, a source and a sink and friction, heeled and rolled, for 2 s
+    with ``TILE_CHUNKS_2D`` = ``tile_chunks``: (h, u, v, steps, diagnostics, source_passed)."""
+    from sloshing.sources import CellSources
+    monkeypatch.setattr(kernels2d, "TILE_CHUNKS_2D", tile_chunks)
+    nx, ny = 157, 70
+    elevation = np.zeros((nx, ny))
+    elevation[60:80, :] = 0.1
+    solid = np.zeros((nx, ny), dtype=bool)
+    solid[20:26, 30:40] = True
+    solid[-2:, -3:] = True
+    solver = Glimm2D(nx, ny, 40.0, 16.0, g=GRAVITY, floor_z=-3.0, floor_elevation=elevation,
+                     solid=solid, manning=0.02, parallel=parallel, scheme=scheme,
+                     boundary={"x_min": "wall", "x_max": "open", "y_min": "wall",
+                               "y_max": "wall"})
+    h, u, v = solver.hydrostatic_state(fill_depth=0.3, motion=TankMotion(roll=0.1))
+    sources = CellSources.of([([5 * ny + 5, 5 * ny + 6], [1.0, 2.0], 0.2, (0.5, -0.3)),
+                              ([100 * ny + 50], [1.0], -0.05, (0.0, 0.0))])
+    h, u, v = solver.run(h, u, v, 2.0, HarmonicRoll(0.1, 4.0), sources=sources)
+    return h, u, v, solver.steps, solver._diagnostics.copy(), solver.source_passed.copy()
+
+
+@pytest.mark.parametrize("parallel", [False, True])
+def test_tiles_give_the_result_of_one_tile(parallel, monkeypatch):
+    """The second sweep of a step does its faces and cells tile by tile in tile records; the
+    result is the same bits whatever the tile (the chunks, which fix every sum, stay the same).
+    Reference: the same run with one tile for the whole grid (the records of the whole sweep);
+    tiles of 1 and 3 chunks, neither dividing the chunks of either sweep, must give it exactly
+    (atol 0, state, diagnostics and the sources' volumes): a tile record read at the wrong
+    offset or a tile's last line dropped would not."""
+    assert [kernels2d._chunking2d(70, 157)[1], kernels2d._chunking2d(157, 70)[1]] == [9, 11]
+    runs = [tiled_deck_run(parallel, tiles, monkeypatch) for tiles in (1000, 1, 3)]
+    assert runs[0][3] > 30 and np.max(np.abs(runs[0][1])) > 0.05
+    assert_bit_identical(runs)
+
 def test_sequence_start_reproduces_a_run_and_the_index_carries_on():
     runs = []
     for start in (4, 4, 5):
