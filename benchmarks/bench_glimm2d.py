@@ -1,11 +1,15 @@
-"""Speed of the 2-D shallow-water solver Glimm2D: scaling with the grid, serial and on numba's
-threads, where a step goes, and the real-time factor of the de Kat compartment at the grid the
-coupled model uses (and of the CLI's coupled decay run, ``sloshroll decay dekat-4m --fluid swe2d``).
+"""Speed of the 2-D shallow-water solver Glimm2D: the cost per cell against the grid (both
+schemes; optionally beside another tree's, and against PyClaw on the radial dam break), scaling
+with the grid serial and on numba's threads, where a step goes, and the real-time factor of the
+de Kat compartment at the grid the coupled model uses (and of the CLI's coupled decay run,
+``sloshroll decay dekat-4m --fluid swe2d``).
 
 Run by hand (never from the test suite), from the repository root:
 
-    python benchmarks/bench_glimm2d.py            # full run, about 3-4 minutes
-    python benchmarks/bench_glimm2d.py --quick    # reduced spans and repeats, about 1 minute
+    python benchmarks/bench_glimm2d.py            # full run, about 12 minutes
+    python benchmarks/bench_glimm2d.py --quick    # reduced spans and repeats, about 5 minutes
+    python benchmarks/bench_glimm2d.py --only-cost --compare-ref DIR   # tables 0a, 0b; DIR
+                                                  # holds another tree's sloshing/ package
 
 All timings are wall-clock (time.perf_counter), best of several repeats after a warm-up call
 (numba compilation and first touch of the arrays are never timed). Rows marked parallel run
@@ -15,6 +19,7 @@ Column meanings are in benchmarks/README.md.
 """
 import argparse
 import dataclasses
+import importlib.util
 import logging
 import math
 import os
@@ -127,6 +132,132 @@ def span_for(nx, ny, state, target, parallel=False, count=1):
             break
         span *= min(16.0, target / max(wall, 1e-6))
     return span
+
+
+# --------------------------------------------------------------------------------------------
+# 0. Cost per cell against the grid (cache), against an older tree and against PyClaw
+# --------------------------------------------------------------------------------------------
+def import_reference(directory):
+    """The ``sloshing`` package of another tree (``directory``/sloshing, e.g. a checkout of the
+    main branch), imported as ``sloshing_ref`` beside this tree's, so both are timed in one
+    run. Its kernels compile into ``directory``'s own caches."""
+    init = os.path.join(directory, "sloshing", "__init__.py")
+    if not os.path.exists(init):
+        raise SystemExit(f"--compare-ref {directory}: no sloshing/__init__.py there")
+    spec = importlib.util.spec_from_file_location(
+        "sloshing_ref", init, submodule_search_locations=[os.path.dirname(init)])
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["sloshing_ref"] = module
+    spec.loader.exec_module(module)
+    logging.getLogger("sloshing_ref").setLevel(logging.ERROR)
+    return module
+
+
+def cost_runs(makers, state, t_start, t_end, motion_of, repeats):
+    """Best ns per cell*step of each solver maker in ``makers`` (label -> (module, make)), the
+    runs taken in turn, repeat by repeat (so that the load of a shared machine falls on all of
+    them alike), after one untimed warm-up each: label -> (ns, steps)."""
+    best = {label: math.inf for label in makers}
+    steps = {}
+    for attempt in range(repeats + 1):
+        for label, (module, make) in makers.items():
+            solver = make()
+            t0 = time.perf_counter()
+            solver.run(*state, t_end, motion=motion_of(module), t_start=t_start)
+            wall = time.perf_counter() - t0
+            cells = solver.nx * solver.ny
+            if attempt:
+                best[label] = min(best[label], wall / (cells * solver.steps) * 1e9)
+            steps[label] = solver.steps
+    return {label: (best[label], steps[label]) for label in makers}
+
+
+def bench_cache_scaling(quick, developed, reference):
+    """Table 0a: serial ns per cell*step of both schemes on the grids of table 1, and its ratio
+    to the smallest grid (the sweeps' records in cache or not); with a reference tree, its rows
+    beside, timed in turn in the same run."""
+    repeats = 2 if quick else 4
+    modules = {"": sys.modules["sloshing"]}
+    if reference is not None:
+        modules[" (ref)"] = reference
+    rows = []
+    first = {}
+    load_before = load()
+    for nx, ny in GRIDS:
+        state = on_grid(developed, nx, ny)
+        span = (0.5 if quick else 1.5) * 2.0e5 / (nx * ny)      # about the same cell*steps
+        makers = {}
+        for scheme in ("glimm", "conservative"):
+            for tag, module in modules.items():
+                makers[scheme + tag] = (module, lambda m=module, s=scheme: m.Glimm2D(
+                    nx, ny, TANK_LENGTH, TANK_WIDTH, g=GRAVITY, floor_z=FLOOR_Z, scheme=s))
+        costs = cost_runs(makers, state, SPINUP_TIME, SPINUP_TIME + span,
+                          lambda m: m.HarmonicRoll(ROLL_AMPLITUDE, ROLL_PERIOD,
+                                                   ramp_time=RAMP_TIME), repeats)
+        for label, (ns, steps) in costs.items():
+            first.setdefault(label, ns)
+            this = label.replace(" (ref)", "")
+            versus = (f"{costs[label][0] / costs[this][0]:.2f}" if label != this else "-")
+            rows.append([f"{nx} x {ny}", label, f"{steps:,}", f"{ns:.1f}",
+                         f"{ns / first[label]:.2f}", versus])
+    print_table(
+        f"0a. Cost per cell against the grid: de Kat {FILL:g} m, developed state, serial "
+        f"(best of {repeats})",
+        ["grid", "scheme", "steps", "ns/cell*step", f"x {GRIDS[0][0]} x {GRIDS[0][1]}",
+         "ref / this"],
+        rows,
+        [f"x {GRIDS[0][0]} x {GRIDS[0][1]} = the row's ns/cell*step over its scheme's on the "
+         "smallest grid (1 = the larger grids' sweeps as cheap per cell);",
+         "(ref) rows: the tree given by --compare-ref, timed in turn with this tree's in this "
+         "run; ref / this = its ns over this tree's (above 1: this tree is faster).",
+         f"Load average {load_before} before, {load()} after ({os.cpu_count()} cores)."])
+
+
+def bench_pyclaw(quick, reference):
+    """Table 0b: the radial dam break of bench_dam_break_2d.py on n x n grids, serial, both
+    schemes (and the reference tree's), against PyClaw."""
+    import bench_dam_break_2d as dam
+    from bench_dam_break import import_pyclaw
+    claw = import_pyclaw()
+    sizes = (64, 128) if quick else (64, 128, 256)
+    repeats = 1 if quick else 3
+    modules = {"": sys.modules["sloshing"]}
+    if reference is not None:
+        modules[" (ref)"] = reference
+    rows = []
+    first = {}
+    load_before = load()
+    for n in sizes:
+        h0 = dam.initial_depth(n)
+        zeros = np.zeros_like(h0)
+        makers = {}
+        for scheme in ("glimm", "conservative"):
+            for tag, module in modules.items():
+                makers[scheme + tag] = (module, lambda m=module, s=scheme: m.Glimm2D(
+                    n, n, dam.SIDE, dam.SIDE, g=dam.GRAVITY, scheme=s))
+        costs = cost_runs(makers, (h0, zeros, zeros), 0.0, dam.T_END, lambda m: None, repeats)
+        pyclaw_ns = None
+        if claw is not None:
+            steps, wall, _ = dam.time_pyclaw(*claw, n, repeats)
+            pyclaw_ns = wall / (steps * n * n) * 1e9
+            pyclaw_wall = wall
+            rows.append([f"{n} x {n}", "PyClaw", f"{steps:,}", f"{wall:.3f}",
+                         f"{pyclaw_ns:.1f}", "-", "1.00"])
+        for label, (ns, steps) in costs.items():
+            first.setdefault(label, ns)
+            wall = ns * 1e-9 * steps * n * n
+            versus = f"{pyclaw_wall / wall:.2f}" if pyclaw_ns is not None else "-"
+            rows.append([f"{n} x {n}", label, f"{steps:,}", f"{wall:.3f}", f"{ns:.1f}",
+                         f"{ns / first[label]:.2f}", versus])
+    print_table(
+        f"0b. Radial dam break (bench_dam_break_2d.py) against PyClaw, serial (best of "
+        f"{repeats})",
+        ["grid", "solver", "steps", "wall s", "ns/cell*step", f"x {sizes[0]}^2", "x PyClaw"],
+        rows,
+        ["x PyClaw = PyClaw's wall time / the row's (above 1: faster); PyClaw's classic "
+         "solver, Fortran, one thread, as in bench_dam_break_2d.py."
+         + ("" if claw is not None else " PyClaw is not installed: no PyClaw rows."),
+         f"Load average {load_before} before, {load()} after."])
 
 
 # --------------------------------------------------------------------------------------------
@@ -259,7 +390,9 @@ def breakdown_grid(nx, ny, state, quick):
     rows_c = np.zeros((2, kd.N_SWEEP2D_COEFFICIENTS))
     kd.sweep_coefficients2d(solver.forcing_coefficients(motion), rows_c)
     layouts = [sweep_layout(solver, h, u, v, d) for d in (kd.SWEEP2D_X, kd.SWEEP2D_Y)]
-    scratch = [kd._sweep_scratch2d(lay[5], lay[6], lay[7]) for lay in layouts]
+    shared = kd._shared_scratch2d(nx, ny, 1, kd.TILE_CHUNKS_2D)
+    scratch = [kd._sweep_scratch2d(lay[5], lay[6], lay[7], shared, kd.TILE_CHUNKS_2D)
+               for lay in layouts]
     walls = (k.BOUNDARY_WALL, k.BOUNDARY_WALL)
     per = {}
     speeds = []
@@ -272,8 +405,8 @@ def breakdown_grid(nx, ny, state, quick):
                                  spacing, *walls, scratch[d])
         speeds.append(faces())
         per[f"faces {'xy'[d]}"] = best_time(faces, repeats)
-        fallback.append(np.count_nonzero(scratch[d][4][k.FACE_FALLBACK, :-1])
-                        + np.count_nonzero(scratch[d][5][k.FACE_FALLBACK]))
+        fallback.append(np.count_nonzero(scratch[d][7][k.FACE_FALLBACK, :cells])
+                        + np.count_nonzero(scratch[d][8][k.FACE_FALLBACK, :depth.shape[0]]))
     dt = solver.cfl * min(solver.dx / speeds[0], solver.dy / speeds[1])
     for d, lay in enumerate(layouts):
         depth, un, ut, _, _, solid, _, _, spacing = lay
@@ -341,9 +474,9 @@ def breakdown_grid(nx, ny, state, quick):
 
 
 def bench_breakdown(quick, developed, grids):
-    if not hasattr(kd, "_sweep_scratch2d"):
-        print("\n2. Where a step goes: needs the chunked sweeps of _kernels2d "
-              "(_sweep_scratch2d); not available in this version.")
+    if not hasattr(kd, "_shared_scratch2d"):
+        print("\n2. Where a step goes: needs the tiled sweeps of _kernels2d "
+              "(_shared_scratch2d); not available in this version.")
         return
     load_before = load()
     rows = []
@@ -472,7 +605,13 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true",
                         help="shorter spans and fewer repeats (about a minute)")
+    parser.add_argument("--compare-ref", metavar="DIR",
+                        help="also time DIR/sloshing (another tree, e.g. the main branch) in "
+                        "tables 0a and 0b, in turn with this tree's")
+    parser.add_argument("--only-cost", action="store_true",
+                        help="tables 0a and 0b only")
     args = parser.parse_args(argv)
+    reference = import_reference(args.compare_ref) if args.compare_ref else None
     start = time.perf_counter()
     numba.set_num_threads(1)
     print_machine("sloshroll Glimm2D benchmark" + (" (--quick)" if args.quick else ""),
@@ -481,6 +620,11 @@ def main(argv=None):
     print(f"load    : {load()} (1-minute load average at the start)")
     sys.stdout.flush()
     developed = developed_state()
+    bench_cache_scaling(args.quick, developed, reference)
+    bench_pyclaw(args.quick, reference)
+    if args.only_cost:
+        print(f"\ntotal benchmark time {time.perf_counter() - start:.1f} s")
+        return
     bench_scaling(args.quick, developed)
     nx, ny, _ = coupling_grid()
     bench_breakdown(args.quick, developed,
