@@ -237,46 +237,60 @@ def box_volume_residual(level, x_min, x_max, y_min, y_max, floor, ceiling, roll,
 
 # ---- the compiled sway-heave-roll step -------------------------------------------------------
 # One RK4 step of the sway-heave-roll equations, or their derivative at one instant.
-# ``ship.dynamics.ShipIntegrator`` owns the
-# configuration and calls them when every load of a stage is either the ship's own (hydrostatics
-# over the hull, damping, mooring, radiation memory) or known before the step as a function of time
-# only (waves, the water's exchanged load), and the inertia carried on board is rigid blocks
-# rolling with the ship.
+# ``ship.dynamics.ShipIntegrator`` owns the configuration and calls them when every load of a
+# stage is either the ship's own (hydrostatics over the hull, damping, mooring, radiation memory)
+# or known before the step as a function of time only (waves, the water's exchanged load), and
+# the inertia carried on board is rigid blocks rolling with the ship.
 #
 # The arithmetic is the Python path's, operation for operation (``ShipIntegrator.loads`` and
-# ``derivative``, ``ShipModel.accelerations``, ``ship.integrate.rk4_step``), so the two paths give
-# the same bits: matrix products and the mass solve call the BLAS and LAPACK routines numpy calls
-# (``np.dot``, ``np.linalg.solve``), and the square in the carried blocks' roll inertia is taken
-# with a run-time exponent (``square_exponent`` = 2.0), because CPython's ``**`` calls the C
+# ``derivative``, ``ShipModel.accelerations``, ``ship.integrate.rk4_step``), so the two paths
+# give the same bits: matrix products and the mass solve call the BLAS and LAPACK routines numpy
+# calls (``np.dot``, ``np.linalg.solve``), and the square in the carried blocks' roll inertia is
+# taken with a run-time exponent (PARAMETER_SQUARE = 2.0), because CPython's ``**`` calls the C
 # library's ``pow`` and that differs from ``x * x`` in the last bit for about one value in a
 # thousand.
 #
-# Hull arguments: ``hull_kind`` HULL_PRISM (``section_y``, ``section_z`` one section, ``length``)
-# or HULL_STATIONS (``section_y``, ``section_z`` the stations' vertices one after another,
-# ``offsets``, ``weights`` and ``representative`` as ``stations_submerged_shared``);
-# ``hull_scalars`` = (length m, vcg m, draft m, mass kg, rho kg/m3, g m/s2, capacity m3).
-# Stage tables are indexed by the RK stage time: 0 at t_n, 1 at t_n + dt/2, 2 at t_n + dt. Return codes: STEP_OK, or
-# STEP_LEFT_RANGE once a stage's hull has no hydrostatic state (sunk or lifted clear).
+# Arguments, packed so that a call unboxes few objects:
+# * ``switches`` (int64): SWITCH_* below (the hull's kind, HULL_PRISM or HULL_STATIONS, and
+#   which loads are present);
+# * ``parameters`` (float): PARAMETER_* below (SI units);
+# * ``matrices`` (3, 3, 3): M + A, its inverse, the linear damping, about G;
+# * the hull: ``section_y``, ``section_z`` (one section for a prism, of length
+#   PARAMETER_LENGTH; else the stations' vertices one after another with ``offsets``,
+#   ``weights``, ``representative`` as ``stations_submerged_shared``);
+# * ``blocks`` (n, 4): the carried rigid blocks (``_carried_mass``);
+# * ``stage_loads`` (3, 3, 3): [waves, timed external load, memory history sum][stage][dof],
+#   the stage indexed by its time (0 at t_n, 1 at t_n + dt/2, 2 at t_n + dt);
+#   ``memory_stage`` (3, 3, 3): the memory's matrices on the stage velocity per stage.
+# Return codes: STEP_OK, or STEP_LEFT_RANGE once a stage's hull has no hydrostatic state (sunk
+# or lifted clear).
 HULL_PRISM, HULL_STATIONS = 0, 1
 STEP_OK, STEP_LEFT_RANGE = 0, 1
+(SWITCH_HULL, SWITCH_MOORING, SWITCH_IMPLICIT_MASS, SWITCH_WAVES, SWITCH_EXTERNAL,
+ SWITCH_MEMORY) = range(6)
+(PARAMETER_LENGTH, PARAMETER_VCG, PARAMETER_DRAFT, PARAMETER_MASS, PARAMETER_RHO, PARAMETER_G,
+ PARAMETER_CAPACITY, PARAMETER_ROLL_QUADRATIC, PARAMETER_MOORING_STIFFNESS,
+ PARAMETER_MOORING_DAMPING, PARAMETER_SQUARE) = range(11)
+N_SWITCHES, N_PARAMETERS = 6, 11
 
 
 @njit(cache=True)
-def _hydrostatic(hull_kind, section_y, section_z, offsets, weights, representative,
-                 hull_scalars, heave, roll, out):
-    length, vcg, draft, mass, rho, g, capacity = hull_scalars
-    weight = mass * g
-    lift = vcg - draft + heave
-    if hull_kind == HULL_PRISM:
+def _hydrostatic(switches, parameters, section_y, section_z, offsets, weights, representative,
+                 heave, roll, out):
+    vcg = parameters[PARAMETER_VCG]
+    g = parameters[PARAMETER_G]
+    weight = parameters[PARAMETER_MASS] * g
+    lift = vcg - parameters[PARAMETER_DRAFT] + heave
+    if switches[SWITCH_HULL] == HULL_PRISM:
         area, centroid_y, _ = submerged_section(section_y, section_z, vcg, roll, lift, 0.0)
-        volume = length * area
+        volume = parameters[PARAMETER_LENGTH] * area
     else:
         volume, centroid_y, _ = stations_submerged_shared(section_y, section_z, offsets,
                                                           weights, representative, vcg, roll,
                                                           lift, 0.0)
-    if volume <= 0.0 or volume >= capacity * (1.0 - 1e-12):
+    if volume <= 0.0 or volume >= parameters[PARAMETER_CAPACITY] * (1.0 - 1e-12):
         return False
-    buoyancy = rho * g * volume
+    buoyancy = parameters[PARAMETER_RHO] * g * volume
     out[0] = 0.0
     out[1] = buoyancy - weight
     out[2] = buoyancy * centroid_y
@@ -307,53 +321,43 @@ def _carried_mass(blocks, roll, square_exponent):
 
 
 @njit(cache=True)
-def ship_derivative(state, stage, wave_loads, external_loads, has_waves, has_external,
-                    hull_kind, section_y, section_z, offsets, weights, representative,
-                    hull_scalars, total_mass, mass_inverse, damping, roll_quadratic_damping,
-                    mooring_stiffness, mooring_damping, has_mooring,
-                    implicit_mass, blocks, square_exponent,
-                    memory_sums, memory_stage, has_memory, out):
-    """d(state)/dt into ``out`` (6) at RK stage ``stage`` (its rows of ``wave_loads``,
-    ``external_loads``, ``memory_sums``, ``memory_stage``); False if the hull left its
-    hydrostatic range. ``memory_sums`` (3, 3) the history part of the memory force per stage,
-    ``memory_stage`` (3, 3, 3) the matrices on the stage velocity (``ship.memory``)."""
+def ship_derivative(state, stage, stage_loads, memory_stage, switches, parameters, matrices,
+                    section_y, section_z, offsets, weights, representative, blocks, out):
+    """d(state)/dt into ``out`` (6) at RK stage ``stage`` (its rows of the stage tables); False
+    if the hull left its hydrostatic range. Arguments as the section's comment says."""
     loads = np.empty(3)
-    if not _hydrostatic(hull_kind, section_y, section_z, offsets, weights, representative,
-                        hull_scalars, state[1], state[2], loads):
+    if not _hydrostatic(switches, parameters, section_y, section_z, offsets, weights,
+                        representative, state[1], state[2], loads):
         return False
     velocity = state[3:]
-    if has_mooring:
-        loads[0] = loads[0] + (-mooring_stiffness * state[0] - mooring_damping * state[3])
+    if switches[SWITCH_MOORING]:
+        loads[0] = loads[0] + (-parameters[PARAMETER_MOORING_STIFFNESS] * state[0]
+                               - parameters[PARAMETER_MOORING_DAMPING] * state[3])
         loads[1] = loads[1] + 0.0
         loads[2] = loads[2] + 0.0
-    if has_waves:
-        loads = loads + wave_loads[stage]
-    if has_external:
-        loads = loads + external_loads[stage]
-    if has_memory:
-        loads = loads + -(memory_sums[stage] + np.dot(memory_stage[stage], velocity))
-    resisting = np.dot(damping, velocity)
-    resisting[2] += roll_quadratic_damping * velocity[2] * abs(velocity[2])
-    if implicit_mass:
-        extra = _carried_mass(blocks, state[2], square_exponent)
-        acceleration = np.linalg.solve(total_mass + extra, loads - resisting)
+    if switches[SWITCH_WAVES]:
+        loads = loads + stage_loads[0, stage]
+    if switches[SWITCH_EXTERNAL]:
+        loads = loads + stage_loads[1, stage]
+    if switches[SWITCH_MEMORY]:
+        loads = loads + -(stage_loads[2, stage] + np.dot(memory_stage[stage], velocity))
+    resisting = np.dot(matrices[2], velocity)
+    resisting[2] += parameters[PARAMETER_ROLL_QUADRATIC] * velocity[2] * abs(velocity[2])
+    if switches[SWITCH_IMPLICIT_MASS]:
+        extra = _carried_mass(blocks, state[2], parameters[PARAMETER_SQUARE])
+        acceleration = np.linalg.solve(matrices[0] + extra, loads - resisting)
     else:
-        acceleration = np.dot(mass_inverse, loads - resisting)
+        acceleration = np.dot(matrices[1], loads - resisting)
     out[:3] = velocity
     out[3:] = acceleration
     return True
 
 
 @njit(cache=True)
-def ship_rk4_step(state, time_step, wave_loads, external_loads, has_waves, has_external,
-                  hull_kind, section_y, section_z, offsets, weights, representative,
-                  hull_scalars, total_mass, mass_inverse, damping, roll_quadratic_damping,
-                  mooring_stiffness, mooring_damping, has_mooring,
-                  implicit_mass, blocks, square_exponent,
-                  memory_sums, memory_stage, has_memory, out):
-    """One classical RK4 step from ``state`` into ``out`` (6); a return code (module
-    docstring). Stage k uses row k of the stage tables (0 at t_n, 1 at the two middle stages,
-    2 at t_n + dt)."""
+def ship_rk4_step(state, time_step, stage_loads, memory_stage, switches, parameters, matrices,
+                  section_y, section_z, offsets, weights, representative, blocks, out):
+    """One classical RK4 step from ``state`` into ``out`` (6); a return code (the section's
+    comment). The stages take the stage tables' rows 0, 1, 1, 2."""
     slopes = np.empty((4, 6))
     half = 0.5 * time_step
     stage_state = state
@@ -364,13 +368,9 @@ def ship_rk4_step(state, time_step, wave_loads, external_loads, has_waves, has_e
             stage_state = state + half * slopes[1]
         elif k == 3:
             stage_state = state + time_step * slopes[2]
-        row = (k + 1) // 2                         # stage tables: t_n, t_n + dt/2 twice, t_n + dt
-        if not ship_derivative(stage_state, row, wave_loads, external_loads, has_waves,
-                               has_external, hull_kind, section_y, section_z, offsets, weights,
-                               representative, hull_scalars, total_mass, mass_inverse, damping,
-                               roll_quadratic_damping, mooring_stiffness, mooring_damping,
-                               has_mooring, implicit_mass, blocks, square_exponent, memory_sums,
-                               memory_stage, has_memory, slopes[k]):
+        if not ship_derivative(stage_state, (k + 1) // 2, stage_loads, memory_stage, switches,
+                               parameters, matrices, section_y, section_z, offsets, weights,
+                               representative, blocks, slopes[k]):
             return STEP_LEFT_RANGE
     out[:] = state + time_step / 6.0 * (slopes[0] + 2.0 * slopes[1] + 2.0 * slopes[2]
                                         + slopes[3])

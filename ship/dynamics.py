@@ -48,8 +48,7 @@ import numpy as np
 from .constants import GRAVITY, RHO_SEA
 from ._checks import finite_positive
 from ._kernels import stations_submerged_shared, submerged_section
-from ._kernels import (HULL_PRISM, HULL_STATIONS, STEP_LEFT_RANGE, ship_derivative,
-                            ship_rk4_step)
+from . import _kernels as kernels
 from .hydrostatics import HullError
 from .integrate import rk4_step, step_count
 from .memory import MemoryConvolution
@@ -401,8 +400,8 @@ class ShipLeftHydrostaticRange(Exception):
 class StageLoads:
     """What the caller of ``ShipIntegrator`` promises about its ``external`` and ``extra_mass``
     so that the integrator may take its compiled step (``ship._kernels.ship_rk4_step``):
-    ``external(t, state)`` equals ``timed_external(t)``, a function of time alone (None: ``external`` is
-    None), and ``extra_mass(t, state)`` equals the mass matrix about G of the rigid ``blocks``
+    ``external(t, state)`` equals ``timed_external(t)``, a function of time alone (None:
+    ``external`` is None), and ``extra_mass(t, state)`` equals the mass matrix about G of the rigid ``blocks``
     rolled to the stage's roll, summed in row order as ``FluidModel.rigid_mass`` builds each:
     rows (mass kg, centroid y m, centroid z m, ship axes from G, roll inertia about the
     centroid kg m2); an empty (0, 4) array when ``extra_mass`` is None."""
@@ -462,24 +461,38 @@ class ShipIntegrator:
             raise ValueError("stage_loads.timed_external must be given exactly when external is")
         blocks = np.ascontiguousarray(stage_loads.blocks, dtype=float).reshape(-1, 4)
         if model._section is not None:
-            kind, length = HULL_PRISM, float(model.hull.length)
+            kind, length = kernels.HULL_PRISM, float(model.hull.length)
             section_y, section_z = model._section
             offsets, weights = np.zeros(1, dtype=np.int64), np.zeros(1)
             representative = np.zeros(1, dtype=np.int64)
         else:
-            kind, length = HULL_STATIONS, 0.0
+            kind, length = kernels.HULL_STATIONS, 0.0
             section_y, section_z, offsets, weights, representative = model._stations
-        scalars = np.array([length, model.vcg, model.draft, model.mass, model.rho, model.g,
-                            model._hydrostatics[2]], dtype=float)
         mooring = model.mooring
+        k = kernels
+        switches = np.zeros(k.N_SWITCHES, dtype=np.int64)
+        for index, value in ((k.SWITCH_HULL, kind), (k.SWITCH_MOORING, mooring is not None),
+                             (k.SWITCH_IMPLICIT_MASS, self.extra_mass is not None),
+                             (k.SWITCH_WAVES, self.waves is not None),
+                             (k.SWITCH_EXTERNAL, self.external is not None),
+                             (k.SWITCH_MEMORY, self._memory is not None)):
+            switches[index] = value
+        parameters = np.zeros(k.N_PARAMETERS)
+        for index, value in (
+                (k.PARAMETER_LENGTH, length), (k.PARAMETER_VCG, model.vcg),
+                (k.PARAMETER_DRAFT, model.draft), (k.PARAMETER_MASS, model.mass),
+                (k.PARAMETER_RHO, model.rho), (k.PARAMETER_G, model.g),
+                (k.PARAMETER_CAPACITY, model._hydrostatics[2]),
+                (k.PARAMETER_ROLL_QUADRATIC, model.roll_quadratic_damping),
+                (k.PARAMETER_MOORING_STIFFNESS, 0.0 if mooring is None else mooring.stiffness),
+                (k.PARAMETER_MOORING_DAMPING, 0.0 if mooring is None else mooring.damping),
+                (k.PARAMETER_SQUARE, 2.0)):
+            parameters[index] = value
+        matrices = np.ascontiguousarray(np.array([model._total_mass, model._mass_matrix_inverse,
+                                                  model.damping], dtype=float))
         self._timed_external = stage_loads.timed_external
-        return (kind, section_y, section_z, offsets, weights, representative, scalars,
-                np.ascontiguousarray(model._total_mass), np.ascontiguousarray(
-                    model._mass_matrix_inverse), np.ascontiguousarray(model.damping),
-                float(model.roll_quadratic_damping),
-                0.0 if mooring is None else float(mooring.stiffness),
-                0.0 if mooring is None else float(mooring.damping), mooring is not None,
-                self.extra_mass is not None, blocks, 2.0)
+        return (switches, parameters, matrices, section_y, section_z, offsets, weights,
+                representative, blocks)
 
     @property
     def compiled(self):
@@ -487,20 +500,20 @@ class ShipIntegrator:
         return self._kernel_arguments is not None
 
     def _stage_tables(self, times):
-        """Waves, timed external load (3, 3) at the stage ``times``; the memory's tables."""
-        waves = np.zeros((3, 3))
-        external = np.zeros((3, 3))
+        """The compiled kernels' arguments for the stage ``times`` ((row, t) pairs): the
+        waves', timed external load's and memory history's values there, the memory's stage
+        matrices, then the fixed arguments."""
+        stage_loads = np.zeros((3, 3, 3))
         for row, t in times:
             if self.waves is not None:
-                waves[row] = self.waves.loads(t)
+                stage_loads[0, row] = self.waves.loads(t)
             if self._timed_external is not None:
-                external[row] = self._timed_external(t)
+                stage_loads[1, row] = self._timed_external(t)
         if self._memory is None:
-            sums, matrices = np.zeros((3, 3)), np.zeros((3, 3, 3))
+            matrices = np.zeros((3, 3, 3))
         else:
-            sums, matrices = self._memory.stage_tables()
-        return (waves, external, self.waves is not None, self._timed_external is not None,
-                *self._kernel_arguments, sums, matrices, self._memory is not None)
+            stage_loads[2], matrices = self._memory.stage_tables()
+        return (stage_loads, matrices, *self._kernel_arguments)
 
     def loads(self, t, state):
         """Every load but damping and inertia at (t, state): hydrostatics + waves + external,
@@ -543,8 +556,8 @@ class ShipIntegrator:
             stage = round(fraction)
             if abs(fraction - stage) < 1e-6 and 0 <= stage <= 2:
                 out = np.empty(6)
-                if not ship_derivative(np.ascontiguousarray(state, dtype=float), stage,
-                                       *self._stage_tables([(stage, t)]), out):
+                if not kernels.ship_derivative(np.ascontiguousarray(state, dtype=float),
+                                               stage, *self._stage_tables([(stage, t)]), out):
                     raise ShipLeftHydrostaticRange
                 return out
         extra = None if self.extra_mass is None else self.extra_mass(t, state)
@@ -573,8 +586,8 @@ class ShipIntegrator:
             step = self.time_step
             times = [(0, self.time), (1, self.time + 0.5 * step), (2, self.time + step)]
             new_state = np.empty(6)
-            if ship_rk4_step(self.state, step, *self._stage_tables(times),
-                             new_state) == STEP_LEFT_RANGE:
+            if kernels.ship_rk4_step(self.state, step, *self._stage_tables(times),
+                                     new_state) == kernels.STEP_LEFT_RANGE:
                 self.status = left_range_status(self.time)
                 return False
         else:
