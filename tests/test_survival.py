@@ -530,20 +530,23 @@ def test_ctrl_c_while_a_sweep_worker_starts_does_not_reach_the_worker(tmp_path):
         while time.time() < deadline and not list(tmp_path.glob("importing-*")):
             assert process.poll() is None, process.communicate()[1]
             time.sleep(0.1)
-        (marker,) = tmp_path.glob("importing-*")
         os.killpg(process.pid, signal.SIGINT)
         _, err = process.communicate(timeout=60)
     finally:
         if process.poll() is None:
             process.kill()
             process.wait()
-    assert marker.read_text() == "blocked"
-    worker = int(marker.name.split("-")[1])
+    # both workers start at once: one or both may be inside the import at the Ctrl-C
+    markers = list(tmp_path.glob("importing-*"))
+    assert markers and all(marker.read_text() == "blocked" for marker in markers)
+    workers = [int(marker.name.split("-")[1]) for marker in markers]
     grace = time.time() + 10.0
-    while time.time() < grace and _alive(worker):
+    while time.time() < grace and any(_alive(worker) for worker in workers):
         time.sleep(0.1)
-    if _alive(worker):
+    left = [worker for worker in workers if _alive(worker)]
+    for worker in left:
         os.kill(worker, signal.SIGKILL)
-        pytest.fail("the worker outlived its sweep")
+    if left:
+        pytest.fail("a worker outlived its sweep")
     assert process.returncode == 130, err
     assert not list(tmp_path.glob("interrupted-*")) and err == "", err

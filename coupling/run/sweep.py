@@ -44,6 +44,7 @@ import math
 import numbers
 import os
 import signal
+import time
 import tomllib
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
@@ -309,24 +310,27 @@ class _WarningCollector(logging.Handler):
 
 
 def _point_with_warnings(point, p):
-    """(``point(p)``, (level, message) of the warnings and errors logged while it ran). A worker process has
-    no log handler of its own (its warnings would reach stderr bare, across the progress bar,
-    naming no point); the sweep's process logs them instead, each after the point's name. Done
-    alike in this process, so that a warning is reported once, the same way, whatever runs the
-    points."""
+    """(``point(p)``, (level, message) of the warnings and errors logged while it ran, its run
+    time in s). A worker process has no log handler of its own (its warnings would reach
+    stderr bare, across the progress bar, naming no point); the sweep's process logs them
+    instead, each after the point's name. Done alike in this process, so that a warning is
+    reported once, the same way, whatever runs the points. The run time is the wall time of
+    ``point(p)`` where it ran (``time.perf_counter``), for :class:`SweepTiming`."""
     collector = _WarningCollector()
     loggers = [logging.getLogger(name) for name in _PACKAGES]
     propagates = [each.propagate for each in loggers]
     for each in loggers:
         each.addHandler(collector)
         each.propagate = False
+    start = time.perf_counter()
     try:
         row = point(p)
     finally:
+        seconds = time.perf_counter() - start
         for each, propagate in zip(loggers, propagates):
             each.removeHandler(collector)
             each.propagate = propagate
-    return row, collector.messages
+    return row, collector.messages, seconds
 
 
 def _ignore_ctrl_c():
@@ -356,6 +360,16 @@ def _ctrl_c_blocked():
         signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
+def _cluster_threads(client):
+    """The worker threads of a dask cluster (at least 1: a cluster whose workers have yet to
+    join runs its points once they do)."""
+    try:
+        workers = client.scheduler_info()["workers"].values()
+        return max(sum(int(w.get("nthreads", 1)) for w in workers), 1)
+    except (KeyError, TypeError, AttributeError, OSError):
+        return 1
+
+
 def _terminate_workers(pool):
     """SIGTERM to every worker process of ``pool`` (a ProcessPoolExecutor), waiting for each to
     end; its manager thread then finds them gone and fails their futures."""
@@ -370,11 +384,14 @@ def _terminate_workers(pool):
 
 
 class _Executor:
-    """Runs point(p) for many points and yields (p, row) as they finish."""
+    """Runs point(p) for many points and yields (p, row) as they finish; ``slots`` is how many
+    points it runs at once (the pool's workers, the dask cluster's worker threads when it
+    started, or 1 in this process)."""
 
     def __init__(self, workers, scheduler):
         self.workers = workers
         self.scheduler = scheduler
+        self.slots = 1
         self._pool = None
         self._client = None
         self._own_client = False
@@ -397,6 +414,7 @@ class _Executor:
                                      f"({error}); give the scheduler's address as "
                                      "tcp://host:port") from None
                 self._own_client = True
+            self.slots = _cluster_threads(self._client)
         elif self.workers > 1:
             saved = {name: os.environ.get(name) for name in THREAD_VARIABLES}
             os.environ.update({name: "1" for name in THREAD_VARIABLES})
@@ -405,9 +423,7 @@ class _Executor:
                 # already initialised with all cores.
                 self._pool = ProcessPoolExecutor(self.workers, mp_context=get_context("spawn"),
                                                  initializer=_ignore_ctrl_c)
-                with _ctrl_c_blocked():                  # the pool starts a worker per submit
-                    started = self._pool.submit(int, 0)
-                started.result()                         # start them under the limits
+                self._start_all()
             except BaseException as error:
                 # stopped while the workers start (Ctrl-C, SIGTERM): no ``with`` body to leave
                 if self._pool is not None:
@@ -419,7 +435,23 @@ class _Executor:
                         os.environ.pop(name, None)
                     else:
                         os.environ[name] = value
+            self.slots = self.workers
         return self
+
+    def _start_all(self):
+        """Start every worker of the pool now, all at once, under the thread limits. The pool
+        starts a worker at a submit that finds none idle; one submit per worker before any
+        has started starts them all (a single one, waited for, left the others to start at
+        the first points, after the limits were lifted: one numba and BLAS thread per core in
+        each, and their imports one after the other)."""
+        pids = set()
+        for _ in range(3):                # a worker idle before the last submit: submit again
+            with _ctrl_c_blocked():
+                started = [self._pool.submit(os.getpid) for _ in range(self.workers - len(pids))]
+            pids.update(future.result() for future in started)
+            if len(pids) >= self.workers or \
+                    len(getattr(self._pool, "_processes", None) or ()) >= self.workers:
+                break
 
     def __exit__(self, exc_type, exc, traceback):
         if self._pool is not None:
@@ -446,6 +478,57 @@ class _Executor:
         else:
             for p in points:
                 yield p, point(p)
+
+
+@dataclass(frozen=True)
+class SweepTiming:
+    """How well a sweep used its workers: ``workers`` points at once (:class:`_Executor`'s
+    slots), ``wall_time`` s from starting the workers to the last point's end, and the run
+    time (s) of every point run, ``point_times`` {key: s}, measured where the point ran (the
+    points kept from an earlier run of a resumed sweep are not among them). A worker's
+    start-up (spawning, imports) counts in the wall time only, so on a worker count whose
+    start-up is long next to its points the efficiency falls below 1."""
+    workers: int
+    wall_time: float
+    point_times: dict
+
+    @property
+    def point_time(self):
+        """The run time of all points run, s: the one-worker estimate of the wall time."""
+        return float(sum(self.point_times.values()))
+
+    @property
+    def speed_up(self):
+        """The point time over the wall time: the speed-up over one worker (estimated: one
+        worker would have run the same points one after another); nan when no point ran."""
+        if not self.point_times or not self.wall_time > 0.0:
+            return math.nan
+        return self.point_time / self.wall_time
+
+    @property
+    def efficiency(self):
+        """The parallel efficiency, point time / (workers x wall time): 1 with every worker
+        busy running points from the start of the sweep to its end."""
+        return self.speed_up / self.workers
+
+    def attributes(self, keys):
+        """The archive's root attributes (docs/archives.md), ``keys`` the rows' keys in archive
+        order: ``point_times_s`` per row (nan for a row kept from an earlier run)."""
+        return {"workers": int(self.workers), "wall_time_s": float(self.wall_time),
+                "points_run": len(self.point_times),
+                "point_time_sum_s": self.point_time,
+                "point_times_s": np.array([self.point_times.get(key, math.nan)
+                                           for key in keys], dtype=float),
+                "speed_up": float(self.speed_up),
+                "parallel_efficiency": float(self.efficiency)}
+
+    def describe(self):
+        """One line: the points run, the wall time, the speed-up and the efficiency."""
+        count = len(self.point_times)
+        return (f"{count} point{'s' if count != 1 else ''} on {self.workers} "
+                f"worker{'s' if self.workers != 1 else ''} in {self.wall_time:.1f} s wall, "
+                f"{self.point_time:.1f} s of point run time: speed-up {self.speed_up:.2f} over "
+                f"one worker (estimated), parallel efficiency {self.efficiency:.2f}")
 
 
 def _refinement(rows, peak_variable, min_spacing):
@@ -528,15 +611,18 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
         if rows:
             logger.info("resuming %s: %d points done, %d to run", output, len(rows), len(todo))
         done_count, total = 0, len(todo)
+        point_times = {}
+        start = time.perf_counter()
         with _Executor(workers, scheduler) as executor:
             rounds = 0
             while todo:
-                for p, (row, warnings) in executor.run(partial(_point_with_warnings, point),
-                                                       todo):
+                for p, (row, warnings, seconds) in executor.run(
+                        partial(_point_with_warnings, point), todo):
                     for level, message in warnings:
                         logger.log(level, "%s: %s", layout.describe(p), message)
                     row = dict(row, **layout.fields(p))
                     rows[layout.key(row)] = row
+                    point_times[layout.key(row)] = seconds
                     append(row)
                     done_count += 1
                     if progress is not None:
@@ -549,15 +635,20 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
                             if p not in rows]
                     total += len(todo)
                     rounds += 1
+        timing = SweepTiming(executor.slots, time.perf_counter() - start, point_times)
     except BaseException as error:
         writer.abandon(abandon_status(error))
         raise
     writer.finish()
-    ordered = [rows[key] for key in sorted(rows)]
+    keys = sorted(rows)
+    ordered = [rows[key] for key in keys]
     if layout.indexed:
         for index, row in enumerate(ordered):
             row[dimension] = index
-    final = {**extra, **(summary(ordered) if summary is not None else {})}
+    if point_times:
+        logger.info("%s: %s", Path(output).name, timing.describe())
+    final = {**extra, **(summary(ordered) if summary is not None else {}),
+             **timing.attributes(keys)}
     _write_sorted(output, ordered, layout.dimension, variables, case, fluid_model,
                   sequence_start, final)
     return ordered
