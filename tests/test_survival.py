@@ -323,6 +323,33 @@ def test_real_roro_survival_realisations_are_the_same_on_one_and_two_workers(tmp
     assert rows["roll_max_deg"][0] != rows["roll_max_deg"][1]
 
 
+@pytest.mark.slow
+def test_survival_sweep_on_a_local_dask_cluster_equals_the_process_pool_s(short_case,
+                                                                          tmp_path):
+    """The survival sweep of the short Ro-Ro case (two realisations of 21 s, the damage at
+    20 s) on a dask.distributed local cluster of two worker processes, one thread each, and
+    on the process pool of two workers: every dataset of the two archives bit for bit (both
+    run each realisation in a spawned process of their own, with one BLAS thread). The dask
+    archive's timing counts the cluster's two worker threads. About 40 s on a warm BEM cache
+    (the pool's workers solve the sea's excitation table first, a minute or two)."""
+    distributed = pytest.importorskip("distributed")
+    from test_sweep import assert_consistent_timing, assert_same_archive_data
+    case = load_case(str(short_case))
+    pool, dask = tmp_path / "pool.h5", tmp_path / "dask.h5"
+    run_survival(case, [2.0], 2, 21.0, pool, workers=2, minimum_exposure=0.0)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        run_survival(case, [2.0], 2, 21.0, dask, scheduler=client, minimum_exposure=0.0)
+    assert_same_archive_data(pool, dask)
+    rows = _datasets(dask)
+    assert rows["seed"].tolist() == [1, 2]
+    assert all(status.startswith("done") for status in rows["status"].astype(str))
+    assert rows["roll_max_deg"][0] != rows["roll_max_deg"][1]
+    assert_consistent_timing(read_archive(dask)["attributes"], 2, 2, 2)
+    assert_consistent_timing(read_archive(pool)["attributes"], 2, 2, 2)
+
+
 @pytest.mark.parametrize("arguments, message", [
     (["dekat-4m"], "needs a free ship with compartments and openings"),
     (["box-flooding"], "needs a JONSWAP sea"),

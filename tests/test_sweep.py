@@ -6,10 +6,12 @@ import logging
 import math
 import os
 import tempfile
+import time
 from functools import partial
 from pathlib import Path
 
 import h5py
+import numpy as np
 import pytest
 
 from coupling.results.archive import PERIOD_DIMENSION, Variable, read_archive
@@ -205,6 +207,58 @@ def test_interrupted_survival_sweep_resumes_without_recomputing(tmp_path):
     survival_sweep(tmp_path / "all.h5", tmp_path / "all", points=SURVIVAL_POINTS + more,
                    workers=1)
     assert_same_archive_data(output, tmp_path / "all.h5")
+
+
+def _timed_point(point, calls, seconds):
+    """``survival_point`` taking at least ``seconds`` s (its run time is then above it)."""
+    start = time.perf_counter()
+    row = survival_point(point, calls)
+    while time.perf_counter() - start < seconds:
+        time.sleep(seconds / 4)
+    return row
+
+
+def assert_consistent_timing(attributes, rows, workers, points_run):
+    """The sweep's timing attributes (docs/archives.md) as their definitions give them from
+    the recorded times. rtol 1e-12: the sums are the same float64 numbers added in another
+    order (completion order there, archive order here), a few ulp apart at most."""
+    times = np.asarray(attributes["point_times_s"], dtype=float)
+    assert times.shape == (rows,)
+    assert attributes["workers"] == workers and attributes["points_run"] == points_run
+    assert np.count_nonzero(np.isfinite(times)) == points_run
+    assert np.all(times[np.isfinite(times)] > 0.0)
+    wall, total = attributes["wall_time_s"], attributes["point_time_sum_s"]
+    assert total == pytest.approx(np.nansum(times), rel=1e-12)
+    assert attributes["speed_up"] == pytest.approx(total / wall, rel=1e-12)
+    efficiency = attributes["parallel_efficiency"]
+    assert efficiency == pytest.approx(np.nansum(times) / (workers * wall), rel=1e-12)
+    # the workers' busy time cannot exceed what they had: 5 % for the clocks of two processes
+    assert 0.0 < efficiency <= 1.05
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_finished_sweep_keeps_its_wall_time_point_times_and_efficiency(workers, tmp_path):
+    """The finished archive's root attributes: the workers, the wall time, every row's point
+    run time (each point sleeps 0.05 s, so its time is known to be at least that), their sum,
+    the speed-up and the parallel efficiency, consistent with one another; after a resume the
+    rows kept from the interrupted run have no time (nan) and are not counted."""
+    output = tmp_path / f"timed{workers}.h5"
+    calls = tmp_path / "calls"
+    calls.mkdir()
+    run_sweep(partial(_timed_point, calls=str(calls), seconds=0.05), SURVIVAL_POINTS, output,
+              variables=SURVIVAL_VARIABLES, case=CASE, fluid_model="none",
+              layout=SURVIVAL_LAYOUT, workers=workers)
+    attributes = read_archive(output)["attributes"]
+    assert_consistent_timing(attributes, 6, workers, 6)
+    assert np.all(np.asarray(attributes["point_times_s"]) >= 0.05)
+    # a resumed sweep: 3 rows kept (no time), 3 run
+    resumed = tmp_path / "resumed.h5"
+    with pytest.raises(KeyboardInterrupt):
+        survival_sweep(resumed, tmp_path / "first", interrupt_at=(4.0, 0), workers=1)
+    survival_sweep(resumed, tmp_path / "second", workers=workers)
+    attributes = read_archive(resumed)["attributes"]
+    assert_consistent_timing(attributes, 6, workers, 3)
+    assert np.isnan(attributes["point_times_s"][:3]).all()
 
 
 def test_index_layout_refuses_refinement_and_unarchived_fields(tmp_path):

@@ -1,6 +1,15 @@
 """Where a case becomes a model: the ship (hull, strip theory, radiation memory, its BEM tables kept
 between runs), its tanks and their fluid models, the flooding graph and the sea. Every change of
-frame, unit and name between the case file and the models happens here, once."""
+frame, unit and name between the case file and the models happens here, once.
+
+The runs of one process share the immutable parts of their models (a sweep's points on one
+worker, a long-lived dask worker's sweeps): the hull (``shared_hull``), the ship (``ship.strip``
+keeps it, with its BEM tables and radiation memory), the moored ship model (``moored``), the
+flood water's trim table (``flood_trim``) and a deck's cells outside the hull
+(``deck_outside_hull``), each kept by the values it is made of (the last few of each). What
+carries state through a run is made afresh for every run: the tanks' fluids
+(``fluids_for``), the flooding graph with its compartments (``flooding_of``), the sea's
+forcing and the coupled integrator."""
 import logging
 import math
 import os
@@ -26,6 +35,48 @@ from coupling.flooding import (BoxCompartment, DeckCompartment, FloodingGraph, O
 
 
 logger = logging.getLogger(__name__)
+
+# The immutable model parts kept in this process (module docstring), per table the last
+# _KEPT made. A key naming an object by id() keeps the object in the value, so that the id is
+# not reused while the entry is there.
+_KEPT = 8
+_HULLS, _MOORED, _TRIMS, _DECK_CELLS = {}, {}, {}, {}
+
+
+def _kept(table, key, make):
+    """``table[key]``, made by ``make()`` (and kept) when it is not there."""
+    if key in table:
+        return table[key]
+    value = make()
+    if len(table) >= _KEPT:
+        table.pop(next(iter(table)))
+    table[key] = value
+    return value
+
+
+def _hull_key(case):
+    """What the hull of ``case`` is made of (``case_hull``), as a hashable key; with an offsets
+    file, its path, size and modification time (an edited file is read again); None when the
+    file cannot be looked at (``case_hull`` then says why)."""
+    s = case.ship
+    key = repr((case.name, s, case.hull_stations))
+    if isinstance(s.hull, str) and s.hull.lower().endswith((".csv", ".toml")) \
+            and not case.hull_stations:
+        try:
+            status = os.stat(s.hull)
+        except OSError:
+            return None
+        key += repr((os.path.abspath(s.hull), status.st_size, status.st_mtime_ns))
+    return key
+
+
+def shared_hull(case):
+    """``coupling.case.case_hull(case)``, the same object for the same ship in this process
+    (a hull is not changed by the runs: its one-heel cache gives what a fresh hull would)."""
+    key = _hull_key(case)
+    if key is None:
+        return case_hull(case)
+    return _kept(_HULLS, key, lambda: case_hull(case))
 
 
 @dataclass
@@ -102,7 +153,14 @@ def _given(value):
 
 def deck_outside_hull(hull, c):
     """(cells_x, cells) bool: the cells of the swe2d compartment ``c`` (a CompartmentCase)
-    whose centre at its floor lies less than half inside the hull (``ship.spaces``)."""
+    whose centre at its floor lies less than half inside the hull (``ship.spaces``); a fresh
+    array each call, its values kept per hull and compartment (module docstring)."""
+    mask = _kept(_DECK_CELLS, (id(hull), repr(c)),
+                 lambda: (hull, _deck_outside_hull(hull, c)))[1]
+    return mask.copy()
+
+
+def _deck_outside_hull(hull, c):
     edges_x = np.linspace(c.x_min_m, c.x_max_m, c.cells_x + 1)
     edges_y = np.linspace(c.y_min_m, c.y_max_m, c.cells + 1)
     # A hair above the floor: the deck's own outline, not the shell's knuckle below it.
@@ -180,9 +238,13 @@ class TrimTable:
 
 def flood_trim(model):
     """The flood water's trim hydrostatics for ``FloodWater``: a ``TrimTable`` of a hull from
-    offsets, else (a prism) the fixed ``trim_stiffness`` about mid-length."""
+    offsets (kept per hull, draft, KG, rho and g: it is not changed by a run), else (a prism)
+    the fixed ``trim_stiffness`` about mid-length."""
     if hasattr(model.hull, "stations"):
-        return TrimTable(model.hull, model.draft, model.vcg, model.rho, model.g)
+        key = (id(model.hull), float(model.draft), float(model.vcg), float(model.rho),
+               float(model.g))
+        return _kept(_TRIMS, key, lambda: (model.hull, TrimTable(
+            model.hull, model.draft, model.vcg, model.rho, model.g)))[1]
     return trim_stiffness(model)
 
 
@@ -215,7 +277,7 @@ def prepare(case):
     """The ship (its own mass, the tank and flood water carried at the loaded draft) and its
     tanks; for a fixed ship (flooding rig) no ship model (``strip`` None)."""
     s = case.ship
-    hull = case_hull(case)
+    hull = shared_hull(case)
     tanks = tanks_of(case)
     if case.ship_fixed:
         return Prepared(case, None, tanks)
@@ -236,7 +298,7 @@ def panel_warning(case, periods=()):
     if case.ship_fixed:
         return ""
     s = case.ship
-    hull = case_hull(case)
+    hull = shared_hull(case)
     draft = loaded_draft(case, hull)
     omega = np.concatenate([
         solved_frequencies(hull, draft, s.roll_period_s, s.coefficient_period_s, s.radiation,
@@ -298,12 +360,18 @@ def sway_inertia(model):
 
 def moored(case, model, in_waves):
     """``model`` (a ship.ShipModel) with the case's sway mooring (``mooring``) if a run of the
-    case in waves (``in_waves``) or in calm water is moored (``Case.moored``), else as it is."""
+    case in waves (``in_waves``) or in calm water is moored (``Case.moored``), else as it is.
+    The moored model is kept per model and mooring (both frozen; module docstring)."""
     if not case.moored(in_waves):
         return model
     m = case.mooring
-    return replace(model, mooring=SwayMooring.from_period(sway_inertia(model), m.sway_period_s,
-                                                          m.damping_ratio))
+
+    def make():
+        mooring = SwayMooring.from_period(sway_inertia(model), m.sway_period_s,
+                                          m.damping_ratio)
+        return model, replace(model, mooring=mooring)
+
+    return _kept(_MOORED, (id(model), repr(m)), make)[1]
 
 
 def mooring_description(case, model):

@@ -24,7 +24,7 @@ order, and the finished archive keeping Hs_crit and the curves per KG, the limit
 """
 import math
 from dataclasses import replace
-from functools import partial
+from functools import lru_cache, partial
 
 import numpy as np
 
@@ -33,14 +33,14 @@ from ship.roll import weather_criterion_roll_period
 from ship.waves import jonswap_peak_period
 from sloshing import SloshingError
 
-from coupling.case import (CaseError, case_hull, damage_heel_sign, damage_time, own_mass_and_kg,
+from coupling.case import (CaseError, damage_heel_sign, damage_time, own_mass_and_kg,
                            tank_fluid_model, water_models,
                            parse_case, with_overrides)
 from coupling.results.archive import Variable
 from coupling.survival.outcomes import MSC141_EXPOSURE_S, OUTCOME_ATTRIBUTES, short_exposure
 from coupling.survival.statistics import kg_survival_attributes, survival_attributes
 from coupling.run import scenario
-from coupling.run.build import excitation_periods, sea_of, warn_panel_resolution
+from coupling.run.build import excitation_periods, sea_of, shared_hull, warn_panel_resolution
 from coupling.run.sweep import (KG_SURVIVAL_LAYOUT, KG_SURVIVAL_POINT_VARIABLES, SURVIVAL_LAYOUT,
                                 SURVIVAL_POINT_VARIABLES, run_sweep)
 
@@ -88,7 +88,7 @@ def case_at_kg(case, kg):
     if float(kg) == case.ship.vcg_m:
         return case
     case = with_overrides(case, ship__vcg_m=float(kg))
-    hull = case_hull(case)
+    hull = shared_hull(case)
     mass, vcg = own_mass_and_kg(case)
     upright = hull.upright(mass, vcg, RHO_SEA)
     if not upright["GM"] > 0.0:
@@ -149,18 +149,29 @@ def realisation_case(case, significant_height, seed, duration):
     return with_overrides(case, **overrides)
 
 
+@lru_cache(maxsize=4)
+def _sweep_case(case_toml):
+    """The sweep's case from its TOML text, parsed once per process (a worker runs many of its
+    realisations; a Case is frozen)."""
+    return parse_case(case_toml, "survival case")
+
+
+@lru_cache(maxsize=16)
+def _case_at_kg(case_toml, kg):
+    return case_at_kg(_sweep_case(case_toml), kg)
+
+
 def survival_point(case_toml, duration, point):
     """One realisation, ``point`` = (Hs m, seed): its row (``survival_variables``)."""
     significant_height, seed = point
-    return realisation_row(parse_case(case_toml, "survival case"), significant_height, seed,
-                           duration)
+    return realisation_row(_sweep_case(case_toml), significant_height, seed, duration)
 
 
 def kg_survival_point(case_toml, duration, point):
     """One realisation of a sweep with a KG axis, ``point`` = (KG m, Hs m, seed): its row
     (``survival_variables(kg_axis=True)``), the ship at that KG by ``case_at_kg``."""
     kg, significant_height, seed = point
-    case = case_at_kg(parse_case(case_toml, "survival case"), kg)
+    case = _case_at_kg(case_toml, float(kg))
     return {"kg_m": float(kg), **realisation_row(case, significant_height, seed, duration)}
 
 
