@@ -234,6 +234,7 @@ def assert_consistent_timing(attributes, rows, workers, points_run):
     assert efficiency == pytest.approx(np.nansum(times) / (workers * wall), rel=1e-12)
     # the workers' busy time cannot exceed what they had: 5 % for the clocks of two processes
     assert 0.0 < efficiency <= 1.05
+    assert 0.0 < attributes["point_cpu_time_sum_s"] <= 1.05 * total
 
 
 @pytest.mark.parametrize("workers", [1, 2])

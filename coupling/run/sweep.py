@@ -11,6 +11,16 @@ rows. It runs
 * on a dask.distributed cluster (``scheduler="tcp://host:8786"``, or a ``distributed.Client``):
   the engine a user with many machines already runs; nothing here needs it otherwise.
 
+A worker is a long-lived process: the pool's are all started at once when the sweep starts and
+run point after point until it ends, a dask cluster's outlive the sweep. Whatever a point
+function builds that does not change during a run is kept by the process that built it, so
+each worker imports, loads its numba kernels and builds its ship once (``coupling.run.build``
+keeps the immutable parts of the models, ``ship.strip`` the ship and its BEM tables; the
+survival points parse their case once), and a point's row does not depend on what ran before
+it in the same process. The finished archive records how well the workers were used
+(:class:`SweepTiming`: wall time, the point times, speed-up and parallel efficiency; logged
+in one line at the INFO level).
+
 Every finished point is appended to the archive at once (``NAME.h5.partial``, flushed per
 row), so a killed sweep loses no finished point; rerunning with the same output reads what is
 there (finished or partial archive), skips the points already done and computes the rest. At
@@ -310,23 +320,24 @@ class _WarningCollector(logging.Handler):
 
 
 def _point_with_warnings(point, p):
-    """(``point(p)``, (level, message) of the warnings and errors logged while it ran, its run
-    time in s). A worker process has no log handler of its own (its warnings would reach
+    """(``point(p)``, (level, message) of the warnings and errors logged while it ran, (its run
+    time, the CPU time of its process) in s). A worker process has no log handler of its own (its warnings would reach
     stderr bare, across the progress bar, naming no point); the sweep's process logs them
     instead, each after the point's name. Done alike in this process, so that a warning is
     reported once, the same way, whatever runs the points. The run time is the wall time of
-    ``point(p)`` where it ran (``time.perf_counter``), for :class:`SweepTiming`."""
+    ``point(p)`` where it ran (``time.perf_counter``; ``time.process_time`` for the CPU
+    time), for :class:`SweepTiming`."""
     collector = _WarningCollector()
     loggers = [logging.getLogger(name) for name in _PACKAGES]
     propagates = [each.propagate for each in loggers]
     for each in loggers:
         each.addHandler(collector)
         each.propagate = False
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     try:
         row = point(p)
     finally:
-        seconds = time.perf_counter() - start
+        seconds = (time.perf_counter() - start, time.process_time() - cpu)
         for each, propagate in zip(loggers, propagates):
             each.removeHandler(collector)
             each.propagate = propagate
@@ -487,10 +498,13 @@ class SweepTiming:
     time (s) of every point run, ``point_times`` {key: s}, measured where the point ran (the
     points kept from an earlier run of a resumed sweep are not among them). A worker's
     start-up (spawning, imports) counts in the wall time only, so on a worker count whose
-    start-up is long next to its points the efficiency falls below 1."""
+    start-up is long next to its points the efficiency falls below 1. ``cpu_times`` {key: s}:
+    the CPU time of each point's process while it ran; below its run time when the machine
+    gave the worker less than a core (other load, more workers than free cores)."""
     workers: int
     wall_time: float
     point_times: dict
+    cpu_times: dict
 
     @property
     def point_time(self):
@@ -506,6 +520,13 @@ class SweepTiming:
         return self.point_time / self.wall_time
 
     @property
+    def cpu_share(self):
+        """The points' CPU time over their run time: the share of a core a point had (1 on
+        free cores; nan when no point ran)."""
+        wall = self.point_time
+        return float(sum(self.cpu_times.values())) / wall if wall > 0.0 else math.nan
+
+    @property
     def efficiency(self):
         """The parallel efficiency, point time / (workers x wall time): 1 with every worker
         busy running points from the start of the sweep to its end."""
@@ -519,6 +540,7 @@ class SweepTiming:
                 "point_time_sum_s": self.point_time,
                 "point_times_s": np.array([self.point_times.get(key, math.nan)
                                            for key in keys], dtype=float),
+                "point_cpu_time_sum_s": float(sum(self.cpu_times.values())),
                 "speed_up": float(self.speed_up),
                 "parallel_efficiency": float(self.efficiency)}
 
@@ -528,7 +550,8 @@ class SweepTiming:
         return (f"{count} point{'s' if count != 1 else ''} on {self.workers} "
                 f"worker{'s' if self.workers != 1 else ''} in {self.wall_time:.1f} s wall, "
                 f"{self.point_time:.1f} s of point run time: speed-up {self.speed_up:.2f} over "
-                f"one worker (estimated), parallel efficiency {self.efficiency:.2f}")
+                f"one worker (estimated), parallel efficiency {self.efficiency:.2f}; the "
+                f"points had {100.0 * self.cpu_share:.0f} % of a core")
 
 
 def _refinement(rows, peak_variable, min_spacing):
@@ -611,7 +634,7 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
         if rows:
             logger.info("resuming %s: %d points done, %d to run", output, len(rows), len(todo))
         done_count, total = 0, len(todo)
-        point_times = {}
+        point_times, cpu_times = {}, {}
         start = time.perf_counter()
         with _Executor(workers, scheduler) as executor:
             rounds = 0
@@ -622,7 +645,7 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
                         logger.log(level, "%s: %s", layout.describe(p), message)
                     row = dict(row, **layout.fields(p))
                     rows[layout.key(row)] = row
-                    point_times[layout.key(row)] = seconds
+                    point_times[layout.key(row)], cpu_times[layout.key(row)] = seconds
                     append(row)
                     done_count += 1
                     if progress is not None:
@@ -635,7 +658,8 @@ def run_sweep(point, points, output, *, variables, case, fluid_model, sequence_s
                             if p not in rows]
                     total += len(todo)
                     rounds += 1
-        timing = SweepTiming(executor.slots, time.perf_counter() - start, point_times)
+        timing = SweepTiming(executor.slots, time.perf_counter() - start, point_times,
+                             cpu_times)
     except BaseException as error:
         writer.abandon(abandon_status(error))
         raise
