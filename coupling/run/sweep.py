@@ -321,12 +321,12 @@ class _WarningCollector(logging.Handler):
 
 def _point_with_warnings(point, p):
     """(``point(p)``, (level, message) of the warnings and errors logged while it ran, (its run
-    time, the CPU time of its process) in s). A worker process has no log handler of its own (its warnings would reach
-    stderr bare, across the progress bar, naming no point); the sweep's process logs them
-    instead, each after the point's name. Done alike in this process, so that a warning is
-    reported once, the same way, whatever runs the points. The run time is the wall time of
-    ``point(p)`` where it ran (``time.perf_counter``; ``time.process_time`` for the CPU
-    time), for :class:`SweepTiming`."""
+    time, the CPU time of its process) in s). A worker process has no log handler of its own
+    (its warnings would reach stderr bare, across the progress bar, naming no point); the
+    sweep's process logs them instead, each after the point's name. Done alike in this
+    process, so that a warning is reported once, the same way, whatever runs the points. The
+    run time is the wall time of ``point(p)`` where it ran (``time.perf_counter``;
+    ``time.process_time`` for the CPU time), for :class:`SweepTiming`."""
     collector = _WarningCollector()
     loggers = [logging.getLogger(name) for name in _PACKAGES]
     propagates = [each.propagate for each in loggers]
@@ -494,9 +494,9 @@ class _Executor:
 @dataclass(frozen=True)
 class SweepTiming:
     """How well a sweep used its workers: ``workers`` points at once (:class:`_Executor`'s
-    slots), ``wall_time`` s from starting the workers to the last point's end, and the run
-    time (s) of every point run, ``point_times`` {key: s}, measured where the point ran (the
-    points kept from an earlier run of a resumed sweep are not among them). A worker's
+    slots), ``wall_time`` s from starting the workers to stopping them after the last point,
+    and the run time (s) of every point run, ``point_times`` {key: s}, measured where the
+    point ran (the points kept from an earlier run of a resumed sweep are not among them). A worker's
     start-up (spawning, imports) counts in the wall time only, so on a worker count whose
     start-up is long next to its points the efficiency falls below 1. ``cpu_times`` {key: s}:
     the CPU time of each point's process while it ran; below its run time when the machine
