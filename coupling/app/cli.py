@@ -792,6 +792,19 @@ def _periods(text):
     return _grid(text, "--periods", "periods", "s", 0.5, 60.0)
 
 
+def _sweep_speed(output):
+    """", N workers, speed-up S, parallel efficiency E" from a finished sweep's archive
+    (its timing attributes, docs/archives.md); "" if the archive has none."""
+    from coupling.results.archive import read_archive
+    attributes = read_archive(output)["attributes"]
+    if "parallel_efficiency" not in attributes:
+        return ""
+    workers = int(attributes["workers"])
+    return (f", {workers} worker{'s' if workers != 1 else ''}, speed-up "
+            f"{attributes['speed_up']:.2f}, parallel efficiency "
+            f"{attributes['parallel_efficiency']:.2f}")
+
+
 def _rao(args):
     from coupling.case import load_case, models_tag, tank_fluid_model, water_models, with_overrides
     from coupling.run.rao import SWEEP_VARIABLES, rao_point_function
@@ -838,7 +851,7 @@ def _rao(args):
         bar.close()
     wall = time.perf_counter() - start
     print(f"{case.name}: RAOs in regular beam waves H = {case.waves.height_m:g} m, water: "
-          f"{water_models(case)}, {len(rows)} periods ({wall:.0f} s wall)")
+          f"{water_models(case)}, {len(rows)} periods ({wall:.0f} s wall{_sweep_speed(output)})")
     print(f"  {'period s':>8s} {'roll deg/m':>10s} {'roll/slope':>10s} {'heave m/m':>9s} "
           f"{'H/lambda':>8s} {'vol. corr. %':>12s}  status")
     # only Glimm water has a volume correction: for any other it is not applicable
@@ -962,7 +975,8 @@ def _survival(args):
     at_kgs = "" if kgs is None else f" over {len({r['kg_m'] for r in rows})} KGs"
     print(f"{case.name}: survivability in JONSWAP beam seas ({periods}, gamma "
           f"{case.waves.gamma:g}){heel}, {len(rows)} realisations of {args.duration:g} s"
-          f"{at_kgs}, the damage at {damage_time(case):g} s ({wall:.0f} s wall)")
+          f"{at_kgs}, the damage at {damage_time(case):g} s ({wall:.0f} s wall"
+          f"{_sweep_speed(output)})")
     short = short_exposure(exposure)
     if short:
         print(f"  SHORT EXPOSURE (--min-exposure {args.min_exposure:g}): {short}; the survived "
