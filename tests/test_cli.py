@@ -166,6 +166,10 @@ def test_rao_sweep_writes_the_period_archive(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "deg/m" in out and "m/m" in out
     data = read_archive(output)
+    # the summary line's sweep speed is the archive's (formatted as printed)
+    attributes = data["attributes"]
+    assert (f"1 worker, speed-up {attributes['speed_up']:.2f}, parallel efficiency "
+            f"{attributes['parallel_efficiency']:.2f}") in out
     variables = data["variables"]
     assert list(variables["period"]["values"]) == [9.0, 10.0]
     assert all(s == "done" for s in variables["status"]["values"])
