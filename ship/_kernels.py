@@ -375,3 +375,120 @@ def ship_rk4_step(state, time_step, stage_loads, memory_stage, switches, paramet
     out[:] = state + time_step / 6.0 * (slopes[0] + 2.0 * slopes[1] + 2.0 * slopes[2]
                                         + slopes[3])
     return STEP_OK
+
+
+# ---- a station hull's solid below a trimmed plane ----------------------------------------------
+@njit(cache=True)
+def _bisect_right(values, start, stop, x):
+    low, high = start, stop
+    while low < high:
+        middle = (low + high) // 2
+        if x < values[middle]:
+            high = middle
+        else:
+            low = middle + 1
+    return low - start
+
+
+@njit(cache=True)
+def _bisect_left(values, start, stop, x):
+    low, high = start, stop
+    while low < high:
+        middle = (low + high) // 2
+        if values[middle] < x:
+            low = middle + 1
+        else:
+            high = middle
+    return low - start
+
+
+@njit(cache=True)
+def trimmed_station_integrals(level, heel, trim, all_y, all_z, vertex_offsets, stations,
+                              heights, height_offsets, ranges, whole, panel_first,
+                              panel_count, panel_lo, panel_hi, gauss_points, gauss_basis,
+                              gauss_x, gauss_w):
+    """Volume and first moments (x, Y', Z') of a station hull below the earth plane at
+    ``level`` (m) at ``heel`` and a nonzero ``trim`` (rad): ``ship.offsets.StationHull``'s
+    integrals at a trim, operation for operation (the same bits). Stations j: vertices
+    ``all_y``/``all_z`` [vertex_offsets[j]:vertex_offsets[j + 1]], x ``stations[j]``; at this
+    heel their sorted distinct vertex heights ``heights`` [height_offsets[j]:...], their
+    range (low, high) and the whole section's (area, area y', area z'). Panels p: stations
+    panel_first[p] .. + panel_count[p] (their x the Lagrange nodes), x from panel_lo[p] to
+    panel_hi[p], the one-piece Gauss points (p, g) and basis x weights (p, row, g)."""
+    st, ct = math.sin(trim), math.cos(trim)
+    volume = moment_x = moment_y = moment_z = 0.0
+    n_gauss = gauss_x.shape[0]
+    for p in range(panel_first.shape[0]):
+        lo, hi = panel_lo[p], panel_hi[p]
+        first_station, count = panel_first[p], panel_count[p]
+        l_lo, l_hi = (level + lo * st) / ct, (level + hi * st) / ct
+        if l_lo > l_hi:
+            l_lo, l_hi = l_hi, l_lo
+        for row in range(count):
+            j = first_station + row
+            area_j, my_j, mz_j = whole[j, 0], whole[j, 1], whole[j, 2]
+            if area_j == 0.0:
+                continue
+            low, high = ranges[j, 0], ranges[j, 1]
+            if l_hi <= low:
+                continue
+            h0, h1 = height_offsets[j], height_offsets[j + 1]
+            first = _bisect_right(heights, h0, h1, l_lo)
+            last = _bisect_left(heights, h0, h1, l_hi)
+            if first >= last:
+                points = gauss_points[p].copy()
+                weights = gauss_basis[p, row].copy()
+            else:
+                cuts = np.empty(last - first)
+                n_cuts = 0
+                for k in range(first, last):
+                    x = (heights[h0 + k] * ct - level) / st
+                    if lo < x < hi:
+                        cuts[n_cuts] = x
+                        n_cuts += 1
+                edges = np.empty(n_cuts + 2)
+                edges[0] = lo
+                edges[1:n_cuts + 1] = np.sort(cuts[:n_cuts])
+                edges[n_cuts + 1] = hi
+                points = np.empty((n_cuts + 1) * n_gauss)
+                gauss_weights = np.empty((n_cuts + 1) * n_gauss)
+                n_points = 0
+                for e in range(n_cuts + 1):
+                    a, b = edges[e], edges[e + 1]
+                    mid, half = 0.5 * (a + b), 0.5 * (b - a)
+                    if half > 0.0:
+                        for g in range(n_gauss):
+                            points[n_points] = mid + half * gauss_x[g]
+                            gauss_weights[n_points] = half * gauss_w[g]
+                            n_points += 1
+                points = points[:n_points]
+                weights = np.empty(n_points)
+                node = stations[j]
+                for q in range(n_points):
+                    value = 1.0
+                    for other in range(count):
+                        if other != row:
+                            xj = stations[first_station + other]
+                            value *= (points[q] - xj) / (node - xj)
+                    weights[q] = gauss_weights[q] * value
+            y_j = all_y[vertex_offsets[j]:vertex_offsets[j + 1]]
+            z_j = all_z[vertex_offsets[j]:vertex_offsets[j + 1]]
+            for q in range(points.shape[0]):
+                x, w = points[q], weights[q]
+                line = (level + x * st) / ct
+                if line <= low:
+                    continue
+                if line >= high:
+                    wa = w * area_j
+                    volume += wa
+                    moment_x += wa * x
+                    moment_y += w * my_j
+                    moment_z += w * mz_j
+                    continue
+                a, cy, cz = submerged_section(y_j, z_j, 0.0, heel, 0.0, line)
+                wa = w * a
+                volume += wa
+                moment_x += wa * x
+                moment_y += wa * cy
+                moment_z += wa * cz
+    return volume, moment_x, moment_y, moment_z

@@ -67,7 +67,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .constants import RHO_SEA
-from ._kernels import submerged_section
+from ._kernels import submerged_section, trimmed_station_integrals
 from .hydrostatics import HullError, Hydrostatics, waterline_chords
 
 __all__ = ["FloatingPosition", "Hydrostatics", "StationHull", "read_offsets",
@@ -207,6 +207,21 @@ class StationHull:
                      for row in _lagrange_rows(nodes, points)]
             self._panel_gauss.append((points, basis))
         self._heel_cache = (None, None)
+        # The same, flat, for the compiled integrals at a trim (``trimmed_station_integrals``).
+        widest = max(len(indices) for indices, *_ in self._panels)
+        gauss_basis = np.zeros((len(self._panels), widest, _GAUSS_X.size))
+        for p, (_, basis) in enumerate(self._panel_gauss):
+            gauss_basis[p, :len(basis)] = basis
+        self._flat = (
+            np.concatenate(self._y), np.concatenate(self._z),
+            np.cumsum([0] + [len(y) for y in self._y]).astype(np.int64),
+            np.ascontiguousarray(x, dtype=float),
+            np.array([indices[0] for indices, *_ in self._panels], dtype=np.int64),
+            np.array([len(indices) for indices, *_ in self._panels], dtype=np.int64),
+            np.array([lo for _, lo, _, _ in self._panels], dtype=float),
+            np.array([hi for _, _, hi, _ in self._panels], dtype=float),
+            np.array([points for points, _ in self._panel_gauss], dtype=float), gauss_basis,
+            _GAUSS_X.copy(), _GAUSS_W.copy())
 
     @staticmethod
     def _check_span(span, x):
@@ -327,7 +342,10 @@ class StationHull:
         for y, z in zip(self._y, self._z):
             a, cy, cz = submerged_section(y, z, 0.0, heel, 0.0, math.inf)
             whole.append((a, a * cy, a * cz))
-        data = ([h.tolist() for h in heights], ranges, whole)
+        flat = (np.concatenate(heights),
+                np.cumsum([0] + [h.size for h in heights]).astype(np.int64),
+                np.array(ranges, dtype=float), np.array(whole, dtype=float))
+        data = ([h.tolist() for h in heights], ranges, whole, flat)
         self._heel_cache = (heel, data)
         return data
 
@@ -355,11 +373,13 @@ class StationHull:
         a, cy, cz = submerged_section(self._y[j], self._z[j], 0.0, heel, 0.0, line)
         return a, a * cy, a * cz
 
-    def _integrals(self, level, heel, trim):
+    def _integrals(self, level, heel, trim, compiled=True):
         """Volume and first moments (x, Y', Z') of the solid below the earth plane at ``level``:
         x ship-axis, (Y', Z') the heeled section axes (Y' = y cos phi - z sin phi, the earth
-        transverse offset; Z' = y sin phi + z cos phi)."""
-        station_heights, ranges, whole = self._heel_data(heel)
+        transverse offset; Z' = y sin phi + z cos phi). At a trim the compiled kernel
+        (``ship._kernels.trimmed_station_integrals``) does the loop below to the same bits;
+        ``compiled=False`` runs the loop here, the reference it is tested against."""
+        station_heights, ranges, whole, _ = self._heel_data(heel)
         moments = self._station_moments
         ys, zs = self._y, self._z
         if trim == 0.0:
@@ -368,6 +388,14 @@ class StationHull:
             w0, w1 = self._weights[0], self._weights[1]
             return (float(w0 @ values[:, 0]), float(w1 @ values[:, 0]),
                     float(w0 @ values[:, 1]), float(w0 @ values[:, 2]))
+        if compiled:
+            heights, height_offsets, range_table, whole_table = self._heel_data(heel)[3]
+            (all_y, all_z, vertex_offsets, stations, panel_first, panel_count, panel_lo,
+             panel_hi, gauss_points, gauss_basis, gauss_x, gauss_w) = self._flat
+            return trimmed_station_integrals(
+                level, heel, trim, all_y, all_z, vertex_offsets, stations, heights,
+                height_offsets, range_table, whole_table, panel_first, panel_count, panel_lo,
+                panel_hi, gauss_points, gauss_basis, gauss_x, gauss_w)
         st, ct = math.sin(trim), math.cos(trim)
         volume = moment_x = moment_y = moment_z = 0.0
         for (indices, lo, hi, nodes), full in zip(self._panels, self._panel_gauss):

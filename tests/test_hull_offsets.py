@@ -135,6 +135,24 @@ WIGLEY = {  # closed forms at the design draft (derived in ship.offsets.wigley_h
 }
 
 
+@pytest.mark.parametrize("name", builtin_hulls())
+def test_compiled_trimmed_integrals_are_the_python_loop_to_the_bit(name):
+    """Reference: the Python loop of ``StationHull._integrals`` at a trim (``compiled=False``),
+    which the compiled kernel must repeat operation for operation: atol 0. A difference moves
+    a flooded space's level in its last bits, and the capsize of a damaged ship can hang on
+    them. Levels from below the keel to above the deck, heels to 69 deg, trims to 4.6 deg."""
+    hull = builtin_hull(name)
+    rng = np.random.default_rng(11)
+    cut = 0
+    for _ in range(150):
+        heel, trim = rng.uniform(-1.2, 1.2), rng.uniform(-0.08, 0.08)
+        level = rng.uniform(-0.2, 1.2) * hull.depth
+        reference = hull._integrals(level, heel, trim, compiled=False)
+        assert hull._integrals(level, heel, trim) == reference, (level, heel, trim)
+        cut += 0.0 < reference[0]
+    assert cut > 100            # most draws cut the solid (not all dry, not all under)
+
+
 def test_builtin_wigley_meets_its_closed_forms():
     # Reference: the analytic Wigley integrals (volume (4/9) L B T, waterplane (2/3) L B,
     # KB 5T/8, BM (3/35) B^2/T, BML (3/40) L^2/T). The built-in offsets (21 stations, Simpson;
