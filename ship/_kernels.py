@@ -492,3 +492,36 @@ def trimmed_station_integrals(level, heel, trim, all_y, all_z, vertex_offsets, s
                 moment_y += wa * cy
                 moment_z += wa * cz
     return volume, moment_x, moment_y, moment_z
+
+
+@njit(cache=True)
+def station_heel_tables(all_y, all_z, vertex_offsets, heel):
+    """Per station of a station hull at ``heel`` (rad): its distinct vertex heights
+    y sin(heel) + z cos(heel), sorted, one station after another (``heights``, station j's at
+    [offsets[j]:offsets[j + 1]], ``offsets`` returned too), their (lowest, highest) and the
+    whole section's (area, area y', area z') in heeled axes (``submerged_section`` below an
+    infinite level). As numpy's ``unique`` on each station's heights, value for value."""
+    s, c = math.sin(heel), math.cos(heel)
+    count = vertex_offsets.shape[0] - 1
+    heights = np.empty(vertex_offsets[-1])
+    offsets = np.zeros(count + 1, dtype=np.int64)
+    ranges = np.empty((count, 2))
+    whole = np.empty((count, 3))
+    filled = 0
+    for j in range(count):
+        y = all_y[vertex_offsets[j]:vertex_offsets[j + 1]]
+        z = all_z[vertex_offsets[j]:vertex_offsets[j + 1]]
+        station = np.sort(y * s + z * c)
+        start = filled
+        for k in range(station.shape[0]):
+            if k == 0 or station[k] != station[k - 1]:
+                heights[filled] = station[k]
+                filled += 1
+        offsets[j + 1] = filled
+        ranges[j, 0] = heights[start]
+        ranges[j, 1] = heights[filled - 1]
+        area, centroid_y, centroid_z = submerged_section(y, z, 0.0, heel, 0.0, math.inf)
+        whole[j, 0] = area
+        whole[j, 1] = area * centroid_y
+        whole[j, 2] = area * centroid_z
+    return heights[:filled].copy(), offsets, ranges, whole

@@ -67,7 +67,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .constants import RHO_SEA
-from ._kernels import submerged_section, trimmed_station_integrals
+from ._kernels import station_heel_tables, submerged_section, trimmed_station_integrals
 from .hydrostatics import HullError, Hydrostatics, waterline_chords
 
 __all__ = ["FloatingPosition", "Hydrostatics", "StationHull", "read_offsets",
@@ -332,20 +332,15 @@ class StationHull:
     def _heel_data(self, heel):
         """Per station: the sorted vertex heights y sin(heel) + z cos(heel) (the waterline
         heights where its properties change polynomial, a list), their range, and the whole
-        section's area and first moments in heeled axes."""
+        section's area and first moments in heeled axes; then the same as flat arrays for the
+        compiled integrals (``ship._kernels.station_heel_tables``, which makes them)."""
         if self._heel_cache[0] == heel:
             return self._heel_cache[1]
-        s, c = math.sin(heel), math.cos(heel)
-        heights = [np.unique(y * s + z * c) for y, z in zip(self._y, self._z)]
-        ranges = [(float(h[0]), float(h[-1])) for h in heights]
-        whole = []
-        for y, z in zip(self._y, self._z):
-            a, cy, cz = submerged_section(y, z, 0.0, heel, 0.0, math.inf)
-            whole.append((a, a * cy, a * cz))
-        flat = (np.concatenate(heights),
-                np.cumsum([0] + [h.size for h in heights]).astype(np.int64),
-                np.array(ranges, dtype=float), np.array(whole, dtype=float))
-        data = ([h.tolist() for h in heights], ranges, whole, flat)
+        all_y, all_z, vertex_offsets = self._flat[:3]
+        flat = station_heel_tables(all_y, all_z, vertex_offsets, heel)
+        heights, offsets, ranges, whole = flat
+        data = ([heights[a:b].tolist() for a, b in zip(offsets[:-1], offsets[1:])],
+                [tuple(r) for r in ranges.tolist()], [tuple(w) for w in whole.tolist()], flat)
         self._heel_cache = (heel, data)
         return data
 

@@ -153,6 +153,27 @@ def test_compiled_trimmed_integrals_are_the_python_loop_to_the_bit(name):
     assert cut > 100            # most draws cut the solid (not all dry, not all under)
 
 
+@pytest.mark.parametrize("name", builtin_hulls())
+def test_compiled_heel_tables_are_numpys_unique_heights_to_the_bit(name):
+    """Reference: each station's vertex heights by ``numpy.unique`` and its whole section by
+    ``submerged_section`` (the tables' formulation before they were compiled); atol 0, as the
+    integrals above cut the solid at exactly these heights."""
+    from ship._kernels import submerged_section
+    hull = builtin_hull(name)
+    for heel in np.concatenate([[0.0], np.random.default_rng(5).uniform(-1.5, 1.5, 40)]):
+        s, c = math.sin(heel), math.cos(heel)
+        heights = [np.unique(y * s + z * c) for y, z in zip(hull._y, hull._z)]
+        whole = []
+        for y, z in zip(hull._y, hull._z):
+            area, centroid_y, centroid_z = submerged_section(y, z, 0.0, heel, 0.0, math.inf)
+            whole.append((area, area * centroid_y, area * centroid_z))
+        hull._heel_cache = (None, None)
+        tables = hull._heel_data(heel)
+        assert tables[0] == [h.tolist() for h in heights]
+        assert tables[1] == [(float(h[0]), float(h[-1])) for h in heights]
+        assert tables[2] == whole
+
+
 def test_builtin_wigley_meets_its_closed_forms():
     # Reference: the analytic Wigley integrals (volume (4/9) L B T, waterplane (2/3) L B,
     # KB 5T/8, BM (3/35) B^2/T, BML (3/40) L^2/T). The built-in offsets (21 stations, Simpson;
