@@ -184,5 +184,6 @@ def test_the_readme_gives_the_memory_tables_count_for_dekat_4m():
     draft = loaded_draft(case, hull)
     count = memory_frequencies(hull_waterline_beam(hull, draft), draft).size
     assert count == 76
-    assert f"{count}\nfrequencies at the 4 m fill's {draft:.2f} m draft" in \
-        (DOCS / "README.md").read_text()
+    # (whatever the line wrapping)
+    readme = " ".join((DOCS / "README.md").read_text().split())
+    assert f"{count} frequencies at the 4 m fill's {draft:.2f} m draft" in readme
