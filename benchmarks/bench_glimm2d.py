@@ -562,7 +562,7 @@ def bench_cli(quick):
     Python API the CLI uses (coupling.run.scenario.run_decay, no archive)."""
     try:
         from coupling.case import load_case, with_overrides
-        from coupling.dynamics.fluids import FLUID_MODELS
+        from coupling.dynamics.models import FLUID_MODELS
         from coupling.run.scenario import run_decay
         case = load_case("dekat-4m")
     except Exception as error:                                  # noqa: BLE001 - report it

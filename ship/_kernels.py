@@ -436,8 +436,8 @@ def trimmed_station_integrals(level, heel, trim, all_y, all_z, vertex_offsets, s
             first = _bisect_right(heights, h0, h1, l_lo)
             last = _bisect_left(heights, h0, h1, l_hi)
             if first >= last:
-                points = gauss_points[p].copy()
-                weights = gauss_basis[p, row].copy()
+                points = gauss_points[p]
+                weights = gauss_basis[p, row]
             else:
                 cuts = np.empty(last - first)
                 n_cuts = 0

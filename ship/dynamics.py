@@ -444,6 +444,7 @@ class ShipIntegrator:
         memory = getattr(model, "memory", None)
         self._memory = None if memory is None else MemoryConvolution(memory, self.time_step,
                                                                      self.state[3:])
+        self._timed_external = None
         self._kernel_arguments = self._compiled_arguments(stage_loads) if compiled else None
 
     def _compiled_arguments(self, stage_loads):

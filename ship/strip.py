@@ -138,7 +138,7 @@ _TABLES = {}
 _TABLES_KEPT = 8
 
 
-# The BEM tables shipped with the package (``ship/data/make_bem_tables.py`` writes them): those
+# The BEM tables shipped with the package (scripts/make_bem_tables.py writes them): those
 # of the built-in cases, named as in a cache folder, read before ``cache_dir``.
 SHIPPED_TABLES = Path(__file__).parent / "data" / "bem"
 

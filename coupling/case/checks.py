@@ -8,7 +8,7 @@ from sloshing.glimm1d import SCHEMES
 from sloshing.periods import linear_first_mode_period, swe_first_mode_period
 from ship.constants import GRAVITY
 
-from coupling.dynamics.fluids import FLUID_MODELS
+from coupling.dynamics.models import FLUID_MODELS
 from coupling.flooding.openings import check_argument, OpeningError
 from coupling.case.schema import (CaseError, COMPARTMENT_MODELS, COMPARTMENT_ROLES,
                                   JONSWAP_MIN_COMPONENTS, LOADING_CONDITIONS, MAX_DECK_CELLS,

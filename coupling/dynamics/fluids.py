@@ -35,8 +35,6 @@ from sloshing.motion import N_TERMS, apparent_acceleration
 from sloshing.periods import linear_first_mode_period
 from sloshing.glimm1d import DEFAULT_CFL
 
-from coupling.dynamics.models import FLUID_MODELS  # noqa: F401 (the names, re-exported here)
-
 
 logger = logging.getLogger(__name__)
 

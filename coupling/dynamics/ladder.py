@@ -3,8 +3,9 @@ from the frozen weight to the 2-D shallow-water deck. Above both modules that de
 (``fluids`` and ``multimodal``, which builds on ``fluids``), so neither imports the other back.
 """
 from ship.constants import GRAVITY
-from coupling.dynamics.fluids import (FLUID_MODELS, DeckWater, FrozenWater, OscillatorWater,
-                                      QuasiStaticWater, SweWater)
+from coupling.dynamics.fluids import (DeckWater, FrozenWater, OscillatorWater, QuasiStaticWater,
+                                      SweWater)
+from coupling.dynamics.models import FLUID_MODELS
 from coupling.dynamics.multimodal import MultimodalWater
 
 
